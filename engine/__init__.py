@@ -1,0 +1,1 @@
+"""Natura: a Python ECS engine for real-time natural environments."""

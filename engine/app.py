@@ -1,0 +1,185 @@
+"""App: a window or a headless context, the fixed-step loop, and one render per frame.
+
+pyglet's clock and event loop own the scheduling in a window; headless, frames run back to
+back and each advances the simulation by exactly one fixed step, so renders are reproducible.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+from engine.render.framebuffer import RenderTarget, read_pixels, save_png
+from engine.render.renderer import Renderer
+from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
+from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Scheduler
+from engine.stats import FrameStats
+from engine.systems.base import System
+from engine.systems.camera import CameraSystem
+from engine.systems.render import RenderSystem
+from engine.systems.transform import TransformSystem
+from engine.world import World
+
+
+def display_available() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+class App:
+    """Owns the world, the systems, the GL context and the loop."""
+
+    def __init__(
+        self,
+        size: tuple[int, int] = (1280, 720),
+        title: str = "Natura",
+        headless: bool | None = None,
+        step: float = DEFAULT_STEP,
+        max_steps: int = DEFAULT_MAX_STEPS,
+        vsync: bool = True,
+    ) -> None:
+        width, height = int(size[0]), int(size[1])
+        if width <= 0 or height <= 0:
+            raise ValueError(f"window size must be positive, got {width}x{height}")
+        self.size = (width, height)
+        self.headless = (not display_available()) if headless is None else headless
+        self.world = World()
+        self.input = Input()
+        self.clock = Clock(dt=step)
+        for resource in (self.input, self.clock, ActiveCamera(), Viewport(width, height)):
+            self.world.set_resource(resource)
+        self.world.set_resource(Environment())
+        self.fixed = FixedStep(step, max_steps)
+        self.scheduler = Scheduler()
+        self.scheduler.add(CameraSystem())
+        self.scheduler.add(TransformSystem())
+        self.render_system = RenderSystem()
+        self.stats = FrameStats()
+        self.frames_done = 0
+        self._window = None
+        self._target: RenderTarget | None = None
+        self._open_context(title, vsync)
+        self.renderer = Renderer(self.ctx)
+
+    def _open_context(self, title: str, vsync: bool) -> None:
+        if self.headless:
+            from engine.render.context import create_headless_context
+
+            self.ctx = create_headless_context()
+            self._target = RenderTarget(self.ctx, self.size)
+            return
+        import pyglet
+
+        from engine.render.context import attach_to_window
+        from engine.window_input import connect
+
+        config = pyglet.gl.Config(
+            double_buffer=True, depth_size=24, major_version=3, minor_version=3
+        )
+        self._window = pyglet.window.Window(
+            *self.size, caption=title, resizable=True, vsync=vsync, config=config
+        )
+        self.ctx = attach_to_window()
+        connect(self._window, self.input)
+        self._window.on_draw = lambda: None
+        self._window.on_resize = self._on_resize
+
+    def _on_resize(self, width: int, height: int) -> None:
+        viewport = self.world.resource(Viewport)
+        fb_w, fb_h = self._window.get_framebuffer_size() if self._window else (width, height)
+        viewport.width, viewport.height = max(fb_w, 1), max(fb_h, 1)
+        self.ctx.viewport = (0, 0, viewport.width, viewport.height)
+
+    # building the game
+
+    def add_system(self, system: System) -> System:
+        """Add a simulation system; it runs every fixed step in its stage's place."""
+        return self.scheduler.add(system)
+
+    def set_camera(self, entity: int) -> None:
+        self.world.resource(ActiveCamera).entity = entity
+
+    # the loop
+
+    @property
+    def window(self):
+        return self._window
+
+    def frame(self, frame_dt: float) -> None:
+        """Simulate whole fixed steps for ``frame_dt`` seconds, then render once."""
+        start, cpu_start = time.perf_counter(), time.thread_time()
+        for _ in range(self.fixed.advance(frame_dt)):
+            self.scheduler.step(self.world, self.fixed.step, self.stats, catch=True)
+        target = self._target.fbo if self._target else self.ctx.screen
+        self._render(target)
+        if self._window is None:
+            self.ctx.finish()
+        self.clock.frame += 1
+        self.frames_done += 1
+        self.stats.cpu_ms.append((time.thread_time() - cpu_start) * 1000)
+        self.stats.frame_ms.append((time.perf_counter() - start) * 1000)
+
+    def _render(self, target) -> None:
+        start = time.perf_counter()
+        queue = self.render_system.extract(self.world)
+        self.stats.systems_ms[self.render_system.name].append((time.perf_counter() - start) * 1000)
+        draw = self.renderer.render(queue, target)
+        self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
+        self.stats.culled_batches = queue.culled_batches
+        for name, ms in draw.passes_ms.items():
+            self.stats.passes_ms[name].append(ms)
+
+    def run(self, frames: int | None = None) -> FrameStats:
+        """Run until the window closes, or for ``frames`` frames (always, headless)."""
+        if frames is not None and frames < 0:
+            raise ValueError("frames must be >= 0")
+        if self._window is None:
+            for _ in range(1 if frames is None else frames):
+                self.frame(self.fixed.step)
+            return self.stats
+        return self._run_window(frames)
+
+    def _run_window(self, frames: int | None) -> FrameStats:
+        import pyglet
+
+        if frames == 0:
+            return self.stats
+        self.fixed.accumulator = self.fixed.step
+        last = [time.perf_counter()]
+
+        def on_draw() -> None:
+            now = time.perf_counter()
+            self.frame(now - last[0])
+            last[0] = now
+            if frames is not None and self.frames_done >= frames:
+                pyglet.app.exit()
+
+        self._window.on_draw = on_draw
+        pyglet.app.run(0)
+        return self.stats
+
+    def screenshot(self, path: str | Path) -> Path:
+        """Render the current state off-screen and save it as a PNG."""
+        path = Path(path)
+        if path.parent and not path.parent.exists():
+            path.parent.mkdir(parents=True)
+        if self._target is None:
+            viewport = self.world.resource(Viewport)
+            target = RenderTarget(self.ctx, (viewport.width, viewport.height))
+            self._render(target.fbo)
+            pixels = read_pixels(target.fbo)
+            target.release()
+        else:
+            pixels = read_pixels(self._target.fbo)
+        save_png(pixels, str(path))
+        return path
+
+    def close(self) -> None:
+        self.renderer.release()
+        if self._target is not None:
+            self._target.release()
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+        self.ctx.release()
+        self.world.close()

@@ -1,0 +1,135 @@
+"""CPU-side model data that every loader and generator produces and the renderer uploads.
+
+These are plain numpy containers with no GL objects, so loaders can be tested without a
+context and the renderer can cache GPU copies by identity (``eq=False`` keeps them hashable).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.errors import AssetError
+
+
+@dataclass(eq=False, slots=True)
+class ImageData:
+    """An RGBA8 image, rows top to bottom as files store them; ``source`` names where it came from."""
+
+    pixels: np.ndarray  # (height, width, 4) uint8
+    source: str = "<generated>"
+
+    @property
+    def width(self) -> int:
+        return int(self.pixels.shape[1])
+
+    @property
+    def height(self) -> int:
+        return int(self.pixels.shape[0])
+
+
+@dataclass(eq=False, slots=True)
+class Material:
+    """Phong surface parameters; a texture multiplies ``base_color`` when present."""
+
+    name: str = "default"
+    base_color: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    texture: ImageData | None = None
+    shine_damper: float = 10.0
+    reflectivity: float = 0.0
+    double_sided: bool = False
+
+
+@dataclass(eq=False, slots=True)
+class MeshData:
+    """Indexed triangles. Normals and UVs are always present (generated when a file lacks them).
+
+    Skinned meshes also carry ``joints`` (N, 4) uint16 and ``weights`` (N, 4) float32; until
+    animation exists they are drawn in their bind pose.
+    """
+
+    positions: np.ndarray  # (N, 3) float32
+    normals: np.ndarray  # (N, 3) float32
+    uvs: np.ndarray  # (N, 2) float32
+    indices: np.ndarray  # (M,) uint32, M % 3 == 0
+    name: str = "mesh"
+    joints: np.ndarray | None = None
+    weights: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        self.positions = np.ascontiguousarray(self.positions, dtype=np.float32).reshape(-1, 3)
+        n = len(self.positions)
+        self.normals = np.ascontiguousarray(self.normals, dtype=np.float32).reshape(-1, 3)
+        self.uvs = np.ascontiguousarray(self.uvs, dtype=np.float32).reshape(-1, 2)
+        self.indices = np.ascontiguousarray(self.indices, dtype=np.uint32).reshape(-1)
+        if len(self.normals) != n or len(self.uvs) != n:
+            raise AssetError(self.name, "normals/uvs count does not match positions")
+        if len(self.indices) % 3:
+            raise AssetError(self.name, "index count is not a multiple of 3")
+        if len(self.indices) and int(self.indices.max()) >= n:
+            raise AssetError(self.name, "index out of range of the vertex array")
+
+    @property
+    def triangle_count(self) -> int:
+        return len(self.indices) // 3
+
+    def bounds(self) -> tuple[np.ndarray, float]:
+        """Bounding sphere (centre, radius) in model space, for frustum culling."""
+        if not len(self.positions):
+            return np.zeros(3, np.float32), 0.0
+        lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
+        centre = (lo + hi) * 0.5
+        radius = float(np.linalg.norm(self.positions - centre, axis=1).max())
+        return centre.astype(np.float32), radius
+
+
+@dataclass(eq=False, slots=True)
+class ModelPart:
+    """One mesh drawn with one material, placed by ``matrix`` (4x4) inside the model."""
+
+    mesh: MeshData
+    material: Material
+    matrix: np.ndarray = field(default_factory=lambda: np.eye(4, dtype=np.float32))
+
+
+@dataclass(eq=False, slots=True)
+class Model:
+    """What a MeshRenderer draws: one or more parts. Entities sharing a Model share batches."""
+
+    parts: list[ModelPart]
+    source: str = "<generated>"
+
+    @property
+    def triangle_count(self) -> int:
+        return sum(p.mesh.triangle_count for p in self.parts)
+
+    def bounds(self) -> tuple[np.ndarray, float]:
+        """Bounding sphere of all parts in model space."""
+        pts = []
+        for p in self.parts:
+            c, r = p.mesh.bounds()
+            wc = (p.matrix @ np.append(c, 1.0))[:3]
+            scale = float(np.linalg.norm(p.matrix[:3, :3], axis=0).max())
+            pts.append((wc, r * scale))
+        if not pts:
+            return np.zeros(3, np.float32), 0.0
+        centres = np.array([c for c, _ in pts])
+        centre = centres.mean(axis=0)
+        radius = max(float(np.linalg.norm(c - centre)) + r for c, r in pts)
+        return centre.astype(np.float32), radius
+
+
+def compute_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Smooth vertex normals, area-weighted, for files that ship none."""
+    pos = np.asarray(positions, dtype=np.float32).reshape(-1, 3)
+    tri = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
+    normals = np.zeros_like(pos)
+    if len(tri):
+        a, b, c = pos[tri[:, 0]], pos[tri[:, 1]], pos[tri[:, 2]]
+        face = np.cross(b - a, c - a)
+        for k in range(3):
+            np.add.at(normals, tri[:, k], face)
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    normals = np.where(length > 1e-12, normals / np.maximum(length, 1e-12), [0.0, 1.0, 0.0])
+    return normals.astype(np.float32)

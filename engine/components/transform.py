@@ -1,0 +1,109 @@
+"""Transform: where an entity is. Its numbers live in the world's TransformStore.
+
+A Transform created on its own keeps its values locally; once added to a World it is bound to a
+row of the world's structure-of-arrays store, so ``t.position[0] += 1`` writes straight into the
+arrays that the Transform system turns into world matrices in one numpy pass. The component is
+still plain data to its user: read and write ``position``, ``rotation`` (quaternion x, y, z, w),
+``scale`` and ``parent`` (an entity id or None).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from engine.world import TransformStore
+
+_FIELDS = ("position", "rotation", "scale")
+
+
+class Transform:
+    """Position, rotation quaternion (x, y, z, w), scale and an optional parent entity."""
+
+    __slots__ = ("_local", "_row", "_store")
+
+    def __init__(
+        self,
+        position: tuple[float, float, float] | np.ndarray = (0.0, 0.0, 0.0),
+        rotation: tuple[float, float, float, float] | np.ndarray = (0.0, 0.0, 0.0, 1.0),
+        scale: float | tuple[float, float, float] | np.ndarray = 1.0,
+        parent: int | None = None,
+    ) -> None:
+        scale_v = np.broadcast_to(np.asarray(scale, dtype=np.float32), (3,))
+        self._local: dict[str, object] | None = {
+            "position": np.array(position, dtype=np.float32).reshape(3),
+            "rotation": np.array(rotation, dtype=np.float32).reshape(4),
+            "scale": np.array(scale_v, dtype=np.float32),
+            "parent": parent,
+        }
+        self._store: TransformStore | None = None
+        self._row = -1
+
+    def _get(self, name: str) -> np.ndarray:
+        if self._store is None:
+            return self._local[name]  # type: ignore[index,return-value]
+        return getattr(self._store, name)[self._row]
+
+    def _set(self, name: str, value: object) -> None:
+        if self._store is None:
+            size = 4 if name == "rotation" else 3
+            arr = np.broadcast_to(np.asarray(value, dtype=np.float32), (size,))
+            self._local[name] = np.array(arr)  # type: ignore[index]
+        else:
+            getattr(self._store, name)[self._row] = value
+
+    @property
+    def position(self) -> np.ndarray:
+        return self._get("position")
+
+    @position.setter
+    def position(self, value: object) -> None:
+        self._set("position", value)
+
+    @property
+    def rotation(self) -> np.ndarray:
+        return self._get("rotation")
+
+    @rotation.setter
+    def rotation(self, value: object) -> None:
+        self._set("rotation", value)
+
+    @property
+    def scale(self) -> np.ndarray:
+        return self._get("scale")
+
+    @scale.setter
+    def scale(self, value: object) -> None:
+        self._set("scale", value)
+
+    @property
+    def parent(self) -> int | None:
+        if self._store is None:
+            return self._local["parent"]  # type: ignore[index,return-value]
+        return self._store.parent_entity(self._row)
+
+    @parent.setter
+    def parent(self, entity: int | None) -> None:
+        if self._store is None:
+            self._local["parent"] = entity  # type: ignore[index]
+        else:
+            self._store.set_parent(self._row, entity)
+
+    @property
+    def world_matrix(self) -> np.ndarray:
+        """The 4x4 world matrix as of the last Transform system tick (identity before)."""
+        if self._store is None:
+            return np.eye(4, dtype=np.float32)
+        return self._store.world[self._row]
+
+    @property
+    def world_position(self) -> np.ndarray:
+        return self.world_matrix[:3, 3]
+
+    def __repr__(self) -> str:
+        return (
+            f"Transform(position={self.position.tolist()}, rotation={self.rotation.tolist()}, "
+            f"scale={self.scale.tolist()}, parent={self.parent})"
+        )

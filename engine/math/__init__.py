@@ -1,0 +1,1 @@
+"""Small numpy math: projections, view matrices, quaternions, frustum tests (column vectors)."""

@@ -1,0 +1,22 @@
+"""Frustum planes and sphere tests, vectorised so culling many batches is one numpy call."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def frustum_planes(view_proj: np.ndarray) -> np.ndarray:
+    """Six planes (a, b, c, d), normals pointing inwards, normalised (Gribb-Hartmann)."""
+    m = np.asarray(view_proj, dtype=np.float64)
+    planes = np.array(
+        [m[3] + m[0], m[3] - m[0], m[3] + m[1], m[3] - m[1], m[3] + m[2], m[3] - m[2]]
+    )
+    planes /= np.linalg.norm(planes[:, :3], axis=1, keepdims=True)
+    return planes
+
+
+def spheres_visible(planes: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """True for each sphere that is at least partly inside the frustum."""
+    centres = np.asarray(centres, dtype=np.float64).reshape(-1, 3)
+    dist = centres @ planes[:, :3].T + planes[:, 3]
+    return np.all(dist >= -np.asarray(radii, dtype=np.float64).reshape(-1, 1), axis=1)

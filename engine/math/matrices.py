@@ -1,0 +1,99 @@
+"""Camera matrices and quaternions, column-vector convention (clip = P @ V @ M @ p)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """OpenGL perspective projection (depth -1..1)."""
+    f = 1.0 / math.tan(math.radians(fov_y_deg) / 2.0)
+    m = np.zeros((4, 4), dtype=np.float32)
+    m[0, 0] = f / aspect
+    m[1, 1] = f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2.0 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def orthographic(
+    left: float, right: float, bottom: float, top: float, near: float, far: float
+) -> np.ndarray:
+    m = np.eye(4, dtype=np.float32)
+    m[0, 0] = 2.0 / (right - left)
+    m[1, 1] = 2.0 / (top - bottom)
+    m[2, 2] = -2.0 / (far - near)
+    m[0, 3] = -(right + left) / (right - left)
+    m[1, 3] = -(top + bottom) / (top - bottom)
+    m[2, 3] = -(far + near) / (far - near)
+    return m
+
+
+def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray | None = None) -> np.ndarray:
+    """View matrix of a camera at ``eye`` looking at ``target``."""
+    eye = np.asarray(eye, dtype=np.float64)
+    up = np.array([0.0, 1.0, 0.0]) if up is None else np.asarray(up, dtype=np.float64)
+    forward = np.asarray(target, dtype=np.float64) - eye
+    forward /= max(np.linalg.norm(forward), 1e-12)
+    if abs(float(np.dot(forward, up))) > 0.999:
+        up = np.array([0.0, 0.0, 1.0])
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    true_up = np.cross(right, forward)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = right, true_up, -forward
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m.astype(np.float32)
+
+
+def quat_from_axis_angle(axis: tuple[float, float, float], angle_deg: float) -> np.ndarray:
+    """Quaternion (x, y, z, w) rotating by ``angle_deg`` about ``axis``."""
+    a = np.asarray(axis, dtype=np.float64)
+    a = a / np.linalg.norm(a)
+    half = math.radians(angle_deg) / 2.0
+    return np.array([*(a * math.sin(half)), math.cos(half)], dtype=np.float32)
+
+
+def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product a * b: rotate by b, then by a."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return np.array(
+        [
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ],
+        dtype=np.float32,
+    )
+
+
+def quat_from_yaw_pitch(yaw_deg: float, pitch_deg: float) -> np.ndarray:
+    """Rotation of a camera that turned ``yaw`` about world Y, then ``pitch`` about its X."""
+    return quat_multiply(
+        quat_from_axis_angle((0.0, 1.0, 0.0), yaw_deg),
+        quat_from_axis_angle((1.0, 0.0, 0.0), pitch_deg),
+    )
+
+
+def forward_from_yaw_pitch(yaw_deg: float, pitch_deg: float) -> np.ndarray:
+    """Unit view direction for yaw/pitch in degrees (yaw 0, pitch 0 looks down -Z)."""
+    yaw, pitch = math.radians(yaw_deg), math.radians(pitch_deg)
+    return np.array(
+        [-math.sin(yaw) * math.cos(pitch), math.sin(pitch), -math.cos(yaw) * math.cos(pitch)],
+        dtype=np.float32,
+    )
+
+
+def view_from_world(world: np.ndarray) -> np.ndarray:
+    """View matrix of a camera whose world matrix is ``world`` (scale ignored)."""
+    rot = world[:3, :3].astype(np.float64)
+    rot = rot / np.maximum(np.linalg.norm(rot, axis=0, keepdims=True), 1e-12)
+    m = np.eye(4)
+    m[:3, :3] = rot.T
+    m[:3, 3] = -rot.T @ world[:3, 3]
+    return m.astype(np.float32)

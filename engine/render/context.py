@@ -1,0 +1,35 @@
+"""OpenGL contexts: a standalone EGL one for headless work, or the current window's."""
+
+from __future__ import annotations
+
+import moderngl
+
+from engine.errors import ContextError
+
+REQUIRED_GL = 330
+
+
+def create_headless_context() -> moderngl.Context:
+    """An EGL context with no display (Mesa llvmpipe on CPU-only machines)."""
+    try:
+        return moderngl.create_standalone_context(backend="egl", require=REQUIRED_GL)
+    except Exception as exc:  # moderngl/glcontext raise several types for a missing EGL
+        raise ContextError(
+            f"cannot create a headless OpenGL {REQUIRED_GL // 100}.{REQUIRED_GL % 100 // 10} "
+            f"context through EGL ({exc}); install Mesa's EGL (libegl1, libegl-mesa0)"
+        ) from None
+
+
+def attach_to_window() -> moderngl.Context:
+    """Wrap the OpenGL context that the current pyglet window made current."""
+    try:
+        return moderngl.create_context(require=REQUIRED_GL)
+    except Exception as exc:
+        raise ContextError(f"the window's OpenGL context is unusable: {exc}") from None
+
+
+def check_gl_error(ctx: moderngl.Context, where: str) -> None:
+    """Raise if the driver recorded an error; used by tests and the profiling mode."""
+    error = ctx.error
+    if error != "GL_NO_ERROR":
+        raise ContextError(f"OpenGL error {error} {where}")

@@ -1,0 +1,33 @@
+"""Off-screen render targets with a colour texture and a depth attachment."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+from PIL import Image
+
+
+class RenderTarget:
+    """A framebuffer of ``size`` with an RGBA8 colour texture and a 24-bit depth texture."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int = 0) -> None:
+        self.size = size
+        self.color = ctx.texture(size, 4, samples=samples)
+        self.depth = ctx.depth_texture(size, samples=samples)
+        self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+
+    def release(self) -> None:
+        self.fbo.release()
+        self.color.release()
+        self.depth.release()
+
+
+def read_pixels(fbo: moderngl.Framebuffer) -> np.ndarray:
+    """The framebuffer's colour as an (H, W, 3) uint8 array, top row first."""
+    width, height = fbo.size
+    data = fbo.read(components=3, alignment=1)
+    return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 3)[::-1].copy()
+
+
+def save_png(pixels: np.ndarray, path: str) -> None:
+    Image.fromarray(pixels).save(path)

@@ -1,0 +1,57 @@
+"""Meshes on the GPU: one interleaved vertex buffer and an index buffer per MeshData."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from engine.assets.mesh import MeshData
+
+VERTEX_FORMAT = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
+INSTANCE_FORMAT = (("in_model", 16), ("in_atlas", 1))
+
+
+def buffer_layout(program: moderngl.Program, fields: tuple[tuple[str, int], ...]) -> tuple:
+    """A moderngl format string that skips (pads over) attributes the program does not use."""
+    tokens, names = [], []
+    for name, count in fields:
+        if name in program:
+            tokens.append(f"{count}f")
+            names.append(name)
+        else:
+            tokens.append(f"{count * 4}x")
+    return " ".join(tokens), names
+
+
+class GpuMesh:
+    """A MeshData uploaded once; vertex arrays are made per (program, instance buffer)."""
+
+    def __init__(self, ctx: moderngl.Context, mesh: MeshData) -> None:
+        data = np.hstack([mesh.positions, mesh.normals, mesh.uvs]).astype(np.float32)
+        self.ctx = ctx
+        self.vbo = ctx.buffer(np.ascontiguousarray(data).tobytes())
+        self.ibo = ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
+        self.index_count = len(mesh.indices)
+
+    def vertex_array(
+        self, program: moderngl.Program, instances: moderngl.Buffer | None = None
+    ) -> moderngl.VertexArray:
+        vertex_fmt, vertex_names = buffer_layout(program, VERTEX_FORMAT)
+        content = [(self.vbo, vertex_fmt, *vertex_names)]
+        if instances is not None:
+            instance_fmt, instance_names = buffer_layout(program, INSTANCE_FORMAT)
+            content.append((instances, instance_fmt + "/i", *instance_names))
+        return self.ctx.vertex_array(program, content, self.ibo, index_element_size=4)
+
+    def release(self) -> None:
+        self.vbo.release()
+        self.ibo.release()
+
+
+def instance_data(matrices: np.ndarray, atlas: np.ndarray) -> bytes:
+    """Per-instance rows: the model matrix column-major (as GLSL reads mat4) then atlas index."""
+    n = len(matrices)
+    rows = np.empty((n, 17), dtype=np.float32)
+    rows[:, :16] = np.transpose(matrices, (0, 2, 1)).reshape(n, 16)
+    rows[:, 16] = atlas
+    return rows.tobytes()

@@ -1,0 +1,18 @@
+"""What a render pass is: it owns its target and GL state, and reads only the queue."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import moderngl
+
+    from engine.render.queue import RenderQueue
+    from engine.render.renderer import Renderer
+
+
+class RenderPass:
+    name = "pass"
+
+    def draw(self, renderer: Renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        raise NotImplementedError

@@ -1,0 +1,70 @@
+"""The main pass: lit, instanced entities over a fog-coloured background."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from engine.render.passes.base import RenderPass
+from engine.render.queue import MAX_POINT_LIGHTS, RenderQueue
+
+
+def set_uniform(program: moderngl.Program, name: str, value: object) -> None:
+    """Write a uniform if the program uses it (the compiler drops unused ones)."""
+    member = program.get(name, None)
+    if member is not None:
+        member.value = value
+
+
+def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
+    """Camera, lights and fog: the same for every draw of the frame."""
+    cam, lights = queue.camera, queue.lights
+    set_uniform(program, "u_view_projection", tuple(cam.view_projection.T.flatten()))
+    set_uniform(program, "u_view", tuple(cam.view.T.flatten()))
+    set_uniform(program, "u_camera_position", tuple(cam.position))
+    set_uniform(program, "u_sun_direction", tuple(lights.sun_direction))
+    set_uniform(program, "u_sun_color", tuple(lights.sun_color))
+    set_uniform(program, "u_ambient", lights.ambient)
+    count = min(len(lights.point_positions), MAX_POINT_LIGHTS)
+    set_uniform(program, "u_point_count", count)
+    for name, values in (
+        ("u_point_position", lights.point_positions),
+        ("u_point_color", lights.point_colors),
+        ("u_point_attenuation", lights.point_attenuation),
+    ):
+        padded = np.zeros((MAX_POINT_LIGHTS, 3), dtype=np.float32)
+        padded[:count] = values[:count]
+        if name in program:
+            program[name].write(padded.tobytes())
+    set_uniform(program, "u_fog_color", tuple(queue.fog_color))
+    set_uniform(program, "u_fog_density", queue.fog_density)
+    set_uniform(program, "u_fog_gradient", queue.fog_gradient)
+
+
+class MainPass(RenderPass):
+    name = "main"
+    program_name = "entity"
+
+    def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        ctx = renderer.ctx
+        target.use()
+        target.clear(*queue.fog_color, 1.0, depth=1.0)
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.disable(moderngl.BLEND)
+        program = renderer.shaders.get(self.program_name)
+        write_frame_uniforms(program, queue)
+        set_uniform(program, "u_texture", 0)
+        for batch in queue.batches:
+            material = batch.material
+            set_uniform(program, "u_base_color", tuple(material.base_color))
+            set_uniform(program, "u_shine_damper", material.shine_damper)
+            set_uniform(program, "u_reflectivity", material.reflectivity)
+            set_uniform(program, "u_atlas_rows", 1)
+            renderer.textures.get(material.texture).use(0)
+            if material.double_sided:
+                ctx.disable(moderngl.CULL_FACE)
+            vao = renderer.batch_vertex_array(batch, program)
+            vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
+            renderer.stats_draw(batch)
+            if material.double_sided:
+                ctx.enable(moderngl.CULL_FACE)

@@ -1,0 +1,88 @@
+"""The render queue: plain data the extraction step writes and the passes read.
+
+No GL here, so systems can build it and tests can assert on it without a context.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.assets.mesh import Material, MeshData
+
+MAX_POINT_LIGHTS = 4
+_batch_ids = itertools.count(1)
+
+
+@dataclass(slots=True)
+class CameraView:
+    view: np.ndarray
+    projection: np.ndarray
+    position: np.ndarray
+    near: float
+    far: float
+
+    @property
+    def view_projection(self) -> np.ndarray:
+        return self.projection @ self.view
+
+
+@dataclass(slots=True)
+class Lights:
+    """The sun and the point lights chosen for this frame (at most MAX_POINT_LIGHTS)."""
+
+    sun_direction: np.ndarray = field(
+        default_factory=lambda: np.array([-0.4, -1.0, -0.3], dtype=np.float32)
+    )
+    sun_color: np.ndarray = field(default_factory=lambda: np.ones(3, dtype=np.float32))
+    ambient: float = 0.25
+    point_positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
+    point_colors: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
+    point_attenuation: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
+
+
+@dataclass(eq=False, slots=True)
+class Batch:
+    """Instances of one (mesh, material); ``version`` changes whenever ``matrices`` does."""
+
+    mesh: MeshData
+    material: Material
+    rows: np.ndarray
+    part_matrix: np.ndarray
+    matrices: np.ndarray = field(default_factory=lambda: np.zeros((0, 4, 4), np.float32))
+    atlas: np.ndarray = field(default_factory=lambda: np.zeros(0, np.float32))
+    centre: np.ndarray = field(default_factory=lambda: np.zeros(3, np.float32))
+    radius: float = 0.0
+    version: int = 0
+    built_tick: int = -1
+    id: int = field(default_factory=lambda: next(_batch_ids))
+
+    @property
+    def instance_count(self) -> int:
+        return len(self.rows)
+
+    @property
+    def triangle_count(self) -> int:
+        return self.mesh.triangle_count * len(self.rows)
+
+
+@dataclass(slots=True)
+class RenderQueue:
+    camera: CameraView
+    lights: Lights
+    fog_color: tuple[float, float, float]
+    fog_density: float
+    fog_gradient: float
+    batches: list[Batch]
+    live_batch_ids: set[int]
+    culled_batches: int = 0
+
+    @property
+    def draw_calls(self) -> int:
+        return len(self.batches)
+
+    @property
+    def triangles(self) -> int:
+        return sum(b.triangle_count for b in self.batches)

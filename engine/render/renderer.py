@@ -1,0 +1,104 @@
+"""The Renderer: GPU caches and the ordered passes that turn a RenderQueue into pixels."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import moderngl
+
+from engine.assets.mesh import MeshData
+from engine.render.gpu_mesh import GpuMesh, instance_data
+from engine.render.passes.base import RenderPass
+from engine.render.passes.main import MainPass
+from engine.render.queue import Batch, RenderQueue
+from engine.render.shaders import ShaderLibrary
+from engine.render.textures import TextureCache
+
+
+@dataclass(slots=True)
+class DrawStats:
+    draw_calls: int = 0
+    triangles: int = 0
+    passes_ms: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(slots=True)
+class _InstanceBuffer:
+    buffer: moderngl.Buffer
+    version: int
+    vao: moderngl.VertexArray | None = None
+    program: moderngl.Program | None = None
+
+
+class Renderer:
+    """Owns everything on the GPU; created once per context."""
+
+    def __init__(self, ctx: moderngl.Context, passes: list[RenderPass] | None = None) -> None:
+        self.ctx = ctx
+        self.shaders = ShaderLibrary(ctx)
+        self.textures = TextureCache(ctx)
+        self.passes: list[RenderPass] = passes if passes is not None else [MainPass()]
+        self._meshes: dict[int, tuple[MeshData, GpuMesh]] = {}
+        self._instances: dict[int, _InstanceBuffer] = {}
+        self.profile = False
+        self.stats = DrawStats()
+
+    def gpu_mesh(self, mesh: MeshData) -> GpuMesh:
+        entry = self._meshes.get(id(mesh))
+        if entry is None or entry[0] is not mesh:
+            entry = (mesh, GpuMesh(self.ctx, mesh))
+            self._meshes[id(mesh)] = entry
+        return entry[1]
+
+    def batch_vertex_array(self, batch: Batch, program: moderngl.Program) -> moderngl.VertexArray:
+        """The batch's VAO; its instance buffer is rewritten only when the batch changed."""
+        entry = self._instances.get(batch.id)
+        data = instance_data(batch.matrices, batch.atlas)
+        if entry is None:
+            entry = _InstanceBuffer(self.ctx.buffer(data), batch.version)
+            self._instances[batch.id] = entry
+        elif entry.version != batch.version:
+            if entry.buffer.size != len(data):
+                entry.buffer.orphan(len(data))
+            entry.buffer.write(data)
+            entry.version = batch.version
+        if entry.vao is None or entry.program is not program:
+            if entry.vao is not None:
+                entry.vao.release()
+            entry.vao = self.gpu_mesh(batch.mesh).vertex_array(program, entry.buffer)
+            entry.program = program
+        return entry.vao
+
+    def stats_draw(self, batch: Batch) -> None:
+        self.stats.draw_calls += 1
+        self.stats.triangles += batch.triangle_count
+
+    def render(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
+        """Run every pass; with ``profile`` on, finish the GL queue around each to time it."""
+        self.stats = DrawStats()
+        for render_pass in self.passes:
+            if self.profile:
+                self.ctx.finish()
+                start = time.perf_counter()
+            render_pass.draw(self, queue, target)
+            if self.profile:
+                self.ctx.finish()
+                self.stats.passes_ms[render_pass.name] = (time.perf_counter() - start) * 1000
+        self._evict(queue.live_batch_ids)
+        return self.stats
+
+    def _evict(self, live: set[int]) -> None:
+        for batch_id in [b for b in self._instances if b not in live]:
+            entry = self._instances.pop(batch_id)
+            if entry.vao is not None:
+                entry.vao.release()
+            entry.buffer.release()
+
+    def release(self) -> None:
+        self._evict(set())
+        for _, mesh in self._meshes.values():
+            mesh.release()
+        self._meshes.clear()
+        self.textures.release()
+        self.shaders.release()

@@ -1,0 +1,110 @@
+"""GLSL loading: ``shaders/<name>.vert`` and ``.frag``, with ``#include "file.glsl"``.
+
+Includes are expanded here with a line map kept beside the source, so a compile error from
+the driver ("0:12(5): error: ...") is reported against the real file and line.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import moderngl
+
+from engine.errors import ShaderError
+from engine.paths import SHADER_DIR
+
+_INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
+_LOCATION = re.compile(r"^\s*\d+:(\d+)\(\d+\):\s*(.*)$", re.MULTILINE)
+_STAGES = {"vertex_shader": "vert", "fragment_shader": "frag", "geometry_shader": "geom"}
+
+
+@dataclass(slots=True)
+class ShaderSource:
+    """Expanded GLSL text and, for each of its lines, the (file, line) it came from."""
+
+    text: str
+    origins: list[tuple[Path, int]]
+
+    def origin(self, line: int) -> tuple[Path, int]:
+        index = min(max(line - 1, 0), len(self.origins) - 1)
+        return self.origins[index]
+
+
+def load_source(path: Path, _seen: tuple[Path, ...] = ()) -> ShaderSource:
+    """Read a shader file and expand its includes (relative to the including file)."""
+    path = Path(path)
+    if path in _seen:
+        raise ShaderError(path, "include cycle: " + " -> ".join(p.name for p in (*_seen, path)))
+    try:
+        raw = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ShaderError(path, f"cannot read shader: {exc.strerror or exc}") from None
+    lines: list[str] = []
+    origins: list[tuple[Path, int]] = []
+    for number, line in enumerate(raw.splitlines(), start=1):
+        match = _INCLUDE.match(line)
+        if match is None:
+            lines.append(line)
+            origins.append((path, number))
+            continue
+        included = (path.parent / match.group(1)).resolve()
+        if not included.is_relative_to(path.parent.resolve()):
+            raise ShaderError(path, f"include outside the shader folder: {match.group(1)}", number)
+        inner = load_source(included, (*_seen, path))
+        lines.extend(inner.text.splitlines())
+        origins.extend(inner.origins)
+    return ShaderSource("\n".join(lines) + "\n", origins)
+
+
+def _compile_error(message: str, sources: dict[str, ShaderSource], fallback: Path) -> ShaderError:
+    stage = next((s for s in _STAGES if s in message), None)
+    source = sources.get(stage) if stage else None
+    match = _LOCATION.search(message)
+    if source is not None and match is not None:
+        path, line = source.origin(int(match.group(1)))
+        return ShaderError(path, match.group(2).strip(), line)
+    detail = " ".join(message.split())
+    return ShaderError(source.origins[0][0] if source else fallback, detail)
+
+
+def create_program(
+    ctx: moderngl.Context, name: str, shader_dir: Path | None = None
+) -> moderngl.Program:
+    """Compile and link ``name``.vert/.frag (and .geom if present) from the shader folder."""
+    folder = Path(shader_dir) if shader_dir is not None else SHADER_DIR
+    sources: dict[str, ShaderSource] = {}
+    for stage, ext in _STAGES.items():
+        path = folder / f"{name}.{ext}"
+        if path.exists():
+            sources[stage] = load_source(path)
+    for required in ("vertex_shader", "fragment_shader"):
+        if required not in sources:
+            missing = folder / f"{name}.{_STAGES[required]}"
+            raise ShaderError(missing, "shader file not found")
+    try:
+        return ctx.program(**{stage: src.text for stage, src in sources.items()})
+    except moderngl.Error as exc:
+        raise _compile_error(str(exc), sources, folder / f"{name}.vert") from None
+
+
+class ShaderLibrary:
+    """Programs compiled once per context and shared by every pass that uses them."""
+
+    def __init__(self, ctx: moderngl.Context, shader_dir: Path | None = None) -> None:
+        self.ctx = ctx
+        self.shader_dir = shader_dir
+        self._programs: dict[str, moderngl.Program] = {}
+
+    def get(self, name: str) -> moderngl.Program:
+        program = self._programs.get(name)
+        if program is None:
+            program = create_program(self.ctx, name, self.shader_dir)
+            self._programs[name] = program
+        return program
+
+    def release(self) -> None:
+        for program in self._programs.values():
+            program.release()
+        self._programs.clear()

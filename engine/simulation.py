@@ -1,0 +1,91 @@
+"""Running systems: the fixed-step accumulator and the ordered system list.
+
+Shared by the App (driven by pyglet's clock) and engine.testing (driven by a test), so both
+tick systems the same way.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+from engine.resources import Clock, Input
+from engine.stats import FrameStats
+from engine.systems.base import System, stage_index
+from engine.world import World
+
+log = logging.getLogger("engine")
+
+DEFAULT_STEP = 1.0 / 60.0
+DEFAULT_MAX_STEPS = 5
+
+
+@dataclass(slots=True)
+class FixedStep:
+    """Turns variable frame times into whole fixed steps, at most ``max_steps`` per frame.
+
+    A frame slower than ``max_steps`` steps drops the rest rather than spiralling: the game
+    slows down instead of freezing.
+    """
+
+    step: float = DEFAULT_STEP
+    max_steps: int = DEFAULT_MAX_STEPS
+    accumulator: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.step <= 0 or self.max_steps < 1:
+            raise ValueError("fixed step must be positive and max_steps at least 1")
+
+    def advance(self, frame_dt: float) -> int:
+        self.accumulator += max(frame_dt, 0.0)
+        steps = min(int(self.accumulator / self.step + 1e-9), self.max_steps)
+        self.accumulator -= steps * self.step
+        if steps == self.max_steps:
+            self.accumulator = min(self.accumulator, self.step)
+        return steps
+
+
+class Scheduler:
+    """Systems in their declared stage order (stable within a stage)."""
+
+    def __init__(self) -> None:
+        self.systems: list[System] = []
+        self._failed: set[str] = set()
+
+    def add(self, system: System) -> System:
+        stage_index(system)
+        self.systems.append(system)
+        self.systems.sort(key=stage_index)
+        return system
+
+    def step(
+        self, world: World, dt: float, stats: FrameStats | None = None, catch: bool = False
+    ) -> None:
+        """One fixed step of every system; with ``catch``, a failing system is logged, not fatal."""
+        clock = world.try_resource(Clock)
+        if clock is not None:
+            clock.dt = dt
+        for system in self.systems:
+            start = time.perf_counter()
+            try:
+                system.update(world, dt)
+            except Exception as exc:
+                if not catch:
+                    raise
+                self._report(system, exc, stats)
+            if stats is not None:
+                stats.systems_ms[system.name].append((time.perf_counter() - start) * 1000)
+        if clock is not None:
+            clock.time += dt
+        inp = world.try_resource(Input)
+        if inp is not None:
+            inp.end_frame()
+
+    def _report(self, system: System, exc: Exception, stats: FrameStats | None) -> None:
+        message = f"{system.name}: {type(exc).__name__}: {exc}"
+        if system.name not in self._failed:
+            log.exception("system %s failed; the game goes on", system.name)
+            self._failed.add(system.name)
+            if stats is not None:
+                stats.errors.append(message)

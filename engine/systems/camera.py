@@ -1,0 +1,72 @@
+"""Camera controllers: free-fly (WASD + mouse look) and orbit around an entity."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.components.camera import FreeFlyController, OrbitController
+from engine.components.transform import Transform
+from engine.math.matrices import forward_from_yaw_pitch, quat_from_yaw_pitch
+from engine.resources import Input
+from engine.systems.base import System
+from engine.world import World
+
+_PITCH_LIMIT = 89.0
+
+
+def _looking(inp: Input, button: str | None) -> bool:
+    return button is None or button in inp.mouse_buttons
+
+
+class CameraSystem(System):
+    stage = "camera"
+
+    def update(self, world: World, dt: float) -> None:
+        inp = world.try_resource(Input) or Input()
+        for _, (t, fly) in world.get_components(Transform, FreeFlyController):
+            self._fly(t, fly, inp, dt)
+        for _, (t, orbit) in world.get_components(Transform, OrbitController):
+            self._orbit(world, t, orbit, inp)
+
+    @staticmethod
+    def _fly(t: Transform, c: FreeFlyController, inp: Input, dt: float) -> None:
+        if _looking(inp, c.mouse_button):
+            c.yaw -= inp.mouse_dx * c.sensitivity
+            c.pitch = float(
+                np.clip(c.pitch + inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
+            )
+        keys = inp.keys_down
+        forward = forward_from_yaw_pitch(c.yaw, c.pitch)
+        right = np.array([math.cos(math.radians(c.yaw)), 0.0, -math.sin(math.radians(c.yaw))])
+        move = np.zeros(3)
+        move += forward * (("w" in keys) - ("s" in keys))
+        move += right * (("d" in keys) - ("a" in keys))
+        move[1] += ("space" in keys) - ("left_shift" in keys)
+        length = np.linalg.norm(move)
+        if length > 0:
+            speed = c.speed * (c.run_multiplier if "left_ctrl" in keys else 1.0)
+            t.position = t.position + move / length * speed * dt
+        t.rotation = quat_from_yaw_pitch(c.yaw, c.pitch)
+
+    @staticmethod
+    def _orbit(world: World, t: Transform, c: OrbitController, inp: Input) -> None:
+        if _looking(inp, c.mouse_button):
+            c.yaw -= inp.mouse_dx * c.sensitivity
+            c.pitch = float(
+                np.clip(c.pitch - inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
+            )
+        if inp.scroll:
+            c.distance *= math.exp(-inp.scroll * c.zoom_speed * 0.2)
+        c.distance = float(np.clip(c.distance, c.min_distance, c.max_distance))
+        target = np.zeros(3, dtype=np.float32)
+        if c.target is not None:
+            target_t = world.try_component(c.target, Transform)
+            if target_t is not None:
+                parented = target_t.parent is not None
+                target = (target_t.world_position if parented else target_t.position).copy()
+        target[1] += c.height
+        direction = forward_from_yaw_pitch(c.yaw, -c.pitch)
+        t.position = target - direction * c.distance
+        t.rotation = quat_from_yaw_pitch(c.yaw, -c.pitch)

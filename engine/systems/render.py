@@ -1,0 +1,158 @@
+"""Render system: the extraction step, world -> RenderQueue, as plain math.
+
+Batches are cached between frames: membership is rebuilt only when MeshRenderers or
+Transforms are added or removed, and a batch's instance matrices only when one of its rows
+moved since it was built. Entities are grouped per (mesh, material) and per spatial cell, so
+a forest spread over the map still culls by region while sharing a draw call per cell.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+
+import numpy as np
+
+from engine.components.camera import Camera
+from engine.components.light import DirectionalLight, PointLight
+from engine.components.mesh_renderer import MeshRenderer
+from engine.components.transform import Transform
+from engine.math.frustum import frustum_planes, spheres_visible
+from engine.math.matrices import perspective, view_from_world
+from engine.render.queue import MAX_POINT_LIGHTS, Batch, CameraView, Lights, RenderQueue
+from engine.resources import ActiveCamera, Environment, Viewport
+from engine.world import World
+
+DEFAULT_CELL_SIZE = 64.0
+
+
+class RenderSystem:
+    """Builds the frame's RenderQueue; runs once per rendered frame, after the simulation."""
+
+    name = "RenderSystem"
+
+    def __init__(self, cell_size: float = DEFAULT_CELL_SIZE) -> None:
+        self.cell_size = cell_size
+        self._batches: dict[tuple, Batch] = {}
+        self._generations: tuple[int, int] = (-1, -1)
+
+    def extract(self, world: World) -> RenderQueue:
+        camera = camera_view(world)
+        self._refresh_membership(world)
+        store = world.transforms
+        planes = frustum_planes(camera.view_projection)
+        batches = list(self._batches.values())
+        for batch in batches:
+            if batch.built_tick < 0 or store.changed_tick[batch.rows].max() > batch.built_tick:
+                _rebuild_instances(batch, store.world, store.tick)
+        visible: list[Batch] = []
+        if batches:
+            centres = np.array([b.centre for b in batches])
+            radii = np.array([b.radius for b in batches])
+            mask = spheres_visible(planes, centres, radii)
+            visible = [b for b, v in zip(batches, mask, strict=True) if v]
+            visible.sort(key=lambda b: float(np.sum((b.centre - camera.position) ** 2)))
+        env = world.try_resource(Environment) or Environment()
+        return RenderQueue(
+            camera=camera,
+            lights=gather_lights(world, camera.position, env.ambient),
+            fog_color=env.fog_color,
+            fog_density=env.fog_density,
+            fog_gradient=env.fog_gradient,
+            batches=visible,
+            live_batch_ids={b.id for b in batches},
+            culled_batches=len(batches) - len(visible),
+        )
+
+    def _refresh_membership(self, world: World) -> None:
+        generations = (world.generation(MeshRenderer), world.generation(Transform))
+        if generations == self._generations:
+            return
+        self._generations = generations
+        store = world.transforms
+        groups: dict[tuple, list[tuple[int, int]]] = defaultdict(list)
+        parts: dict[tuple, tuple] = {}
+        for entity, (_, renderer) in world.get_components(Transform, MeshRenderer):
+            if not renderer.visible:
+                continue
+            row = store.row_of(entity)
+            pos = store.position[row]
+            cell = (math.floor(pos[0] / self.cell_size), math.floor(pos[2] / self.cell_size))
+            for index, part in enumerate(renderer.model.parts):
+                key = (id(renderer.model), index, cell)
+                groups[key].append((row, renderer.atlas_index))
+                parts[key] = part
+        fresh: dict[tuple, Batch] = {}
+        for key, members in groups.items():
+            rows = np.array([m[0] for m in members], dtype=np.int64)
+            atlas = np.array([m[1] for m in members], dtype=np.float32)
+            old = self._batches.get(key)
+            part = parts[key]
+            if _same_batch(old, part, rows, atlas):
+                fresh[key] = old
+                continue
+            fresh[key] = Batch(part.mesh, part.material, rows, part.matrix, atlas=atlas)
+        self._batches = fresh
+
+
+def _same_batch(old: Batch | None, part, rows: np.ndarray, atlas: np.ndarray) -> bool:
+    return (
+        old is not None
+        and old.mesh is part.mesh
+        and old.material is part.material
+        and np.array_equal(old.rows, rows)
+        and np.array_equal(old.atlas, atlas)
+    )
+
+
+def _rebuild_instances(batch: Batch, world_matrices: np.ndarray, tick: int) -> None:
+    matrices = world_matrices[batch.rows] @ batch.part_matrix
+    batch.matrices = np.ascontiguousarray(matrices, dtype=np.float32)
+    centre, radius = batch.mesh.bounds()
+    centres = (matrices[:, :3, :3] @ centre) + matrices[:, :3, 3]
+    scales = np.linalg.norm(matrices[:, :3, :3], axis=1).max(axis=1)
+    batch.centre = centres.mean(axis=0).astype(np.float32)
+    batch.radius = float((np.linalg.norm(centres - batch.centre, axis=1) + radius * scales).max())
+    batch.built_tick = tick
+    batch.version += 1
+
+
+def camera_view(world: World) -> CameraView:
+    """The active camera's matrices; a default camera at the origin when there is none."""
+    viewport = world.try_resource(Viewport) or Viewport()
+    active = world.try_resource(ActiveCamera)
+    entity = active.entity if active else None
+    if entity is None:
+        found = world.get_components(Transform, Camera)
+        entity = found[0][0] if found else None
+    if entity is None:
+        cam, matrix = Camera(), np.eye(4, dtype=np.float32)
+    else:
+        t = world.component(entity, Transform)
+        cam, matrix = world.component(entity, Camera), t.world_matrix
+    return CameraView(
+        view=view_from_world(matrix),
+        projection=perspective(cam.fov_y, viewport.aspect, cam.near, cam.far),
+        position=matrix[:3, 3].astype(np.float32).copy(),
+        near=cam.near,
+        far=cam.far,
+    )
+
+
+def gather_lights(world: World, eye: np.ndarray, ambient: float) -> Lights:
+    """The first sun and the point lights nearest the camera (at most MAX_POINT_LIGHTS)."""
+    lights = Lights(ambient=ambient)
+    for _, sun in world.get_component(DirectionalLight):
+        d = np.asarray(sun.direction, dtype=np.float32)
+        lights.sun_direction = d / max(float(np.linalg.norm(d)), 1e-9)
+        lights.sun_color = np.asarray(sun.color, dtype=np.float32) * sun.intensity
+        break
+    points = world.get_components(Transform, PointLight)
+    if points:
+        pos = np.array([t.world_position for _, (t, _) in points], dtype=np.float32)
+        nearest = np.argsort(np.sum((pos - eye) ** 2, axis=1))[:MAX_POINT_LIGHTS]
+        chosen = [points[i][1][1] for i in nearest]
+        lights.point_positions = pos[nearest]
+        lights.point_colors = np.array([np.multiply(p.color, p.intensity) for p in chosen])
+        lights.point_attenuation = np.array([p.attenuation for p in chosen], dtype=np.float32)
+    return lights

@@ -1,0 +1,1 @@
+"""The sample nature demo: python -m game."""

@@ -1,0 +1,27 @@
+#version 330 core
+#include "lighting.glsl"
+
+in vec3 v_world_pos;
+in vec3 v_normal;
+in vec2 v_uv;
+in float v_view_distance;
+
+uniform sampler2D u_texture;
+uniform vec4 u_base_color;
+uniform float u_shine_damper;
+uniform float u_reflectivity;
+uniform vec3 u_camera_position;
+
+out vec4 out_color;
+
+void main() {
+    vec4 albedo = texture(u_texture, v_uv) * u_base_color;
+    vec3 normal = gl_FrontFacing ? v_normal : -v_normal;
+    vec3 to_eye = normalize(u_camera_position - v_world_pos);
+    vec3 diffuse;
+    vec3 specular;
+    phong(normal, to_eye, v_world_pos, u_shine_damper, u_reflectivity, diffuse, specular);
+    vec3 lit = albedo.rgb * diffuse + specular;
+    vec3 color = mix(u_fog_color, lit, fog_visibility(v_view_distance));
+    out_color = vec4(color, albedo.a);
+}

@@ -1,0 +1,27 @@
+#version 330 core
+// Instanced static meshes: one model matrix and atlas index per instance.
+in vec3 in_position;
+in vec3 in_normal;
+in vec2 in_uv;
+in mat4 in_model;
+in float in_atlas;
+
+uniform mat4 u_view_projection;
+uniform mat4 u_view;
+uniform int u_atlas_rows;
+
+out vec3 v_world_pos;
+out vec3 v_normal;
+out vec2 v_uv;
+out float v_view_distance;
+
+void main() {
+    vec4 world = in_model * vec4(in_position, 1.0);
+    v_world_pos = world.xyz;
+    v_normal = mat3(in_model) * in_normal;
+    float rows = float(max(u_atlas_rows, 1));
+    vec2 cell = vec2(mod(in_atlas, rows), floor(in_atlas / rows));
+    v_uv = (in_uv + vec2(cell.x, rows - 1.0 - cell.y)) / rows;
+    v_view_distance = length((u_view * world).xyz);
+    gl_Position = u_view_projection * world;
+}

@@ -1,0 +1,41 @@
+// Phong lighting and distance fog shared by every lit shader.
+const int MAX_POINT_LIGHTS = 4;
+
+uniform vec3 u_sun_direction;
+uniform vec3 u_sun_color;
+uniform float u_ambient;
+uniform int u_point_count;
+uniform vec3 u_point_position[MAX_POINT_LIGHTS];
+uniform vec3 u_point_color[MAX_POINT_LIGHTS];
+uniform vec3 u_point_attenuation[MAX_POINT_LIGHTS];
+uniform vec3 u_fog_color;
+uniform float u_fog_density;
+uniform float u_fog_gradient;
+
+// Diffuse and specular light reaching a surface; specular is kept apart so the caller can add
+// it on top of the texture colour instead of tinting it.
+void phong(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper, float reflectivity,
+           out vec3 diffuse, out vec3 specular) {
+    vec3 n = normalize(normal);
+    vec3 to_sun = normalize(-u_sun_direction);
+    diffuse = u_sun_color * max(dot(n, to_sun), 0.0);
+    vec3 half_sun = normalize(to_sun + to_eye);
+    specular = u_sun_color * pow(max(dot(n, half_sun), 0.0), shine_damper * 4.0);
+    for (int i = 0; i < u_point_count; ++i) {
+        vec3 to_light = u_point_position[i] - world_pos;
+        float dist = length(to_light);
+        vec3 l = to_light / max(dist, 1e-4);
+        vec3 att = u_point_attenuation[i];
+        float falloff = 1.0 / (att.x + att.y * dist + att.z * dist * dist);
+        vec3 light = u_point_color[i] * falloff;
+        diffuse += light * max(dot(n, l), 0.0);
+        specular += light * pow(max(dot(n, normalize(l + to_eye)), 0.0), shine_damper * 4.0);
+    }
+    diffuse = max(diffuse, vec3(u_ambient));
+    specular *= reflectivity;
+}
+
+// 1 near the camera, 0 where the fog hides everything (exponential fog with a gradient).
+float fog_visibility(float view_distance) {
+    return clamp(exp(-pow(view_distance * u_fog_density, u_fog_gradient)), 0.0, 1.0);
+}
