@@ -1,0 +1,38 @@
+"""Helpers for users' own tests: a fake world with no window and no GPU, and ticking.
+
+    world = make_world()
+    world.create_entity(Transform(), FreeFlyController())
+    world.resource(Input).keys_down.add("w")
+    tick(world, CameraSystem(), dt=0.1, steps=10)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
+from engine.simulation import DEFAULT_STEP, Scheduler
+from engine.systems.base import System
+from engine.world import World
+
+
+def make_world(size: tuple[int, int] = (256, 256)) -> World:
+    """A fresh, isolated world with the resources the App would give it."""
+    world = World()
+    for resource in (Input(), Clock(), ActiveCamera(), Viewport(*size), Environment()):
+        world.set_resource(resource)
+    return world
+
+
+def tick(
+    world: World,
+    systems: System | Iterable[System],
+    dt: float = DEFAULT_STEP,
+    steps: int = 1,
+) -> None:
+    """Run ``systems`` (in stage order) for ``steps`` fixed steps of ``dt``; errors propagate."""
+    scheduler = Scheduler()
+    for system in [systems] if isinstance(systems, System) else systems:
+        scheduler.add(system)
+    for _ in range(steps):
+        scheduler.step(world, dt)

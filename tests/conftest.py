@@ -1,0 +1,106 @@
+"""Shared fixtures: a headless GL context, golden-image comparison, and honest skipping.
+
+A test whose tool (EGL, Xvfb, the shared test data) is missing skips and says why; with
+CI=true the same situation fails instead, because CI installs everything.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+GOLDEN_DIR = Path(__file__).parent / "golden"
+TESTDATA = Path(__file__).resolve().parents[1].parent / "shared" / "testdata"
+ON_CI = os.environ.get("CI", "").lower() == "true"
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--regen-golden", action="store_true", help="rewrite golden PNGs from this run"
+    )
+
+
+def skip_or_fail(reason: str) -> None:
+    """Skip locally when a tool is missing; fail on CI, where it must be present."""
+    if ON_CI:
+        pytest.fail(f"required on CI: {reason}")
+    pytest.skip(reason)
+
+
+def require_testdata() -> Path:
+    if not TESTDATA.is_dir():
+        pytest.skip(f"shared test data not found at {TESTDATA}")
+    return TESTDATA
+
+
+def require_gl() -> None:
+    """Skip (or fail on CI) when no headless OpenGL 3.3 context can be created."""
+    _session_context()
+
+
+_CONTEXT: list = []
+
+
+def _session_context():
+    if not _CONTEXT:
+        from engine.errors import ContextError
+        from engine.render.context import create_headless_context
+
+        try:
+            _CONTEXT.append(create_headless_context())
+        except ContextError as exc:
+            _CONTEXT.append(exc)
+    value = _CONTEXT[0]
+    if isinstance(value, Exception):
+        skip_or_fail(f"no headless OpenGL context: {value}")
+    return value
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    """One EGL context for the whole session; each test checks it leaves no GL error."""
+    return _session_context()
+
+
+@pytest.fixture
+def ctx(gl_context):
+    from engine.render.context import check_gl_error
+
+    check_gl_error(gl_context, "before the test")
+    yield gl_context
+    check_gl_error(gl_context, "after the test")
+
+
+@pytest.fixture
+def golden(request: pytest.FixtureRequest):
+    """compare(name, pixels, tolerance): mean absolute difference per channel, 0-255 scale.
+
+    Also fails when more than ``max_bad`` of pixels differ by over 48 (a moved object),
+    so a small, sharp regression cannot hide inside a low mean.
+    """
+    regen = request.config.getoption("--regen-golden")
+
+    def compare(name: str, pixels: np.ndarray, tolerance: float = 2.0, max_bad: float = 0.01):
+        path = GOLDEN_DIR / f"{name}.png"
+        if regen or not path.exists():
+            if not regen and ON_CI:
+                pytest.fail(f"golden image {path.name} is missing (run with --regen-golden)")
+            GOLDEN_DIR.mkdir(exist_ok=True)
+            Image.fromarray(pixels).save(path)
+            return
+        expected = np.asarray(Image.open(path).convert("RGB"), dtype=np.int16)
+        assert expected.shape == pixels.shape, f"{name}: size {pixels.shape} != {expected.shape}"
+        diff = np.abs(expected - pixels.astype(np.int16))
+        mean = float(diff.mean())
+        bad = float((diff.max(axis=2) > 48).mean())
+        if mean > tolerance or bad > max_bad:
+            out = Path(request.config.rootpath) / "out" / f"{name}.actual.png"
+            out.parent.mkdir(exist_ok=True)
+            Image.fromarray(pixels).save(out)
+            pytest.fail(f"{name}: mean diff {mean:.2f} (max {tolerance}), {bad:.2%} pixels off; see {out}")
+
+    return compare

@@ -1,0 +1,116 @@
+import numpy as np
+
+from engine.assets.mesh import Material, MeshData, Model, ModelPart
+from engine.components import (
+    Camera,
+    DirectionalLight,
+    MeshRenderer,
+    PointLight,
+    Transform,
+)
+from engine.render.queue import MAX_POINT_LIGHTS
+from engine.resources import ActiveCamera
+from engine.systems.render import RenderSystem
+from engine.systems.transform import TransformSystem
+from engine.testing import make_world, tick
+
+
+def _triangle_model() -> Model:
+    mesh = MeshData(
+        positions=[[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+        normals=[[0, 0, 1]] * 3,
+        uvs=[[0, 0], [1, 0], [0, 1]],
+        indices=[0, 1, 2],
+    )
+    return Model([ModelPart(mesh, Material())])
+
+
+def _scene(count=10, spacing=2.0):
+    world = make_world()
+    model = _triangle_model()
+    entities = [
+        world.create_entity(Transform(position=(i * spacing, 0, -10)), MeshRenderer(model))
+        for i in range(count)
+    ]
+    cam = world.create_entity(Transform(position=(0, 0, 0)), Camera(far=1000))
+    world.resource(ActiveCamera).entity = cam
+    tick(world, TransformSystem())
+    return world, model, entities, cam
+
+
+def test_shared_model_is_one_instanced_batch():
+    world, _, _, _ = _scene(10)
+    queue = RenderSystem().extract(world)
+    assert queue.draw_calls == 1
+    assert queue.batches[0].instance_count == 10
+    assert queue.triangles == 10
+
+
+def test_static_batch_keeps_its_version_until_a_member_moves():
+    world, _, entities, _ = _scene(10)
+    system = RenderSystem()
+    batch = system.extract(world).batches[0]
+    version = batch.version
+    tick(world, TransformSystem())
+    again = system.extract(world).batches[0]
+    assert again is batch and again.version == version
+    world.component(entities[4], Transform).position[1] = 3.0
+    tick(world, TransformSystem())
+    moved = system.extract(world).batches[0]
+    assert moved is batch and moved.version == version + 1
+    assert moved.matrices[4, 1, 3] == 3.0
+
+
+def test_removing_a_member_rebuilds_the_batch():
+    world, _, entities, _ = _scene(10)
+    system = RenderSystem()
+    first = system.extract(world).batches[0]
+    world.delete_entity(entities[0])
+    tick(world, TransformSystem())
+    second = system.extract(world).batches[0]
+    assert second is not first
+    assert second.instance_count == 9
+    assert first.id not in system.extract(world).live_batch_ids
+
+
+def test_batches_behind_the_camera_are_culled():
+    world, model, _, _ = _scene(3)
+    world.create_entity(Transform(position=(0, 0, 50)), MeshRenderer(model))  # behind
+    tick(world, TransformSystem())
+    queue = RenderSystem(cell_size=8).extract(world)
+    assert queue.culled_batches == 1
+    assert all(b.centre[2] < 0 for b in queue.batches)
+
+
+def test_different_models_make_different_batches_and_cells_split_far_groups():
+    world, _, _, _ = _scene(4)
+    other = _triangle_model()
+    world.create_entity(Transform(position=(0, 1, -10)), MeshRenderer(other))
+    tick(world, TransformSystem())
+    assert RenderSystem().extract(world).draw_calls == 2
+    assert RenderSystem(cell_size=2.0).extract(world).draw_calls == 5
+
+
+def test_invisible_renderers_are_skipped():
+    world, model, entities, _ = _scene(2)
+    world.add_component(entities[0], MeshRenderer(model, visible=False))
+    assert RenderSystem().extract(world).batches[0].instance_count == 1
+
+
+def test_lights_nearest_point_lights_are_chosen():
+    world, _, _, _ = _scene(1)
+    world.create_entity(DirectionalLight(direction=(0, -2, 0), color=(1, 0.5, 0.5)))
+    for i in range(6):
+        world.create_entity(Transform(position=(0, 0, i * 10.0)), PointLight(intensity=i + 1))
+    tick(world, TransformSystem())
+    lights = RenderSystem().extract(world).lights
+    np.testing.assert_allclose(lights.sun_direction, [0, -1, 0])
+    assert len(lights.point_positions) == MAX_POINT_LIGHTS
+    np.testing.assert_allclose(lights.point_positions[:, 2], [0, 10, 20, 30])
+
+
+def test_camera_view_matrix_looks_down_negative_z():
+    world, _, _, cam = _scene(1)
+    queue = RenderSystem().extract(world)
+    point = queue.camera.view_projection @ np.array([0, 0, -10, 1.0])
+    assert abs(point[0] / point[3]) < 1e-6 and -1 < point[2] / point[3] < 1
