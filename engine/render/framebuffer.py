@@ -15,8 +15,13 @@ class RenderTarget:
         self.color = ctx.texture(size, 4, samples=samples)
         self.depth = ctx.depth_texture(size, samples=samples)
         self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        self.ctx = ctx
 
     def release(self) -> None:
+        """Unbind before deleting, or the context keeps a dead framebuffer as its current one."""
+        if self.ctx.fbo is self.fbo:
+            fallback = self.ctx.screen or self.ctx.detect_framebuffer(0)
+            fallback.use()
         self.fbo.release()
         self.color.release()
         self.depth.release()

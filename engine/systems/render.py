@@ -77,7 +77,7 @@ class RenderSystem:
                 continue
             row = store.row_of(entity)
             pos = store.position[row]
-            cell = (math.floor(pos[0] / self.cell_size), math.floor(pos[2] / self.cell_size))
+            cell = _cell(pos, self.cell_size)
             for index, part in enumerate(renderer.model.parts):
                 key = (id(renderer.model), index, cell)
                 groups[key].append((row, renderer.atlas_index))
@@ -93,6 +93,11 @@ class RenderSystem:
                 continue
             fresh[key] = Batch(part.mesh, part.material, rows, part.matrix, atlas=atlas)
         self._batches = fresh
+
+
+def _cell(position: np.ndarray, size: float) -> tuple[int, int]:
+    """Grid cell of a position; cells are centred on the origin so small scenes share one."""
+    return (math.floor(position[0] / size + 0.5), math.floor(position[2] / size + 0.5))
 
 
 def _same_batch(old: Batch | None, part, rows: np.ndarray, atlas: np.ndarray) -> bool:

@@ -1,0 +1,50 @@
+"""Golden images of the main pass: lighting, point-light falloff, fog and instancing."""
+
+import numpy as np
+import pytest
+
+from engine.resources import Environment
+from tests.gl_scene import add_ball, add_boxes, add_lamp, lit_world, render
+
+pytestmark = pytest.mark.gl
+
+
+def test_lit_boxes_on_ground(ctx, golden):
+    world = lit_world()
+    add_boxes(world)
+    add_ball(world)
+    pixels, stats = render(ctx, world)
+    assert stats.draw_calls == 3  # ground, one instanced batch of 3 boxes, the ball
+    assert pixels.reshape(-1, 3).std(axis=0).mean() > 10  # a scene, not one colour
+    golden("lit_boxes", pixels)
+
+
+def test_boxes_share_one_instanced_draw(ctx):
+    world = lit_world()
+    add_boxes(world, count=9)
+    _, stats = render(ctx, world)
+    assert stats.draw_calls == 2
+    assert stats.triangles == 2 + 9 * 12
+
+
+def test_point_light_falls_off_with_distance(ctx, golden):
+    world = lit_world(sun=False)
+    world.resource(Environment).ambient = 0.05
+    add_lamp(world, position=(0, 0.3, 0))
+    pixels, _ = render(ctx, world)
+    golden("point_light", pixels)
+    # Ground brightness decreases from under the lamp outwards along the image row.
+    row = pixels[82].astype(float).sum(axis=1)
+    centre = row[64]
+    assert centre > row[100] > row[125]
+    assert pixels[82, 64, 0] > pixels[82, 64, 2]  # warm lamp colour
+
+
+def test_fog_hides_distance(ctx):
+    world = lit_world()
+    world.resource(Environment).fog_density = 0.08
+    pixels, _ = render(ctx, world)
+    fog = np.array([0.6, 0.7, 0.8]) * 255
+    near = np.abs(pixels[120].astype(float) - fog).mean()
+    far = np.abs(pixels[60].astype(float) - fog).mean()
+    assert far < near
