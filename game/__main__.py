@@ -1,0 +1,64 @@
+"""python -m game: play the nature demo in a window, or headless with a screenshot and stats."""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from engine.app import App, display_available
+from engine.cli import CliParser, non_negative_int, parse_size, run_cli
+from game.scene import build_scene
+
+HEADLESS_FRAMES = 60
+DEFAULT_OUT = Path("out")
+
+
+def _parser() -> CliParser:
+    parser = CliParser(prog="python -m game", description=__doc__)
+    parser.add_argument("--headless", action="store_true", help="no window (automatic without a display)")
+    parser.add_argument("--frames", type=non_negative_int, help="stop after N frames")
+    parser.add_argument("--size", type=parse_size, default=(1280, 720), help="WIDTHxHEIGHT")
+    parser.add_argument("--seed", type=int, default=0, help="world generation seed")
+    parser.add_argument("--screenshot", type=Path, help="PNG of the last frame")
+    parser.add_argument("--stats", type=Path, help="JSON frame statistics")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    headless = args.headless or not display_available()
+    frames = args.frames
+    screenshot, stats_path = args.screenshot, args.stats
+    if headless and frames is None:
+        frames = HEADLESS_FRAMES
+        screenshot = screenshot or DEFAULT_OUT / "demo.png"
+        stats_path = stats_path or DEFAULT_OUT / "stats.json"
+    app = App(size=args.size, title="Natura: nature demo", headless=headless)
+    try:
+        build_scene(app, seed=args.seed)
+        app.run(frames=frames)
+        if screenshot is not None:
+            print(f"screenshot: {app.screenshot(screenshot)}")
+        if stats_path is not None:
+            _write_stats(app, stats_path)
+    finally:
+        app.close()
+    return 0
+
+
+def _write_stats(app: App, path: Path) -> None:
+    summary = app.stats.summary(app.size)
+    summary["display"] = "window" if app.window is not None else "headless"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(summary, indent=2))
+    frame = summary["frame_ms"]
+    print(
+        f"stats: {path} ({summary['frames']} frames, median {frame['median']:.1f} ms, "
+        f"p95 {frame['p95']:.1f} ms, {summary['draw_calls']} draws, {summary['triangles']} triangles)"
+    )
+
+
+if __name__ == "__main__":
+    sys.exit(run_cli(main, "game"))

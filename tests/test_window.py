@@ -1,0 +1,44 @@
+"""The demo in a real pyglet window under Xvfb: it opens, runs a few frames, shows a scene."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from tests.conftest import skip_or_fail
+
+pytestmark = pytest.mark.window
+
+
+def _xvfb_run() -> str:
+    path = shutil.which("xvfb-run")
+    if path is None:
+        skip_or_fail("xvfb-run is not installed (Debian package xvfb)")
+    return path
+
+
+def test_demo_runs_in_a_window_under_xvfb(tmp_path):
+    xvfb = _xvfb_run()
+    shot, stats = tmp_path / "window.png", tmp_path / "stats.json"
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    cmd = [
+        xvfb, "-a", "-s", "-screen 0 1280x720x24",
+        sys.executable, "-m", "game", "--frames", "5", "--size", "320x240",
+        "--screenshot", str(shot), "--stats", str(stats),
+    ]
+    result = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
+    assert result.returncode == 0, result.stderr[-2000:]
+    summary = json.loads(stats.read_text())
+    assert summary["display"] == "window"
+    assert summary["frames"] == 5
+    pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=float)
+    assert pixels.shape == (240, 320, 3)
+    assert pixels.reshape(-1, 3).std(axis=0).mean() > 8, "screenshot is a single colour"
+    # Sky above, ground below: the top rows are bluer than the bottom rows.
+    top, bottom = pixels[:30].mean(axis=(0, 1)), pixels[-30:].mean(axis=(0, 1))
+    assert top[2] > bottom[2]
