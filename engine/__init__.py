@@ -1,1 +1,66 @@
-"""Natura: a Python ECS engine for real-time natural environments."""
+"""Natura: a Python ECS engine for real-time natural environments.
+
+The public API is re-exported here. ``App`` (and anything else touching OpenGL) is imported on
+first use, so ``import engine.components`` in a unit test never loads moderngl or pyglet.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
+from engine.components import (
+    Camera,
+    DirectionalLight,
+    FreeFlyController,
+    MeshRenderer,
+    OrbitController,
+    PointLight,
+    Transform,
+)
+from engine.errors import AssetError, ContextError, EngineError, ShaderError
+from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
+from engine.systems.base import System
+from engine.world import World
+
+if TYPE_CHECKING:
+    from engine.app import App
+
+__all__ = [
+    "ActiveCamera",
+    "App",
+    "AssetError",
+    "Camera",
+    "Clock",
+    "ContextError",
+    "DirectionalLight",
+    "EngineError",
+    "Environment",
+    "FreeFlyController",
+    "ImageData",
+    "Input",
+    "Material",
+    "MeshData",
+    "MeshRenderer",
+    "Model",
+    "ModelPart",
+    "OrbitController",
+    "PointLight",
+    "ShaderError",
+    "System",
+    "Transform",
+    "Viewport",
+    "World",
+    "load_model",
+]
+
+_LAZY = {"App": ("engine.app", "App"), "load_model": ("engine.assets.loader", "load_model")}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        module, attr = _LAZY[name]
+        return getattr(importlib.import_module(module), attr)
+    raise AttributeError(f"module 'engine' has no attribute {name!r}")

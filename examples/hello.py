@@ -1,0 +1,36 @@
+"""A whole scene in a short script: a ground, ten spinning crates, a sun, a lamp, a camera."""
+
+import sys
+from dataclasses import dataclass
+
+from engine import App, Camera, Clock, DirectionalLight, FreeFlyController, Material, MeshRenderer
+from engine import Model, ModelPart, PointLight, System, Transform
+from engine.assets.shapes import box, plane
+from engine.math.matrices import quat_from_axis_angle
+
+
+@dataclass(slots=True)
+class Spinning:  # a component is plain data...
+    degrees_per_second: float = 45.0
+
+
+class Spin(System):  # ...and a system does one thing to every entity that has it
+    def update(self, world, dt):
+        time = world.resource(Clock).time
+        for _, (t, spin) in world.get_components(Transform, Spinning):
+            t.rotation = quat_from_axis_angle((0, 1, 0), time * spin.degrees_per_second)
+
+
+app = App(size=(960, 540), headless="--headless" in sys.argv or None)
+world = app.world
+ground = Model([ModelPart(plane(40, 40), Material(base_color=(0.3, 0.55, 0.25, 1)))])
+crate = Model([ModelPart(box(1, 1, 1), Material(base_color=(0.7, 0.4, 0.2, 1), reflectivity=0.4))])
+world.create_entity(Transform(), MeshRenderer(ground))
+for i in range(10):
+    world.create_entity(Transform(position=(i * 2 - 9, 0.5, -5)), MeshRenderer(crate), Spinning())
+world.create_entity(DirectionalLight(direction=(-0.4, -1, -0.3)))
+world.create_entity(Transform(position=(0, 1.5, -3)), PointLight(color=(1, 0.6, 0.3)))
+app.set_camera(world.create_entity(Transform(position=(0, 3, 6)), Camera(), FreeFlyController()))
+app.add_system(Spin())
+app.run(frames=None if app.window else 30)
+app.screenshot("hello.png")
