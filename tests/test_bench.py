@@ -1,0 +1,114 @@
+"""engine.bench: its JSON shapes, an honest naive baseline, and one-line errors."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from engine.bench import (
+    TICK_BENCHMARKS,
+    NaiveTransformWorld,
+    TransformData,
+    engine_transform_world,
+    main,
+    run_ticks,
+)
+from engine.cli import run_cli
+from engine.components import Transform
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def bench(*args: str) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    cmd = [sys.executable, "-m", "engine.bench", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=60, cwd=ROOT, env=env)
+
+
+def test_ticks_writes_one_row_per_system_and_count(tmp_path):
+    out = tmp_path / "ticks.json"
+    result = bench("ticks", "--counts", "200,300", "--repeats", "2", "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    rows = json.loads(out.read_text())
+    assert [(r["system"], r["entities"]) for r in rows if r["system"] == "transform"] == [
+        ("transform", 200),
+        ("transform", 300),
+    ]
+    assert len(rows) == 2 * len(TICK_BENCHMARKS)
+    for row in rows:
+        assert {"system", "entities", "ms", "naive_ms"} <= row.keys()
+        assert row["ms"] > 0 and row["naive_ms"] > 0
+    assert "transform" in result.stdout
+
+
+def test_naive_baseline_computes_the_same_matrices():
+    data = TransformData.random(50)
+    world, scheduler = engine_transform_world(data)
+    naive = NaiveTransformWorld(data)
+    try:
+        for _ in range(2):
+            scheduler.step(world, 0.1)
+            naive.tick(0.1)
+        fast = np.array([t.world_matrix for _, t in sorted(world.get_component(Transform))])
+        slow = np.array([naive.matrices[e] for e in sorted(naive.matrices)])
+    finally:
+        world.close()
+        naive.close()
+    np.testing.assert_allclose(fast, slow, atol=1e-4)
+    assert not np.allclose(fast[:, :3, 3], data.position)  # they did move
+
+
+def test_registered_tick_benchmarks_get_rows(monkeypatch):
+    monkeypatch.setitem(TICK_BENCHMARKS, "fake", lambda count, repeats: (1.0, 3.0))
+    rows = run_ticks([10], 1)
+    fake = [r for r in rows if r["system"] == "fake"]
+    assert fake == [
+        {"system": "fake", "entities": 10, "ms": 1.0, "naive_ms": 3.0, "repeats": 1,
+         "naive_repeats": 1}
+    ]  # fmt: skip
+
+
+@pytest.mark.gl
+def test_scene_writes_summary_with_passes(tmp_path, gl_context):
+    out = tmp_path / "scene.json"
+    args = ["scene", "--size", "64x64", "--frames", "2", "--warmup", "1", "--passes"]
+    result = bench(*args, "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(out.read_text())
+    assert summary["frames"] == 2 and summary["size"] == [64, 64]
+    assert summary["draw_calls"] > 0 and summary["triangles"] > 0
+    assert summary["frame_ms"]["median"] > 0 and summary["errors"] == []
+    assert "main" in summary["passes_ms"]
+    assert "TransformSystem" in summary["systems_ms"]
+    assert "pass main ms" in result.stdout
+
+
+def assert_one_line_error(stderr: str) -> None:
+    assert "Traceback" not in stderr
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("bench: error: "), stderr
+
+
+def test_bad_subcommand_in_a_subprocess_is_one_line():
+    result = bench("bogus")
+    assert result.returncode == 2
+    assert_one_line_error(result.stderr)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["scene", "--size", "12x"],
+        ["scene", "--frames", "-1"],
+        ["ticks", "--counts", "10,x"],
+        ["ticks", "--bogus"],
+        [],
+    ],
+)
+def test_bad_input_is_one_line_and_nonzero(args, capsys):
+    assert run_cli(main, "bench", args) == 2
+    assert_one_line_error(capsys.readouterr().err)

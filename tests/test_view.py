@@ -1,0 +1,101 @@
+"""engine.view: a headless screenshot of a model file, its framing, and one-line errors."""
+
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from engine.cli import run_cli
+from engine.view import FIT_MARGIN, framing_distance, main
+
+ROOT = Path(__file__).resolve().parents[1]
+CUBE_OBJ = """\
+v -1 -1 -1
+v 1 -1 -1
+v 1 1 -1
+v -1 1 -1
+v -1 -1 1
+v 1 -1 1
+v 1 1 1
+v -1 1 1
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 4 8 7 3
+f 1 5 8 4
+f 2 3 7 6
+"""
+
+
+def view(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    cmd = [sys.executable, "-m", "engine.view", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=60, cwd=cwd, env=env)
+
+
+@pytest.fixture
+def cube(tmp_path) -> Path:
+    path = tmp_path / "cube.obj"
+    path.write_text(CUBE_OBJ)
+    return path
+
+
+def assert_one_line_error(code: int, stderr: str) -> str:
+    assert code != 0
+    assert "Traceback" not in stderr
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("view: error: "), stderr
+    return lines[0]
+
+
+@pytest.mark.gl
+def test_headless_screenshot_shows_the_model(tmp_path, cube, gl_context):
+    shot = tmp_path / "out" / "cube.png"
+    result = view(str(cube), "--headless", "--size", "96x64", "--screenshot", str(shot))
+    assert result.returncode == 0, result.stderr
+    pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=np.int16)
+    assert pixels.shape == (64, 96, 3)
+    assert len(np.unique(pixels.reshape(-1, 3), axis=0)) > 10
+    centre, corner = pixels[32, 48], pixels[0, 0]
+    assert np.abs(centre - corner).max() > 10  # the model is in the middle of the frame
+
+
+@pytest.mark.gl
+def test_headless_default_screenshot_is_view_png(tmp_path, cube, gl_context):
+    result = view(str(cube), "--headless", "--size", "32x32", cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "view.png").is_file()
+
+
+def test_framing_fits_the_narrower_field_of_view():
+    wide = framing_distance(2.0, 60.0, aspect=2.0)
+    assert wide == pytest.approx(2.0 / math.sin(math.radians(30)) * FIT_MARGIN)
+    assert framing_distance(2.0, 60.0, aspect=0.5) > wide
+
+
+def test_missing_model_in_a_subprocess_names_the_file(tmp_path):
+    missing = tmp_path / "nope.obj"
+    result = view(str(missing), "--headless")
+    line = assert_one_line_error(result.returncode, result.stderr)
+    assert str(missing) in line and "not found" in line
+
+
+def test_broken_model_is_an_error(tmp_path, capsys):
+    broken = tmp_path / "broken.obj"
+    broken.write_text("v 0 0 0\nf 1 2 3\n")
+    assert run_cli(main, "view", [str(broken), "--headless"]) == 1
+    assert str(broken) in assert_one_line_error(1, capsys.readouterr().err)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["MODEL", "--size", "12x"], ["MODEL", "--frames", "0"], ["MODEL", "--bogus"], ["--headless"]],
+)
+def test_bad_flags_are_one_line_and_nonzero(cube, args, capsys):
+    code = run_cli(main, "view", [str(cube) if a == "MODEL" else a for a in args])
+    assert_one_line_error(code, capsys.readouterr().err)
