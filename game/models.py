@@ -1,0 +1,260 @@
+"""The nature demo's own models: trees, rocks, bushes, a lamp post and the rolling ground.
+
+Everything is generated from engine primitives and procedural textures, so the demo ships
+no asset files. Geometry varies per ``seed``; materials (and their textures) come from a
+module-level cache keyed by (name, seed), so a forest of different trees still shares a
+handful of Material and ImageData objects and batches well. Every model stands with its foot
+at the origin (base at y = 0); rocks and bushes dip a few centimetres so they sit into
+sloping ground instead of floating over it. Reuse one Model for many entities where you can.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
+from engine.assets.noise import fbm2, fbm3
+from engine.assets.shapes import (
+    box,
+    cylinder,
+    disk,
+    displace,
+    icosphere,
+    merge,
+    plane,
+    smooth_normals,
+    transform_matrix,
+)
+from engine.assets.textures import (
+    bark_texture,
+    dirt_texture,
+    grass_texture,
+    leaves_texture,
+    rock_texture,
+    wood_texture,
+)
+
+_GENERATORS: dict[str, Callable[[int, int], ImageData]] = {
+    "grass": grass_texture,
+    "dirt": dirt_texture,
+    "rock": rock_texture,
+    "bark": bark_texture,
+    "leaves": leaves_texture,
+    "wood": wood_texture,
+}
+_TEXTURE_SIZE = 256
+GRASS_TILE_METRES = 5.0  # one grass texture repeat on the ground (40 across 200 m)
+SINK = 0.05  # how far rocks and bushes dip below their foot, hiding their open base
+
+
+@dataclass(frozen=True, slots=True)
+class _Surface:
+    texture: str | None
+    base_color: tuple[float, float, float, float]
+    shine_damper: float
+    reflectivity: float
+
+
+_SURFACES: dict[str, _Surface] = {
+    "grass": _Surface("grass", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
+    "bark": _Surface("bark", (1.0, 1.0, 1.0, 1.0), 6.0, 0.04),
+    "leaves": _Surface("leaves", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
+    "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.02),
+    "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.02),
+    "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
+    "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.25),
+    "wood": _Surface("wood", (1.0, 1.0, 1.0, 1.0), 10.0, 0.08),
+    "lantern": _Surface(None, (1.0, 0.94, 0.72, 1.0), 30.0, 1.0),
+}
+
+_TEXTURES: dict[tuple[str, int], ImageData] = {}
+_MATERIALS: dict[tuple[str, int], Material] = {}
+
+
+def texture(name: str, seed: int = 0) -> ImageData:
+    """The shared procedural texture ``name`` ("grass", "bark", ...), generated once per seed."""
+    key = (name, seed)
+    if key not in _TEXTURES:
+        _TEXTURES[key] = _GENERATORS[name](_TEXTURE_SIZE, seed)
+    return _TEXTURES[key]
+
+
+def material(name: str, seed: int = 0) -> Material:
+    """The shared Material ``name`` (a key of the surface table), created once per seed."""
+    key = (name, seed)
+    if key not in _MATERIALS:
+        s = _SURFACES[name]
+        tex = texture(s.texture, seed) if s.texture else None
+        _MATERIALS[key] = Material(name, s.base_color, tex, s.shine_damper, s.reflectivity)
+    return _MATERIALS[key]
+
+
+def _with_positions(mesh: MeshData, positions: np.ndarray) -> MeshData:
+    return MeshData(positions, mesh.normals, mesh.uvs, mesh.indices, name=mesh.name)
+
+
+def _lumpy_sphere(subdivisions: int, roughness: float, seed: int) -> MeshData:
+    """A unit icosphere pushed in and out by 3D fBm: crowns, bushes and rocks."""
+    sphere = icosphere(1.0, subdivisions)
+    offsets = roughness * fbm3(sphere.positions * 1.6 + seed * 3.7, octaves=3, seed=seed)
+    return displace(sphere, offsets)
+
+
+def _flatten_base(mesh: MeshData, floor: float) -> MeshData:
+    """Press everything below ``floor`` flat onto it and lower that base to y = -SINK.
+
+    Faces lying wholly in the base are dropped: the ground hides them, and without them the
+    smoothed normals along the rim stay on the visible side instead of bending under.
+    """
+    pos = mesh.positions.copy()
+    below = pos[:, 1] <= floor
+    pos[:, 1] = np.maximum(pos[:, 1], floor) - floor - SINK
+    tri = mesh.indices.reshape(-1, 3)
+    used, visible = np.unique(tri[~below[tri].all(axis=1)], return_inverse=True)
+    kept = MeshData(pos[used], mesh.normals[used], mesh.uvs[used], visible, name=mesh.name)
+    return smooth_normals(kept)
+
+
+def _wobble(mesh: MeshData, amount: float, seed: int) -> MeshData:
+    """Vary a mesh's radius around Y by a little noise, so stacked cones are not perfect."""
+    pos = mesh.positions.copy()
+    scale = 1.0 + amount * fbm3(pos * 2.5, octaves=2, seed=seed)
+    pos[:, [0, 2]] *= scale[:, None]
+    return _with_positions(mesh, pos)
+
+
+def pine_tree(seed: int = 0) -> Model:
+    """A conifer: a tapering trunk under 3-4 stacked, slightly irregular cones (~130 tris)."""
+    rng = np.random.default_rng(seed)
+    height = rng.uniform(5.0, 7.5)
+    trunk = cylinder(0.03 * height, 0.01 * height, 0.85 * height, 8, caps=False)
+    tiers = int(rng.integers(3, 5))
+    cones = []
+    for i in range(tiers):
+        f = i / tiers
+        radius = height * (0.26 - 0.15 * f) * rng.uniform(0.9, 1.1)
+        cone_h = height * (0.42 - 0.12 * f) * rng.uniform(0.9, 1.1)
+        base_y = min(height * (0.2 + 0.6 * f), height - cone_h)
+        cone = _wobble(cylinder(radius, 0.0, cone_h, 14), 0.12, seed * 31 + i)
+        offset = rng.normal(0.0, 0.03 * radius, 2)
+        m = transform_matrix((offset[0], base_y, offset[1]), rng.uniform(0, 2 * np.pi))
+        cones.append((cone, m))
+    return Model(
+        [
+            ModelPart(trunk, material("bark")),
+            ModelPart(merge(cones, "needles"), material("needles")),
+        ],
+        source=f"<procedural pine_tree {seed}>",
+    )
+
+
+def _crown(radius: float, centre_y: float, rng: np.random.Generator, seed: int) -> MeshData:
+    """A broad, squashed main lump with two smaller lumps bulging out of its sides."""
+    lumps = [
+        (
+            _lumpy_sphere(2, 0.22, seed),
+            transform_matrix((0.0, centre_y, 0.0), 0.0, (radius, radius * 0.8, radius)),
+        )
+    ]
+    for k, angle in enumerate(rng.uniform(0, 2 * np.pi) + np.array([0.0, 2.4])):
+        spread = 0.7 * radius
+        at = (
+            np.sin(angle) * spread,
+            centre_y - rng.uniform(0.0, 0.35) * radius,
+            np.cos(angle) * spread,
+        )
+        scale = radius * rng.uniform(0.55, 0.7)
+        lumps.append((_lumpy_sphere(2, 0.25, seed * 7 + k + 1), transform_matrix(at, angle, scale)))
+    return merge(lumps, "crown")
+
+
+def broadleaf_tree(seed: int = 0) -> Model:
+    """A deciduous tree: a stout trunk into a crown of three lumpy spheres (~1000 tris)."""
+    rng = np.random.default_rng(seed)
+    trunk_h = rng.uniform(1.6, 2.3)
+    radius = rng.uniform(1.6, 2.1)
+    trunk = cylinder(0.22, 0.12, trunk_h + 0.6 * radius, 8, caps=False)
+    crown = _crown(radius, trunk_h + 0.7 * radius, rng, seed)
+    return Model(
+        [ModelPart(trunk, material("bark")), ModelPart(crown, material("leaves"))],
+        source=f"<procedural broadleaf_tree {seed}>",
+    )
+
+
+def rock(seed: int = 0, size: float = 1.0) -> Model:
+    """A boulder about ``size`` metres across: lumpy, flattened and turned per seed (320 tris)."""
+    rng = np.random.default_rng(seed)
+    scale = size * 0.5 * np.array([1.0, rng.uniform(0.45, 0.7), rng.uniform(0.65, 0.95)])
+    lumpy = _lumpy_sphere(2, 0.3, seed)
+    placed = merge([(lumpy, transform_matrix(rotate_y=rng.uniform(0, 2 * np.pi), scale=scale))])
+    mesh = _flatten_base(placed, floor=-0.35 * scale[1])
+    return Model([ModelPart(mesh, material("rock"))], source=f"<procedural rock {seed}>")
+
+
+def bush(seed: int = 0) -> Model:
+    """A low shrub of three overlapping leafy lumps with a flat base (~960 tris)."""
+    rng = np.random.default_rng(seed)
+    lumps = []
+    for k, angle in enumerate(rng.uniform(0, 2 * np.pi) + np.array([0.0, 2.1, 4.2])):
+        r = rng.uniform(0.35, 0.55)
+        spread = rng.uniform(0.25, 0.4)
+        at = (np.sin(angle) * spread, r * 0.6, np.cos(angle) * spread)
+        lumps.append(
+            (_lumpy_sphere(2, 0.25, seed * 5 + k), transform_matrix(at, angle, (r, r * 0.8, r)))
+        )
+    mesh = _flatten_base(merge(lumps, "bush"), floor=0.0)
+    return Model([ModelPart(mesh, material("bush"))], source=f"<procedural bush {seed}>")
+
+
+def tree_stump(seed: int = 0) -> Model:
+    """A sawn stump: a bark-covered, slightly flared cylinder with a bare wood top."""
+    rng = np.random.default_rng(seed)
+    radius, height = rng.uniform(0.25, 0.4), rng.uniform(0.3, 0.55)
+    side = cylinder(radius * 1.15, radius, height, 12, caps=False)
+    top = merge([(disk(radius, 12), transform_matrix((0.0, height, 0.0)))], "stump_top")
+    return Model(
+        [ModelPart(side, material("bark")), ModelPart(top, material("wood"))],
+        source=f"<procedural tree_stump {seed}>",
+    )
+
+
+def lamp_post() -> Model:
+    """A wooden post with an arm and a hanging lantern whose material reads as lit."""
+    wood = [
+        (box(0.3, 0.25, 0.3), transform_matrix((0.0, 0.125, 0.0))),
+        (box(0.14, 2.6, 0.14), transform_matrix((0.0, 1.3, 0.0))),
+        (box(0.6, 0.08, 0.08), transform_matrix((0.27, 2.45, 0.0))),
+        (cylinder(0.2, 0.0, 0.14, 4), transform_matrix((0.5, 2.28, 0.0), np.pi / 4)),
+    ]
+    lantern = merge([(box(0.22, 0.3, 0.22), transform_matrix((0.5, 2.13, 0.0)))], "lantern")
+    return Model(
+        [ModelPart(merge(wood, "post"), material("wood")), ModelPart(lantern, material("lantern"))],
+        source="<procedural lamp_post>",
+    )
+
+
+def ground_height(
+    x: np.ndarray | float, z: np.ndarray | float, size: float = 200.0, seed: int = 0
+) -> np.ndarray:
+    """Ground height at world (x, z): gentle fBm hills, rising toward the rim of the world.
+
+    The ground mesh's vertices use exactly this formula, so the demo can stand models on it.
+    The rim rise hides the edge of the ``size`` x ``size`` square behind low hills.
+    """
+    xs, zs = np.asarray(x, dtype=np.float64), np.asarray(z, dtype=np.float64)
+    hills = 1.8 * fbm2(xs / 30.0, zs / 30.0, octaves=4, seed=seed)
+    r = np.hypot(xs, zs) / (0.5 * size)
+    u = np.clip((r - 0.7) / 0.3, 0.0, 1.0)
+    return hills + 6.0 * u * u * (3.0 - 2.0 * u)
+
+
+def ground(size: float = 200.0, segments: int = 64, seed: int = 0) -> Model:
+    """The rolling ground: a subdivided plane lifted by :func:`ground_height`, grass-textured."""
+    flat = plane(size, size, segments, segments, uv_repeat=size / GRASS_TILE_METRES)
+    pos = flat.positions.copy()
+    pos[:, 1] = ground_height(pos[:, 0], pos[:, 2], size, seed)
+    mesh = MeshData(pos, compute_normals(pos, flat.indices), flat.uvs, flat.indices, name="ground")
+    return Model([ModelPart(mesh, material("grass"))], source=f"<procedural ground {seed}>")
