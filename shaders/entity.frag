@@ -4,7 +4,7 @@
 in vec3 v_world_pos;
 in vec3 v_normal;
 in vec2 v_uv;
-in float v_view_distance;
+in float v_visibility;
 
 uniform sampler2D u_texture;
 uniform vec4 u_base_color;
@@ -22,6 +22,6 @@ void main() {
     vec3 specular;
     phong(normal, to_eye, v_world_pos, u_shine_damper, u_reflectivity, diffuse, specular);
     vec3 lit = albedo.rgb * diffuse + specular;
-    vec3 color = mix(u_fog_color, lit, fog_visibility(v_view_distance));
+    vec3 color = mix(u_fog_color, lit, v_visibility);
     out_color = vec4(color, albedo.a);
 }

@@ -1,4 +1,5 @@
 #version 330 core
+#include "fog.glsl"
 // Instanced static meshes: one model matrix and atlas index per instance.
 in vec3 in_position;
 in vec3 in_normal;
@@ -13,7 +14,7 @@ uniform int u_atlas_rows;
 out vec3 v_world_pos;
 out vec3 v_normal;
 out vec2 v_uv;
-out float v_view_distance;
+out float v_visibility;
 
 void main() {
     vec4 world = in_model * vec4(in_position, 1.0);
@@ -22,6 +23,6 @@ void main() {
     float rows = float(max(u_atlas_rows, 1));
     vec2 cell = vec2(mod(in_atlas, rows), floor(in_atlas / rows));
     v_uv = (in_uv + vec2(cell.x, rows - 1.0 - cell.y)) / rows;
-    v_view_distance = length((u_view * world).xyz);
+    v_visibility = fog_visibility(length((u_view * world).xyz));
     gl_Position = u_view_projection * world;
 }

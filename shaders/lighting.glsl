@@ -1,16 +1,17 @@
-// Phong lighting and distance fog shared by every lit shader.
+// Phong lighting shared by every lit fragment shader. POINT_LIGHTS (0-4) is defined by the
+// renderer for each variant, so the light loop has a constant bound and unrolls.
+#ifndef POINT_LIGHTS
+#define POINT_LIGHTS 0
+#endif
 const int MAX_POINT_LIGHTS = 4;
 
 uniform vec3 u_sun_direction;
 uniform vec3 u_sun_color;
 uniform float u_ambient;
-uniform int u_point_count;
 uniform vec3 u_point_position[MAX_POINT_LIGHTS];
 uniform vec3 u_point_color[MAX_POINT_LIGHTS];
 uniform vec3 u_point_attenuation[MAX_POINT_LIGHTS];
 uniform vec3 u_fog_color;
-uniform float u_fog_density;
-uniform float u_fog_gradient;
 
 // Diffuse and specular light reaching a surface; specular is kept apart so the caller can add
 // it on top of the texture colour instead of tinting it.
@@ -21,7 +22,7 @@ void phong(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper, float r
     diffuse = u_sun_color * max(dot(n, to_sun), 0.0);
     vec3 half_sun = normalize(to_sun + to_eye);
     specular = u_sun_color * pow(max(dot(n, half_sun), 0.0), shine_damper * 4.0);
-    for (int i = 0; i < u_point_count; ++i) {
+    for (int i = 0; i < POINT_LIGHTS; ++i) {
         vec3 to_light = u_point_position[i] - world_pos;
         float dist = length(to_light);
         vec3 l = to_light / max(dist, 1e-4);
@@ -33,9 +34,4 @@ void phong(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper, float r
     }
     diffuse = max(diffuse, vec3(u_ambient));
     specular *= reflectivity;
-}
-
-// 1 near the camera, 0 where the fog hides everything (exponential fog with a gradient).
-float fog_visibility(float view_distance) {
-    return clamp(exp(-pow(view_distance * u_fog_density, u_fog_gradient)), 0.0, 1.0);
 }

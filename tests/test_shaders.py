@@ -76,3 +76,18 @@ def test_include_cycle_and_escape_are_refused(tmp_path):
     (sub / "x.frag").write_text('#include "../a.glsl"\n')
     with pytest.raises(ShaderError, match="outside the shader folder"):
         load_source(sub / "x.frag")
+
+
+@pytest.mark.parametrize("lights", range(5))
+def test_entity_variants_for_each_point_light_count(ctx, lights):
+    program = create_program(ctx, "entity", defines={"POINT_LIGHTS": lights})
+    assert ("u_point_position" in program) == (lights > 0)
+    program.release()
+
+
+def test_error_line_is_right_in_a_variant_with_defines(ctx, tmp_path):
+    frag = "#version 330 core\nout vec4 c;\nvoid main() {\n    c = vec4(X)\n}\n"
+    _write(tmp_path, "def", VERT, frag)
+    with pytest.raises(ShaderError) as info:
+        create_program(ctx, "def", tmp_path, defines={"X": 1, "Y": 2})
+    assert info.value.line in (4, 5)

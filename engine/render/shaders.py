@@ -69,8 +69,28 @@ def _compile_error(message: str, sources: dict[str, ShaderSource], fallback: Pat
     return ShaderError(source.origins[0][0] if source else fallback, detail)
 
 
+def with_defines(source: ShaderSource, defines: dict[str, int | float]) -> ShaderSource:
+    """Insert ``#define`` lines after ``#version``; they map to the version line for errors.
+
+    Variants with constant loop bounds matter on llvmpipe, where a loop bounded by a uniform
+    costs several times the unrolled one.
+    """
+    if not defines:
+        return source
+    lines = source.text.splitlines()
+    extra = [f"#define {key} {value}" for key, value in sorted(defines.items())]
+    origins = [source.origins[0]] * len(extra)
+    return ShaderSource(
+        "\n".join([lines[0], *extra, *lines[1:]]) + "\n",
+        [source.origins[0], *origins, *source.origins[1:]],
+    )
+
+
 def create_program(
-    ctx: moderngl.Context, name: str, shader_dir: Path | None = None
+    ctx: moderngl.Context,
+    name: str,
+    shader_dir: Path | None = None,
+    defines: dict[str, int | float] | None = None,
 ) -> moderngl.Program:
     """Compile and link ``name``.vert/.frag (and .geom if present) from the shader folder."""
     folder = Path(shader_dir) if shader_dir is not None else SHADER_DIR
@@ -78,7 +98,7 @@ def create_program(
     for stage, ext in _STAGES.items():
         path = folder / f"{name}.{ext}"
         if path.exists():
-            sources[stage] = load_source(path)
+            sources[stage] = with_defines(load_source(path), defines or {})
     for required in ("vertex_shader", "fragment_shader"):
         if required not in sources:
             missing = folder / f"{name}.{_STAGES[required]}"
@@ -95,13 +115,15 @@ class ShaderLibrary:
     def __init__(self, ctx: moderngl.Context, shader_dir: Path | None = None) -> None:
         self.ctx = ctx
         self.shader_dir = shader_dir
-        self._programs: dict[str, moderngl.Program] = {}
+        self._programs: dict[tuple, moderngl.Program] = {}
 
-    def get(self, name: str) -> moderngl.Program:
-        program = self._programs.get(name)
+    def get(self, name: str, **defines: int | float) -> moderngl.Program:
+        """The program ``name`` compiled with ``defines`` (one compile per distinct set)."""
+        key = (name, tuple(sorted(defines.items())))
+        program = self._programs.get(key)
         if program is None:
-            program = create_program(self.ctx, name, self.shader_dir)
-            self._programs[name] = program
+            program = create_program(self.ctx, name, self.shader_dir, defines)
+            self._programs[key] = program
         return program
 
     def release(self) -> None:

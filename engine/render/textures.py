@@ -7,7 +7,7 @@ import numpy as np
 
 from engine.assets.mesh import ImageData
 
-MAX_ANISOTROPY = 8.0
+MAX_ANISOTROPY = 1.0
 
 
 def upload_image(ctx: moderngl.Context, image: ImageData, mipmaps: bool = True) -> moderngl.Texture:

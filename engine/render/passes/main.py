@@ -26,16 +26,19 @@ def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
     set_uniform(program, "u_sun_color", tuple(lights.sun_color))
     set_uniform(program, "u_ambient", lights.ambient)
     count = min(len(lights.point_positions), MAX_POINT_LIGHTS)
-    set_uniform(program, "u_point_count", count)
     for name, values in (
         ("u_point_position", lights.point_positions),
         ("u_point_color", lights.point_colors),
         ("u_point_attenuation", lights.point_attenuation),
     ):
-        padded = np.zeros((MAX_POINT_LIGHTS, 3), dtype=np.float32)
-        padded[:count] = values[:count]
-        if name in program:
-            program[name].write(padded.tobytes())
+        member = program.get(name, None)
+        if member is None:
+            continue
+        # The compiler may shrink an array to the elements the shader can reach.
+        padded = np.zeros((member.array_length, 3), dtype=np.float32)
+        used = min(count, member.array_length)
+        padded[:used] = values[:used]
+        member.write(padded.tobytes())
     set_uniform(program, "u_fog_color", tuple(queue.fog_color))
     set_uniform(program, "u_fog_density", queue.fog_density)
     set_uniform(program, "u_fog_gradient", queue.fog_gradient)
@@ -51,7 +54,8 @@ class MainPass(RenderPass):
         target.clear(*queue.fog_color, 1.0, depth=1.0)
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
-        program = renderer.shaders.get(self.program_name)
+        lights = min(len(queue.lights.point_positions), MAX_POINT_LIGHTS)
+        program = renderer.shaders.get(self.program_name, POINT_LIGHTS=lights)
         write_frame_uniforms(program, queue)
         set_uniform(program, "u_texture", 0)
         for batch in queue.batches:
