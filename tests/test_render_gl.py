@@ -48,3 +48,38 @@ def test_fog_hides_distance(ctx):
     near = np.abs(pixels[120].astype(float) - fog).mean()
     far = np.abs(pixels[60].astype(float) - fog).mean()
     assert far < near
+
+
+def test_gpu_objects_are_released_when_nothing_uses_them(ctx):
+    from engine.assets.mesh import Material, Model, ModelPart
+    from engine.assets.shapes import box
+    from engine.assets.textures import checker_texture
+    from engine.components import MeshRenderer, Transform
+    from engine.render.framebuffer import RenderTarget
+    from engine.render.renderer import Renderer
+    from engine.systems.render import RenderSystem
+    from engine.systems.transform import TransformSystem
+    from engine.testing import tick
+
+    world = lit_world()
+    textured = Model(
+        [
+            ModelPart(
+                box(1, 1, 1), Material(texture=checker_texture(8, 2, (255,) * 4, (0, 0, 0, 255)))
+            )
+        ]
+    )
+    crate = world.create_entity(Transform(position=(0, 0.5, 0)), MeshRenderer(textured))
+    renderer, system, target = Renderer(ctx), RenderSystem(), RenderTarget(ctx, (32, 32))
+
+    def frame():
+        tick(world, TransformSystem())
+        renderer.render(system.extract(world), target.fbo)
+
+    frame()
+    assert renderer.textures.count == 1 and len(renderer._meshes) == 2
+    world.delete_entity(crate)
+    frame()
+    assert renderer.textures.count == 0 and len(renderer._meshes) == 1
+    target.release()
+    renderer.release()

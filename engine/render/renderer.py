@@ -27,6 +27,7 @@ class DrawStats:
 class _InstanceBuffer:
     buffer: moderngl.Buffer
     version: int
+    batch: Batch
     vao: moderngl.VertexArray | None = None
     program: moderngl.Program | None = None
 
@@ -56,7 +57,7 @@ class Renderer:
         entry = self._instances.get(batch.id)
         data = instance_data(batch.matrices, batch.atlas)
         if entry is None:
-            entry = _InstanceBuffer(self.ctx.buffer(data), batch.version)
+            entry = _InstanceBuffer(self.ctx.buffer(data), batch.version, batch)
             self._instances[batch.id] = entry
         elif entry.version != batch.version:
             if entry.buffer.size != len(data):
@@ -89,11 +90,20 @@ class Renderer:
         return self.stats
 
     def _evict(self, live: set[int]) -> None:
-        for batch_id in [b for b in self._instances if b not in live]:
+        """Release instance buffers of batches that left, then meshes and textures no batch uses."""
+        gone = [b for b in self._instances if b not in live]
+        for batch_id in gone:
             entry = self._instances.pop(batch_id)
             if entry.vao is not None:
                 entry.vao.release()
             entry.buffer.release()
+        if not gone:
+            return
+        batches = [entry.batch for entry in self._instances.values()]
+        used_meshes = {id(b.mesh) for b in batches}
+        for key in [k for k in self._meshes if k not in used_meshes]:
+            self._meshes.pop(key)[1].release()
+        self.textures.retain({id(b.material.texture) for b in batches})
 
     def release(self) -> None:
         self._evict(set())

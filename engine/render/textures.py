@@ -53,6 +53,15 @@ class TextureCache:
             self._textures[id(image)] = entry
         return entry[1]
 
+    def retain(self, used: set[int]) -> None:
+        """Release textures whose image id is not in ``used``."""
+        for key in [k for k in self._textures if k not in used]:
+            self._textures.pop(key)[1].release()
+
+    @property
+    def count(self) -> int:
+        return len(self._textures)
+
     def release(self) -> None:
         for _, texture in self._textures.values():
             texture.release()
