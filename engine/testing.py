@@ -1,9 +1,9 @@
 """Helpers for users' own tests: a fake world with no window and no GPU, and ticking.
 
-    world = make_world()
-    world.create_entity(Transform(), FreeFlyController())
-    world.resource(Input).keys_down.add("w")
-    tick(world, CameraSystem(), dt=0.1, steps=10)
+world = make_world()
+world.create_entity(Transform(), FreeFlyController())
+world.resource(Input).keys_down.add("w")
+tick(world, CameraSystem(), dt=0.1, steps=10)
 """
 
 from __future__ import annotations

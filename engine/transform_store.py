@@ -7,6 +7,8 @@ moved since it last built a batch (``changed_tick``) without looking at the othe
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from engine.components.transform import Transform
@@ -166,7 +168,7 @@ class TransformStore:
             raise ValueError("Transform parents form a cycle")
         order = rows[np.argsort(depth[rows], kind="stable")]
         bounds = np.searchsorted(depth[order], np.arange(depth[rows].max(initial=0) + 2))
-        self._levels = [order[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=False) if b > a]
+        self._levels = [order[a:b] for a, b in itertools.pairwise(bounds) if b > a]
         self._prev[rows] = np.nan
         self._hierarchy_dirty = False
 

@@ -3,8 +3,20 @@
 import sys
 from dataclasses import dataclass
 
-from engine import App, Camera, Clock, DirectionalLight, FreeFlyController, Material, MeshRenderer
-from engine import Model, ModelPart, PointLight, System, Transform
+from engine import (
+    App,
+    Camera,
+    Clock,
+    DirectionalLight,
+    FreeFlyController,
+    Material,
+    MeshRenderer,
+    Model,
+    ModelPart,
+    PointLight,
+    System,
+    Transform,
+)
 from engine.assets.shapes import box, plane
 from engine.math.matrices import quat_from_axis_angle
 

@@ -17,7 +17,9 @@ DEFAULT_OUT = Path("out")
 
 def _parser() -> CliParser:
     parser = CliParser(prog="python -m game", description=__doc__)
-    parser.add_argument("--headless", action="store_true", help="no window (automatic without a display)")
+    parser.add_argument(
+        "--headless", action="store_true", help="no window (automatic without a display)"
+    )
     parser.add_argument("--frames", type=non_negative_int, help="stop after N frames")
     parser.add_argument("--size", type=parse_size, default=(1280, 720), help="WIDTHxHEIGHT")
     parser.add_argument("--seed", type=int, default=0, help="world generation seed")
@@ -56,7 +58,8 @@ def _write_stats(app: App, path: Path) -> None:
     frame = summary["frame_ms"]
     print(
         f"stats: {path} ({summary['frames']} frames, median {frame['median']:.1f} ms, "
-        f"p95 {frame['p95']:.1f} ms, {summary['draw_calls']} draws, {summary['triangles']} triangles)"
+        f"p95 {frame['p95']:.1f} ms, {summary['draw_calls']} draws, "
+        f"{summary['triangles']} triangles)"
     )
 
 

@@ -52,7 +52,11 @@ def _scatter(rng: np.random.Generator, count: int, spread: float) -> np.ndarray:
 
 
 def _place(
-    app: App, variants: list[Model], points: np.ndarray, rng: np.random.Generator, seed: int,
+    app: App,
+    variants: list[Model],
+    points: np.ndarray,
+    rng: np.random.Generator,
+    seed: int,
     scale: tuple[float, float],
 ) -> None:
     heights = models.ground_height(points[:, 0], points[:, 1], WORLD_SIZE, seed)

@@ -101,6 +101,8 @@ def golden(request: pytest.FixtureRequest):
             out = Path(request.config.rootpath) / "out" / f"{name}.actual.png"
             out.parent.mkdir(exist_ok=True)
             Image.fromarray(pixels).save(out)
-            pytest.fail(f"{name}: mean diff {mean:.2f} (max {tolerance}), {bad:.2%} pixels off; see {out}")
+            pytest.fail(
+                f"{name}: mean diff {mean:.2f} (max {tolerance}), {bad:.2%} pixels off; see {out}"
+            )
 
     return compare

@@ -51,7 +51,8 @@ def add_ball(world):
 
 def add_lamp(world, position=(0, 0.6, 1), color=(1.0, 0.6, 0.2)):
     world.create_entity(
-        Transform(position=position), PointLight(color=color, intensity=3.0, attenuation=(1, 0.3, 0.6))
+        Transform(position=position),
+        PointLight(color=color, intensity=3.0, attenuation=(1, 0.3, 0.6)),
     )
 
 

@@ -19,7 +19,10 @@ def test_hello_script_renders(tmp_path):
     script = ROOT / "examples" / "hello.py"
     assert script.read_text().strip() in (ROOT / "README.md").read_text(), "README shows hello.py"
     result = subprocess.run(
-        [sys.executable, str(script), "--headless"], cwd=tmp_path, capture_output=True, text=True,
+        [sys.executable, str(script), "--headless"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
         timeout=120,
     )
     assert result.returncode == 0, result.stderr[-2000:]

@@ -110,7 +110,7 @@ def test_lights_nearest_point_lights_are_chosen():
 
 
 def test_camera_view_matrix_looks_down_negative_z():
-    world, _, _, cam = _scene(1)
+    world, _, _, _cam = _scene(1)
     queue = RenderSystem().extract(world)
     point = queue.camera.view_projection @ np.array([0, 0, -10, 1.0])
     assert abs(point[0] / point[3]) < 1e-6 and -1 < point[2] / point[3] < 1

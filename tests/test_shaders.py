@@ -29,7 +29,9 @@ def _write(tmp_path, name, vert, frag):
     (tmp_path / f"{name}.frag").write_text(frag)
 
 
-VERT = "#version 330 core\nin vec3 in_position;\nvoid main() { gl_Position = vec4(in_position, 1); }\n"
+VERT = (
+    "#version 330 core\nin vec3 in_position;\nvoid main() { gl_Position = vec4(in_position, 1); }\n"
+)
 
 
 def test_compile_error_names_file_and_line(ctx, tmp_path):
@@ -44,7 +46,10 @@ def test_compile_error_names_file_and_line(ctx, tmp_path):
 
 def test_error_inside_include_points_at_included_file(ctx, tmp_path):
     (tmp_path / "common.glsl").write_text("float helper() {\n    return undefined_name;\n}\n")
-    frag = '#version 330 core\n#include "common.glsl"\nout vec4 c;\nvoid main() { c = vec4(helper()); }\n'
+    frag = (
+        '#version 330 core\n#include "common.glsl"\nout vec4 c;\n'
+        "void main() { c = vec4(helper()); }\n"
+    )
     _write(tmp_path, "inc", VERT, frag)
     with pytest.raises(ShaderError) as info:
         create_program(ctx, "inc", tmp_path)
@@ -53,7 +58,9 @@ def test_error_inside_include_points_at_included_file(ctx, tmp_path):
 
 
 def test_link_error_is_a_shader_error(ctx, tmp_path):
-    vert = "#version 330 core\nout vec3 v_a;\nvoid main() { v_a = vec3(1); gl_Position = vec4(0); }\n"
+    vert = (
+        "#version 330 core\nout vec3 v_a;\nvoid main() { v_a = vec3(1); gl_Position = vec4(0); }\n"
+    )
     frag = "#version 330 core\nin vec4 v_a;\nout vec4 c;\nvoid main() { c = v_a; }\n"
     _write(tmp_path, "link", vert, frag)
     with pytest.raises(ShaderError):
@@ -62,7 +69,7 @@ def test_link_error_is_a_shader_error(ctx, tmp_path):
 
 def test_missing_shader_file(tmp_path, ctx):
     (tmp_path / "half.vert").write_text(VERT)
-    with pytest.raises(ShaderError, match="half.frag: shader file not found"):
+    with pytest.raises(ShaderError, match=r"half\.frag: shader file not found"):
         create_program(ctx, "half", tmp_path)
 
 

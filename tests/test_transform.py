@@ -26,7 +26,9 @@ def test_parent_child_world_matrix():
     child = world.create_entity(Transform(position=(1, 0, 0), parent=parent))
     grandchild = world.create_entity(Transform(position=(0, 1, 0), parent=child))
     tick(world, TransformSystem())
-    np.testing.assert_allclose(world.component(child, Transform).world_position, [10, 0, -1], atol=1e-6)
+    np.testing.assert_allclose(
+        world.component(child, Transform).world_position, [10, 0, -1], atol=1e-6
+    )
     np.testing.assert_allclose(
         world.component(grandchild, Transform).world_position, [10, 1, -1], atol=1e-6
     )

@@ -27,9 +27,21 @@ def test_demo_runs_in_a_window_under_xvfb(tmp_path):
     shot, stats = tmp_path / "window.png", tmp_path / "stats.json"
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
     cmd = [
-        xvfb, "-a", "-s", "-screen 0 1280x720x24",
-        sys.executable, "-m", "game", "--frames", "5", "--size", "320x240",
-        "--screenshot", str(shot), "--stats", str(stats),
+        xvfb,
+        "-a",
+        "-s",
+        "-screen 0 1280x720x24",
+        sys.executable,
+        "-m",
+        "game",
+        "--frames",
+        "5",
+        "--size",
+        "320x240",
+        "--screenshot",
+        str(shot),
+        "--stats",
+        str(stats),
     ]
     result = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
     assert result.returncode == 0, result.stderr[-2000:]

@@ -15,7 +15,7 @@ from engine.errors import AssetError
 
 @dataclass(eq=False, slots=True)
 class ImageData:
-    """An RGBA8 image, rows top to bottom as files store them; ``source`` names where it came from."""
+    """An RGBA8 image, rows top to bottom as files store them; ``source`` names its origin."""
 
     pixels: np.ndarray  # (height, width, 4) uint8
     source: str = "<generated>"
