@@ -100,6 +100,11 @@ class Model:
     parts: list[ModelPart]
     source: str = "<generated>"
 
+    @classmethod
+    def single(cls, mesh: MeshData, material: Material | None = None) -> Model:
+        """A one-part model: the common case for scripts and generated shapes."""
+        return cls([ModelPart(mesh, material or Material())], source=mesh.name)
+
     @property
     def triangle_count(self) -> int:
         return sum(p.mesh.triangle_count for p in self.parts)
