@@ -34,5 +34,8 @@ def read_pixels(fbo: moderngl.Framebuffer) -> np.ndarray:
     return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 3)[::-1].copy()
 
 
+PNG_COMPRESSION = 1  # screenshots: ten times faster to write than the default, a little larger
+
+
 def save_png(pixels: np.ndarray, path: str) -> None:
-    Image.fromarray(pixels).save(path)
+    Image.fromarray(pixels).save(path, compress_level=PNG_COMPRESSION)
