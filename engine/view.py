@@ -12,11 +12,13 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from engine.app import App
+from engine.assets.image import load_image
 from engine.assets.loader import load_model
-from engine.assets.mesh import Model
+from engine.assets.mesh import ImageData, Model
 from engine.cli import CliParser, parse_size, positive_int, run_cli
 from engine.components import Camera, DirectionalLight, MeshRenderer, OrbitController, Transform
 from engine.resources import Environment, Viewport
@@ -58,6 +60,13 @@ def build_view_scene(app: App, model: Model) -> int:
     return entity
 
 
+def apply_texture(model: Model, image: ImageData) -> None:
+    """Give every untextured part ``image``, keeping its other material settings."""
+    for part in model.parts:
+        if part.material.texture is None:
+            part.material = replace(part.material, texture=image)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = CliParser(
         prog="python -m engine.view",
@@ -76,6 +85,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="frames to run (headless: 1; window: until closed)",
     )
     parser.add_argument(
+        "--texture",
+        type=Path,
+        metavar="PATH",
+        help="image for parts that have no texture (OBJs shipped without an MTL)",
+    )
+    parser.add_argument(
         "--screenshot",
         type=Path,
         metavar="PATH",
@@ -87,6 +102,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     model = load_model(args.model)
+    if args.texture is not None:
+        apply_texture(model, load_image(args.texture))
     app = App(size=args.size, title=f"view {args.model.name}", headless=args.headless or None)
     try:
         build_view_scene(app, model)

@@ -99,3 +99,18 @@ def test_broken_model_is_an_error(tmp_path, capsys):
 def test_bad_flags_are_one_line_and_nonzero(cube, args, capsys):
     code = run_cli(main, "view", [str(cube) if a == "MODEL" else a for a in args])
     assert_one_line_error(code, capsys.readouterr().err)
+
+
+def test_texture_flag_paints_untextured_parts(tmp_path, cube, gl_context, capsys):
+    from engine.view import apply_texture
+
+    texture = tmp_path / "red.png"
+    Image.new("RGBA", (4, 4), (255, 0, 0, 255)).save(texture)
+    from engine.assets.image import load_image
+    from engine.assets.loader import load_model
+
+    model = load_model(cube)
+    apply_texture(model, load_image(texture))
+    assert all(p.material.texture is not None for p in model.parts)
+    assert run_cli(main, "view", [str(cube), "--texture", str(tmp_path / "no.png")]) == 1
+    assert "no.png" in capsys.readouterr().err
