@@ -9,6 +9,7 @@ table by registering a function ``(count, repeats) -> (ms, naive_ms)`` with
 from __future__ import annotations
 
 import argparse
+import importlib
 import itertools
 import json
 import statistics
@@ -95,11 +96,31 @@ def build_bench_scene(app: App) -> int:
     return camera
 
 
-def run_scene(size: tuple[int, int], frames: int, warmup: int, passes: bool) -> dict:
+def scene_builder(spec: str) -> Callable[[App], object]:
+    """``"package.module:function"`` -> that function; how other scenes (the demo) are benched."""
+    module_name, sep, attr = spec.partition(":")
+    if not sep or not module_name or not attr:
+        raise argparse.ArgumentTypeError(f"bad scene {spec!r}: expected module:function")
+    try:
+        builder = getattr(importlib.import_module(module_name), attr)
+    except (ImportError, AttributeError) as exc:
+        raise argparse.ArgumentTypeError(f"cannot load scene {spec!r}: {exc}") from None
+    if not callable(builder):
+        raise argparse.ArgumentTypeError(f"scene {spec!r} is not callable")
+    return builder
+
+
+def run_scene(
+    size: tuple[int, int],
+    frames: int,
+    warmup: int,
+    passes: bool,
+    build: Callable[[App], object] = build_bench_scene,
+) -> dict:
     """Warm up (shader compiles, uploads), then measure ``frames`` frames; the stats summary."""
     app = App(size=size, headless=True)
     try:
-        build_bench_scene(app)
+        build(app)
         app.renderer.profile = passes
         app.run(warmup)
         app.stats = FrameStats()
@@ -379,6 +400,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--warmup", type=non_negative_int, default=10, metavar="K", help="frames before (10)"
     )
     scene.add_argument("--passes", action="store_true", help="time each render pass (GL sync)")
+    scene.add_argument(
+        "--scene",
+        type=scene_builder,
+        default=build_bench_scene,
+        metavar="MODULE:FUNC",
+        help="a function(app) that builds the scene, e.g. game.scene:build_scene (built-in)",
+    )
     scene.add_argument("--json", type=Path, metavar="PATH", help="also write the summary here")
     ticks = commands.add_parser("ticks", help="time systems per tick vs naive esper")
     ticks.add_argument(
@@ -398,7 +426,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.command == "scene":
-        result: object = run_scene(args.size, args.frames, args.warmup, args.passes)
+        result: object = run_scene(args.size, args.frames, args.warmup, args.passes, args.scene)
         print_table(("metric", "value"), scene_rows(result))
     else:
         result = run_ticks(args.counts, args.repeats)

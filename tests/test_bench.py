@@ -87,6 +87,15 @@ def test_scene_writes_summary_with_passes(tmp_path, gl_context):
     assert "pass main ms" in result.stdout
 
 
+@pytest.mark.gl
+def test_scene_flag_benches_the_demo(tmp_path, gl_context):
+    out = tmp_path / "demo.json"
+    args = ["scene", "--scene", "game.scene:build_scene", "--size", "64x64", "--frames", "1"]
+    result = bench(*args, "--warmup", "0", "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    assert json.loads(out.read_text())["draw_calls"] > 10  # the forest, not the bench scene
+
+
 def assert_one_line_error(stderr: str) -> None:
     assert "Traceback" not in stderr
     lines = stderr.strip().splitlines()
@@ -106,6 +115,8 @@ def test_bad_subcommand_in_a_subprocess_is_one_line():
         ["scene", "--frames", "-1"],
         ["ticks", "--counts", "10,x"],
         ["ticks", "--bogus"],
+        ["scene", "--scene", "game.scene"],
+        ["scene", "--scene", "game.scene:missing"],
         [],
     ],
 )
