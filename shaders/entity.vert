@@ -10,6 +10,7 @@ in float in_atlas;
 uniform mat4 u_view_projection;
 uniform mat4 u_view;
 uniform int u_atlas_rows;
+uniform vec4 u_clip_plane;
 
 out vec3 v_world_pos;
 out vec3 v_normal;
@@ -19,6 +20,7 @@ out float v_visibility;
 void main() {
     vec4 world = in_model * vec4(in_position, 1.0);
     v_world_pos = world.xyz;
+    gl_ClipDistance[0] = dot(world, u_clip_plane);
     v_normal = mat3(in_model) * in_normal;
     float rows = float(max(u_atlas_rows, 1));
     vec2 cell = vec2(mod(in_atlas, rows), floor(in_atlas / rows));

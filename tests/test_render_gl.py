@@ -83,3 +83,29 @@ def test_gpu_objects_are_released_when_nothing_uses_them(ctx):
     assert renderer.textures.count == 0 and len(renderer._meshes) == 1
     target.release()
     renderer.release()
+
+
+def test_clip_plane_cuts_away_geometry_below_it(ctx):
+    import dataclasses
+
+    from engine.render.framebuffer import RenderTarget, read_pixels
+    from engine.render.renderer import Renderer
+    from engine.systems.render import RenderSystem
+    from engine.systems.transform import TransformSystem
+    from engine.testing import tick
+    from tests.gl_scene import SIZE
+
+    world = lit_world()
+    tick(world, TransformSystem())
+    queue = RenderSystem().extract(world)
+    renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
+    renderer.render(queue, target.fbo)
+    with_ground = read_pixels(target.fbo)
+    clipped = dataclasses.replace(queue, clip_plane=np.array([0, 1, 0, -0.5], np.float32))
+    renderer.render(clipped, target.fbo)
+    without_ground = read_pixels(target.fbo)
+    fog = (np.array(queue.fog_color) * 255).round()
+    assert np.abs(with_ground[110].astype(float) - fog).mean() > 20  # ground visible
+    assert np.abs(without_ground[110].astype(float) - fog).mean() < 2  # ground clipped
+    target.release()
+    renderer.release()

@@ -78,6 +78,9 @@ class RenderQueue:
     batches: list[Batch]
     live_batch_ids: set[int]
     culled_batches: int = 0
+    # Plane (a, b, c, d): geometry where a*x + b*y + c*z + d < 0 is clipped away. The default
+    # keeps everything; water reflections and refractions set it to cut at the surface.
+    clip_plane: np.ndarray = field(default_factory=lambda: np.array([0, 0, 0, 1], np.float32))
 
     @property
     def draw_calls(self) -> int:

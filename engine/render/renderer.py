@@ -9,8 +9,9 @@ import moderngl
 
 from engine.assets.mesh import MeshData
 from engine.render.gpu_mesh import GpuMesh, instance_data
+from engine.render.passes import default_passes
 from engine.render.passes.base import RenderPass
-from engine.render.passes.main import MainPass
+from engine.render.passes.common import GL_CLIP_DISTANCE0
 from engine.render.queue import Batch, RenderQueue
 from engine.render.shaders import ShaderLibrary
 from engine.render.textures import TextureCache
@@ -35,11 +36,11 @@ class _InstanceBuffer:
 class Renderer:
     """Owns everything on the GPU; created once per context."""
 
-    def __init__(self, ctx: moderngl.Context, passes: list[RenderPass] | None = None) -> None:
+    def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.shaders = ShaderLibrary(ctx)
         self.textures = TextureCache(ctx)
-        self.passes: list[RenderPass] = passes if passes is not None else [MainPass()]
+        self.passes: dict[str, list[RenderPass]] = default_passes()
         self._meshes: dict[int, tuple[MeshData, GpuMesh]] = {}
         self._instances: dict[int, _InstanceBuffer] = {}
         self.profile = False
@@ -75,19 +76,43 @@ class Renderer:
         self.stats.draw_calls += 1
         self.stats.triangles += batch.triangle_count
 
-    def render(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
-        """Run every pass; with ``profile`` on, finish the GL queue around each to time it."""
-        self.stats = DrawStats()
-        for render_pass in self.passes:
-            if self.profile:
-                self.ctx.finish()
-                start = time.perf_counter()
+    def pass_named(self, name: str) -> RenderPass | None:
+        return next((p for ps in self.passes.values() for p in ps if p.name == name), None)
+
+    def draw_scene(self, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        """Clear ``target`` to the fog colour and draw the scene passes into it.
+
+        Pre-passes call this with their own camera and clip plane (water reflections).
+        """
+        target.use()
+        target.clear(*queue.fog_color, 1.0, depth=1.0)
+        self.ctx.enable_direct(GL_CLIP_DISTANCE0)
+        for render_pass in self.passes["scene"]:
             render_pass.draw(self, queue, target)
-            if self.profile:
-                self.ctx.finish()
-                self.stats.passes_ms[render_pass.name] = (time.perf_counter() - start) * 1000
+        self.ctx.disable_direct(GL_CLIP_DISTANCE0)
+
+    def render(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
+        """Pre passes, the scene, post passes; with ``profile`` on, each is timed by finishing
+        the GL queue around it (timer queries return nothing useful on llvmpipe)."""
+        self.stats = DrawStats()
+        for render_pass in self.passes["pre"]:
+            self._timed(render_pass.name, render_pass.draw, queue, target)
+        self._timed("main", lambda _r, q, t: self.draw_scene(q, t), queue, target)
+        for render_pass in self.passes["post"]:
+            target.use()
+            self._timed(render_pass.name, render_pass.draw, queue, target)
         self._evict(queue.live_batch_ids)
         return self.stats
+
+    def _timed(self, name: str, draw, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        if not self.profile:
+            draw(self, queue, target)
+            return
+        self.ctx.finish()
+        start = time.perf_counter()
+        draw(self, queue, target)
+        self.ctx.finish()
+        self.stats.passes_ms[name] = (time.perf_counter() - start) * 1000
 
     def _evict(self, live: set[int]) -> None:
         """Release instance buffers of batches that left, then meshes and textures no batch uses."""

@@ -1,0 +1,19 @@
+"""Render passes and the one place that names their order.
+
+``pre`` passes draw what the main view needs first (shadow maps, water reflection and
+refraction) and may call ``Renderer.draw_scene`` with their own camera and clip plane;
+``scene`` passes draw the lit world into the main target front to back, sky last (reflections
+reuse them); ``post`` passes draw over it (water surface, particles, GUI).
+"""
+
+from __future__ import annotations
+
+from engine.render.passes.base import RenderPass
+from engine.render.passes.entities import EntityPass
+
+STAGES = ("pre", "scene", "post")
+
+
+def default_passes() -> dict[str, list[RenderPass]]:
+    """A fresh set of passes per stage, in drawing order."""
+    return {"pre": [], "scene": [EntityPass()], "post": []}

@@ -12,6 +12,8 @@ if TYPE_CHECKING:
 
 
 class RenderPass:
+    """Draws one thing. It sets the GL state it needs and leaves none that the next relies on."""
+
     name = "pass"
 
     def draw(self, renderer: Renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:

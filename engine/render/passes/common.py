@@ -1,12 +1,13 @@
-"""The main pass: lit, instanced entities over a fog-coloured background."""
+"""What every scene shader reads: camera, lights, fog and the clip plane, written once a draw."""
 
 from __future__ import annotations
 
 import moderngl
 import numpy as np
 
-from engine.render.passes.base import RenderPass
 from engine.render.queue import MAX_POINT_LIGHTS, RenderQueue
+
+GL_CLIP_DISTANCE0 = 0x3000
 
 
 def set_uniform(program: moderngl.Program, name: str, value: object) -> None:
@@ -42,33 +43,4 @@ def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
     set_uniform(program, "u_fog_color", tuple(queue.fog_color))
     set_uniform(program, "u_fog_density", queue.fog_density)
     set_uniform(program, "u_fog_gradient", queue.fog_gradient)
-
-
-class MainPass(RenderPass):
-    name = "main"
-    program_name = "entity"
-
-    def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
-        ctx = renderer.ctx
-        target.use()
-        target.clear(*queue.fog_color, 1.0, depth=1.0)
-        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        ctx.disable(moderngl.BLEND)
-        lights = min(len(queue.lights.point_positions), MAX_POINT_LIGHTS)
-        program = renderer.shaders.get(self.program_name, POINT_LIGHTS=lights)
-        write_frame_uniforms(program, queue)
-        set_uniform(program, "u_texture", 0)
-        for batch in queue.batches:
-            material = batch.material
-            set_uniform(program, "u_base_color", tuple(material.base_color))
-            set_uniform(program, "u_shine_damper", material.shine_damper)
-            set_uniform(program, "u_reflectivity", material.reflectivity)
-            set_uniform(program, "u_atlas_rows", 1)
-            renderer.textures.get(material.texture).use(0)
-            if material.double_sided:
-                ctx.disable(moderngl.CULL_FACE)
-            vao = renderer.batch_vertex_array(batch, program)
-            vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
-            renderer.stats_draw(batch)
-            if material.double_sided:
-                ctx.enable(moderngl.CULL_FACE)
+    set_uniform(program, "u_clip_plane", tuple(queue.clip_plane))
