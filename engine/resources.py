@@ -65,4 +65,4 @@ class Environment:
     fog_color: tuple[float, float, float] = (0.62, 0.72, 0.80)
     fog_density: float = 0.007
     fog_gradient: float = 1.5
-    ambient: float = 0.25
+    ambient: float = 0.15

@@ -80,7 +80,7 @@ def build_scene(app: App, seed: int = 0, population: Population | None = None) -
     rng = np.random.default_rng(seed)
     world = app.world
     env = world.resource(Environment)
-    env.fog_color, env.fog_density, env.ambient = SKY_COLOR, 0.012, 0.32
+    env.fog_color, env.fog_density, env.ambient = SKY_COLOR, 0.009, 0.12
     world.create_entity(Transform(), MeshRenderer(models.ground(WORLD_SIZE, 96, seed)))
     spread = WORLD_SIZE * 0.45
     kinds = (

@@ -37,7 +37,7 @@ class Lights:
         default_factory=lambda: np.array([-0.4, -1.0, -0.3], dtype=np.float32)
     )
     sun_color: np.ndarray = field(default_factory=lambda: np.ones(3, dtype=np.float32))
-    ambient: float = 0.25
+    ambient: float = 0.15
     point_positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
     point_colors: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
     point_attenuation: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))

@@ -19,12 +19,26 @@ def default_anisotropy(ctx: moderngl.Context) -> float:
     return min(HARDWARE_ANISOTROPY, ctx.max_anisotropy)
 
 
+GL_SRGB8_ALPHA8 = 0x8C43
+
+
 def upload_image(
-    ctx: moderngl.Context, image: ImageData, mipmaps: bool = True, anisotropy: float = 1.0
+    ctx: moderngl.Context,
+    image: ImageData,
+    mipmaps: bool = True,
+    anisotropy: float = 1.0,
+    srgb: bool = True,
 ) -> moderngl.Texture:
-    """RGBA8 texture; rows flipped so that UV v=0 is the bottom of the image, as GL expects."""
+    """RGBA8 texture; rows flipped so that UV v=0 is the bottom of the image, as GL expects.
+
+    Colour images are sRGB-encoded, so the sampler decodes them to linear light (and filters
+    and mipmaps in linear); data maps (normals, DuDv, heights, masks) pass ``srgb=False``.
+    """
     pixels = np.ascontiguousarray(image.pixels[::-1])
-    texture = ctx.texture((image.width, image.height), 4, pixels.tobytes())
+    internal = GL_SRGB8_ALPHA8 if srgb else None
+    texture = ctx.texture(
+        (image.width, image.height), 4, pixels.tobytes(), internal_format=internal
+    )
     if mipmaps:
         texture.build_mipmaps()
         texture.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
@@ -44,12 +58,14 @@ class TextureCache:
         white = ImageData(np.full((1, 1, 4), 255, dtype=np.uint8), "<white>")
         self.white = upload_image(ctx, white, mipmaps=False)
 
-    def get(self, image: ImageData | None) -> moderngl.Texture:
+    def get(self, image: ImageData | None, srgb: bool = True) -> moderngl.Texture:
+        """The GPU copy of ``image`` (white when None); ``srgb=False`` for data maps."""
         if image is None:
             return self.white
         entry = self._textures.get(id(image))
         if entry is None or entry[0] is not image:
-            entry = (image, upload_image(self.ctx, image, anisotropy=self.anisotropy))
+            texture = upload_image(self.ctx, image, anisotropy=self.anisotropy, srgb=srgb)
+            entry = (image, texture)
             self._textures[id(image)] = entry
         return entry[1]
 
