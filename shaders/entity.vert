@@ -1,16 +1,23 @@
 #version 330 core
 #include "fog.glsl"
 // Instanced static meshes: one model matrix and atlas index per instance.
+// Variants: NORMAL_MAP (tangent frame passed on), FAKE_LIGHTING is a uniform.
 in vec3 in_position;
 in vec3 in_normal;
 in vec2 in_uv;
 in mat4 in_model;
 in float in_atlas;
+#ifdef NORMAL_MAP
+in vec4 in_tangent;
+out vec3 v_tangent;
+out float v_handedness;
+#endif
 
 uniform mat4 u_view_projection;
 uniform mat4 u_view;
 uniform int u_atlas_rows;
 uniform vec4 u_clip_plane;
+uniform bool u_fake_lighting;
 
 out vec3 v_world_pos;
 out vec3 v_normal;
@@ -21,7 +28,12 @@ void main() {
     vec4 world = in_model * vec4(in_position, 1.0);
     v_world_pos = world.xyz;
     gl_ClipDistance[0] = dot(world, u_clip_plane);
-    v_normal = mat3(in_model) * in_normal;
+    mat3 normal_matrix = mat3(in_model);
+    v_normal = u_fake_lighting ? vec3(0.0, 1.0, 0.0) : normal_matrix * in_normal;
+#ifdef NORMAL_MAP
+    v_tangent = normal_matrix * in_tangent.xyz;
+    v_handedness = in_tangent.w;
+#endif
     float rows = float(max(u_atlas_rows, 1));
     vec2 cell = vec2(mod(in_atlas, rows), floor(in_atlas / rows));
     v_uv = (in_uv + vec2(cell.x, rows - 1.0 - cell.y)) / rows;

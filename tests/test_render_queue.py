@@ -97,16 +97,20 @@ def test_invisible_renderers_are_skipped():
     assert RenderSystem().extract(world).batches[0].instance_count == 1
 
 
-def test_lights_nearest_point_lights_are_chosen():
-    world, _, _, _ = _scene(1)
+def test_each_batch_gets_the_nearest_point_lights_that_reach_it():
+    world, model, _, _ = _scene(1)  # one triangle at (0, 0, -10)
+    world.create_entity(Transform(position=(0, 0, -310)), MeshRenderer(model))
     world.create_entity(DirectionalLight(direction=(0, -2, 0), color=(1, 0.5, 0.5)))
     for i in range(6):
-        world.create_entity(Transform(position=(0, 0, i * 10.0)), PointLight(intensity=i + 1))
+        world.create_entity(Transform(position=(i * 3.0, 0, -10)), PointLight(intensity=1))
     tick(world, TransformSystem())
-    lights = RenderSystem().extract(world).lights
-    np.testing.assert_allclose(lights.sun_direction, [0, -1, 0])
-    assert len(lights.point_positions) == MAX_POINT_LIGHTS
-    np.testing.assert_allclose(lights.point_positions[:, 2], [0, 10, 20, 30])
+    queue = RenderSystem(cell_size=50).extract(world)
+    np.testing.assert_allclose(queue.lights.sun_direction, [0, -1, 0])
+    assert len(queue.lights.point_positions) == 6
+    near, far = sorted(queue.batches, key=lambda b: -b.centre[2])
+    assert len(near.lights) == MAX_POINT_LIGHTS
+    np.testing.assert_allclose(queue.lights.point_positions[near.lights][:, 0], [0, 3, 6, 9])
+    assert len(far.lights) == 0  # 300 m away: no lamp reaches it
 
 
 def test_camera_view_matrix_looks_down_negative_z():

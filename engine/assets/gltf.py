@@ -250,8 +250,23 @@ class _Builder:
         else:
             normals = self._attribute(attrs.NORMAL, "VEC3", n, f"{where} NORMAL")
         joints, weights = self._skinning(attrs, n, where)
+        tangents = None
+        if getattr(attrs, "TANGENT", None) is not None:
+            tangents = self._attribute(attrs.TANGENT, "VEC4", n, f"{where} TANGENT")
+            # The V flip above mirrors UV space, so the bitangent's handedness flips too.
+            tangents[:, 3] = np.where(tangents[:, 3] < 0.0, 1.0, -1.0)
         name = f"{self.path.stem}/{where}"
-        return MeshData(positions, normals, uvs, indices, name, joints, weights)
+        return MeshData(
+            positions,
+            normals,
+            uvs,
+            indices,
+            name,
+            joints,
+            weights,
+            tangents=tangents,
+            has_uvs=uv_index is not None,
+        )
 
     def _attribute(self, index: Any, kind: str, n: int, what: str) -> np.ndarray:
         values = self.data.floats(index, (kind,), what)

@@ -31,7 +31,14 @@ class ImageData:
 
 @dataclass(eq=False, slots=True)
 class Material:
-    """Phong surface parameters; a texture multiplies ``base_color`` when present."""
+    """Phong surface parameters; a texture multiplies ``base_color`` when present.
+
+    ``normal_map`` is tangent-space (+Z out of the surface, green = +V). ``specular_map``
+    scales ``reflectivity`` per texel by its ``specular_channel``. ``atlas_rows`` > 1 makes the
+    texture an N x N atlas indexed by MeshRenderer.atlas_index (0 = top left, row-major).
+    Foliage: ``alpha_cutoff`` > 0 discards texels below it, ``double_sided`` skips back-face
+    culling, ``fake_lighting`` lights the surface as if its normals pointed up.
+    """
 
     name: str = "default"
     base_color: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
@@ -39,6 +46,28 @@ class Material:
     shine_damper: float = 10.0
     reflectivity: float = 0.0
     double_sided: bool = False
+    normal_map: ImageData | None = None
+    specular_map: ImageData | None = None
+    specular_channel: str = "r"
+    atlas_rows: int = 1
+    alpha_cutoff: float = 0.0
+    fake_lighting: bool = False
+
+    def __post_init__(self) -> None:
+        if self.specular_channel not in ("r", "g", "b", "a"):
+            raise ValueError(f"material {self.name!r}: specular_channel must be r, g, b or a")
+        if self.atlas_rows < 1:
+            raise ValueError(f"material {self.name!r}: atlas_rows must be at least 1")
+        if not 0.0 <= self.alpha_cutoff < 1.0:
+            raise ValueError(f"material {self.name!r}: alpha_cutoff must be in [0, 1)")
+        if self.normal_map is not None and self.texture is not None:
+            normal, colour = self.normal_map, self.texture
+            if (normal.width, normal.height) != (colour.width, colour.height):
+                raise AssetError(
+                    normal.source,
+                    f"normal map is {normal.width}x{normal.height} but material "
+                    f"{self.name!r} has a {colour.width}x{colour.height} texture",
+                )
 
 
 @dataclass(eq=False, slots=True)
@@ -46,7 +75,9 @@ class MeshData:
     """Indexed triangles. Normals and UVs are always present (generated when a file lacks them).
 
     Skinned meshes also carry ``joints`` (N, 4) uint16 and ``weights`` (N, 4) float32; until
-    animation exists they are drawn in their bind pose.
+    animation exists they are drawn in their bind pose. ``tangents`` (N, 4: xyz and the
+    bitangent's handedness) come from the file or are computed when a normal map needs them;
+    ``has_uvs`` is False when the source had no texture coordinates (the UVs are zeros).
     """
 
     positions: np.ndarray  # (N, 3) float32
@@ -56,6 +87,8 @@ class MeshData:
     name: str = "mesh"
     joints: np.ndarray | None = None
     weights: np.ndarray | None = None
+    tangents: np.ndarray | None = None
+    has_uvs: bool = True
 
     def __post_init__(self) -> None:
         self.positions = np.ascontiguousarray(self.positions, dtype=np.float32).reshape(-1, 3)
@@ -69,6 +102,10 @@ class MeshData:
             raise AssetError(self.name, "index count is not a multiple of 3")
         if len(self.indices) and int(self.indices.max()) >= n:
             raise AssetError(self.name, "index out of range of the vertex array")
+        if self.tangents is not None:
+            self.tangents = np.ascontiguousarray(self.tangents, dtype=np.float32).reshape(-1, 4)
+            if len(self.tangents) != n:
+                raise AssetError(self.name, "tangent count does not match positions")
 
     @property
     def triangle_count(self) -> int:
@@ -86,11 +123,27 @@ class MeshData:
 
 @dataclass(eq=False, slots=True)
 class ModelPart:
-    """One mesh drawn with one material, placed by ``matrix`` (4x4) inside the model."""
+    """One mesh drawn with one material, placed by ``matrix`` (4x4) inside the model.
+
+    A normal-mapped material needs tangents, and tangents need UVs: checked here, at load,
+    so a bad pairing is an error naming the mesh rather than garbage on screen.
+    """
 
     mesh: MeshData
     material: Material
     matrix: np.ndarray = field(default_factory=lambda: np.eye(4, dtype=np.float32))
+
+    def __post_init__(self) -> None:
+        if self.material.normal_map is None or self.mesh.tangents is not None:
+            return
+        if not self.mesh.has_uvs:
+            raise AssetError(
+                self.mesh.name,
+                f"material {self.material.name!r} has a normal map but the mesh has no UVs",
+            )
+        from engine.assets.tangents import compute_tangents
+
+        self.mesh.tangents = compute_tangents(self.mesh)
 
 
 @dataclass(eq=False, slots=True)

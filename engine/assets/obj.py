@@ -181,7 +181,12 @@ class _ObjParser:
         if missing.any():
             vertex_normals[missing] = compute_normals(positions, indices)[missing]
         return MeshData(
-            positions, vertex_normals, uvs[unique[:, 1]], indices, name=f"{self.path.stem}/{name}"
+            positions,
+            vertex_normals,
+            uvs[unique[:, 1]],
+            indices,
+            name=f"{self.path.stem}/{name}",
+            has_uvs=bool((unique[:, 1] >= 0).all()),
         )
 
 

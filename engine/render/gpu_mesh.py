@@ -7,7 +7,7 @@ import numpy as np
 
 from engine.assets.mesh import MeshData
 
-VERTEX_FORMAT = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
+VERTEX_FORMAT = (("in_position", 3), ("in_normal", 3), ("in_uv", 2), ("in_tangent", 4))
 INSTANCE_FORMAT = (("in_model", 16), ("in_atlas", 1))
 
 
@@ -27,7 +27,10 @@ class GpuMesh:
     """A MeshData uploaded once; vertex arrays are made per (program, instance buffer)."""
 
     def __init__(self, ctx: moderngl.Context, mesh: MeshData) -> None:
-        data = np.hstack([mesh.positions, mesh.normals, mesh.uvs]).astype(np.float32)
+        tangents = (
+            mesh.tangents if mesh.tangents is not None else np.zeros((len(mesh.positions), 4))
+        )
+        data = np.hstack([mesh.positions, mesh.normals, mesh.uvs, tangents]).astype(np.float32)
         self.ctx = ctx
         self.vbo = ctx.buffer(np.ascontiguousarray(data).tobytes())
         self.ibo = ctx.buffer(mesh.indices.astype(np.uint32).tobytes())

@@ -31,7 +31,9 @@ class CameraView:
 
 @dataclass(slots=True)
 class Lights:
-    """The sun and the point lights chosen for this frame (at most MAX_POINT_LIGHTS)."""
+    """The sun and every point light in the scene; each batch names the (at most
+    MAX_POINT_LIGHTS) that reach it in ``Batch.lights``. ``point_range`` is the distance at
+    which a light's contribution falls below a visible level."""
 
     sun_direction: np.ndarray = field(
         default_factory=lambda: np.array([-0.4, -1.0, -0.3], dtype=np.float32)
@@ -41,6 +43,7 @@ class Lights:
     point_positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
     point_colors: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
     point_attenuation: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.float32))
+    point_range: np.ndarray = field(default_factory=lambda: np.zeros(0, np.float32))
 
 
 @dataclass(eq=False, slots=True)
@@ -55,6 +58,7 @@ class Batch:
     atlas: np.ndarray = field(default_factory=lambda: np.zeros(0, np.float32))
     centre: np.ndarray = field(default_factory=lambda: np.zeros(3, np.float32))
     radius: float = 0.0
+    lights: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     version: int = 0
     built_tick: int = -1
     id: int = field(default_factory=lambda: next(_batch_ids))

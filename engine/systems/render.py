@@ -14,13 +14,13 @@ from collections import defaultdict
 import numpy as np
 
 from engine.components.camera import Camera
-from engine.components.light import DirectionalLight, PointLight
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
 from engine.math.frustum import frustum_planes, spheres_visible
 from engine.math.matrices import perspective, view_from_world
-from engine.render.queue import MAX_POINT_LIGHTS, Batch, CameraView, Lights, RenderQueue
+from engine.render.queue import Batch, CameraView, RenderQueue
 from engine.resources import ActiveCamera, Environment, Viewport
+from engine.systems.lights import assign_lights, gather_lights
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
@@ -53,9 +53,11 @@ class RenderSystem:
             visible = [b for b, v in zip(batches, mask, strict=True) if v]
             visible.sort(key=lambda b: float(np.sum((b.centre - camera.position) ** 2)))
         env = world.try_resource(Environment) or Environment()
+        lights = gather_lights(world, env.ambient)
+        assign_lights(visible, lights)
         return RenderQueue(
             camera=camera,
-            lights=gather_lights(world, camera.position, env.ambient),
+            lights=lights,
             fog_color=env.fog_color,
             fog_density=env.fog_density,
             fog_gradient=env.fog_gradient,
@@ -142,22 +144,3 @@ def camera_view(world: World) -> CameraView:
         near=cam.near,
         far=cam.far,
     )
-
-
-def gather_lights(world: World, eye: np.ndarray, ambient: float) -> Lights:
-    """The first sun and the point lights nearest the camera (at most MAX_POINT_LIGHTS)."""
-    lights = Lights(ambient=ambient)
-    for _, sun in world.get_component(DirectionalLight):
-        d = np.asarray(sun.direction, dtype=np.float32)
-        lights.sun_direction = d / max(float(np.linalg.norm(d)), 1e-9)
-        lights.sun_color = np.asarray(sun.color, dtype=np.float32) * sun.intensity
-        break
-    points = world.get_components(Transform, PointLight)
-    if points:
-        pos = np.array([t.world_position for _, (t, _) in points], dtype=np.float32)
-        nearest = np.argsort(np.sum((pos - eye) ** 2, axis=1))[:MAX_POINT_LIGHTS]
-        chosen = [points[i][1][1] for i in nearest]
-        lights.point_positions = pos[nearest]
-        lights.point_colors = np.array([np.multiply(p.color, p.intensity) for p in chosen])
-        lights.point_attenuation = np.array([p.attenuation for p in chosen], dtype=np.float32)
-    return lights

@@ -5,7 +5,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from engine.render.queue import MAX_POINT_LIGHTS, RenderQueue
+from engine.render.queue import MAX_POINT_LIGHTS, Lights, RenderQueue
 
 GL_CLIP_DISTANCE0 = 0x3000
 
@@ -17,16 +17,12 @@ def set_uniform(program: moderngl.Program, name: str, value: object) -> None:
         member.value = value
 
 
-def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
-    """Camera, lights and fog: the same for every draw of the frame."""
-    cam, lights = queue.camera, queue.lights
-    set_uniform(program, "u_view_projection", tuple(cam.view_projection.T.flatten()))
-    set_uniform(program, "u_view", tuple(cam.view.T.flatten()))
-    set_uniform(program, "u_camera_position", tuple(cam.position))
-    set_uniform(program, "u_sun_direction", tuple(lights.sun_direction))
-    set_uniform(program, "u_sun_color", tuple(lights.sun_color))
-    set_uniform(program, "u_ambient", lights.ambient)
-    count = min(len(lights.point_positions), MAX_POINT_LIGHTS)
+def write_point_lights(program: moderngl.Program, lights: Lights, chosen: np.ndarray) -> None:
+    """Upload the point lights ``chosen`` (indices into ``lights``) as the shader's array.
+
+    The array may be compiled shorter than MAX_POINT_LIGHTS (or away entirely) in variants
+    with fewer lights, so each write is sized to what the program has.
+    """
     for name, values in (
         ("u_point_position", lights.point_positions),
         ("u_point_color", lights.point_colors),
@@ -35,11 +31,29 @@ def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
         member = program.get(name, None)
         if member is None:
             continue
-        # The compiler may shrink an array to the elements the shader can reach.
         padded = np.zeros((member.array_length, 3), dtype=np.float32)
-        used = min(count, member.array_length)
-        padded[:used] = values[:used]
+        used = chosen[: member.array_length]
+        padded[: len(used)] = values[used]
         member.write(padded.tobytes())
+
+
+def nearest_lights(lights: Lights, point: np.ndarray) -> np.ndarray:
+    """Indices of the point lights nearest ``point``, at most MAX_POINT_LIGHTS."""
+    d = np.sum((lights.point_positions - point) ** 2, axis=1)
+    return np.argsort(d)[:MAX_POINT_LIGHTS]
+
+
+def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
+    """Camera, sun, fog and clip plane: the same for every draw of the frame. Point lights
+    nearest the camera are written too; passes that choose lights per draw overwrite them."""
+    cam, lights = queue.camera, queue.lights
+    set_uniform(program, "u_view_projection", tuple(cam.view_projection.T.flatten()))
+    set_uniform(program, "u_view", tuple(cam.view.T.flatten()))
+    set_uniform(program, "u_camera_position", tuple(cam.position))
+    set_uniform(program, "u_sun_direction", tuple(lights.sun_direction))
+    set_uniform(program, "u_sun_color", tuple(lights.sun_color))
+    set_uniform(program, "u_ambient", lights.ambient)
+    write_point_lights(program, lights, nearest_lights(lights, cam.position))
     set_uniform(program, "u_fog_color", tuple(queue.fog_color))
     set_uniform(program, "u_fog_density", queue.fog_density)
     set_uniform(program, "u_fog_gradient", queue.fog_gradient)

@@ -1,12 +1,37 @@
-"""Lit, instanced entities: the first scene pass, drawn front to back."""
+"""Lit, instanced entities: the first scene pass, drawn front to back.
+
+Each batch picks the shader variant its material and lights need (normal map, specular map,
+alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern uses.
+"""
 
 from __future__ import annotations
 
 import moderngl
 
+from engine.assets.mesh import Material
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_uniform, write_frame_uniforms
-from engine.render.queue import MAX_POINT_LIGHTS, RenderQueue
+from engine.render.passes.common import set_uniform, write_frame_uniforms, write_point_lights
+from engine.render.queue import RenderQueue
+
+_CHANNEL_MASKS = {
+    "r": (1.0, 0.0, 0.0, 0.0),
+    "g": (0.0, 1.0, 0.0, 0.0),
+    "b": (0.0, 0.0, 1.0, 0.0),
+    "a": (0.0, 0.0, 0.0, 1.0),
+}
+TEXTURE_UNIT, NORMAL_UNIT, SPECULAR_UNIT = 0, 1, 2
+
+
+def variant(material: Material, point_lights: int) -> dict[str, int]:
+    """The shader defines a batch needs."""
+    defines = {"POINT_LIGHTS": point_lights}
+    if material.normal_map is not None:
+        defines["NORMAL_MAP"] = 1
+    if material.specular_map is not None:
+        defines["SPECULAR_MAP"] = 1
+    if material.alpha_cutoff > 0.0:
+        defines["ALPHA_TEST"] = 1
+    return defines
 
 
 class EntityPass(RenderPass):
@@ -17,21 +42,38 @@ class EntityPass(RenderPass):
         ctx = renderer.ctx
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
-        lights = min(len(queue.lights.point_positions), MAX_POINT_LIGHTS)
-        program = renderer.shaders.get(self.program_name, POINT_LIGHTS=lights)
-        write_frame_uniforms(program, queue)
-        set_uniform(program, "u_texture", 0)
+        ready: set[int] = set()
         for batch in queue.batches:
-            material = batch.material
-            set_uniform(program, "u_base_color", tuple(material.base_color))
-            set_uniform(program, "u_shine_damper", material.shine_damper)
-            set_uniform(program, "u_reflectivity", material.reflectivity)
-            set_uniform(program, "u_atlas_rows", 1)
-            renderer.textures.get(material.texture).use(0)
-            if material.double_sided:
+            program = renderer.shaders.get(
+                self.program_name, **variant(batch.material, len(batch.lights))
+            )
+            if id(program) not in ready:
+                write_frame_uniforms(program, queue)
+                ready.add(id(program))
+            write_point_lights(program, queue.lights, batch.lights)
+            self._bind_material(renderer, program, batch.material)
+            if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
             vao = renderer.batch_vertex_array(batch, program)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
             renderer.stats_draw(batch)
-            if material.double_sided:
+            if batch.material.double_sided:
                 ctx.enable(moderngl.CULL_FACE)
+
+    @staticmethod
+    def _bind_material(renderer, program: moderngl.Program, material: Material) -> None:
+        set_uniform(program, "u_base_color", tuple(material.base_color))
+        set_uniform(program, "u_shine_damper", material.shine_damper)
+        set_uniform(program, "u_reflectivity", material.reflectivity)
+        set_uniform(program, "u_atlas_rows", material.atlas_rows)
+        set_uniform(program, "u_alpha_cutoff", material.alpha_cutoff)
+        set_uniform(program, "u_fake_lighting", material.fake_lighting)
+        set_uniform(program, "u_texture", TEXTURE_UNIT)
+        renderer.textures.get(material.texture).use(TEXTURE_UNIT)
+        if material.normal_map is not None:
+            set_uniform(program, "u_normal_map", NORMAL_UNIT)
+            renderer.textures.get(material.normal_map, srgb=False).use(NORMAL_UNIT)
+        if material.specular_map is not None:
+            set_uniform(program, "u_specular_map", SPECULAR_UNIT)
+            set_uniform(program, "u_specular_mask", _CHANNEL_MASKS[material.specular_channel])
+            renderer.textures.get(material.specular_map, srgb=False).use(SPECULAR_UNIT)
