@@ -15,8 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.assets.foliage import fern_atlas
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.assets.noise import fbm2, fbm3
+from engine.assets.normal_maps import luminance, normal_map_from_height
 from engine.assets.shapes import (
     box,
     cylinder,
@@ -56,6 +58,7 @@ class _Surface:
     base_color: tuple[float, float, float, float]
     shine_damper: float
     reflectivity: float
+    relief: float = 0.0  # > 0: a normal map from the texture's own brightness, this strong
 
 
 _SURFACES: dict[str, _Surface] = {
@@ -65,7 +68,7 @@ _SURFACES: dict[str, _Surface] = {
     "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.02),
     "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.02),
     "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
-    "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.25),
+    "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.25, relief=6.0),
     "wood": _Surface("wood", (1.0, 1.0, 1.0, 1.0), 10.0, 0.08),
     "lantern": _Surface(None, (1.0, 0.94, 0.72, 1.0), 30.0, 1.0),
 }
@@ -88,8 +91,42 @@ def material(name: str, seed: int = 0) -> Material:
     if key not in _MATERIALS:
         s = _SURFACES[name]
         tex = texture(s.texture, seed) if s.texture else None
-        _MATERIALS[key] = Material(name, s.base_color, tex, s.shine_damper, s.reflectivity)
+        normal_map = None
+        if tex is not None and s.relief > 0:
+            normal_map = normal_map_from_height(luminance(tex), s.relief, f"<{name} relief>")
+        _MATERIALS[key] = Material(
+            name, s.base_color, tex, s.shine_damper, s.reflectivity, normal_map=normal_map
+        )
     return _MATERIALS[key]
+
+
+FERN_VARIANTS = 4  # the atlas holds 2 x 2 ferns
+
+
+def fern_material(seed: int = 0) -> Material:
+    """Cutout, double-sided and lit from above: foliage that reads well from both sides."""
+    key = ("fern", seed)
+    if key not in _MATERIALS:
+        _MATERIALS[key] = Material(
+            "fern",
+            texture=fern_atlas(256, seed),
+            shine_damper=4.0,
+            reflectivity=0.02,
+            double_sided=True,
+            atlas_rows=2,
+            alpha_cutoff=0.5,
+            fake_lighting=True,
+        )
+    return _MATERIALS[key]
+
+
+def fern(seed: int = 0) -> Model:
+    """Three crossed cards showing one atlas cell; MeshRenderer.atlas_index picks the variant."""
+    card = plane(1.4, 1.0)  # in XZ facing +Y: stand it up to face +Z, base at y = 0
+    stand = np.array([[1, 0, 0, 0], [0, 0, -1, 0.5], [0, 1, 0, 0], [0, 0, 0, 1]], np.float32)
+    cards = [(card, transform_matrix(rotate_y=k * np.pi / 3) @ stand) for k in range(3)]
+    mesh = merge(cards, "fern")
+    return Model([ModelPart(mesh, fern_material(seed))], source=f"<procedural fern {seed}>")
 
 
 def _with_positions(mesh: MeshData, positions: np.ndarray) -> MeshData:

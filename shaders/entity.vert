@@ -1,12 +1,12 @@
 #version 330 core
 #include "fog.glsl"
-// Instanced static meshes: one model matrix and atlas index per instance.
+// Instanced static meshes: one model matrix and atlas cell offset per instance.
 // Variants: NORMAL_MAP (tangent frame passed on), FAKE_LIGHTING is a uniform.
 in vec3 in_position;
 in vec3 in_normal;
 in vec2 in_uv;
 in mat4 in_model;
-in float in_atlas;
+in vec2 in_atlas_offset;
 #ifdef NORMAL_MAP
 in vec4 in_tangent;
 out vec3 v_tangent;
@@ -34,9 +34,7 @@ void main() {
     v_tangent = normal_matrix * in_tangent.xyz;
     v_handedness = in_tangent.w;
 #endif
-    float rows = float(max(u_atlas_rows, 1));
-    vec2 cell = vec2(mod(in_atlas, rows), floor(in_atlas / rows));
-    v_uv = (in_uv + vec2(cell.x, rows - 1.0 - cell.y)) / rows;
+    v_uv = (in_uv + in_atlas_offset) / float(max(u_atlas_rows, 1));
     v_visibility = fog_visibility(length((u_view * world).xyz));
     gl_Position = u_view_projection * world;
 }

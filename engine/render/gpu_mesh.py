@@ -8,7 +8,7 @@ import numpy as np
 from engine.assets.mesh import MeshData
 
 VERTEX_FORMAT = (("in_position", 3), ("in_normal", 3), ("in_uv", 2), ("in_tangent", 4))
-INSTANCE_FORMAT = (("in_model", 16), ("in_atlas", 1))
+INSTANCE_FORMAT = (("in_model", 16), ("in_atlas_offset", 2))
 
 
 def buffer_layout(program: moderngl.Program, fields: tuple[tuple[str, int], ...]) -> tuple:
@@ -51,10 +51,21 @@ class GpuMesh:
         self.ibo.release()
 
 
-def instance_data(matrices: np.ndarray, atlas: np.ndarray) -> bytes:
-    """Per-instance rows: the model matrix column-major (as GLSL reads mat4) then atlas index."""
+def atlas_offsets(indices: np.ndarray, rows: int) -> np.ndarray:
+    """Cell offsets (in cells) of atlas ``indices`` on an N x N atlas, for UVs with v up.
+
+    Index 0 is the top-left cell and indices run along rows, as atlases are drawn; the shader
+    maps ``uv`` to ``(uv + offset) / rows``.
+    """
+    index = np.asarray(indices, dtype=np.int64) % (rows * rows)
+    column, row = index % rows, index // rows
+    return np.stack([column, rows - 1 - row], axis=1).astype(np.float32)
+
+
+def instance_data(matrices: np.ndarray, atlas: np.ndarray, atlas_rows: int) -> bytes:
+    """Per-instance rows: the model matrix column-major (as GLSL reads mat4), atlas offset."""
     n = len(matrices)
-    rows = np.empty((n, 17), dtype=np.float32)
+    rows = np.empty((n, 18), dtype=np.float32)
     rows[:, :16] = np.transpose(matrices, (0, 2, 1)).reshape(n, 16)
-    rows[:, 16] = atlas
+    rows[:, 16:] = atlas_offsets(atlas, atlas_rows)
     return rows.tobytes()

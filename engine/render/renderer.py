@@ -56,15 +56,16 @@ class Renderer:
     def batch_vertex_array(self, batch: Batch, program: moderngl.Program) -> moderngl.VertexArray:
         """The batch's VAO; its instance buffer is rewritten only when the batch changed."""
         entry = self._instances.get(batch.id)
-        data = instance_data(batch.matrices, batch.atlas)
-        if entry is None:
-            entry = _InstanceBuffer(self.ctx.buffer(data), batch.version, batch)
-            self._instances[batch.id] = entry
-        elif entry.version != batch.version:
-            if entry.buffer.size != len(data):
-                entry.buffer.orphan(len(data))
-            entry.buffer.write(data)
-            entry.version = batch.version
+        if entry is None or entry.version != batch.version:
+            data = instance_data(batch.matrices, batch.atlas, batch.material.atlas_rows)
+            if entry is None:
+                entry = _InstanceBuffer(self.ctx.buffer(data), batch.version, batch)
+                self._instances[batch.id] = entry
+            else:
+                if entry.buffer.size != len(data):
+                    entry.buffer.orphan(len(data))
+                entry.buffer.write(data)
+                entry.version = batch.version
         if entry.vao is None or entry.program is not program:
             if entry.vao is not None:
                 entry.vao.release()
