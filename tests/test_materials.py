@@ -51,7 +51,7 @@ def test_normal_map_of_a_ramp_tilts_against_the_slope():
 
 
 def test_normal_map_wraps_so_tiles_meet():
-    y, x = np.mgrid[0:32, 0:32] / 32 * 2 * np.pi
+    x = np.mgrid[0:32, 0:32][1] / 32 * 2 * np.pi
     image = normal_map_from_height(np.sin(x), 4.0)
     left, right = image.pixels[:, 0].astype(int), image.pixels[:, -1].astype(int)
     assert np.abs(left - right).max() <= 30  # neighbours across the seam, not a cliff
@@ -69,7 +69,7 @@ def _image(w, h, name="x"):
 
 
 def test_normal_map_of_the_wrong_size_is_an_asset_error_naming_it():
-    with pytest.raises(AssetError, match="bumps.png: normal map is 32x32 but material"):
+    with pytest.raises(AssetError, match=r"bumps\.png: normal map is 32x32 but material"):
         Material("wall", texture=_image(64, 64), normal_map=_image(32, 32, "bumps.png"))
 
 
@@ -82,7 +82,9 @@ def test_normal_map_on_a_mesh_without_uvs_is_a_clear_error():
         name="cube.obj/default",
         has_uvs=False,
     )
-    with pytest.raises(AssetError, match="cube.obj/default: .* normal map but the mesh has no UVs"):
+    with pytest.raises(
+        AssetError, match=r"cube\.obj/default: .* normal map but the mesh has no UVs"
+    ):
         ModelPart(mesh, Material(normal_map=_image(8, 8)))
 
 
