@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.assets.mesh import Material, MeshData
+from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
 _batch_ids = itertools.count(1)
@@ -59,6 +60,7 @@ class Batch:
     centre: np.ndarray = field(default_factory=lambda: np.zeros(3, np.float32))
     radius: float = 0.0
     lights: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    casts_shadows: bool = True
     version: int = 0
     built_tick: int = -1
     id: int = field(default_factory=lambda: next(_batch_ids))
@@ -70,6 +72,28 @@ class Batch:
     @property
     def triangle_count(self) -> int:
         return self.mesh.triangle_count * len(self.rows)
+
+
+@dataclass(slots=True)
+class ShadowCascade:
+    """One cascade: world -> light clip matrix, the view depths it covers, what it draws."""
+
+    view_projection: np.ndarray
+    near: float
+    far: float
+    texel: float
+    casters: list[Batch] = field(default_factory=list)
+
+
+@dataclass(slots=True)
+class ShadowFrame:
+    """The sun's shadow maps to draw and sample this frame."""
+
+    cascades: list[ShadowCascade]
+    map_size: int
+    distance: float
+    fade: float
+    filter_taps: int
 
 
 @dataclass(slots=True)
@@ -85,6 +109,9 @@ class RenderQueue:
     # Plane (a, b, c, d): geometry where a*x + b*y + c*z + d < 0 is clipped away. The default
     # keeps everything; water reflections and refractions set it to cut at the surface.
     clip_plane: np.ndarray = field(default_factory=lambda: np.array([0, 0, 0, 1], np.float32))
+    # Terrain chunks inside the camera's frustum, nearest first (see engine.systems.terrain).
+    terrain: TerrainDraws = field(default_factory=TerrainDraws)
+    shadows: ShadowFrame | None = None
 
     @property
     def draw_calls(self) -> int:

@@ -21,6 +21,8 @@ from engine.math.matrices import perspective, view_from_world
 from engine.render.queue import Batch, CameraView, RenderQueue
 from engine.resources import ActiveCamera, Environment, Viewport
 from engine.systems.lights import assign_lights, gather_lights
+from engine.systems.shadow import ShadowSettings, plan_shadows
+from engine.systems.terrain import extract_terrain
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
@@ -55,6 +57,8 @@ class RenderSystem:
         env = world.try_resource(Environment) or Environment()
         lights = gather_lights(world, env.ambient)
         assign_lights(visible, lights)
+        shadow_settings = world.try_resource(ShadowSettings) or ShadowSettings()
+        shadows = plan_shadows(camera, lights.sun_direction, batches, shadow_settings)
         return RenderQueue(
             camera=camera,
             lights=lights,
@@ -64,6 +68,8 @@ class RenderSystem:
             batches=visible,
             live_batch_ids={b.id for b in batches},
             culled_batches=len(batches) - len(visible),
+            shadows=shadows,
+            terrain=extract_terrain(world, camera),
         )
 
     def _refresh_membership(self, world: World) -> None:
@@ -73,6 +79,7 @@ class RenderSystem:
         self._generations = generations
         store = world.transforms
         groups: dict[tuple, list[tuple[int, int]]] = defaultdict(list)
+        casts: dict[tuple, bool] = {}
         parts: dict[tuple, tuple] = {}
         for entity, (_, renderer) in world.get_components(Transform, MeshRenderer):
             if not renderer.visible:
@@ -81,9 +88,10 @@ class RenderSystem:
             pos = store.position[row]
             cell = _cell(pos, self.cell_size)
             for index, part in enumerate(renderer.model.parts):
-                key = (id(renderer.model), index, cell)
+                key = (id(renderer.model), index, cell, renderer.cast_shadows)
                 groups[key].append((row, renderer.atlas_index))
                 parts[key] = part
+                casts[key] = renderer.cast_shadows
         fresh: dict[tuple, Batch] = {}
         for key, members in groups.items():
             rows = np.array([m[0] for m in members], dtype=np.int64)
@@ -93,7 +101,9 @@ class RenderSystem:
             if _same_batch(old, part, rows, atlas):
                 fresh[key] = old
                 continue
-            fresh[key] = Batch(part.mesh, part.material, rows, part.matrix, atlas=atlas)
+            fresh[key] = Batch(
+                part.mesh, part.material, rows, part.matrix, atlas=atlas, casts_shadows=casts[key]
+            )
         self._batches = fresh
 
 

@@ -1,0 +1,143 @@
+"""Shadow planning as plain math: cascade splits, light boxes fitted to the view, casters.
+
+Each cascade's box is the bounding sphere of its slice of the camera frustum, seen from the
+sun: a sphere's size does not change when the camera turns, and its centre is snapped to
+whole shadow-map texels in light space, so shadow edges stay still while the camera moves.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine.math.matrices import orthographic
+from engine.render.queue import Batch, CameraView, ShadowCascade, ShadowFrame
+
+MAX_CASCADES = 4
+# How far towards the sun a box reaches beyond its slice, so casters outside the view
+# (a tree behind the camera, a hill) still throw their shadow into it.
+CASTER_REACH = 80.0
+
+
+@dataclass(slots=True)
+class ShadowSettings:
+    """Resource: shadow quality and cost knobs; ``enabled`` can be flipped at run time."""
+
+    enabled: bool = True
+    map_size: int = 1024
+    distance: float = 60.0
+    cascades: int = 2
+    split_lambda: float = 0.7
+    filter_taps: int = 4
+    fade: float = 0.15  # last fraction of ``distance`` over which shadows fade out
+
+    def __post_init__(self) -> None:
+        if not 1 <= self.cascades <= MAX_CASCADES:
+            raise ValueError(f"shadow cascades must be 1..{MAX_CASCADES}, got {self.cascades}")
+        if self.map_size < 16 or self.distance <= 0:
+            raise ValueError("shadow map_size must be >= 16 and distance positive")
+        if self.filter_taps not in (1, 4, 9):
+            raise ValueError("shadow filter_taps must be 1, 4 or 9")
+
+
+def cascade_splits(near: float, distance: float, count: int, blend: float) -> np.ndarray:
+    """Split depths (count + 1 values from ``near`` to ``distance``): a blend of logarithmic
+    (sharp near the eye) and uniform (even far away) spacing."""
+    i = np.arange(count + 1) / count
+    log = near * (distance / near) ** i
+    uniform = near + (distance - near) * i
+    return blend * log + (1 - blend) * uniform
+
+
+def light_rotation(direction: np.ndarray) -> np.ndarray:
+    """World -> light space rotation (4x4) looking along ``direction``; no translation, so
+    snapping in light space is snapping to a fixed world grid."""
+    forward = np.asarray(direction, dtype=np.float64)
+    forward = forward / np.linalg.norm(forward)
+    up = np.array([0.0, 1.0, 0.0]) if abs(forward[1]) < 0.99 else np.array([0.0, 0.0, 1.0])
+    right = np.cross(forward, up)
+    right /= np.linalg.norm(right)
+    true_up = np.cross(right, forward)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = right, true_up, -forward
+    return m
+
+
+def frustum_slice_corners(camera: CameraView, near: float, far: float) -> np.ndarray:
+    """The 8 world-space corners of the camera frustum between view depths near and far."""
+    inv = np.linalg.inv(camera.view_projection.astype(np.float64))
+    corners = []
+    for depth in (near, far):
+        # NDC z of a point at view depth d under the camera's projection.
+        p = camera.projection.astype(np.float64) @ np.array([0.0, 0.0, -depth, 1.0])
+        z = p[2] / p[3]
+        for x in (-1.0, 1.0):
+            for y in (-1.0, 1.0):
+                h = inv @ np.array([x, y, z, 1.0])
+                corners.append(h[:3] / h[3])
+    return np.array(corners)
+
+
+def fit_cascade(
+    corners: np.ndarray, rotation: np.ndarray, map_size: int
+) -> tuple[np.ndarray, float]:
+    """Orthographic light matrix around the corners' bounding sphere, snapped to texels."""
+    centre = corners.mean(axis=0)
+    radius = float(np.linalg.norm(corners - centre, axis=1).max())
+    radius = math.ceil(radius * 16.0) / 16.0  # steady size as the slice's shape jitters
+    texel = 2.0 * radius / map_size
+    light_centre = (rotation @ np.append(centre, 1.0))[:3]
+    light_centre[:2] = np.floor(light_centre[:2] / texel) * texel
+    x, y, z = light_centre
+    projection = orthographic(
+        x - radius, x + radius, y - radius, y + radius, -(z + radius + CASTER_REACH), -(z - radius)
+    )
+    return (projection.astype(np.float64) @ rotation).astype(np.float32), texel
+
+
+def _box_touches(view_projection: np.ndarray, batches: list[Batch]) -> list[Batch]:
+    """Batches whose bounding sphere overlaps the cascade's box (in its clip space)."""
+    if not batches:
+        return []
+    centres = np.array([b.centre for b in batches], dtype=np.float64)
+    radii = np.array([b.radius for b in batches], dtype=np.float64)
+    clip = centres @ view_projection[:3, :3].T.astype(np.float64) + view_projection[:3, 3]
+    scale = np.abs(np.diag(view_projection[:3, :3] @ view_projection[:3, :3].T)) ** 0.5
+    reach = radii[:, None] * scale[None, :]
+    inside = np.all(np.abs(clip) <= 1.0 + reach, axis=1)
+    return [b for b, keep in zip(batches, inside, strict=True) if keep]
+
+
+def plan_shadows(
+    camera: CameraView, sun_direction: np.ndarray, casters: list[Batch], settings: ShadowSettings
+) -> ShadowFrame | None:
+    """Cascades for this frame, or None when shadows are off or the sun is below the horizon."""
+    if not settings.enabled or sun_direction[1] >= -0.02:
+        return None
+    casters = [b for b in casters if b.casts_shadows]
+    rotation = light_rotation(sun_direction)
+    distance = min(settings.distance, camera.far)
+    splits = cascade_splits(camera.near, distance, settings.cascades, settings.split_lambda)
+    cascades = []
+    for near, far in itertools.pairwise(splits):
+        corners = frustum_slice_corners(camera, float(near), float(far))
+        view_projection, texel = fit_cascade(corners, rotation, settings.map_size)
+        cascades.append(
+            ShadowCascade(
+                view_projection,
+                float(near),
+                float(far),
+                texel,
+                _box_touches(view_projection, casters),
+            )
+        )
+    return ShadowFrame(
+        cascades=cascades,
+        map_size=settings.map_size,
+        distance=distance,
+        fade=settings.fade,
+        filter_taps=settings.filter_taps,
+    )

@@ -1,0 +1,102 @@
+import numpy as np
+import pytest
+
+from engine.math.matrices import look_at, perspective
+from engine.render.queue import CameraView
+from engine.systems.shadow import (
+    ShadowSettings,
+    cascade_splits,
+    fit_cascade,
+    frustum_slice_corners,
+    light_rotation,
+    plan_shadows,
+)
+
+SUN = np.array([-0.4, -1.0, -0.3])
+
+
+def _camera(eye, target, aspect=16 / 9) -> CameraView:
+    eye = np.asarray(eye, dtype=np.float32)
+    return CameraView(
+        view=look_at(eye, np.asarray(target, dtype=np.float32)),
+        projection=perspective(60.0, aspect, 0.1, 500.0),
+        position=eye,
+        near=0.1,
+        far=500.0,
+    )
+
+
+def _to_clip(matrix, points):
+    h = np.hstack([points, np.ones((len(points), 1))]) @ matrix.T.astype(np.float64)
+    return h[:, :3] / h[:, 3:]
+
+
+def test_splits_run_from_near_to_distance_and_grow():
+    splits = cascade_splits(0.1, 60.0, 3, 0.7)
+    assert splits[0] == pytest.approx(0.1) and splits[-1] == pytest.approx(60.0)
+    assert np.all(np.diff(splits) > 0)
+    assert np.all(np.diff(np.diff(splits)) > 0)  # log-leaning: each slice deeper than the last
+    np.testing.assert_allclose(cascade_splits(1, 9, 2, 0.0), [1, 5, 9])
+
+
+def test_slice_corners_are_at_the_requested_view_depths():
+    cam = _camera((0, 2, 0), (0, 2, -1))
+    corners = frustum_slice_corners(cam, 1.0, 10.0)
+    depths = -(np.hstack([corners, np.ones((8, 1))]) @ cam.view.T)[:, 2]
+    np.testing.assert_allclose(depths, [1, 1, 1, 1, 10, 10, 10, 10], rtol=1e-4)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_fitted_box_contains_the_frustum_slice_for_many_poses(seed):
+    rng = np.random.default_rng(seed)
+    eye = rng.uniform(-50, 50, 3)
+    cam = _camera(eye, eye + rng.normal(size=3), aspect=rng.uniform(0.5, 2.5))
+    near, far = sorted(rng.uniform(0.1, 80, 2))
+    corners = frustum_slice_corners(cam, near, far + 0.5)
+    sun = rng.normal(size=3)
+    sun[1] = -abs(sun[1]) - 0.1
+    matrix, _ = fit_cascade(corners, light_rotation(sun), 1024)
+    clip = _to_clip(matrix, corners)
+    assert np.all(np.abs(clip) <= 1.0 + 1e-4)
+
+
+def test_box_moves_in_whole_texels_as_the_camera_moves():
+    rotation = light_rotation(SUN)
+    origins = []
+    for step in np.linspace(0.0, 3.0, 25):
+        cam = _camera((step, 2.0, 0.3 * step), (step, 1.0, -10.0))
+        matrix, _ = fit_cascade(frustum_slice_corners(cam, 0.1, 20.0), rotation, 1024)
+        # Where the world origin lands in the map, in texels: snapping keeps it on the grid.
+        origin = _to_clip(matrix, np.zeros((1, 3)))[0, :2] * 512
+        origins.append(origin)
+    frac = np.abs(np.array(origins) - np.round(np.array(origins)))
+    assert frac.max() < 1e-2
+
+
+def test_turning_the_camera_in_place_keeps_the_box_size():
+    rotation = light_rotation(SUN)
+    texels = set()
+    for yaw in np.linspace(0, 2 * np.pi, 12):
+        cam = _camera((0, 2, 0), (np.sin(yaw), 1.8, np.cos(yaw)))
+        _, texel = fit_cascade(frustum_slice_corners(cam, 0.1, 20.0), rotation, 1024)
+        texels.add(round(texel, 9))
+    assert len(texels) == 1
+
+
+def test_plan_gives_one_box_per_cascade_and_none_at_night():
+    cam = _camera((0, 2, 0), (0, 1, -10))
+    settings = ShadowSettings(cascades=3, distance=50.0)
+    frame = plan_shadows(cam, SUN, [], settings)
+    assert [round(c.far, 3) for c in frame.cascades][-1] == 50.0
+    assert len(frame.cascades) == 3
+    assert frame.cascades[0].texel < frame.cascades[-1].texel  # near shadows are sharper
+    assert plan_shadows(cam, np.array([0.0, 1.0, 0.0]), [], settings) is None
+    assert plan_shadows(cam, SUN, [], ShadowSettings(enabled=False)) is None
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"cascades": 0}, {"cascades": 5}, {"map_size": 8}, {"filter_taps": 3}]
+)
+def test_bad_settings(kwargs):
+    with pytest.raises(ValueError):
+        ShadowSettings(**kwargs)
