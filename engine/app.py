@@ -17,6 +17,7 @@ from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Schedu
 from engine.stats import FrameStats
 from engine.systems.base import System
 from engine.systems.camera import CameraSystem
+from engine.systems.daynight import DayNightSystem
 from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
 from engine.world import World
@@ -52,6 +53,7 @@ class App:
         self.fixed = FixedStep(step, max_steps)
         self.scheduler = Scheduler()
         self.scheduler.add(CameraSystem())
+        self.scheduler.add(DayNightSystem())
         self.scheduler.add(TransformSystem())
         self.render_system = RenderSystem()
         self.stats = FrameStats()

@@ -8,6 +8,7 @@ engine failure found while running (exit 1).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable, Sequence
 from typing import NoReturn
@@ -51,6 +52,23 @@ def _int_at_least(minimum: int) -> Callable[[str], int]:
 
 positive_int = _int_at_least(1)
 non_negative_int = _int_at_least(0)
+
+
+def float_between(minimum: float, maximum: float) -> Callable[[str], float]:
+    """An argparse ``type=`` for a number from ``minimum`` to ``maximum`` (inclusive)."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if math.isfinite(value) and minimum <= value <= maximum:
+            return value
+        raise argparse.ArgumentTypeError(
+            f"expected a number from {minimum:g} to {maximum:g}, got {text!r}"
+        )
+
+    return parse
 
 
 def int_list(text: str) -> list[int]:

@@ -66,3 +66,18 @@ class Environment:
     fog_density: float = 0.007
     fog_gradient: float = 1.5
     ambient: float = 0.15
+
+
+@dataclass(slots=True)
+class TimeOfDay:
+    """The clock of the day/night cycle, read by the DayNight system.
+
+    ``hours`` runs 0-24 (set it to jump to a time; it wraps); a whole day lasts
+    ``day_length`` real seconds at ``speed`` 1; ``paused`` stops the clock but not the sky's
+    drift.
+    """
+
+    hours: float = 12.0
+    day_length: float = 1200.0
+    speed: float = 1.0
+    paused: bool = False

@@ -8,8 +8,10 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from engine.app import App, display_available
-from engine.cli import CliParser, non_negative_int, parse_size, run_cli
-from game.scene import build_scene
+from engine.cli import CliParser, float_between, non_negative_int, parse_size, run_cli
+from engine.systems.daynight import set_time
+from game.controls import TimeControls
+from game.scene import START_HOURS, build_scene
 
 HEADLESS_FRAMES = 60
 DEFAULT_OUT = Path("out")
@@ -25,6 +27,12 @@ def _parser() -> CliParser:
     parser.add_argument("--seed", type=int, default=0, help="world generation seed")
     parser.add_argument("--screenshot", type=Path, help="PNG of the last frame")
     parser.add_argument("--stats", type=Path, help="JSON frame statistics")
+    parser.add_argument(
+        "--time-of-day",
+        type=float_between(0.0, 24.0),
+        metavar="H",
+        help=f"starting hour, 0-24 ({START_HOURS:g})",
+    )
     return parser
 
 
@@ -40,6 +48,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     app = App(size=args.size, title="Natura: nature demo", headless=headless)
     try:
         build_scene(app, seed=args.seed)
+        if args.time_of_day is not None:
+            set_time(app.world, args.time_of_day)
+        app.add_system(TimeControls())
         app.run(frames=frames)
         if screenshot is not None:
             print(f"screenshot: {app.screenshot(screenshot)}")

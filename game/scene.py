@@ -18,15 +18,20 @@ from engine.components import (
     FreeFlyController,
     MeshRenderer,
     PointLight,
+    Sky,
     Transform,
 )
 from engine.math.matrices import quat_from_axis_angle
 from engine.resources import Environment
+from engine.sky import sky_cubemaps
+from engine.systems.daynight import set_time
 from game import models
 
 WORLD_SIZE = 200.0
 CLEARING_RADIUS = 9.0
 SKY_COLOR = (0.62, 0.74, 0.86)
+START_HOURS = 10.0  # the demo starts mid-morning; --time-of-day changes it
+SKY_FACE_SIZE = 256
 
 
 @dataclass(frozen=True, slots=True)
@@ -101,7 +106,14 @@ def build_scene(app: App, seed: int = 0, population: Population | None = None) -
         FreeFlyController(speed=6.0, pitch=-8.0),
     )
     app.set_camera(camera)
+    _add_sky(app, seed)
     return camera
+
+
+def _add_sky(app: App, seed: int) -> None:
+    """The four time-of-day skies and the clock that blends them, starting at START_HOURS."""
+    app.world.create_entity(Sky(sky_cubemaps(SKY_FACE_SIZE, seed)))
+    set_time(app.world, START_HOURS)
 
 
 def _add_lamp(app: App, seed: int) -> None:

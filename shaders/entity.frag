@@ -3,11 +3,13 @@
 // texture taps or a discard per pixel, so a material pays only for what it uses.
 #include "color.glsl"
 #include "lighting.glsl"
+#include "shadows.glsl"
 
 in vec3 v_world_pos;
 in vec3 v_normal;
 in vec2 v_uv;
 in float v_visibility;
+in float v_view_depth;
 #ifdef NORMAL_MAP
 in vec3 v_tangent;
 in float v_handedness;
@@ -54,7 +56,9 @@ void main() {
     vec3 to_eye = normalize(u_camera_position - v_world_pos);
     vec3 diffuse;
     vec3 specular;
-    phong(surface_normal(), to_eye, v_world_pos, u_shine_damper, reflectivity, diffuse, specular);
+    vec3 normal = surface_normal();
+    float sun = sun_visibility(v_world_pos, normal, v_view_depth);
+    phong_shadowed(normal, to_eye, v_world_pos, u_shine_damper, reflectivity, sun, diffuse, specular);
     vec3 lit = albedo.rgb * diffuse + specular;
     vec3 color = mix(srgb_to_linear(u_fog_color), lit, v_visibility);
     out_color = encode_output(color, 1.0);

@@ -23,6 +23,7 @@ out vec3 v_world_pos;
 out vec3 v_normal;
 out vec2 v_uv;
 out float v_visibility;
+out float v_view_depth;
 
 void main() {
     vec4 world = in_model * vec4(in_position, 1.0);
@@ -35,6 +36,8 @@ void main() {
     v_handedness = in_tangent.w;
 #endif
     v_uv = (in_uv + in_atlas_offset) / float(max(u_atlas_rows, 1));
-    v_visibility = fog_visibility(length((u_view * world).xyz));
+    vec3 view_pos = (u_view * world).xyz;
+    v_visibility = fog_visibility(length(view_pos));
+    v_view_depth = -view_pos.z;
     gl_Position = u_view_projection * world;
 }

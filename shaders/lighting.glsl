@@ -15,13 +15,15 @@ uniform vec3 u_fog_color;
 
 // Diffuse and specular light reaching a surface; specular is kept apart so the caller can add
 // it on top of the texture colour instead of tinting it.
-void phong(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper, float reflectivity,
-           out vec3 diffuse, out vec3 specular) {
+// ``sun_light`` (0-1) scales the sun's share: the shadow term, 1 where nothing blocks it.
+void phong_shadowed(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper,
+                    float reflectivity, float sun_light, out vec3 diffuse, out vec3 specular) {
     vec3 n = normalize(normal);
     vec3 to_sun = normalize(-u_sun_direction);
-    diffuse = u_sun_color * max(dot(n, to_sun), 0.0);
+    vec3 sun = u_sun_color * sun_light;
+    diffuse = sun * max(dot(n, to_sun), 0.0);
     vec3 half_sun = normalize(to_sun + to_eye);
-    specular = u_sun_color * pow(max(dot(n, half_sun), 0.0), shine_damper * 4.0);
+    specular = sun * pow(max(dot(n, half_sun), 0.0), shine_damper * 4.0);
     for (int i = 0; i < POINT_LIGHTS; ++i) {
         vec3 to_light = u_point_position[i] - world_pos;
         float dist = length(to_light);
@@ -34,4 +36,9 @@ void phong(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper, float r
     }
     diffuse = max(diffuse, vec3(u_ambient));
     specular *= reflectivity;
+}
+
+void phong(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper, float reflectivity,
+           out vec3 diffuse, out vec3 specular) {
+    phong_shadowed(normal, to_eye, world_pos, shine_damper, reflectivity, 1.0, diffuse, specular);
 }

@@ -206,3 +206,27 @@ def checker_texture(
 def _rgba(colour: Sequence[int]) -> tuple[int, int, int, int]:
     values = tuple(int(c) for c in colour)
     return values if len(values) == 4 else (*values[:3], 255)
+
+
+def path_texture(size: int = 256, seed: int = 0) -> ImageData:
+    """A trodden path: packed pale earth with scattered gravel, small stones and dark specks."""
+    base = _field(size, 5, seed, octaves=5)
+    fine = _field(size, 40, seed + 1, octaves=2)
+    rgb = _ramp(
+        np.clip(0.65 * base + 0.35 * fine, 0.0, 1.0),
+        [
+            (0.0, (0.33, 0.27, 0.19)),
+            (0.45, (0.45, 0.38, 0.28)),
+            (0.8, (0.55, 0.48, 0.37)),
+            (1.0, (0.62, 0.56, 0.45)),
+        ],
+    )
+    gravel = _white(size, seed + 2)
+    shade = _white(size, seed + 3)
+    grit = (gravel > 0.9) * (0.35 + 0.4 * shade)
+    rgb = _blend(rgb, (0.66, 0.63, 0.58), grit)
+    pebbles = _field(size, 24, seed + 4, octaves=3)
+    rim = _smoothstep(0.66, 0.7, pebbles) - _smoothstep(0.7, 0.74, pebbles)
+    rgb = _blend(rgb, (0.24, 0.20, 0.15), rim * 0.6)
+    rgb = _blend(rgb, (0.60, 0.58, 0.53), _smoothstep(0.7, 0.76, pebbles) * 0.8)
+    return _image(_blend(rgb, (0.16, 0.12, 0.08), (gravel < 0.03) * 0.6), "path")

@@ -3,6 +3,8 @@
 from engine.components.camera import Camera, FreeFlyController, OrbitController
 from engine.components.light import DirectionalLight, PointLight
 from engine.components.mesh_renderer import MeshRenderer
+from engine.components.sky import Sky
+from engine.components.terrain import OnTerrain, Terrain, TerrainLayer
 from engine.components.transform import Transform
 
 __all__ = [
@@ -10,7 +12,11 @@ __all__ = [
     "DirectionalLight",
     "FreeFlyController",
     "MeshRenderer",
+    "OnTerrain",
     "OrbitController",
     "PointLight",
+    "Sky",
+    "Terrain",
+    "TerrainLayer",
     "Transform",
 ]

@@ -20,3 +20,17 @@ def spheres_visible(planes: np.ndarray, centres: np.ndarray, radii: np.ndarray) 
     centres = np.asarray(centres, dtype=np.float64).reshape(-1, 3)
     dist = centres @ planes[:, :3].T + planes[:, 3]
     return np.all(dist >= -np.asarray(radii, dtype=np.float64).reshape(-1, 1), axis=1)
+
+
+def boxes_visible(planes: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """True for each axis-aligned box (corners ``lo``, ``hi``: (N, 3)) at least partly inside.
+
+    Tests each plane against the box corner furthest along its normal (the "positive vertex"),
+    which is tighter than a bounding sphere for flat, wide boxes such as terrain chunks.
+    """
+    lo = np.asarray(lo, dtype=np.float64).reshape(-1, 3)
+    hi = np.asarray(hi, dtype=np.float64).reshape(-1, 3)
+    normals = planes[:, :3]
+    positive = np.where(normals[None, :, :] >= 0, hi[:, None, :], lo[:, None, :])
+    dist = np.einsum("npk,pk->np", positive, normals) + planes[:, 3]
+    return np.all(dist >= 0, axis=1)

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
 from engine.terrain.chunks import TerrainDraws
 
@@ -97,6 +98,28 @@ class ShadowFrame:
 
 
 @dataclass(slots=True)
+class SkyDraw:
+    """The skybox: two of the sky's cube maps blended, and the sun and moon discs.
+
+    ``cubemaps`` lists all the sky's maps (the renderer keeps those on the GPU); the shader
+    samples ``cubemaps[first]`` and ``cubemaps[second]`` mixed by ``blend`` (0: first only).
+    Directions are world-space unit vectors; ``rotation`` turns the maps about +Y (radians).
+    Colours are linear.
+    """
+
+    cubemaps: tuple[CubeMapData, ...]
+    first: int
+    second: int
+    blend: float
+    rotation: float
+    to_sun: np.ndarray
+    to_moon: np.ndarray
+    sun_disc: np.ndarray
+    moon_disc: np.ndarray
+    glow: np.ndarray
+
+
+@dataclass(slots=True)
 class RenderQueue:
     camera: CameraView
     lights: Lights
@@ -112,6 +135,7 @@ class RenderQueue:
     # Terrain chunks inside the camera's frustum, nearest first (see engine.systems.terrain).
     terrain: TerrainDraws = field(default_factory=TerrainDraws)
     shadows: ShadowFrame | None = None
+    sky: SkyDraw | None = None
 
     @property
     def draw_calls(self) -> int:

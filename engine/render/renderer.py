@@ -80,16 +80,22 @@ class Renderer:
     def pass_named(self, name: str) -> RenderPass | None:
         return next((p for ps in self.passes.values() for p in ps if p.name == name), None)
 
-    def draw_scene(self, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+    def draw_scene(
+        self, queue: RenderQueue, target: moderngl.Framebuffer, label: str | None = None
+    ) -> None:
         """Clear ``target`` to the fog colour and draw the scene passes into it.
 
-        Pre-passes call this with their own camera and clip plane (water reflections).
+        Pre-passes call this with their own camera and clip plane (water reflections). With
+        ``profile`` on and a ``label``, each scene pass is timed too, as ``label.pass``.
         """
         target.use()
         target.clear(*queue.fog_color, 1.0, depth=1.0)
         self.ctx.enable_direct(GL_CLIP_DISTANCE0)
         for render_pass in self.passes["scene"]:
-            render_pass.draw(self, queue, target)
+            if label is None:
+                render_pass.draw(self, queue, target)
+            else:
+                self._timed(f"{label}.{render_pass.name}", render_pass.draw, queue, target)
         self.ctx.disable_direct(GL_CLIP_DISTANCE0)
 
     def render(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
@@ -98,7 +104,7 @@ class Renderer:
         self.stats = DrawStats()
         for render_pass in self.passes["pre"]:
             self._timed(render_pass.name, render_pass.draw, queue, target)
-        self._timed("main", lambda _r, q, t: self.draw_scene(q, t), queue, target)
+        self._timed("main", lambda _r, q, t: self.draw_scene(q, t, "main"), queue, target)
         for render_pass in self.passes["post"]:
             target.use()
             self._timed(render_pass.name, render_pass.draw, queue, target)
@@ -132,6 +138,8 @@ class Renderer:
         self.textures.retain({id(b.material.texture) for b in batches})
 
     def release(self) -> None:
+        for render_pass in (p for ps in self.passes.values() for p in ps):
+            render_pass.release()
         self._evict(set())
         for _, mesh in self._meshes.values():
             mesh.release()

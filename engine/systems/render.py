@@ -22,6 +22,7 @@ from engine.render.queue import Batch, CameraView, RenderQueue
 from engine.resources import ActiveCamera, Environment, Viewport
 from engine.systems.lights import assign_lights, gather_lights
 from engine.systems.shadow import ShadowSettings, plan_shadows
+from engine.systems.sky import extract_sky
 from engine.systems.terrain import extract_terrain
 from engine.world import World
 
@@ -69,7 +70,8 @@ class RenderSystem:
             live_batch_ids={b.id for b in batches},
             culled_batches=len(batches) - len(visible),
             shadows=shadows,
-            terrain=extract_terrain(world, camera),
+            terrain=extract_terrain(world, camera, lights),
+            sky=extract_sky(world),
         )
 
     def _refresh_membership(self, world: World) -> None:

@@ -10,10 +10,13 @@ from __future__ import annotations
 
 from engine.render.passes.base import RenderPass
 from engine.render.passes.entities import EntityPass
+from engine.render.passes.shadow import ShadowPass
+from engine.render.passes.sky import SkyPass
+from engine.render.passes.terrain import TerrainPass
 
 STAGES = ("pre", "scene", "post")
 
 
 def default_passes() -> dict[str, list[RenderPass]]:
     """A fresh set of passes per stage, in drawing order."""
-    return {"pre": [], "scene": [EntityPass()], "post": []}
+    return {"pre": [ShadowPass()], "scene": [EntityPass(), TerrainPass(), SkyPass()], "post": []}

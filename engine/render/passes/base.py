@@ -18,3 +18,6 @@ class RenderPass:
 
     def draw(self, renderer: Renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         raise NotImplementedError
+
+    def release(self) -> None:
+        """Free the GPU objects the pass owns (the Renderer calls this when it is released)."""

@@ -17,6 +17,19 @@ def set_uniform(program: moderngl.Program, name: str, value: object) -> None:
         member.value = value
 
 
+def write_array(program: moderngl.Program, name: str, values: np.ndarray) -> None:
+    """Write a uniform array of rows, sized to what the compiler kept (it drops unreachable
+    trailing elements, or the whole array)."""
+    member = program.get(name, None)
+    if member is None:
+        return
+    padded = np.zeros((member.array_length, member.dimension), dtype=np.float32)
+    rows = np.asarray(values, dtype=np.float32).reshape(-1, member.dimension)
+    used = rows[: member.array_length]
+    padded[: len(used)] = used
+    member.write(padded.tobytes())
+
+
 def write_point_lights(program: moderngl.Program, lights: Lights, chosen: np.ndarray) -> None:
     """Upload the point lights ``chosen`` (indices into ``lights``) as the shader's array.
 
@@ -28,13 +41,7 @@ def write_point_lights(program: moderngl.Program, lights: Lights, chosen: np.nda
         ("u_point_color", lights.point_colors),
         ("u_point_attenuation", lights.point_attenuation),
     ):
-        member = program.get(name, None)
-        if member is None:
-            continue
-        padded = np.zeros((member.array_length, 3), dtype=np.float32)
-        used = chosen[: member.array_length]
-        padded[: len(used)] = values[used]
-        member.write(padded.tobytes())
+        write_array(program, name, values[chosen])
 
 
 def nearest_lights(lights: Lights, point: np.ndarray) -> np.ndarray:

@@ -11,6 +11,7 @@ import moderngl
 from engine.assets.mesh import Material
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform, write_frame_uniforms, write_point_lights
+from engine.render.passes.shadow import shadow_defines
 from engine.render.queue import RenderQueue
 
 _CHANNEL_MASKS = {
@@ -43,12 +44,14 @@ class EntityPass(RenderPass):
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
         ready: set[int] = set()
+        shadows = shadow_defines(renderer, queue)
         for batch in queue.batches:
-            program = renderer.shaders.get(
-                self.program_name, **variant(batch.material, len(batch.lights))
-            )
+            defines = variant(batch.material, len(batch.lights)) | shadows
+            program = renderer.shaders.get(self.program_name, **defines)
             if id(program) not in ready:
                 write_frame_uniforms(program, queue)
+                if shadows:
+                    renderer.pass_named("shadow").bind(program, queue.shadows)
                 ready.add(id(program))
             write_point_lights(program, queue.lights, batch.lights)
             self._bind_material(renderer, program, batch.material)

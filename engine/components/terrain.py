@@ -1,0 +1,106 @@
+"""Terrain: a square height grid in the world, and the textures its blend map mixes.
+
+Plain data, no GL. ``heights[i, j]`` is the height of the vertex at world
+``(origin[0] + size * j / (n - 1), origin[1] + size * i / (n - 1))``. The blend map stretches
+once over the square (image row 0 at the smallest z, like a heightmap): its red, green and blue
+choose ``layers[1:]`` and what is left (black) chooses ``layers[0]``, the background. Each layer
+tiles at its own scale in world units, so neighbouring terrains continue their textures.
+
+Heights are read when the terrain's chunks are first built; after editing them in place, bump
+``revision`` (or assign a new array) so the renderer rebuilds them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.assets.mesh import ImageData
+
+LAYER_NAMES = ("background", "red", "green", "blue")
+DEFAULT_CHUNK_CELLS = 64
+
+
+@dataclass(eq=False, slots=True)
+class TerrainLayer:
+    """One texture of the blend, repeated every ``tile`` world units (white when None)."""
+
+    texture: ImageData | None = None
+    tile: float = 4.0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.tile) and self.tile > 0):
+            raise ValueError(f"terrain layer tile must be positive and finite, got {self.tile}")
+
+
+def _default_layers() -> tuple[TerrainLayer, ...]:
+    return tuple(TerrainLayer() for _ in LAYER_NAMES)
+
+
+@dataclass(eq=False, slots=True)
+class Terrain:
+    """A height grid spread over a ``size`` x ``size`` square whose corner is ``origin``."""
+
+    heights: np.ndarray
+    size: float = 100.0
+    origin: tuple[float, float] = (0.0, 0.0)
+    blend_map: ImageData | None = None
+    layers: tuple[TerrainLayer, ...] = field(default_factory=_default_layers)
+    normals: np.ndarray | None = None  # (n, n, 3); derived from the heights when None
+    chunk_cells: int = DEFAULT_CHUNK_CELLS
+    shine_damper: float = 8.0
+    reflectivity: float = 0.03
+    revision: int = 0
+
+    def __post_init__(self) -> None:
+        heights = np.asarray(self.heights, dtype=np.float32)
+        if heights.ndim != 2 or heights.shape[0] != heights.shape[1]:
+            raise ValueError(f"terrain heights must be a square 2-D grid, got {heights.shape}")
+        if heights.shape[0] < 2:
+            raise ValueError(f"terrain heights need at least 2x2 vertices, got {heights.shape}")
+        if not np.isfinite(heights).all():
+            raise ValueError("terrain heights must all be finite")
+        self.heights = heights
+        if not (math.isfinite(self.size) and self.size > 0):
+            raise ValueError(f"terrain size must be positive and finite, got {self.size}")
+        origin = tuple(float(v) for v in self.origin)
+        if len(origin) != 2 or not all(math.isfinite(v) for v in origin):
+            raise ValueError(f"terrain origin must be finite (x, z), got {self.origin!r}")
+        self.origin = origin  # type: ignore[assignment]
+        if len(self.layers) != len(LAYER_NAMES):
+            raise ValueError(f"terrain needs {len(LAYER_NAMES)} layers {LAYER_NAMES}")
+        if int(self.chunk_cells) != self.chunk_cells or self.chunk_cells < 1:
+            raise ValueError(f"chunk_cells must be a positive integer, got {self.chunk_cells}")
+        if self.normals is not None:
+            normals = np.asarray(self.normals, dtype=np.float32)
+            if normals.shape != (*heights.shape, 3):
+                raise ValueError(f"normals must be {(*heights.shape, 3)}, got {normals.shape}")
+            self.normals = normals
+
+    @property
+    def resolution(self) -> int:
+        """Vertices along each side."""
+        return int(self.heights.shape[0])
+
+    @property
+    def spacing(self) -> float:
+        """World distance between neighbouring vertices."""
+        return self.size / (self.resolution - 1)
+
+    @property
+    def height_range(self) -> tuple[float, float]:
+        """Lowest and highest vertex."""
+        return float(self.heights.min()), float(self.heights.max())
+
+
+@dataclass(slots=True)
+class OnTerrain:
+    """Keeps its entity on the ground: y = ground + ``offset`` (or at least that, ``floor_only``).
+
+    For characters (stand on it) and free-flying cameras (``floor_only``: never below it).
+    """
+
+    offset: float = 0.0
+    floor_only: bool = False

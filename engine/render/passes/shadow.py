@@ -1,0 +1,149 @@
+"""The shadow pass: the sun's depth for each cascade into one depth-texture atlas.
+
+A cascade is redrawn only when its light box moved (by at least a texel: boxes are snapped)
+or one of its casters changed; a still camera under a still sun costs nothing here. The
+atlas is sampled with hardware depth comparison and linear filtering (2x2 PCF per tap).
+"""
+
+from __future__ import annotations
+
+import math
+
+import moderngl
+import numpy as np
+
+from engine.render.passes.base import RenderPass
+from engine.render.passes.common import set_uniform, write_array
+from engine.render.queue import RenderQueue, ShadowCascade, ShadowFrame
+
+SHADOW_UNIT = 3
+# Depth bias in the depth pass: slope-scaled (factor) plus a constant (units).
+POLYGON_OFFSET = (1.5, 2.0)
+# Clip space [-1, 1] -> texture space [0, 1].
+_TO_TEXTURE = np.array(
+    [[0.5, 0, 0, 0.5], [0, 0.5, 0, 0.5], [0, 0, 0.5, 0.5], [0, 0, 0, 1]], dtype=np.float32
+)
+
+
+def atlas_layout(cascades: int) -> tuple[int, int]:
+    """Tiles across and down for ``cascades`` maps: 1x1, 2x1, 2x2."""
+    columns = 1 if cascades == 1 else 2
+    return columns, math.ceil(cascades / columns)
+
+
+def tile_matrix(index: int, cascades: int) -> np.ndarray:
+    """Light clip space -> the atlas texture coordinates of tile ``index``."""
+    columns, rows = atlas_layout(cascades)
+    m = np.eye(4, dtype=np.float32)
+    m[0, 0], m[1, 1] = 1.0 / columns, 1.0 / rows
+    m[0, 3], m[1, 3] = (index % columns) / columns, (index // columns) / rows
+    return m @ _TO_TEXTURE
+
+
+class ShadowPass(RenderPass):
+    name = "shadow"
+
+    def __init__(self) -> None:
+        self._map: moderngl.Texture | None = None
+        self._fbo: moderngl.Framebuffer | None = None
+        self._layout: tuple[int, int, int] | None = None
+        self._signatures: list[tuple] = []
+        self.redrawn = 0  # cascades drawn in the last frame, for stats and tests
+
+    def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        self.redrawn = 0
+        frame = queue.shadows
+        if frame is None:
+            return
+        ctx = renderer.ctx
+        self._ensure_atlas(ctx, frame)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        ctx.polygon_offset = POLYGON_OFFSET
+        self._fbo.use()
+        for index, cascade in enumerate(frame.cascades):
+            signature = _signature(cascade)
+            if self._signatures[index] == signature:
+                continue
+            self._draw_cascade(renderer, frame, index, cascade)
+            self._signatures[index] = signature
+            self.redrawn += 1
+        ctx.polygon_offset = (0.0, 0.0)
+        ctx.enable(moderngl.CULL_FACE)
+        target.use()
+
+    def _ensure_atlas(self, ctx: moderngl.Context, frame: ShadowFrame) -> None:
+        layout = (frame.map_size, *atlas_layout(len(frame.cascades)))
+        if self._layout == layout:
+            return
+        self.release()
+        size, columns, rows = layout
+        self._map = ctx.depth_texture((size * columns, size * rows))
+        self._map.compare_func = "<="
+        self._map.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self._map.repeat_x = self._map.repeat_y = False
+        self._fbo = ctx.framebuffer(depth_attachment=self._map)
+        self._fbo.clear(depth=1.0)
+        self._layout = layout
+        self._signatures = [None] * len(frame.cascades)
+
+    def _draw_cascade(self, renderer, frame: ShadowFrame, index: int, cascade) -> None:
+        size, columns, _ = self._layout
+        viewport = ((index % columns) * size, (index // columns) * size, size, size)
+        self._fbo.viewport = viewport
+        self._fbo.scissor = viewport
+        self._fbo.clear(depth=1.0)
+        matrix = tuple(cascade.view_projection.T.flatten())
+        for batch in cascade.casters:
+            cutout = batch.material.alpha_cutoff > 0.0
+            program = renderer.shaders.get("shadow_depth", **({"ALPHA_TEST": 1} if cutout else {}))
+            set_uniform(program, "u_light_view_projection", matrix)
+            set_uniform(program, "u_atlas_rows", batch.material.atlas_rows)
+            if cutout:
+                set_uniform(program, "u_alpha_cutoff", batch.material.alpha_cutoff)
+                set_uniform(program, "u_texture", 0)
+                renderer.textures.get(batch.material.texture).use(0)
+            vao = renderer.batch_vertex_array(batch, program)
+            vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
+        self._fbo.scissor = None
+
+    def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None:
+        """Give a receiving shader the atlas and each cascade's matrix and depth range."""
+        if self._map is None or "u_shadow_map" not in program:
+            return
+        count = len(frame.cascades)
+        matrices = np.array(
+            [(tile_matrix(i, count) @ c.view_projection).T for i, c in enumerate(frame.cascades)],
+            dtype=np.float32,
+        )
+        write_array(program, "u_shadow_matrix", matrices.reshape(count, 16))
+        write_array(program, "u_cascade_far", np.array([[c.far] for c in frame.cascades]))
+        write_array(program, "u_shadow_texel", np.array([[c.texel] for c in frame.cascades]))
+        set_uniform(program, "u_shadow_distance", frame.distance)
+        set_uniform(program, "u_shadow_fade", frame.fade)
+        set_uniform(program, "u_shadow_atlas_texel", tuple(1.0 / np.array(self._map.size)))
+        set_uniform(program, "u_shadow_map", SHADOW_UNIT)
+        self._map.use(SHADOW_UNIT)
+
+    def release(self) -> None:
+        if self._fbo is not None:
+            self._fbo.release()
+            self._map.release()
+        self._fbo = self._map = None
+        self._layout = None
+
+
+def _signature(cascade: ShadowCascade) -> tuple:
+    return (
+        cascade.view_projection.tobytes(),
+        tuple((b.id, b.version) for b in cascade.casters),
+    )
+
+
+def shadow_defines(renderer, queue: RenderQueue) -> dict[str, int]:
+    """Shader defines for receivers: how many cascades to sample and how many taps."""
+    frame = queue.shadows
+    shadow = renderer.pass_named("shadow")
+    if frame is None or shadow is None:
+        return {}
+    return {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": frame.filter_taps}

@@ -1,0 +1,136 @@
+"""Terrain systems: which chunks the camera sees (extraction), and keeping entities on the ground.
+
+Extraction is plain numpy. Chunks are built once per terrain and cached in a world resource
+(:class:`TerrainChunkCache`), rebuilt only when a Terrain is added or removed, or its heights,
+normals, revision or layout change; each frame then costs one frustum test over all chunk
+boxes and a sort of the visible ones, nearest first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.components.terrain import OnTerrain, Terrain
+from engine.components.transform import Transform
+from engine.math.frustum import boxes_visible, frustum_planes
+from engine.render.queue import MAX_POINT_LIGHTS, CameraView, Lights
+from engine.systems.base import System
+from engine.terrain.chunks import TerrainChunk, TerrainDraws, build_chunks
+from engine.terrain.queries import contains, height_at
+from engine.world import World
+
+
+def _terrain_key(terrain: Terrain) -> tuple:
+    normals = terrain.normals
+    return (
+        id(terrain.heights),
+        None if normals is None else id(normals),
+        terrain.revision,
+        terrain.chunk_cells,
+        terrain.size,
+        tuple(terrain.origin),
+    )
+
+
+@dataclass(slots=True)
+class TerrainChunkCache:
+    """A world resource: the chunks of every terrain, and their boxes as arrays for culling."""
+
+    generation: int = -1
+    entries: dict[int, tuple[Terrain, tuple, list[TerrainChunk]]] = field(default_factory=dict)
+    chunks: list[TerrainChunk] = field(default_factory=list)
+    lo: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    hi: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+
+    def refresh(self, world: World) -> None:
+        terrains = [t for _, t in world.get_component(Terrain)]
+        generation = world.generation(Terrain)
+        if generation == self.generation and all(
+            id(t) in self.entries and self.entries[id(t)][1] == _terrain_key(t) for t in terrains
+        ):
+            return
+        fresh = {}
+        for terrain in terrains:
+            key = _terrain_key(terrain)
+            old = self.entries.get(id(terrain))
+            if old is not None and old[0] is terrain and old[1] == key:
+                fresh[id(terrain)] = old
+            else:
+                fresh[id(terrain)] = (terrain, key, build_chunks(terrain))
+        self.entries = fresh
+        self.generation = generation
+        self.chunks = [c for _, _, chunks in fresh.values() for c in chunks]
+        self.lo = np.array([c.lo for c in self.chunks]).reshape(-1, 3)
+        self.hi = np.array([c.hi for c in self.chunks]).reshape(-1, 3)
+
+
+def extract_terrain(world: World, camera: CameraView, lights: Lights | None = None) -> TerrainDraws:
+    """The terrain chunks inside the camera's frustum, nearest first, with the point lights
+    (at most MAX_POINT_LIGHTS, nearest first) whose range reaches each."""
+    cache = world.try_resource(TerrainChunkCache)
+    if cache is None:
+        if not world.get_component(Terrain):
+            return TerrainDraws()
+        cache = TerrainChunkCache()
+        world.set_resource(cache)
+    cache.refresh(world)
+    if not cache.chunks:
+        return TerrainDraws()
+    mask = boxes_visible(frustum_planes(camera.view_projection), cache.lo, cache.hi)
+    index = np.flatnonzero(mask)
+    eye = np.asarray(camera.position, dtype=np.float64)
+    nearest = np.clip(eye, cache.lo[index], cache.hi[index])
+    order = index[np.argsort(np.sum((nearest - eye) ** 2, axis=1), kind="stable")]
+    return TerrainDraws(
+        chunks=[cache.chunks[k] for k in order],
+        lights=_chunk_lights(cache.lo[order], cache.hi[order], lights),
+        live={c.id for c in cache.chunks},
+        culled=len(cache.chunks) - len(order),
+    )
+
+
+def _chunk_lights(lo: np.ndarray, hi: np.ndarray, lights: Lights | None) -> list[np.ndarray]:
+    """Per box, the nearest point lights whose range reaches it."""
+    count = 0 if lights is None else len(lights.point_positions)
+    if count == 0 or len(lights.point_range) != count:
+        return [np.zeros(0, np.int64) for _ in range(len(lo))]
+    pos = lights.point_positions.astype(np.float64)
+    nearest = np.clip(pos[None, :, :], lo[:, None, :], hi[:, None, :])
+    gap = np.linalg.norm(nearest - pos[None], axis=2)
+    reaches = gap < lights.point_range[None, :]
+    order = np.argsort(np.where(reaches, gap, np.inf), axis=1)[:, :MAX_POINT_LIGHTS]
+    return [picked[row[picked]] for row, picked in zip(reaches, order, strict=True)]
+
+
+class TerrainFollowSystem(System):
+    """Puts entities with OnTerrain on the ground under them (or keeps them above it).
+
+    Runs in the camera stage, after the controllers (the App adds its CameraSystem first) and
+    after game-stage systems that move characters, so what is rendered stands on the ground.
+    Entities off every terrain keep their height.
+    """
+
+    stage = "camera"
+
+    def update(self, world: World, dt: float) -> None:
+        followers = world.get_components(Transform, OnTerrain)
+        terrains = [t for _, t in world.get_component(Terrain)]
+        if not followers or not terrains:
+            return
+        store = world.transforms
+        rows = store.rows_of([entity for entity, _ in followers])
+        offsets = np.array([f.offset for _, (_, f) in followers])
+        floor_only = np.array([f.floor_only for _, (_, f) in followers])
+        pos = store.position[rows].astype(np.float64)
+        ground = np.full(len(rows), np.nan)
+        for terrain in terrains:
+            todo = np.isnan(ground) & contains(terrain, pos[:, 0], pos[:, 2])
+            if todo.any():
+                ground[todo] = height_at(terrain, pos[todo, 0], pos[todo, 2])
+        target = ground + offsets
+        lift = ~np.isnan(target) & (~floor_only | (pos[:, 1] < target))
+        if lift.any():
+            y = store.position[:, 1]
+            y[rows[lift]] = target[lift]

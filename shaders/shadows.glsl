@@ -1,0 +1,61 @@
+// Sun shadows from the cascaded shadow-map atlas. SHADOW_CASCADES (0-4) and SHADOW_TAPS
+// (1, 4 or 9 hardware-filtered taps) are defined per variant; 0 cascades means no shadows.
+#ifndef SHADOW_CASCADES
+#define SHADOW_CASCADES 0
+#endif
+#ifndef SHADOW_TAPS
+#define SHADOW_TAPS 4
+#endif
+
+#if SHADOW_CASCADES > 0
+uniform sampler2DShadow u_shadow_map;
+uniform mat4 u_shadow_matrix[SHADOW_CASCADES];
+uniform float u_cascade_far[SHADOW_CASCADES];
+uniform float u_shadow_texel[SHADOW_CASCADES];
+uniform float u_shadow_distance;
+uniform float u_shadow_fade;
+uniform vec2 u_shadow_atlas_texel;
+
+float shadow_taps(vec3 s) {
+#if SHADOW_TAPS == 1
+    return texture(u_shadow_map, s);
+#elif SHADOW_TAPS == 4
+    vec2 d = u_shadow_atlas_texel * 0.75;
+    return 0.25 * (texture(u_shadow_map, vec3(s.xy + vec2(-d.x, -d.y), s.z))
+                 + texture(u_shadow_map, vec3(s.xy + vec2(d.x, -d.y), s.z))
+                 + texture(u_shadow_map, vec3(s.xy + vec2(-d.x, d.y), s.z))
+                 + texture(u_shadow_map, vec3(s.xy + vec2(d.x, d.y), s.z)));
+#else
+    float sum = 0.0;
+    for (int x = -1; x <= 1; ++x) {
+        for (int y = -1; y <= 1; ++y) {
+            sum += texture(u_shadow_map, vec3(s.xy + vec2(x, y) * u_shadow_atlas_texel, s.z));
+        }
+    }
+    return sum / 9.0;
+#endif
+}
+
+// 1 where the sun reaches this point, 0 in full shadow; fades to 1 towards the distance.
+float sun_visibility(vec3 world_pos, vec3 normal, float view_depth) {
+    if (view_depth >= u_shadow_distance) {
+        return 1.0;
+    }
+    int c = 0;
+    for (int i = 0; i < SHADOW_CASCADES - 1; ++i) {
+        if (view_depth > u_cascade_far[i]) {
+            c = i + 1;
+        }
+    }
+    // Normal offset: step off the surface by about a texel so it does not shadow itself.
+    vec3 offset_pos = world_pos + normal * u_shadow_texel[c] * 1.5;
+    vec3 s = (u_shadow_matrix[c] * vec4(offset_pos, 1.0)).xyz;
+    float fade_span = max(u_shadow_distance * u_shadow_fade, 1e-3);
+    float fade = clamp((u_shadow_distance - view_depth) / fade_span, 0.0, 1.0);
+    return mix(1.0, shadow_taps(s), fade);
+}
+#else
+float sun_visibility(vec3 world_pos, vec3 normal, float view_depth) {
+    return 1.0;
+}
+#endif

@@ -1,0 +1,143 @@
+"""Shadows on a headless context: where they fall, soft edges, no acne, cutouts, stability."""
+
+import numpy as np
+import pytest
+
+from engine.assets.shapes import box, plane
+from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
+from engine.math.matrices import quat_from_yaw_pitch
+from engine.render.framebuffer import RenderTarget, read_pixels
+from engine.render.renderer import Renderer
+from engine.resources import ActiveCamera, Environment
+from engine.systems.render import RenderSystem
+from engine.systems.shadow import ShadowSettings
+from engine.systems.transform import TransformSystem
+from engine.testing import make_world, tick
+from game.models import fern
+from tests.gl_scene import SIZE, model
+
+pytestmark = pytest.mark.gl
+
+
+def _scene(sun=(1.0, -1.0, 0.0), settings=None):
+    world = make_world(SIZE)
+    world.create_entity(Transform(), MeshRenderer(model(plane(10, 10), (0.8, 0.8, 0.8))))
+    cam = world.create_entity(
+        Transform(position=(0, 8, 0), rotation=quat_from_yaw_pitch(0, -90)), Camera()
+    )
+    world.resource(ActiveCamera).entity = cam
+    world.resource(Environment).fog_density = 0.0
+    world.resource(Environment).ambient = 0.2
+    world.create_entity(DirectionalLight(direction=sun))
+    if settings is not None:
+        world.set_resource(settings)
+    return world, cam
+
+
+class Frames:
+    """One renderer and target kept across frames, as the App does."""
+
+    def __init__(self, ctx, world):
+        self.world, self.system = world, RenderSystem()
+        self.renderer, self.target = Renderer(ctx), RenderTarget(ctx, SIZE)
+
+    def render(self) -> np.ndarray:
+        tick(self.world, TransformSystem())
+        self.renderer.render(self.system.extract(self.world), self.target.fbo)
+        return read_pixels(self.target.fbo)
+
+    def close(self):
+        self.target.release()
+        self.renderer.release()
+
+
+@pytest.fixture
+def frames(ctx):
+    made = []
+
+    def make(world):
+        made.append(Frames(ctx, world))
+        return made[-1]
+
+    yield make
+    for f in made:
+        f.close()
+
+
+def _luma(pixels):
+    return pixels.astype(float).mean(axis=2)
+
+
+def test_cube_shadow_falls_away_from_the_sun_with_a_soft_edge(frames, golden):
+    world, _ = _scene()
+    world.create_entity(
+        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
+    )
+    pixels = frames(world).render()
+    golden("shadow_cube", pixels)
+    luma = _luma(pixels)
+    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
+    at = lambda x: luma[64, int(64 + x * px_per_m)]  # noqa: E731
+    assert at(1.0) < 0.7 * at(-1.5)  # shadow on the far side from the sun
+    assert at(-1.0) == pytest.approx(at(-3.0), abs=3)  # lit ground is even: no acne
+    edge = luma[64, int(64 + 1.2 * px_per_m) : int(64 + 1.9 * px_per_m)]
+    assert len(np.unique(np.round(edge))) >= 3  # a ramp, not a hard step
+
+
+def test_flat_ground_under_a_low_sun_has_no_acne(frames):
+    world, _ = _scene(sun=(1.0, -0.35, 0.2))
+    luma = _luma(frames(world).render())
+    centre = luma[16:112, 16:112]
+    assert centre.std() < 2.5, "self-shadowing speckles on a plane with nothing above it"
+
+
+def test_shadows_can_be_turned_off(frames):
+    world, _ = _scene(settings=ShadowSettings(enabled=False))
+    world.create_entity(
+        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
+    )
+    luma = _luma(frames(world).render())
+    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
+    assert luma[64, int(64 + 1.0 * px_per_m)] == pytest.approx(
+        luma[64, int(64 - 1.5 * px_per_m)], abs=2
+    )
+
+
+def test_cutout_fern_casts_the_shadow_of_its_leaves(frames, golden):
+    world, _ = _scene(sun=(0.0, -1.0, 1.0))  # the shadow falls towards +Z: down the image
+    world.create_entity(Transform(position=(0, 0, 0), scale=3.0), MeshRenderer(fern()))
+    pixels = frames(world).render()
+    golden("shadow_fern", pixels)
+    shadow = _luma(pixels)[74:100, 40:88]
+    dark, light = (shadow < 120).mean(), (shadow > 150).mean()
+    assert dark > 0.05 and light > 0.2  # leaves' shadow with gaps, not the card's rectangle
+
+
+def test_moving_camera_keeps_shadow_pixels_stable(frames):
+    world, cam = _scene()
+    world.create_entity(
+        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
+    )
+    frame = frames(world)
+    # Slide the camera sideways by whole pixels: the image should shift, the shadow not shimmer.
+    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
+    shots = []
+    for step in range(3):
+        world.component(cam, Transform).position = (step * 4 / px_per_m, 8, 0)
+        shots.append(_luma(frame.render()))
+    for step in (1, 2):
+        shifted = np.roll(shots[0], -4 * step, axis=1)[:, 16:-16]
+        assert np.abs(shifted - shots[step][:, 16:-16]).mean() < 1.0
+
+
+def test_still_scene_does_not_redraw_shadow_maps(frames):
+    world, _ = _scene()
+    world.create_entity(
+        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
+    )
+    frame = frames(world)
+    shadow = frame.renderer.pass_named("shadow")
+    frame.render()
+    assert shadow.redrawn == 2
+    frame.render()
+    assert shadow.redrawn == 0
