@@ -27,7 +27,8 @@ from engine.assets import shapes
 from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.cli import CliParser, int_list, non_negative_int, parse_size, positive_int, run_cli
 from engine.components import Camera, DirectionalLight, MeshRenderer, PointLight, Transform
-from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch
+from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch, quat_multiply
+from engine.resources import ActiveCamera
 from engine.simulation import DEFAULT_STEP, Scheduler
 from engine.stats import FrameStats
 from engine.systems.base import System
@@ -110,17 +111,39 @@ def scene_builder(spec: str) -> Callable[[App], object]:
     return builder
 
 
+class Dolly(System):
+    """Walks the active camera forward and turns it, so view-dependent work (shadow boxes,
+    culling, reflections) is measured as a player sees it, not only for a still camera."""
+
+    stage = "camera"
+    SPEED = 2.0  # metres per second
+    TURN = 12.0  # degrees per second
+
+    def update(self, world: World, dt: float) -> None:
+        camera = world.resource(ActiveCamera).entity
+        if camera is None:
+            return
+        t = world.component(camera, Transform)
+        turn = quat_from_axis_angle((0.0, 1.0, 0.0), self.TURN * dt)
+        t.rotation = quat_multiply(turn, t.rotation)
+        forward = -t.world_matrix[:3, 2]
+        t.position = t.position + forward * self.SPEED * dt
+
+
 def run_scene(
     size: tuple[int, int],
     frames: int,
     warmup: int,
     passes: bool,
     build: Callable[[App], object] = build_bench_scene,
+    moving: bool = False,
 ) -> dict:
     """Warm up (shader compiles, uploads), then measure ``frames`` frames; the stats summary."""
     app = App(size=size, headless=True)
     try:
         build(app)
+        if moving:
+            app.add_system(Dolly())
         app.renderer.profile = passes
         app.run(warmup)
         app.stats = FrameStats()
@@ -401,6 +424,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     scene.add_argument("--passes", action="store_true", help="time each render pass (GL sync)")
     scene.add_argument(
+        "--moving", action="store_true", help="walk and turn the camera while measuring"
+    )
+    scene.add_argument(
         "--scene",
         type=scene_builder,
         default=build_bench_scene,
@@ -426,7 +452,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.command == "scene":
-        result: object = run_scene(args.size, args.frames, args.warmup, args.passes, args.scene)
+        result: object = run_scene(
+            args.size, args.frames, args.warmup, args.passes, args.scene, args.moving
+        )
         print_table(("metric", "value"), scene_rows(result))
     else:
         result = run_ticks(args.counts, args.repeats)

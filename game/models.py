@@ -204,12 +204,12 @@ def _crown(radius: float, centre_y: float, rng: np.random.Generator, seed: int) 
             np.cos(angle) * spread,
         )
         scale = radius * rng.uniform(0.55, 0.7)
-        lumps.append((_lumpy_sphere(2, 0.25, seed * 7 + k + 1), transform_matrix(at, angle, scale)))
+        lumps.append((_lumpy_sphere(1, 0.25, seed * 7 + k + 1), transform_matrix(at, angle, scale)))
     return merge(lumps, "crown")
 
 
 def broadleaf_tree(seed: int = 0) -> Model:
-    """A deciduous tree: a stout trunk into a crown of three lumpy spheres (~1000 tris)."""
+    """A deciduous tree: a stout trunk into a crown of three lumpy spheres (~500 tris)."""
     rng = np.random.default_rng(seed)
     trunk_h = rng.uniform(1.6, 2.3)
     radius = rng.uniform(1.6, 2.1)
@@ -232,7 +232,7 @@ def rock(seed: int = 0, size: float = 1.0) -> Model:
 
 
 def bush(seed: int = 0) -> Model:
-    """A low shrub of three overlapping leafy lumps with a flat base (~960 tris)."""
+    """A low shrub of three overlapping leafy lumps with a flat base (~240 tris)."""
     rng = np.random.default_rng(seed)
     lumps = []
     for k, angle in enumerate(rng.uniform(0, 2 * np.pi) + np.array([0.0, 2.1, 4.2])):
@@ -240,7 +240,7 @@ def bush(seed: int = 0) -> Model:
         spread = rng.uniform(0.25, 0.4)
         at = (np.sin(angle) * spread, r * 0.6, np.cos(angle) * spread)
         lumps.append(
-            (_lumpy_sphere(2, 0.25, seed * 5 + k), transform_matrix(at, angle, (r, r * 0.8, r)))
+            (_lumpy_sphere(1, 0.25, seed * 5 + k), transform_matrix(at, angle, (r, r * 0.8, r)))
         )
     mesh = _flatten_base(merge(lumps, "bush"), floor=0.0)
     return Model([ModelPart(mesh, material("bush"))], source=f"<procedural bush {seed}>")

@@ -12,6 +12,7 @@ uniform sampler2DShadow u_shadow_map;
 uniform mat4 u_shadow_matrix[SHADOW_CASCADES];
 uniform float u_cascade_far[SHADOW_CASCADES];
 uniform float u_shadow_texel[SHADOW_CASCADES];
+uniform vec4 u_shadow_tile[SHADOW_CASCADES];
 uniform float u_shadow_distance;
 uniform float u_shadow_fade;
 uniform vec2 u_shadow_atlas_texel;
@@ -50,6 +51,10 @@ float sun_visibility(vec3 world_pos, vec3 normal, float view_depth) {
     // Normal offset: step off the surface by about a texel so it does not shadow itself.
     vec3 offset_pos = world_pos + normal * u_shadow_texel[c] * 1.5;
     vec3 s = (u_shadow_matrix[c] * vec4(offset_pos, 1.0)).xyz;
+    vec4 tile = u_shadow_tile[c];
+    if (any(lessThan(s.xy, tile.xy)) || any(greaterThan(s.xy, tile.zw))) {
+        return 1.0;  // a far cascade lagging the camera: outside its map, call it lit
+    }
     float fade_span = max(u_shadow_distance * u_shadow_fade, 1e-3);
     float fade = clamp((u_shadow_distance - view_depth) / fade_span, 0.0, 1.0);
     return mix(1.0, shadow_taps(s), fade);

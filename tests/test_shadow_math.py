@@ -100,3 +100,34 @@ def test_plan_gives_one_box_per_cascade_and_none_at_night():
 def test_bad_settings(kwargs):
     with pytest.raises(ValueError):
         ShadowSettings(**kwargs)
+
+
+def test_planner_holds_the_sun_until_it_turns_a_texel():
+    from engine.systems.shadow import ShadowPlanner
+
+    cam = _camera((0, 2, 0), (0, 1, -10))
+    planner, settings = ShadowPlanner(), ShadowSettings(cascades=1)
+    first = planner.plan(cam, SUN, [], settings).cascades[0].view_projection
+    tiny = SUN + np.array([1e-5, 0, 0])
+    assert np.array_equal(planner.plan(cam, tiny, [], settings).cascades[0].view_projection, first)
+    turned = SUN + np.array([0.05, 0, 0])
+    assert not np.array_equal(
+        planner.plan(cam, turned, [], settings).cascades[0].view_projection, first
+    )
+
+
+def test_far_cascades_follow_the_camera_every_few_frames():
+    from engine.systems.shadow import ShadowPlanner
+
+    planner, settings = ShadowPlanner(), ShadowSettings(cascades=2, far_refresh=4)
+    changes = [0, 0]
+    previous = None
+    for step in range(12):
+        cam = _camera((step * 1.0, 2, 0), (step * 1.0, 1, -10))
+        boxes = [c.view_projection for c in planner.plan(cam, SUN, [], settings).cascades]
+        if previous is not None:
+            for i in range(2):
+                changes[i] += not np.array_equal(boxes[i], previous[i])
+        previous = boxes
+    assert changes[0] == 11  # the near cascade follows every frame
+    assert 2 <= changes[1] <= 3  # the far one every fourth

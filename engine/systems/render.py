@@ -21,7 +21,7 @@ from engine.math.matrices import perspective, view_from_world
 from engine.render.queue import Batch, CameraView, RenderQueue
 from engine.resources import ActiveCamera, Environment, Viewport
 from engine.systems.lights import assign_lights, gather_lights
-from engine.systems.shadow import ShadowSettings, plan_shadows
+from engine.systems.shadow import ShadowPlanner, ShadowSettings
 from engine.systems.sky import extract_sky
 from engine.systems.terrain import extract_terrain
 from engine.world import World
@@ -38,6 +38,7 @@ class RenderSystem:
         self.cell_size = cell_size
         self._batches: dict[tuple, Batch] = {}
         self._generations: tuple[int, int] = (-1, -1)
+        self._shadows = ShadowPlanner()
 
     def extract(self, world: World) -> RenderQueue:
         camera = camera_view(world)
@@ -59,7 +60,7 @@ class RenderSystem:
         lights = gather_lights(world, env.ambient)
         assign_lights(visible, lights)
         shadow_settings = world.try_resource(ShadowSettings) or ShadowSettings()
-        shadows = plan_shadows(camera, lights.sun_direction, batches, shadow_settings)
+        shadows = self._shadows.plan(camera, lights.sun_direction, batches, shadow_settings)
         return RenderQueue(
             camera=camera,
             lights=lights,

@@ -33,12 +33,15 @@ class ShadowSettings:
     split_lambda: float = 0.7
     filter_taps: int = 4
     fade: float = 0.15  # last fraction of ``distance`` over which shadows fade out
+    far_refresh: int = 4  # cascades past the first follow the camera every N frames
 
     def __post_init__(self) -> None:
         if not 1 <= self.cascades <= MAX_CASCADES:
             raise ValueError(f"shadow cascades must be 1..{MAX_CASCADES}, got {self.cascades}")
         if self.map_size < 16 or self.distance <= 0:
             raise ValueError("shadow map_size must be >= 16 and distance positive")
+        if self.far_refresh < 1:
+            raise ValueError("shadow far_refresh must be at least 1")
         if self.filter_taps not in (1, 4, 9):
             raise ValueError("shadow filter_taps must be 1, 4 or 9")
 
@@ -111,33 +114,75 @@ def _box_touches(view_projection: np.ndarray, batches: list[Batch]) -> list[Batc
     return [b for b, keep in zip(batches, inside, strict=True) if keep]
 
 
+class ShadowPlanner:
+    """Plans each frame's cascades, holding back changes too small or too far to see.
+
+    The sun's direction is only taken up once it has turned by about a texel's angle, so a
+    day/night cycle does not redraw every map every frame; cascades past the first follow the
+    camera at most every ``settings.far_refresh`` frames (staggered), reusing their previous
+    box in between (receivers sample with the same matrix, so shadows stay correct, slightly
+    late far away).
+    """
+
+    def __init__(self) -> None:
+        self._sun: np.ndarray | None = None
+        self._held: list[tuple[np.ndarray, float]] = []
+        self._frame = 0
+
+    def plan(
+        self,
+        camera: CameraView,
+        sun_direction: np.ndarray,
+        casters: list[Batch],
+        settings: ShadowSettings,
+    ) -> ShadowFrame | None:
+        """Cascades for this frame, or None when shadows are off or the sun is down."""
+        self._frame += 1
+        if not settings.enabled or sun_direction[1] >= -0.02:
+            self._sun, self._held = None, []
+            return None
+        sun_moved = self._take_sun(np.asarray(sun_direction, dtype=np.float64), settings)
+        if sun_moved or len(self._held) != settings.cascades:
+            self._held = []
+        rotation = light_rotation(self._sun)
+        distance = min(settings.distance, camera.far)
+        splits = cascade_splits(camera.near, distance, settings.cascades, settings.split_lambda)
+        shadow_casters = [b for b in casters if b.casts_shadows]
+        cascades = []
+        for index, (near, far) in enumerate(itertools.pairwise(splits)):
+            box = self._box(index, camera, float(near), float(far), rotation, settings)
+            touching = _box_touches(box[0], shadow_casters)
+            cascades.append(ShadowCascade(box[0], float(near), float(far), box[1], touching))
+        return ShadowFrame(
+            cascades=cascades,
+            map_size=settings.map_size,
+            distance=distance,
+            fade=settings.fade,
+            filter_taps=settings.filter_taps,
+        )
+
+    def _take_sun(self, direction: np.ndarray, settings: ShadowSettings) -> bool:
+        direction = direction / np.linalg.norm(direction)
+        step = 2.0 / settings.map_size  # radians: about one texel at a box's rim
+        if self._sun is not None and float(np.dot(direction, self._sun)) > math.cos(step):
+            return False
+        self._sun = direction
+        return True
+
+    def _box(self, index, camera, near, far, rotation, settings) -> tuple[np.ndarray, float]:
+        due = index == 0 or (self._frame + index) % settings.far_refresh == 0
+        if index < len(self._held) and not due:
+            return self._held[index]
+        box = fit_cascade(frustum_slice_corners(camera, near, far), rotation, settings.map_size)
+        if index < len(self._held):
+            self._held[index] = box
+        else:
+            self._held.append(box)
+        return box
+
+
 def plan_shadows(
     camera: CameraView, sun_direction: np.ndarray, casters: list[Batch], settings: ShadowSettings
 ) -> ShadowFrame | None:
-    """Cascades for this frame, or None when shadows are off or the sun is below the horizon."""
-    if not settings.enabled or sun_direction[1] >= -0.02:
-        return None
-    casters = [b for b in casters if b.casts_shadows]
-    rotation = light_rotation(sun_direction)
-    distance = min(settings.distance, camera.far)
-    splits = cascade_splits(camera.near, distance, settings.cascades, settings.split_lambda)
-    cascades = []
-    for near, far in itertools.pairwise(splits):
-        corners = frustum_slice_corners(camera, float(near), float(far))
-        view_projection, texel = fit_cascade(corners, rotation, settings.map_size)
-        cascades.append(
-            ShadowCascade(
-                view_projection,
-                float(near),
-                float(far),
-                texel,
-                _box_touches(view_projection, casters),
-            )
-        )
-    return ShadowFrame(
-        cascades=cascades,
-        map_size=settings.map_size,
-        distance=distance,
-        fade=settings.fade,
-        filter_taps=settings.filter_taps,
-    )
+    """A one-off plan with nothing held back (for tests and tools)."""
+    return ShadowPlanner().plan(camera, sun_direction, casters, settings)

@@ -119,11 +119,23 @@ class ShadowPass(RenderPass):
         write_array(program, "u_shadow_matrix", matrices.reshape(count, 16))
         write_array(program, "u_cascade_far", np.array([[c.far] for c in frame.cascades]))
         write_array(program, "u_shadow_texel", np.array([[c.texel] for c in frame.cascades]))
+        write_array(program, "u_shadow_tile", self._tile_rects(count))
         set_uniform(program, "u_shadow_distance", frame.distance)
         set_uniform(program, "u_shadow_fade", frame.fade)
         set_uniform(program, "u_shadow_atlas_texel", tuple(1.0 / np.array(self._map.size)))
         set_uniform(program, "u_shadow_map", SHADOW_UNIT)
         self._map.use(SHADOW_UNIT)
+
+    def _tile_rects(self, count: int) -> np.ndarray:
+        """Each cascade's tile in atlas texture coordinates, inset by a texel and a half."""
+        columns, rows = atlas_layout(count)
+        inset = 1.5 / np.array(self._map.size, dtype=np.float32)
+        rects = []
+        for index in range(count):
+            low = np.array([(index % columns) / columns, (index // columns) / rows])
+            high = low + [1.0 / columns, 1.0 / rows]
+            rects.append([*(low + inset), *(high - inset)])
+        return np.array(rects, dtype=np.float32)
 
     def release(self) -> None:
         if self._fbo is not None:
