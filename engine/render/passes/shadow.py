@@ -133,7 +133,7 @@ class ShadowPass(RenderPass):
         rects = []
         for index in range(count):
             low = np.array([(index % columns) / columns, (index // columns) / rows])
-            high = low + [1.0 / columns, 1.0 / rows]
+            high = low + np.array([1.0 / columns, 1.0 / rows])
             rects.append([*(low + inset), *(high - inset)])
         return np.array(rects, dtype=np.float32)
 
