@@ -59,6 +59,7 @@ class _Surface:
     shine_damper: float
     reflectivity: float
     relief: float = 0.0  # > 0: a normal map from the texture's own brightness, this strong
+    glossy_highlights: bool = False  # the texture's brightness is also its specular map
 
 
 _SURFACES: dict[str, _Surface] = {
@@ -68,7 +69,7 @@ _SURFACES: dict[str, _Surface] = {
     "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.02),
     "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.02),
     "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
-    "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.25, relief=6.0),
+    "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.6, relief=6.0, glossy_highlights=True),
     "wood": _Surface("wood", (1.0, 1.0, 1.0, 1.0), 10.0, 0.08),
     "lantern": _Surface(None, (1.0, 0.94, 0.72, 1.0), 30.0, 1.0),
 }
@@ -94,8 +95,15 @@ def material(name: str, seed: int = 0) -> Material:
         normal_map = None
         if tex is not None and s.relief > 0:
             normal_map = normal_map_from_height(luminance(tex), s.relief, f"<{name} relief>")
+        specular_map = tex if tex is not None and s.glossy_highlights else None
         _MATERIALS[key] = Material(
-            name, s.base_color, tex, s.shine_damper, s.reflectivity, normal_map=normal_map
+            name,
+            s.base_color,
+            tex,
+            s.shine_damper,
+            s.reflectivity,
+            normal_map=normal_map,
+            specular_map=specular_map,
         )
     return _MATERIALS[key]
 
