@@ -57,6 +57,7 @@ def test_gpu_objects_are_released_when_nothing_uses_them(ctx):
     from engine.components import MeshRenderer, Transform
     from engine.render.framebuffer import RenderTarget
     from engine.render.renderer import Renderer
+    from engine.render.textures import IDLE_FRAMES
     from engine.systems.render import RenderSystem
     from engine.systems.transform import TransformSystem
     from engine.testing import tick
@@ -77,10 +78,13 @@ def test_gpu_objects_are_released_when_nothing_uses_them(ctx):
         renderer.render(system.extract(world), target.fbo)
 
     frame()
-    assert renderer.textures.count == 1 and len(renderer._meshes) == 2
+    assert renderer.textures.count == 1 and renderer.mesh_count == 2
     world.delete_entity(crate)
     frame()
-    assert renderer.textures.count == 0 and len(renderer._meshes) == 1
+    assert renderer.mesh_count == 1
+    for _ in range(IDLE_FRAMES + 1):
+        frame()
+    assert renderer.textures.count == 0
     target.release()
     renderer.release()
 

@@ -53,6 +53,10 @@ class Renderer:
             self._meshes[id(mesh)] = entry
         return entry[1]
 
+    @property
+    def mesh_count(self) -> int:
+        return len(self._meshes)
+
     def batch_vertex_array(self, batch: Batch, program: moderngl.Program) -> moderngl.VertexArray:
         """The batch's VAO; its instance buffer is rewritten only when the batch changed."""
         entry = self._instances.get(batch.id)
@@ -109,6 +113,7 @@ class Renderer:
             target.use()
             self._timed(render_pass.name, render_pass.draw, queue, target)
         self._evict(queue.live_batch_ids)
+        self.textures.end_frame()
         return self.stats
 
     def _timed(self, name: str, draw, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
@@ -122,7 +127,8 @@ class Renderer:
         self.stats.passes_ms[name] = (time.perf_counter() - start) * 1000
 
     def _evict(self, live: set[int]) -> None:
-        """Release instance buffers of batches that left, then meshes and textures no batch uses."""
+        """Release instance buffers of batches that left, then meshes no batch uses; textures
+        go by themselves once idle (TextureCache.end_frame)."""
         gone = [b for b in self._instances if b not in live]
         for batch_id in gone:
             entry = self._instances.pop(batch_id)
@@ -135,7 +141,6 @@ class Renderer:
         used_meshes = {id(b.mesh) for b in batches}
         for key in [k for k in self._meshes if k not in used_meshes]:
             self._meshes.pop(key)[1].release()
-        self.textures.retain({id(b.material.texture) for b in batches})
 
     def release(self) -> None:
         for render_pass in (p for ps in self.passes.values() for p in ps):

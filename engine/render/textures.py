@@ -48,13 +48,23 @@ def upload_image(
     return texture
 
 
+# A texture nobody asked for in this many frames is released (and re-uploaded if it returns).
+IDLE_FRAMES = 120
+
+
 class TextureCache:
-    """One GPU texture per ImageData object, and a white texture for untextured materials."""
+    """One GPU texture per (ImageData, colour space), and a white one for untextured materials.
+
+    Every pass fetches its textures through ``get``, which marks them used; ``end_frame``
+    releases those idle for IDLE_FRAMES, so whatever left the scene frees its memory.
+    """
 
     def __init__(self, ctx: moderngl.Context, anisotropy: float | None = None) -> None:
         self.ctx = ctx
         self.anisotropy = default_anisotropy(ctx) if anisotropy is None else anisotropy
-        self._textures: dict[int, tuple[ImageData, moderngl.Texture]] = {}
+        self._textures: dict[tuple[int, bool], tuple[ImageData, moderngl.Texture]] = {}
+        self._last_used: dict[tuple[int, bool], int] = {}
+        self._frame = 0
         white = ImageData(np.full((1, 1, 4), 255, dtype=np.uint8), "<white>")
         self.white = upload_image(ctx, white, mipmaps=False)
 
@@ -62,17 +72,24 @@ class TextureCache:
         """The GPU copy of ``image`` (white when None); ``srgb=False`` for data maps."""
         if image is None:
             return self.white
-        entry = self._textures.get(id(image))
+        key = (id(image), srgb)
+        entry = self._textures.get(key)
         if entry is None or entry[0] is not image:
+            if entry is not None:
+                entry[1].release()
             texture = upload_image(self.ctx, image, anisotropy=self.anisotropy, srgb=srgb)
             entry = (image, texture)
-            self._textures[id(image)] = entry
+            self._textures[key] = entry
+        self._last_used[key] = self._frame
         return entry[1]
 
-    def retain(self, used: set[int]) -> None:
-        """Release textures whose image id is not in ``used``."""
-        for key in [k for k in self._textures if k not in used]:
+    def end_frame(self, idle_frames: int = IDLE_FRAMES) -> None:
+        """Release textures not used in the last ``idle_frames`` frames."""
+        self._frame += 1
+        stale = [k for k, used in self._last_used.items() if self._frame - used > idle_frames]
+        for key in stale:
             self._textures.pop(key)[1].release()
+            del self._last_used[key]
 
     @property
     def count(self) -> int:
@@ -82,4 +99,5 @@ class TextureCache:
         for _, texture in self._textures.values():
             texture.release()
         self._textures.clear()
+        self._last_used.clear()
         self.white.release()
