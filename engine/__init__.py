@@ -14,12 +14,16 @@ from engine.components import (
     DirectionalLight,
     FreeFlyController,
     MeshRenderer,
+    OnTerrain,
     OrbitController,
     PointLight,
+    Sky,
+    Terrain,
+    TerrainLayer,
     Transform,
 )
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
-from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
+from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.systems.base import System
 from engine.world import World
 
@@ -44,10 +48,15 @@ __all__ = [
     "MeshRenderer",
     "Model",
     "ModelPart",
+    "OnTerrain",
     "OrbitController",
     "PointLight",
     "ShaderError",
+    "Sky",
     "System",
+    "Terrain",
+    "TerrainLayer",
+    "TimeOfDay",
     "Transform",
     "Viewport",
     "World",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from collections.abc import Sequence
@@ -12,6 +13,9 @@ from engine.cli import CliParser, float_between, non_negative_int, parse_size, r
 from engine.systems.daynight import set_time
 from game.controls import TimeControls
 from game.scene import START_HOURS, build_scene
+from game.terrain import DEFAULT_RESOLUTION
+
+TERRAIN_SIZES = (17, 4097)  # vertices along a side
 
 HEADLESS_FRAMES = 60
 DEFAULT_OUT = Path("out")
@@ -28,12 +32,27 @@ def _parser() -> CliParser:
     parser.add_argument("--screenshot", type=Path, help="PNG of the last frame")
     parser.add_argument("--stats", type=Path, help="JSON frame statistics")
     parser.add_argument(
+        "--terrain-size",
+        type=_terrain_size,
+        default=DEFAULT_RESOLUTION,
+        metavar="N",
+        help=f"terrain vertices along a side, {TERRAIN_SIZES[0]}-{TERRAIN_SIZES[1]} "
+        f"({DEFAULT_RESOLUTION}); the land's extent stays the same",
+    )
+    parser.add_argument(
         "--time-of-day",
         type=float_between(0.0, 24.0),
         metavar="H",
         help=f"starting hour, 0-24 ({START_HOURS:g})",
     )
     return parser
+
+
+def _terrain_size(text: str) -> int:
+    low, high = TERRAIN_SIZES
+    if text.strip().isdigit() and low <= int(text) <= high:
+        return int(text)
+    raise argparse.ArgumentTypeError(f"expected an integer from {low} to {high}, got {text!r}")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -47,7 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         stats_path = stats_path or DEFAULT_OUT / "stats.json"
     app = App(size=args.size, title="Natura: nature demo", headless=headless)
     try:
-        build_scene(app, seed=args.seed)
+        build_scene(app, seed=args.seed, terrain_size=args.terrain_size)
         if args.time_of_day is not None:
             set_time(app.world, args.time_of_day)
         app.add_system(TimeControls())

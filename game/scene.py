@@ -1,7 +1,9 @@
-"""The nature demo's scene: rolling ground, a forest, rocks, bushes and a lamp by the path.
+"""The nature demo's scene: procedural hills with a lake basin, a forest, rocks, bushes and a
+lamp by the path.
 
 Everything is generated from ``seed``; model variants are few and shared, so hundreds of
-entities draw as a handful of instanced batches.
+entities draw as a handful of instanced batches. Things are scattered on the terrain by rules
+(no trees on cliffs, on the path or in the basin) and stand at its height.
 """
 
 from __future__ import annotations
@@ -11,23 +13,26 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.app import App
-from engine.assets.mesh import Model
 from engine.components import (
     Camera,
     DirectionalLight,
     FreeFlyController,
     MeshRenderer,
+    OnTerrain,
     PointLight,
     Sky,
     Transform,
 )
-from engine.math.matrices import quat_from_axis_angle
 from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
+from engine.systems.terrain import TerrainFollowSystem
+from engine.terrain import ScatterRule, height_at, scatter_entities
 from game import models
+from game.lake import add_lake
+from game.terrain import DEFAULT_RESOLUTION, Land, build_land
 
-WORLD_SIZE = 200.0
+PLAY_RADIUS = 95.0  # things are scattered within this distance of the start
 CLEARING_RADIUS = 9.0
 SKY_COLOR = (0.62, 0.74, 0.86)
 START_HOURS = 10.0  # the demo starts mid-morning; --time-of-day changes it
@@ -45,67 +50,62 @@ class Population:
     variants: int = 3
 
 
-def _scatter(rng: np.random.Generator, count: int, spread: float) -> np.ndarray:
-    """Points in the playable disc, outside the clearing where the camera starts."""
-    points = np.empty((0, 2))
-    while len(points) < count:
-        candidate = rng.uniform(-spread, spread, size=(count * 2, 2))
-        radius = np.hypot(candidate[:, 0], candidate[:, 1])
-        keep = (radius > CLEARING_RADIUS) & (radius < spread)
-        points = np.vstack([points, candidate[keep]])
-    return points[:count]
+def _rules(land: Land) -> dict[str, ScatterRule]:
+    """Where each kind may stand: trees keep off steep ground, rock, the path and the basin."""
+    lake_x, lake_z = land.lake_centre
+
+    def playable(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+        radius = np.hypot(x, z)
+        dry = np.hypot(x - lake_x, z - lake_z) > land.lake_radius * 1.25
+        return (radius > CLEARING_RADIUS) & (radius < PLAY_RADIUS) & dry
+
+    trees = ScatterRule(max_slope=22.0, avoid=("green", "blue"), where=playable)
+    return {
+        "tree": trees,
+        "bush": ScatterRule(max_slope=28.0, avoid=("blue",), where=playable),
+        "rock": ScatterRule(max_slope=40.0, avoid=("blue",), max_avoid_weight=0.2, where=playable),
+    }
 
 
-def _place(
+def build_scene(
     app: App,
-    variants: list[Model],
-    points: np.ndarray,
-    rng: np.random.Generator,
-    seed: int,
-    scale: tuple[float, float],
-) -> None:
-    heights = models.ground_height(points[:, 0], points[:, 1], WORLD_SIZE, seed)
-    yaws = rng.uniform(0.0, 360.0, len(points))
-    scales = rng.uniform(*scale, len(points))
-    picks = rng.integers(0, len(variants), len(points))
-    for (x, z), y, yaw, s, pick in zip(points, heights, yaws, scales, picks, strict=True):
-        app.world.create_entity(
-            Transform(
-                position=(x, y - 0.05, z),
-                rotation=quat_from_axis_angle((0.0, 1.0, 0.0), float(yaw)),
-                scale=float(s),
-            ),
-            MeshRenderer(variants[pick]),
-        )
+    seed: int = 0,
+    population: Population | None = None,
+    terrain_size: int = DEFAULT_RESOLUTION,
+) -> int:
+    """Fill ``app.world`` with the demo scene; returns the camera entity.
 
-
-def build_scene(app: App, seed: int = 0, population: Population | None = None) -> int:
-    """Fill ``app.world`` with the demo scene; returns the camera entity."""
+    ``terrain_size`` is the terrain's vertices along a side (the land's extent stays the same).
+    """
     pop = population or Population()
-    rng = np.random.default_rng(seed)
     world = app.world
     env = world.resource(Environment)
     env.fog_color, env.fog_density, env.ambient = SKY_COLOR, 0.009, 0.12
-    world.create_entity(Transform(), MeshRenderer(models.ground(WORLD_SIZE, 96, seed)))
-    spread = WORLD_SIZE * 0.45
+    land = build_land(seed, terrain_size)
+    world.create_entity(land.terrain)
+    rules = _rules(land)
     kinds = (
-        (models.pine_tree, pop.pines, (0.8, 1.4)),
-        (models.broadleaf_tree, pop.broadleaves, (0.8, 1.3)),
-        (models.rock, pop.rocks, (0.5, 1.6)),
-        (models.bush, pop.bushes, (0.7, 1.3)),
+        (models.pine_tree, pop.pines, (0.8, 1.4), "tree"),
+        (models.broadleaf_tree, pop.broadleaves, (0.8, 1.3), "tree"),
+        (models.rock, pop.rocks, (0.5, 1.6), "rock"),
+        (models.bush, pop.bushes, (0.7, 1.3), "bush"),
     )
-    for make, count, scale in kinds:
+    for index, (make, count, scale, rule) in enumerate(kinds):
         variants = [make(seed * 31 + v) for v in range(pop.variants)]
-        _place(app, variants, _scatter(rng, count, spread), rng, seed, scale)
-    _add_lamp(app, seed)
+        terrain, kind_seed = land.terrain, seed * 101 + index
+        scatter_entities(world, terrain, variants, count, kind_seed, rules[rule], scale, 0.05)
+    _add_lamp(app, land)
+    add_lake(app, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
-    start_y = float(models.ground_height(0.0, 6.0, WORLD_SIZE, seed)) + 2.2
+    start_y = height_at(land.terrain, 0.0, 6.0) + 2.2
     camera = world.create_entity(
         Transform(position=(0.0, start_y, 6.0)),
         Camera(fov_y=65.0, near=0.1, far=400.0),
         FreeFlyController(speed=6.0, pitch=-8.0),
+        OnTerrain(offset=1.0, floor_only=True),  # fly freely, but never into the ground
     )
     app.set_camera(camera)
+    app.add_system(TerrainFollowSystem())
     _add_sky(app, seed)
     return camera
 
@@ -116,9 +116,9 @@ def _add_sky(app: App, seed: int) -> None:
     set_time(app.world, START_HOURS)
 
 
-def _add_lamp(app: App, seed: int) -> None:
+def _add_lamp(app: App, land: Land) -> None:
     x, z = 2.5, -3.0
-    y = float(models.ground_height(x, z, WORLD_SIZE, seed))
+    y = height_at(land.terrain, x, z)
     app.world.create_entity(Transform(position=(x, y, z)), MeshRenderer(models.lamp_post()))
     app.world.create_entity(
         Transform(position=(x + 0.5, y + 2.1, z)),

@@ -1,19 +1,44 @@
 #version 330 core
 // Blend-map texturing: the map's red, green and blue choose three layers, what they leave
 // (black) the background layer; each layer tiles in world units. At most five texture taps a
-// pixel (the map and four layers), and only the background one without a blend map.
-// Variants by define: BLEND_MAP (0/1), POINT_LIGHTS (0-4).
-#include "color.glsl"
-#include "lighting.glsl"
-
+// pixel (the map and four layers), and only the background one without a blend map; chunks
+// within the shadow distance add the shadow map's taps.
+// Variants by define: BLEND_MAP (0/1), FAR (0/1: the coloured layers in their average
+// colour, for distant chunks), PIXEL_LIGHTING (0/1, see terrain.vert), POINT_LIGHTS,
+// SHADOW_CASCADES and SHADOW_TAPS (see shadows.glsl).
 #ifndef BLEND_MAP
 #define BLEND_MAP 1
 #endif
+#ifndef FAR
+#define FAR 0
+#endif
+#ifndef PIXEL_LIGHTING
+#define PIXEL_LIGHTING 0
+#endif
+#include "color.glsl"
+#include "shadows.glsl"
+#if PIXEL_LIGHTING
+#include "lighting.glsl"
+#endif
 
 in vec3 v_world_pos;
-in vec3 v_normal;
 in vec2 v_blend_uv;
 in float v_visibility;
+#if PIXEL_LIGHTING || SHADOW_CASCADES > 0
+in vec3 v_normal;
+#endif
+#if SHADOW_CASCADES > 0
+in float v_view_depth;
+#endif
+#if PIXEL_LIGHTING
+uniform float u_shine_damper;
+uniform float u_reflectivity;
+uniform vec3 u_camera_position;
+#else
+in vec3 v_diffuse;
+in vec3 v_specular;
+uniform float u_ambient;
+#endif
 
 uniform sampler2D u_blend_map;
 uniform sampler2D u_background;
@@ -21,29 +46,48 @@ uniform sampler2D u_red;
 uniform sampler2D u_green;
 uniform sampler2D u_blue;
 uniform vec4 u_tile_inverse;  // repeats per world unit: background, red, green, blue
-uniform float u_shine_damper;
-uniform float u_reflectivity;
-uniform vec3 u_camera_position;
+uniform vec3 u_layer_mean[3];  // average linear colour of the red, green and blue layers
+uniform vec3 u_fog_linear;     // the fog colour, already decoded to linear light
 
 out vec4 out_color;
 
-void main() {
-    vec2 xz = v_world_pos.xz;
+vec3 albedo_at(vec2 xz) {
 #if BLEND_MAP
     vec3 weights = texture(u_blend_map, v_blend_uv).rgb;
     float background = clamp(1.0 - weights.r - weights.g - weights.b, 0.0, 1.0);
-    vec3 albedo = texture(u_background, xz * u_tile_inverse.x).rgb * background
-                + texture(u_red, xz * u_tile_inverse.y).rgb * weights.r
-                + texture(u_green, xz * u_tile_inverse.z).rgb * weights.g
-                + texture(u_blue, xz * u_tile_inverse.w).rgb * weights.b;
+    vec3 albedo = texture(u_background, xz * u_tile_inverse.x).rgb * background;
+#if FAR
+    albedo += mat3(u_layer_mean[0], u_layer_mean[1], u_layer_mean[2]) * weights;
 #else
-    vec3 albedo = texture(u_background, xz * u_tile_inverse.x).rgb;
+    albedo += texture(u_red, xz * u_tile_inverse.y).rgb * weights.r
+            + texture(u_green, xz * u_tile_inverse.z).rgb * weights.g
+            + texture(u_blue, xz * u_tile_inverse.w).rgb * weights.b;
 #endif
+    return albedo;
+#else
+    return texture(u_background, xz * u_tile_inverse.x).rgb;
+#endif
+}
+
+void main() {
+    vec3 albedo = albedo_at(v_world_pos.xz);
+#if SHADOW_CASCADES > 0
+    float sun = sun_visibility(v_world_pos, normalize(v_normal), v_view_depth);
+#else
+    float sun = 1.0;
+#endif
+#if PIXEL_LIGHTING
     vec3 to_eye = normalize(u_camera_position - v_world_pos);
     vec3 diffuse;
     vec3 specular;
-    phong(v_normal, to_eye, v_world_pos, u_shine_damper, u_reflectivity, diffuse, specular);
+    phong_shadowed(v_normal, to_eye, v_world_pos, u_shine_damper, u_reflectivity, sun,
+                   diffuse, specular);
+#else
+    // Lit per vertex with the sun unblocked; in shadow only the ambient light is left.
+    vec3 diffuse = mix(vec3(u_ambient), v_diffuse, sun);
+    vec3 specular = v_specular * sun;
+#endif
     vec3 lit = albedo * diffuse + specular;
-    vec3 color = mix(srgb_to_linear(u_fog_color), lit, v_visibility);
+    vec3 color = mix(u_fog_linear, lit, v_visibility);
     out_color = encode_output(color, 1.0);
 }

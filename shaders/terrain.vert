@@ -1,8 +1,22 @@
 #version 330 core
-#include "fog.glsl"
 // Terrain chunks. The vertex's place in the chunk comes from a buffer shared by every chunk of
 // its size; per chunk each vertex stores only its height and the x, z of its (upward) normal.
-in vec2 in_grid;     // column, row inside the chunk
+// Skirt vertices hang below the rim, hiding gaps where neighbours differ in level of detail.
+// Variants by define: PIXEL_LIGHTING (0: the smooth ground is lit per vertex, which is all
+// the sun needs; 1: per fragment, for chunks a point light reaches), POINT_LIGHTS (0-4),
+// SHADOW_CASCADES (0-4: chunks within the shadow distance receive the sun's shadows).
+#ifndef PIXEL_LIGHTING
+#define PIXEL_LIGHTING 0
+#endif
+#ifndef SHADOW_CASCADES
+#define SHADOW_CASCADES 0
+#endif
+#include "fog.glsl"
+#if !PIXEL_LIGHTING
+#include "lighting.glsl"
+#endif
+
+in vec3 in_grid;     // column, row inside the chunk; 1 for a skirt vertex
 in vec3 in_surface;  // height, normal x, normal z
 
 uniform mat4 u_view_projection;
@@ -13,27 +27,51 @@ uniform vec2 u_origin;       // world x, z of the terrain's first vertex
 uniform vec2 u_far_edge;     // world x, z of its last vertex (origin + size)
 uniform float u_spacing;     // world distance between vertices
 uniform float u_last;        // grid index of the last vertex along a side (n - 1)
+uniform float u_skirt_depth; // how far the chunk's skirts hang below its rim
 
 out vec3 v_world_pos;
-out vec3 v_normal;
 out vec2 v_blend_uv;
 out float v_visibility;
+#if PIXEL_LIGHTING || SHADOW_CASCADES > 0
+out vec3 v_normal;
+#endif
+#if SHADOW_CASCADES > 0
+out float v_view_depth;
+#endif
+#if !PIXEL_LIGHTING
+uniform vec3 u_camera_position;
+uniform float u_shine_damper;
+uniform float u_reflectivity;
+out vec3 v_diffuse;   // with the sun unblocked; the fragment mixes towards ambient in shadow
+out vec3 v_specular;
+#endif
 
 void main() {
     // Whole numbers, so two chunks compute a shared edge vertex with the very same operations;
     // the terrain's last vertex is pinned to its far edge, where the next terrain starts.
-    vec2 grid = u_chunk_first + in_grid;
+    vec2 grid = u_chunk_first + in_grid.xy;
     vec2 xz = u_origin + grid * u_spacing;
     xz.x = grid.x >= u_last ? u_far_edge.x : xz.x;
     xz.y = grid.y >= u_last ? u_far_edge.y : xz.y;
-    vec4 world = vec4(xz.x, in_surface.x, xz.y, 1.0);
+    vec4 world = vec4(xz.x, in_surface.x - in_grid.z * u_skirt_depth, xz.y, 1.0);
     v_world_pos = world.xyz;
     gl_ClipDistance[0] = dot(world, u_clip_plane);
     vec2 nxz = in_surface.yz;
-    v_normal = vec3(nxz.x, sqrt(max(1.0 - dot(nxz, nxz), 0.0)), nxz.y);
+    vec3 normal = vec3(nxz.x, sqrt(max(1.0 - dot(nxz, nxz), 0.0)), nxz.y);
+#if PIXEL_LIGHTING || SHADOW_CASCADES > 0
+    v_normal = normal;
+#endif
+#if !PIXEL_LIGHTING
+    vec3 to_eye = normalize(u_camera_position - world.xyz);
+    phong(normal, to_eye, world.xyz, u_shine_damper, u_reflectivity, v_diffuse, v_specular);
+#endif
     // The blend map stretches once over the terrain; image row 0 lies at the smallest z (and
     // textures are uploaded bottom row first, so that row is at v = 1).
     v_blend_uv = vec2(grid.x / u_last, 1.0 - grid.y / u_last);
-    v_visibility = fog_visibility(length((u_view * world).xyz));
+    vec3 view_pos = (u_view * world).xyz;
+#if SHADOW_CASCADES > 0
+    v_view_depth = -view_pos.z;
+#endif
+    v_visibility = fog_visibility(length(view_pos));
     gl_Position = u_view_projection * world;
 }

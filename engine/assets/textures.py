@@ -227,6 +227,6 @@ def path_texture(size: int = 256, seed: int = 0) -> ImageData:
     rgb = _blend(rgb, (0.66, 0.63, 0.58), grit)
     pebbles = _field(size, 24, seed + 4, octaves=3)
     rim = _smoothstep(0.66, 0.7, pebbles) - _smoothstep(0.7, 0.74, pebbles)
-    rgb = _blend(rgb, (0.24, 0.20, 0.15), rim * 0.6)
-    rgb = _blend(rgb, (0.60, 0.58, 0.53), _smoothstep(0.7, 0.76, pebbles) * 0.8)
+    rgb = _blend(rgb, (0.26, 0.22, 0.16), rim * 0.45)
+    rgb = _blend(rgb, (0.56, 0.53, 0.47), _smoothstep(0.7, 0.76, pebbles) * 0.55)
     return _image(_blend(rgb, (0.16, 0.12, 0.08), (gravel < 0.03) * 0.6), "path")

@@ -21,6 +21,7 @@ from engine.assets.mesh import ImageData
 
 LAYER_NAMES = ("background", "red", "green", "blue")
 DEFAULT_CHUNK_CELLS = 64
+DEFAULT_MAX_LOD = 3
 
 
 @dataclass(eq=False, slots=True)
@@ -50,6 +51,11 @@ class Terrain:
     layers: tuple[TerrainLayer, ...] = field(default_factory=_default_layers)
     normals: np.ndarray | None = None  # (n, n, 3); derived from the heights when None
     chunk_cells: int = DEFAULT_CHUNK_CELLS
+    max_lod: int = DEFAULT_MAX_LOD  # 0 draws every chunk at full detail
+    lod_distance: float | None = None  # where LOD 1 starts; None: 64 vertex spacings
+    # Beyond this distance the red, green and blue layers are drawn in their average colour
+    # (three texture taps fewer a pixel, where mipmaps have nearly averaged them anyway).
+    detail_distance: float | None = 50.0
     shine_damper: float = 8.0
     reflectivity: float = 0.03
     revision: int = 0
@@ -73,6 +79,14 @@ class Terrain:
             raise ValueError(f"terrain needs {len(LAYER_NAMES)} layers {LAYER_NAMES}")
         if int(self.chunk_cells) != self.chunk_cells or self.chunk_cells < 1:
             raise ValueError(f"chunk_cells must be a positive integer, got {self.chunk_cells}")
+        if int(self.max_lod) != self.max_lod or not 0 <= self.max_lod <= 6:
+            raise ValueError(f"max_lod must be an integer 0..6, got {self.max_lod}")
+        if self.lod_distance is not None and not (
+            math.isfinite(self.lod_distance) and self.lod_distance > 0
+        ):
+            raise ValueError(f"lod_distance must be positive and finite, got {self.lod_distance}")
+        if self.detail_distance is not None and not self.detail_distance >= 0:
+            raise ValueError(f"detail_distance must be >= 0, got {self.detail_distance}")
         if self.normals is not None:
             normals = np.asarray(self.normals, dtype=np.float32)
             if normals.shape != (*heights.shape, 3):

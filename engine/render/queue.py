@@ -12,6 +12,7 @@ import numpy as np
 
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
+from engine.render.water_queue import WaterFrame
 from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
@@ -136,6 +137,8 @@ class RenderQueue:
     terrain: TerrainDraws = field(default_factory=TerrainDraws)
     shadows: ShadowFrame | None = None
     sky: SkyDraw | None = None
+    # Water tiles in view and their reflections (see engine.systems.water); None: no water.
+    water: WaterFrame | None = None
 
     @property
     def draw_calls(self) -> int:

@@ -7,7 +7,7 @@ of :mod:`engine.sky.cycle`, so the four maps share their clouds and stars and bl
 never makes anything pop. The sun and moon discs are not baked in: the sky shader draws
 them from the light's direction, so they always sit where the light comes from.
 
-Generating 256-pixel faces takes about a second, so :func:`sky_cubemaps` keeps the result in
+Generating 256-pixel faces takes about half a second, so :func:`sky_cubemaps` keeps them in
 a disk cache keyed by the generator version and every parameter.
 """
 
@@ -17,6 +17,7 @@ import hashlib
 import logging
 import os
 import tempfile
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -31,28 +32,34 @@ GENERATOR_VERSION = 1
 DEFAULT_FACE_SIZE = 256
 CLOUD_SCALE = 1.5  # noise cells per unit of the cloud plane
 CLOUD_OCTAVES = 5
-STAR_CELLS = 32.0  # star grid cells per unit of direction
+STAR_CELLS = 64.0  # star grid cells per unit of direction
 STAR_RADIUS = 0.3  # of a cell; stars stay inside their cell, so none is cut at a cell edge
-STAR_DENSITY = 0.4  # chance that a cell holds a star
+STAR_DENSITY = 0.16  # chance that a cell holds a star
 
 
-def face_directions(size: int) -> np.ndarray:
-    """Unit direction of every texel centre: (6, size, size, 3), faces in FACE_NAMES order.
+def face_vector(face: int, sc: np.ndarray, tc: np.ndarray) -> np.ndarray:
+    """The (unnormalised) direction at face-plane coordinates ``sc, tc`` (-1..1) of ``face``.
 
-    OpenGL's cube-map convention: a face's s runs along columns and t down the rows.
+    OpenGL's cube-map convention: s runs along a face's columns and t down its rows.
+    Coordinates past +-1 continue the face's plane, onto the neighbouring faces.
     """
-    t = (np.arange(size, dtype=np.float64) + 0.5) / size * 2.0 - 1.0
-    tc, sc = np.meshgrid(t, t, indexing="ij")  # tc by row, sc by column
     one = np.ones_like(sc)
-    faces = [
+    axes = (
         (one, -tc, -sc),  # +X right
         (-one, -tc, sc),  # -X left
         (sc, one, tc),  # +Y top
         (sc, -one, -tc),  # -Y bottom
         (sc, -tc, one),  # +Z front
         (-sc, -tc, -one),  # -Z back
-    ]
-    dirs = np.stack([np.stack(f, axis=-1) for f in faces])
+    )
+    return np.stack(axes[face], axis=-1)
+
+
+def face_directions(size: int) -> np.ndarray:
+    """Unit direction of every texel centre: (6, size, size, 3), faces in FACE_NAMES order."""
+    t = (np.arange(size, dtype=np.float64) + 0.5) / size * 2.0 - 1.0
+    tc, sc = np.meshgrid(t, t, indexing="ij")  # tc by row, sc by column
+    dirs = np.stack([face_vector(face, sc, tc) for face in range(6)])
     return dirs / np.linalg.norm(dirs, axis=-1, keepdims=True)
 
 
@@ -210,7 +217,7 @@ def _read_cache(path: Path, size: int) -> tuple[CubeMapData, ...] | None:
     try:
         with np.load(path) as data:
             arrays = [data[name] for name in MAP_NAMES]
-    except (OSError, KeyError, ValueError, EOFError):
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):  # truncated, not npz
         return None
     if any(a.shape != (6, size, size, 4) or a.dtype != np.uint8 for a in arrays):
         return None
@@ -221,14 +228,21 @@ def _read_cache(path: Path, size: int) -> tuple[CubeMapData, ...] | None:
 
 
 def _write_cache(path: Path, maps: tuple[CubeMapData, ...]) -> None:
+    """Write atomically (a temporary file renamed into place), so readers never see half."""
+    tmp: str | None = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        handle, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        handle, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
         with os.fdopen(handle, "wb") as out:
             np.savez(out, **{n: m.to_array() for n, m in zip(MAP_NAMES, maps, strict=True)})
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
+        tmp = None
     except OSError as exc:
         log.warning("cannot cache the sky cube maps in %s: %s", path.parent, exc)
+    finally:
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
 
 
 def sky_cubemaps(
@@ -246,4 +260,12 @@ def sky_cubemaps(
     if maps is None:
         maps = generate_sky_maps(size, seed)
         _write_cache(path, maps)
+        _prune(path, size, seed)
     return maps
+
+
+def _prune(keep: Path, size: int, seed: int) -> None:
+    """Remove entries for the same size and seed left by older generators or palettes."""
+    for stale in keep.parent.glob(f"sky-v*-{size}-{seed}-*.npz"):
+        if stale != keep:
+            stale.unlink(missing_ok=True)

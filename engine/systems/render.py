@@ -24,6 +24,7 @@ from engine.systems.lights import assign_lights, gather_lights
 from engine.systems.shadow import ShadowPlanner, ShadowSettings
 from engine.systems.sky import extract_sky
 from engine.systems.terrain import extract_terrain
+from engine.systems.water import extract_water
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
@@ -61,7 +62,7 @@ class RenderSystem:
         assign_lights(visible, lights)
         shadow_settings = world.try_resource(ShadowSettings) or ShadowSettings()
         shadows = self._shadows.plan(camera, lights.sun_direction, batches, shadow_settings)
-        return RenderQueue(
+        queue = RenderQueue(
             camera=camera,
             lights=lights,
             fog_color=env.fog_color,
@@ -74,6 +75,8 @@ class RenderSystem:
             terrain=extract_terrain(world, camera, lights),
             sky=extract_sky(world),
         )
+        queue.water = extract_water(world, queue, batches)
+        return queue
 
     def _refresh_membership(self, world: World) -> None:
         generations = (world.generation(MeshRenderer), world.generation(Transform))

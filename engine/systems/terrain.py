@@ -21,6 +21,8 @@ from engine.terrain.chunks import TerrainChunk, TerrainDraws, build_chunks
 from engine.terrain.queries import contains, height_at
 from engine.world import World
 
+AUTO_LOD_SPACINGS = 64.0  # LOD 1 starts this many vertex spacings from the camera
+
 
 def _terrain_key(terrain: Terrain) -> tuple:
     normals = terrain.normals
@@ -29,6 +31,8 @@ def _terrain_key(terrain: Terrain) -> tuple:
         None if normals is None else id(normals),
         terrain.revision,
         terrain.chunk_cells,
+        terrain.max_lod,
+        terrain.lod_distance,
         terrain.size,
         tuple(terrain.origin),
     )
@@ -43,6 +47,8 @@ class TerrainChunkCache:
     chunks: list[TerrainChunk] = field(default_factory=list)
     lo: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     hi: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    lod_distance: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    max_lod: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
 
     def refresh(self, world: World) -> None:
         terrains = [t for _, t in world.get_component(Terrain)]
@@ -64,6 +70,22 @@ class TerrainChunkCache:
         self.chunks = [c for _, _, chunks in fresh.values() for c in chunks]
         self.lo = np.array([c.lo for c in self.chunks]).reshape(-1, 3)
         self.hi = np.array([c.hi for c in self.chunks]).reshape(-1, 3)
+        self.lod_distance = np.array([lod_distance(c.terrain) for c in self.chunks])
+        self.max_lod = np.array([c.terrain.max_lod for c in self.chunks], dtype=np.int64)
+
+
+def lod_distance(terrain: Terrain) -> float:
+    """Distance from the camera where a chunk of ``terrain`` drops to LOD 1 (and doubles on)."""
+    if terrain.lod_distance is not None:
+        return float(terrain.lod_distance)
+    return AUTO_LOD_SPACINGS * terrain.spacing
+
+
+def choose_lods(distance: np.ndarray, start: np.ndarray, max_lod: np.ndarray) -> np.ndarray:
+    """LOD 0 nearer than ``start``, then one level coarser each time the distance doubles."""
+    ratio = np.maximum(distance / start, 1e-9)
+    lods = np.where(ratio < 1.0, 0, np.floor(np.log2(ratio)).astype(np.int64) + 1)
+    return np.minimum(lods, max_lod)
 
 
 def extract_terrain(world: World, camera: CameraView, lights: Lights | None = None) -> TerrainDraws:
@@ -82,9 +104,14 @@ def extract_terrain(world: World, camera: CameraView, lights: Lights | None = No
     index = np.flatnonzero(mask)
     eye = np.asarray(camera.position, dtype=np.float64)
     nearest = np.clip(eye, cache.lo[index], cache.hi[index])
-    order = index[np.argsort(np.sum((nearest - eye) ** 2, axis=1), kind="stable")]
+    distance = np.sqrt(np.sum((nearest - eye) ** 2, axis=1))
+    sort = np.argsort(distance, kind="stable")
+    order = index[sort]
+    lods = choose_lods(distance[sort], cache.lod_distance[order], cache.max_lod[order])
     return TerrainDraws(
         chunks=[cache.chunks[k] for k in order],
+        lods=lods.tolist(),
+        distances=distance[sort].tolist(),
         lights=_chunk_lights(cache.lo[order], cache.hi[order], lights),
         live={c.id for c in cache.chunks},
         culled=len(cache.chunks) - len(order),

@@ -8,6 +8,8 @@ green and blue weights and :func:`blend_map_image` packs them.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from engine.assets.mesh import ImageData
@@ -38,10 +40,31 @@ def sample_vertices(terrain: Terrain, values: np.ndarray, x: np.ndarray, z: np.n
     return top * (1 - fz) + bottom * fz
 
 
+def _axis_weights(terrain: Terrain, pixels: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For pixel centres along one side: the vertex before, the one after, and the weight."""
+    n = terrain.resolution
+    g = np.clip((np.arange(pixels) + 0.5) / pixels * (n - 1), 0.0, n - 1.0)
+    lo = np.minimum(np.floor(g).astype(np.int64), n - 2)
+    return lo, lo + 1, g - lo
+
+
+def resample_vertices(terrain: Terrain, values: np.ndarray, pixels: int) -> np.ndarray:
+    """Per-vertex ``values`` (n, n) at every blend-map pixel centre (pixels, pixels).
+
+    The same bilinear result as :func:`sample_vertices` at :func:`pixel_centres`, done
+    separably (along x, then along z), which is several times faster on a whole map.
+    """
+    if int(pixels) != pixels or pixels < 1:
+        raise ValueError(f"blend map size must be a positive integer, got {pixels!r}")
+    lo, hi, f = _axis_weights(terrain, pixels)
+    v = np.asarray(values, dtype=np.float64)
+    rows = v[:, lo] * (1 - f) + v[:, hi] * f
+    return rows[lo] * (1 - f)[:, None] + rows[hi] * f[:, None]
+
+
 def height_field(terrain: Terrain, pixels: int) -> np.ndarray:
     """Terrain height under each blend-map pixel."""
-    x, z = pixel_centres(terrain, pixels)
-    return sample_vertices(terrain, terrain.heights.astype(np.float64), x, z)
+    return resample_vertices(terrain, terrain.heights, pixels)
 
 
 def slope_field(terrain: Terrain, pixels: int) -> np.ndarray:
@@ -49,8 +72,7 @@ def slope_field(terrain: Terrain, pixels: int) -> np.ndarray:
     normals = terrain.normals
     if normals is None:
         normals = compute_normals(terrain.heights, terrain.spacing)
-    x, z = pixel_centres(terrain, pixels)
-    ny = sample_vertices(terrain, normals[..., 1].astype(np.float64), x, z)
+    ny = resample_vertices(terrain, normals[..., 1], pixels)
     return np.degrees(np.arccos(np.clip(ny, -1.0, 1.0)))
 
 
@@ -89,7 +111,7 @@ def path_distance(terrain: Terrain, pixels: int, polyline: np.ndarray, reach: fl
     dist = np.full((pixels, pixels), np.inf)
     px = terrain.size / pixels
     ox, oz = terrain.origin
-    for a, b in zip(line[:-1], line[1:], strict=True):
+    for a, b in itertools.pairwise(line):
         lo = np.floor((np.minimum(a, b) - reach - (ox, oz)) / px - 0.5).astype(int)
         hi = np.ceil((np.maximum(a, b) + reach - (ox, oz)) / px - 0.5).astype(int) + 1
         c0, r0 = np.maximum(lo, 0)

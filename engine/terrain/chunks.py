@@ -3,8 +3,9 @@
 A terrain splits into tiles of ``chunk_cells`` x ``chunk_cells`` cells (smaller along the far
 edges when the cells do not divide evenly). Each chunk keeps only its vertices' height and
 normal (x, z); the vertex's grid position comes from one buffer shared by all chunks of its
-size, and so does the index buffer. Chunks are culled against the camera frustum by their
-bounding boxes before anything reaches the GPU.
+size, and so do the index buffers, one per level of detail (see :mod:`engine.terrain.mesh`).
+Chunks are culled against the camera frustum by their bounding boxes before anything reaches
+the GPU, and far ones are drawn coarser.
 """
 
 from __future__ import annotations
@@ -15,9 +16,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.components.terrain import Terrain
-from engine.terrain.grid import chunk_ranges, chunk_surface, compute_normals
+from engine.terrain.grid import compute_normals
+from engine.terrain.mesh import chunk_indices, chunk_ranges, chunk_surface, skirt_depth
 
 _chunk_ids = itertools.count(1)
+SKIRT_MARGIN = 0.05  # skirts hang this many vertex spacings below the largest gap
 
 
 @dataclass(eq=False, slots=True)
@@ -30,28 +33,52 @@ class TerrainChunk:
     surface: np.ndarray  # (vertices, 3) float32: height, normal x, normal z
     lo: np.ndarray  # bounding box corners in world space
     hi: np.ndarray
+    skirt: float = 0.0  # how far its skirts hang below the rim
     id: int = field(default_factory=lambda: next(_chunk_ids))
 
-    @property
-    def triangle_count(self) -> int:
-        return 2 * self.cells[0] * self.cells[1]
+    def triangle_count(self, lod: int = 0) -> int:
+        """Triangles drawn at ``lod``, skirts included."""
+        return len(chunk_indices(self.cells[0], self.cells[1], lod)) // 3
 
 
 @dataclass(slots=True)
 class TerrainDraws:
     """The frame's terrain: visible chunks front to back, and the ids of every live chunk.
 
-    ``lights[k]`` indexes the point lights (in ``RenderQueue.lights``) that reach chunk k.
+    ``lods[k]`` is chunk k's level of detail, ``distances[k]`` how far its box is from the
+    camera, and ``lights[k]`` indexes the point lights (in ``RenderQueue.lights``) that
+    reach it.
     """
 
     chunks: list[TerrainChunk] = field(default_factory=list)
+    lods: list[int] = field(default_factory=list)
+    distances: list[float] = field(default_factory=list)
     lights: list[np.ndarray] = field(default_factory=list)
     live: set[int] = field(default_factory=set)
     culled: int = 0
 
+    def lod(self, index: int) -> int:
+        """Chunk ``index``'s level of detail (0 when none was chosen)."""
+        return self.lods[index] if index < len(self.lods) else 0
+
+    def distance(self, index: int) -> float:
+        """How far chunk ``index`` is from the camera (0 when not measured)."""
+        return self.distances[index] if index < len(self.distances) else 0.0
+
     @property
     def triangles(self) -> int:
-        return sum(c.triangle_count for c in self.chunks)
+        return sum(c.triangle_count(self.lod(k)) for k, c in enumerate(self.chunks))
+
+    def select(self, keep: list[int]) -> TerrainDraws:
+        """The same frame with only chunks ``keep`` (indices, in order) left to draw."""
+        return TerrainDraws(
+            chunks=[self.chunks[k] for k in keep],
+            lods=[self.lod(k) for k in keep],
+            distances=[self.distance(k) for k in keep],
+            lights=[self.lights[k] for k in keep] if self.lights else [],
+            live=self.live,
+            culled=self.culled + len(self.chunks) - len(keep),
+        )
 
 
 def build_chunks(terrain: Terrain) -> list[TerrainChunk]:
@@ -70,5 +97,7 @@ def build_chunks(terrain: Terrain) -> list[TerrainChunk]:
             lo = np.array([ox + j0 * spacing, float(block.min()), oz + i0 * spacing])
             hi = np.array([ox + (j0 + cx) * spacing, float(block.max()), oz + (i0 + cz) * spacing])
             surface = chunk_surface(heights, normals, (j0, i0), (cx, cz))
-            chunks.append(TerrainChunk(terrain, (j0, i0), (cx, cz), surface, lo, hi))
+            skirt = 2.0 * skirt_depth(block, terrain.max_lod) + SKIRT_MARGIN * spacing
+            lo[1] -= skirt
+            chunks.append(TerrainChunk(terrain, (j0, i0), (cx, cz), surface, lo, hi, skirt))
     return chunks

@@ -1,4 +1,4 @@
-"""The terrain grid: vertex positions, normals from the heights, and chunk geometry.
+"""The terrain grid: vertex positions and normals from the heights.
 
 A terrain of n x n heights covers a square of ``size`` world units from ``origin`` (the world
 x, z of ``heights[0, 0]``); row i runs along +z, column j along +x. Every cell is split along the
@@ -11,8 +11,6 @@ vertices bit for bit.
 """
 
 from __future__ import annotations
-
-from functools import lru_cache
 
 import numpy as np
 
@@ -58,55 +56,3 @@ def normals_from_apron(apron: np.ndarray, spacing: float) -> np.ndarray:
 def compute_normals(heights: np.ndarray, spacing: float) -> np.ndarray:
     """Normals of a lone height grid; edges use one-sided slopes."""
     return normals_from_apron(extend_edges(heights), spacing)
-
-
-def chunk_ranges(n: int, chunk_cells: int) -> list[tuple[int, int]]:
-    """(first vertex, cell count) of each chunk along a side of n vertices (n - 1 cells)."""
-    cells = n - 1
-    return [(start, min(chunk_cells, cells - start)) for start in range(0, cells, chunk_cells)]
-
-
-@lru_cache(maxsize=32)
-def chunk_indices(cells_x: int, cells_z: int) -> np.ndarray:
-    """Triangle indices of a chunk of cells_x by cells_z cells (vertices row by row).
-
-    Counter-clockwise seen from above; one array per chunk size, shared by every chunk.
-    """
-    w = cells_x + 1
-    i, j = np.meshgrid(np.arange(cells_z), np.arange(cells_x), indexing="ij")
-    top_left = (i * w + j).reshape(-1)
-    top_right, bottom_left = top_left + 1, top_left + w
-    bottom_right = bottom_left + 1
-    tris = np.stack(
-        [top_left, bottom_left, top_right, top_right, bottom_left, bottom_right], axis=1
-    )
-    out = tris.reshape(-1).astype(np.uint32)
-    out.flags.writeable = False
-    return out
-
-
-@lru_cache(maxsize=32)
-def chunk_grid(cells_x: int, cells_z: int) -> np.ndarray:
-    """Local (column, row) of each chunk vertex as float32 (v, 2), shared per chunk size."""
-    i, j = np.meshgrid(np.arange(cells_z + 1), np.arange(cells_x + 1), indexing="ij")
-    out = np.stack([j.reshape(-1), i.reshape(-1)], axis=1).astype(np.float32)
-    out.flags.writeable = False
-    return out
-
-
-def chunk_surface(
-    heights: np.ndarray, normals: np.ndarray, first: tuple[int, int], cells: tuple[int, int]
-) -> np.ndarray:
-    """Per-vertex (height, normal x, normal z) float32 rows of one chunk.
-
-    Normals point up, so their y is recovered in the shader; 12 bytes a vertex.
-    """
-    j0, i0 = first
-    cx, cz = cells
-    rows = slice(i0, i0 + cz + 1)
-    cols = slice(j0, j0 + cx + 1)
-    out = np.empty((cz + 1, cx + 1, 3), dtype=np.float32)
-    out[..., 0] = heights[rows, cols]
-    out[..., 1] = normals[rows, cols, 0]
-    out[..., 2] = normals[rows, cols, 2]
-    return out.reshape(-1, 3)

@@ -88,7 +88,7 @@ def blend_weights_at(terrain: Terrain, x: np.ndarray | float, z: np.ndarray | fl
     if terrain.blend_map is None:
         weights[..., 0] = 1.0
         return weights
-    pixels = terrain.blend_map.pixels[..., :3].astype(np.float64) / 255.0
+    pixels = terrain.blend_map.pixels
     height, width = pixels.shape[:2]
     u = np.clip((x - terrain.origin[0]) / terrain.size * width - 0.5, 0.0, width - 1.0)
     v = np.clip((z - terrain.origin[1]) / terrain.size * height - 0.5, 0.0, height - 1.0)
@@ -96,8 +96,12 @@ def blend_weights_at(terrain: Terrain, x: np.ndarray | float, z: np.ndarray | fl
     r0 = np.minimum(np.floor(v).astype(np.int64), max(height - 2, 0))
     c1, r1 = np.minimum(c0 + 1, width - 1), np.minimum(r0 + 1, height - 1)
     fu, fv = (u - c0)[..., None], (v - r0)[..., None]
-    top = pixels[r0, c0] * (1 - fu) + pixels[r0, c1] * fu
-    bottom = pixels[r1, c0] * (1 - fu) + pixels[r1, c1] * fu
+
+    def texel(r: np.ndarray, c: np.ndarray) -> np.ndarray:
+        return pixels[r, c, :3].astype(np.float64) / 255.0
+
+    top = texel(r0, c0) * (1 - fu) + texel(r0, c1) * fu
+    bottom = texel(r1, c0) * (1 - fu) + texel(r1, c1) * fu
     rgb = top * (1 - fv) + bottom * fv
     weights[..., 1:] = rgb
     weights[..., 0] = np.clip(1.0 - rgb.sum(axis=-1), 0.0, 1.0)
@@ -105,7 +109,7 @@ def blend_weights_at(terrain: Terrain, x: np.ndarray | float, z: np.ndarray | fl
 
 
 def ground_height(terrains: Iterable[Terrain], x: np.ndarray | float, z: np.ndarray | float):
-    """Height at world (x, z) on whichever of ``terrains`` lies there (the first wins); NaN off all."""
+    """Height at world (x, z) on the first of ``terrains`` that covers it; NaN off all of them."""
     xs, zs = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(z, np.float64))
     result = np.full(xs.shape, np.nan)
     for terrain in terrains:

@@ -87,7 +87,9 @@ class Scatter:
         return len(self.positions)
 
 
-def scatter(terrain: Terrain, count: int, seed: int = 0, rule: ScatterRule | None = None) -> Scatter:
+def scatter(
+    terrain: Terrain, count: int, seed: int = 0, rule: ScatterRule | None = None
+) -> Scatter:
     """Up to ``count`` places on ``terrain`` that ``rule`` accepts, the same for the same seed.
 
     Fewer come back only when the rule leaves too little ground to find them in a few rounds.

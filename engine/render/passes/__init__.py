@@ -13,10 +13,15 @@ from engine.render.passes.entities import EntityPass
 from engine.render.passes.shadow import ShadowPass
 from engine.render.passes.sky import SkyPass
 from engine.render.passes.terrain import TerrainPass
+from engine.render.passes.water import WaterPass, WaterReflectionPass, WaterRefractionPass
 
 STAGES = ("pre", "scene", "post")
 
 
 def default_passes() -> dict[str, list[RenderPass]]:
     """A fresh set of passes per stage, in drawing order."""
-    return {"pre": [ShadowPass()], "scene": [EntityPass(), TerrainPass(), SkyPass()], "post": []}
+    return {
+        "pre": [ShadowPass(), WaterReflectionPass()],
+        "scene": [EntityPass(), TerrainPass(), SkyPass()],
+        "post": [WaterRefractionPass(), WaterPass()],
+    }

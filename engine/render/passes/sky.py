@@ -1,9 +1,11 @@
 """The skybox: the last scene pass, filling only the pixels nothing else drew.
 
-The cube is drawn at infinity (``gl_Position = pos.xyww``, depth 1.0) with a less-or-equal
-depth test and no depth writes, so on a depth buffer the terrain and entities already
-filled, the sky's fragments are rejected before shading and it costs only the visible sky.
-One cube-map tap when a single time-of-day map shows, two while two are blended.
+The sky is sampled from cube maps, drawn on a dome at infinity (``gl_Position = pos.xyww``,
+depth 1.0) with a less-or-equal depth test and no depth writes: on the depth buffer the
+terrain and entities filled, the sky's fragments are rejected before shading, so it costs
+only the visible sky. Only the half above the horizon is drawn, because below it the sky is
+the fog colour the scene was cleared to. One cube-map tap while a single time-of-day map
+shows, two while two are blended; the sun and moon are two small squares drawn on top.
 """
 
 from __future__ import annotations
@@ -18,21 +20,46 @@ from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform
 from engine.render.queue import CameraView, RenderQueue, SkyDraw
 
-_CORNERS = np.array(
-    [[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)], dtype=np.float32
-)
-# Two triangles per face; the cube is seen from inside with culling off, so winding is moot.
-_FACES = np.array(
-    [
-        [0, 1, 3, 0, 3, 2],  # -X
-        [4, 6, 7, 4, 7, 5],  # +X
-        [0, 4, 5, 0, 5, 1],  # -Y
-        [2, 3, 7, 2, 7, 6],  # +Y
-        [0, 2, 6, 0, 6, 4],  # -Z
-        [1, 5, 7, 1, 7, 3],  # +Z
-    ],
-    dtype=np.uint32,
-)
+# Elevations (degrees) of the dome's rings, dense through the fog band above the horizon,
+# and its segments round: fine enough for the per-vertex halo and fog band, coarse enough
+# that triangle setup stays cheap (on llvmpipe a 48-segment dome measured up to 0.4 ms more).
+DOME_RINGS = (0.0, 2.0, 4.0, 7.0, 12.0, 20.0, 32.0, 50.0, 70.0)
+DOME_SEGMENTS = 24
+# Sun and moon squares: tangent of the half angle, and the disc's radius inside them.
+SUN_SIZE, SUN_DISC = math.tan(math.radians(7.0)), 0.15
+MOON_SIZE, MOON_DISC = math.tan(math.radians(2.5)), 0.36
+SUN_CORE = 1.2  # the tight glow round the sun, times the halo colour
+MOON_CORE = 0.04
+_CORNERS = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]], dtype=np.float32)
+
+
+def dome_mesh(
+    rings: tuple[float, ...] = DOME_RINGS, segments: int = DOME_SEGMENTS
+) -> tuple[np.ndarray, np.ndarray]:
+    """(positions (N, 3) float32, indices (M,) uint32) of a unit dome over the horizon.
+
+    Only the upper half of the sky: below the horizon the sky is the fog colour, which is
+    what the scene was cleared to, so those pixels need no drawing (and no depth tests).
+    """
+    azimuth = np.linspace(0.0, 2.0 * math.pi, segments, endpoint=False)
+    elevation = np.radians(np.asarray(rings, dtype=np.float64))
+    ring = np.stack(
+        [
+            np.cos(elevation)[:, None] * np.cos(azimuth)[None, :],
+            np.repeat(np.sin(elevation)[:, None], segments, axis=1),
+            np.cos(elevation)[:, None] * np.sin(azimuth)[None, :],
+        ],
+        axis=-1,
+    ).reshape(-1, 3)
+    positions = np.vstack([ring, [[0.0, 1.0, 0.0]]]).astype(np.float32)
+    index = np.arange(len(rings) * segments).reshape(len(rings), segments)
+    nxt = np.roll(index, -1, axis=1)
+    quads = np.stack(
+        [index[:-1], nxt[:-1], index[1:], nxt[:-1], nxt[1:], index[1:]], axis=-1
+    ).reshape(-1)
+    pole = len(positions) - 1
+    cap = np.stack([index[-1], nxt[-1], np.full(segments, pole)], axis=-1).reshape(-1)
+    return positions, np.concatenate([quads, cap]).astype(np.uint32)
 
 
 def rotation_y(angle: float) -> np.ndarray:
@@ -58,12 +85,17 @@ class SkyPass(RenderPass):
         self._cubemaps: CubeMapCache | None = None
         self._buffers: tuple[moderngl.Buffer, moderngl.Buffer] | None = None
         self._vaos: dict[int, moderngl.VertexArray] = {}
+        self._triangles = 0
+        self._disc_buffer: moderngl.Buffer | None = None
+        self._disc_vao: moderngl.VertexArray | None = None
 
     def _vertex_array(self, ctx: moderngl.Context, program: moderngl.Program):
         vao = self._vaos.get(program.glo)
         if vao is None:
             if self._buffers is None:
-                self._buffers = (ctx.buffer(_CORNERS.tobytes()), ctx.buffer(_FACES.tobytes()))
+                positions, indices = dome_mesh()
+                self._buffers = (ctx.buffer(positions.tobytes()), ctx.buffer(indices.tobytes()))
+                self._triangles = len(indices) // 3
             vbo, ibo = self._buffers
             vao = ctx.vertex_array(program, [(vbo, "3f", "in_position")], ibo, 4)
             self._vaos[program.glo] = vao
@@ -89,11 +121,43 @@ class SkyPass(RenderPass):
         target.depth_mask = False
         try:
             self._vertex_array(ctx, program).render(moderngl.TRIANGLES)
+            renderer.stats.draw_calls += 1
+            renderer.stats.triangles += self._triangles
+            self._draw_discs(renderer, queue, sky)
         finally:
+            ctx.disable(moderngl.BLEND)
             target.depth_mask = True
             ctx.depth_func = "<"
-        renderer.stats.draw_calls += 1
-        renderer.stats.triangles += len(_FACES) * 2
+
+    def _draw_discs(self, renderer, queue: RenderQueue, sky: SkyDraw) -> None:
+        """The sun and the moon, screen-blended over the dome where they are above the horizon."""
+        to_sky = rotation_y(sky.rotation).T
+        discs = (
+            (sky.to_sun, SUN_SIZE, SUN_DISC, sky.sun_disc, sky.glow * SUN_CORE),
+            (sky.to_moon, MOON_SIZE, MOON_DISC, sky.moon_disc, sky.moon_disc * MOON_CORE),
+        )
+        visible = [d for d in discs if d[0][1] > -SUN_SIZE and (d[3].any() or d[4].any())]
+        if not visible:
+            return
+        ctx = renderer.ctx
+        program = renderer.shaders.get("sky_disc")
+        if self._disc_vao is None:
+            self._disc_buffer = ctx.buffer(_CORNERS.tobytes())
+            self._disc_vao = ctx.vertex_array(program, [(self._disc_buffer, "2f", "in_corner")])
+        matrix = sky_view_projection(queue.camera, sky.rotation)
+        set_uniform(program, "u_sky_view_projection", tuple(matrix.T.flatten()))
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_COLOR
+        for direction, size, radius, disc, core in visible:
+            set_uniform(program, "u_center", tuple(to_sky @ direction))
+            set_uniform(program, "u_size", size)
+            set_uniform(program, "u_disc_radius", radius)
+            set_uniform(program, "u_disc_color", tuple(disc))
+            set_uniform(program, "u_core_color", tuple(core))
+            self._disc_vao.render(moderngl.TRIANGLE_STRIP)
+            renderer.stats.draw_calls += 1
+            renderer.stats.triangles += 2
+        ctx.blend_func = moderngl.DEFAULT_BLENDING
 
     @staticmethod
     def _write_uniforms(program: moderngl.Program, queue: RenderQueue, sky: SkyDraw) -> None:
@@ -106,12 +170,13 @@ class SkyPass(RenderPass):
         # The shader works in the sky's frame: turn world directions back by the rotation.
         to_sky = rotation_y(sky.rotation).T
         set_uniform(program, "u_to_sun", tuple(to_sky @ sky.to_sun))
-        set_uniform(program, "u_to_moon", tuple(to_sky @ sky.to_moon))
-        set_uniform(program, "u_sun_disc", tuple(sky.sun_disc))
-        set_uniform(program, "u_moon_disc", tuple(sky.moon_disc))
         set_uniform(program, "u_glow", tuple(sky.glow))
 
     def release(self) -> None:
+        if self._disc_vao is not None:
+            self._disc_vao.release()
+            self._disc_buffer.release()
+            self._disc_vao = self._disc_buffer = None
         for vao in self._vaos.values():
             vao.release()
         self._vaos.clear()

@@ -14,13 +14,46 @@ from engine.assets.mesh import ImageData
 from engine.components.terrain import LAYER_NAMES, Terrain
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform, write_frame_uniforms, write_point_lights
+from engine.render.passes.shadow import SHADOW_UNIT, shadow_defines
 from engine.render.queue import RenderQueue
 from engine.render.textures import upload_image
 from engine.terrain.chunks import TerrainChunk
-from engine.terrain.grid import chunk_grid, chunk_indices
+from engine.terrain.mesh import chunk_grid, chunk_indices
 
-BLEND_UNIT = 0
-_LAYER_UNIFORMS = tuple(f"u_{name}" for name in LAYER_NAMES)  # units 1-4
+# Texture units: the blend map, then the four layers, all clear of the shadow map's unit.
+BLEND_UNIT, *LAYER_UNITS = (unit for unit in range(6) if unit != SHADOW_UNIT)
+_NO_LIGHTS = np.zeros(0, np.int64)
+# One mip level per tap: trilinear filtering measured about twice the cost on llvmpipe, and
+# the noisy ground textures hide the mip steps.
+TERRAIN_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+_LAYER_UNIFORMS = tuple(f"u_{name}" for name in LAYER_NAMES)
+
+
+def variant(terrain: Terrain, lights: np.ndarray, distance: float) -> dict[str, int]:
+    """Shader defines for a chunk: lit per vertex unless point lights reach it, and with the
+    coloured layers in their average colour beyond the terrain's detail distance."""
+    far = terrain.detail_distance is not None and distance > terrain.detail_distance
+    return {
+        "BLEND_MAP": int(terrain.blend_map is not None),
+        "FAR": int(far and terrain.blend_map is not None),
+        "PIXEL_LIGHTING": int(len(lights) > 0),
+        "POINT_LIGHTS": len(lights),
+    }
+
+
+def srgb_decode(values: np.ndarray) -> np.ndarray:
+    """sRGB-encoded [0, 1] values to linear light (the exact curve the sampler uses)."""
+    return np.where(values <= 0.04045, values / 12.92, ((values + 0.055) / 1.055) ** 2.4)
+
+
+def mean_linear_colour(image: ImageData | None) -> tuple[float, float, float]:
+    """The average colour of a colour texture in linear light: what its last mip level holds."""
+    if image is None:
+        return (1.0, 1.0, 1.0)
+    step = max(1, min(image.width, image.height) // 64)
+    sample = image.pixels[::step, ::step, :3].astype(np.float64) / 255.0
+    mean = srgb_decode(sample).reshape(-1, 3).mean(axis=0)
+    return (float(mean[0]), float(mean[1]), float(mean[2]))
 
 
 class _ChunkGpu:
@@ -29,7 +62,7 @@ class _ChunkGpu:
     def __init__(self, buffer: moderngl.Buffer, terrain: Terrain) -> None:
         self.buffer = buffer
         self.terrain = terrain
-        self.vaos: dict[int, moderngl.VertexArray] = {}
+        self.vaos: dict[tuple[int, int], moderngl.VertexArray] = {}
 
     def release(self) -> None:
         for vao in self.vaos.values():
@@ -42,10 +75,11 @@ class TerrainPass(RenderPass):
     program_name = "terrain"
 
     def __init__(self) -> None:
-        self._shapes: dict[tuple[int, int], tuple[moderngl.Buffer, moderngl.Buffer]] = {}
+        self._shared: dict[tuple, moderngl.Buffer] = {}
         self._chunks: dict[int, _ChunkGpu] = {}
         self._textures: dict[int, tuple[ImageData, moderngl.Texture]] = {}
         self._white: moderngl.Texture | None = None
+        self._means: dict[int, tuple[ImageData | None, tuple[float, float, float]]] = {}
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         draws = queue.terrain
@@ -55,26 +89,38 @@ class TerrainPass(RenderPass):
             ctx.disable(moderngl.BLEND)
             ready: set[int] = set()
             bound: tuple[int, int] | None = None
-            for chunk, lights in zip(draws.chunks, draws.lights, strict=True):
+            shadows = shadow_defines(renderer, queue)
+            shadow_reach = queue.shadows.distance if shadows else 0.0
+            for index, chunk in enumerate(draws.chunks):
+                lights = draws.lights[index] if draws.lights else _NO_LIGHTS
                 terrain = chunk.terrain
-                program = renderer.shaders.get(
-                    self.program_name,
-                    POINT_LIGHTS=len(lights),
-                    BLEND_MAP=int(terrain.blend_map is not None),
-                )
+                distance = draws.distance(index)
+                defines = variant(terrain, lights, distance)
+                if distance < shadow_reach:
+                    defines |= shadows
+                program = renderer.shaders.get(self.program_name, **defines)
                 if id(program) not in ready:
                     write_frame_uniforms(program, queue)
+                    if "SHADOW_CASCADES" in defines:
+                        renderer.pass_named("shadow").bind(program, queue.shadows)
+                    # As color.glsl's srgb_to_linear does for colours the scene sets.
+                    fog = tuple(float(c) ** 2.2 for c in queue.fog_color)
+                    set_uniform(program, "u_fog_linear", fog)
                     ready.add(id(program))
-                    bound = None
                 if bound != (id(program), id(terrain)):
                     self._bind_terrain(renderer, program, terrain)
                     bound = (id(program), id(terrain))
-                write_point_lights(program, queue.lights, lights)
-                set_uniform(program, "u_chunk_first", tuple(float(v) for v in chunk.first))
-                self._vertex_array(renderer.ctx, chunk, program).render(moderngl.TRIANGLES)
-                renderer.stats.draw_calls += 1
-                renderer.stats.triangles += chunk.triangle_count
+                if len(lights):
+                    write_point_lights(program, queue.lights, lights)
+                self._draw_chunk(renderer, program, chunk, draws.lod(index))
         self._evict(draws.live)
+
+    def _draw_chunk(self, renderer, program: moderngl.Program, chunk: TerrainChunk, lod: int):
+        set_uniform(program, "u_chunk_first", (float(chunk.first[0]), float(chunk.first[1])))
+        set_uniform(program, "u_skirt_depth", chunk.skirt)
+        self._vertex_array(renderer.ctx, chunk, lod, program).render(moderngl.TRIANGLES)
+        renderer.stats.draw_calls += 1
+        renderer.stats.triangles += chunk.triangle_count(lod)
 
     def _bind_terrain(self, renderer, program: moderngl.Program, terrain: Terrain) -> None:
         last = terrain.resolution - 1
@@ -86,14 +132,24 @@ class TerrainPass(RenderPass):
         set_uniform(program, "u_shine_damper", terrain.shine_damper)
         set_uniform(program, "u_reflectivity", terrain.reflectivity)
         set_uniform(program, "u_tile_inverse", tuple(1.0 / layer.tile for layer in terrain.layers))
+        member = program.get("u_layer_mean", None)
+        if member is not None:
+            means = [self._mean(layer.texture) for layer in terrain.layers[1:]]
+            member.write(np.array(means, dtype=np.float32).tobytes())
         if terrain.blend_map is not None:
             set_uniform(program, "u_blend_map", BLEND_UNIT)
             self._texture(renderer, terrain.blend_map, srgb=False).use(BLEND_UNIT)
-        for unit, (name, layer) in enumerate(zip(_LAYER_UNIFORMS, terrain.layers, strict=True), 1):
+        for unit, name, layer in zip(LAYER_UNITS, _LAYER_UNIFORMS, terrain.layers, strict=True):
             if program.get(name, None) is None:
                 continue
             set_uniform(program, name, unit)
             self._texture(renderer, layer.texture, srgb=True).use(unit)
+
+    def _mean(self, image: ImageData | None) -> tuple[float, float, float]:
+        entry = self._means.get(id(image))
+        if entry is None or entry[0] is not image:
+            entry = self._means[id(image)] = (image, mean_linear_colour(image))
+        return entry[1]
 
     def _texture(self, renderer, image: ImageData | None, srgb: bool) -> moderngl.Texture:
         if image is None:
@@ -105,33 +161,34 @@ class TerrainPass(RenderPass):
         if entry is None or entry[0] is not image:
             anisotropy = renderer.textures.anisotropy
             texture = upload_image(renderer.ctx, image, anisotropy=anisotropy, srgb=srgb)
+            texture.filter = TERRAIN_FILTER
             entry = (image, texture)
             self._textures[id(image)] = entry
         return entry[1]
 
     def _vertex_array(
-        self, ctx: moderngl.Context, chunk: TerrainChunk, program: moderngl.Program
+        self, ctx: moderngl.Context, chunk: TerrainChunk, lod: int, program: moderngl.Program
     ) -> moderngl.VertexArray:
         gpu = self._chunks.get(chunk.id)
         if gpu is None:
             data = np.ascontiguousarray(chunk.surface).tobytes()
             gpu = _ChunkGpu(ctx.buffer(data), chunk.terrain)
             self._chunks[chunk.id] = gpu
-        vao = gpu.vaos.get(id(program))
+        vao = gpu.vaos.get((id(program), lod))
         if vao is None:
-            grid, indices = self._shape(ctx, chunk.cells)
-            content = [(grid, "2f", "in_grid"), (gpu.buffer, "3f", "in_surface")]
+            grid = self._buffer(ctx, ("grid", chunk.cells), chunk_grid(*chunk.cells))
+            indices = self._buffer(ctx, (lod, chunk.cells), chunk_indices(*chunk.cells, lod))
+            content = [(grid, "3f", "in_grid"), (gpu.buffer, "3f", "in_surface")]
             vao = ctx.vertex_array(program, content, indices, index_element_size=4)
-            gpu.vaos[id(program)] = vao
+            gpu.vaos[(id(program), lod)] = vao
         return vao
 
-    def _shape(self, ctx: moderngl.Context, cells: tuple[int, int]):
-        shape = self._shapes.get(cells)
-        if shape is None:
-            grid = ctx.buffer(chunk_grid(*cells).tobytes())
-            indices = ctx.buffer(chunk_indices(*cells).tobytes())
-            shape = self._shapes[cells] = (grid, indices)
-        return shape
+    def _buffer(self, ctx: moderngl.Context, key: tuple, data: np.ndarray) -> moderngl.Buffer:
+        """A buffer shared by every chunk of one size: its grid, or its indices at one LOD."""
+        buffer = self._shared.get(key)
+        if buffer is None:
+            buffer = self._shared[key] = ctx.buffer(data.tobytes())
+        return buffer
 
     def _evict(self, live: set[int]) -> None:
         gone = [key for key in self._chunks if key not in live]
@@ -150,13 +207,13 @@ class TerrainPass(RenderPass):
             self._textures.pop(key)[1].release()
 
     def _release_shared(self) -> None:
-        for grid, indices in self._shapes.values():
-            grid.release()
-            indices.release()
-        self._shapes.clear()
+        for buffer in self._shared.values():
+            buffer.release()
+        self._shared.clear()
         for _, texture in self._textures.values():
             texture.release()
         self._textures.clear()
+        self._means.clear()
 
     def release(self) -> None:
         for gpu in self._chunks.values():

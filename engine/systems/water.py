@@ -1,0 +1,308 @@
+"""Water as plain math: the mirrored camera, clip planes, Fresnel, wave drift, and extraction.
+
+The reflection is the scene above the surface seen by a camera mirrored below it: at
+``y' = 2h - y`` with its pitch inverted. That camera's image is the true mirror image
+upside down, so the surface shader samples it with the screen's y flipped. Only the part of
+the screen the water covers is needed: its rectangle (padded for the waves) becomes the
+reflection's scissor and a tighter frustum, so batches and terrain chunks outside it are
+not drawn at all. Every tile at one height shares the reflection.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from engine.components.water import WaterSurface
+from engine.math.frustum import boxes_visible, frustum_planes
+from engine.render.queue import Batch, CameraView, RenderQueue
+from engine.render.water_queue import WaterFrame, WaterLevel
+from engine.resources import Clock, Viewport
+from engine.systems.lights import assign_lights
+from engine.systems.terrain import extract_terrain
+from engine.systems.water_reflection import ReflectionCache
+from engine.terrain.chunks import TerrainDraws
+from engine.world import World
+
+# The clip planes keep a little beyond the surface, so the waves' distortion at the shore
+# finds the ground continuing instead of a gap (the clear colour) along the waterline.
+CLIP_OFFSET = 0.08
+WATER_F0 = 0.02  # Fresnel reflectance of water looking straight down (Schlick's R0)
+SCREEN_MARGIN = 0.02  # extra NDC around the water's rectangle beyond its waves' distortion
+# Tiles at heights closer than this share one reflection.
+HEIGHT_QUANTUM = 1e-3
+REFRACTION_MODES = ("copy", "pass")
+
+
+@dataclass(slots=True)
+class WaterSettings:
+    """Resource: what the water costs. Framebuffer sizes are fractions of the main target.
+
+    ``reflection_scale`` sizes the reflection per axis; ``refraction`` "copy" takes the
+    refraction from the main pass (colour and depth copied before the water is drawn),
+    "pass" draws it as a separate scene at ``refraction_scale``. Instances whose bounding
+    sphere would span fewer than ``reflection_min_pixels`` pixels of the reflection are
+    left out of it.
+    """
+
+    enabled: bool = True
+    reflection_scale: float = 0.5
+    refraction: str = "copy"
+    refraction_scale: float = 0.5
+    reflection_min_pixels: float = 1.5
+
+    def __post_init__(self) -> None:
+        for name in ("reflection_scale", "refraction_scale"):
+            value = getattr(self, name)
+            if not 0.0 < value <= 1.0:
+                raise ValueError(f"water {name} must be in (0, 1], got {value}")
+        if self.refraction not in REFRACTION_MODES:
+            raise ValueError(f"water refraction must be one of {REFRACTION_MODES}")
+        if self.reflection_min_pixels < 0:
+            raise ValueError("water reflection_min_pixels must be >= 0")
+
+
+# the math the shader and the passes share
+
+
+def reflection_matrix(height: float) -> np.ndarray:
+    """World -> world mirror in the plane y = height."""
+    m = np.eye(4)
+    m[1, 1], m[1, 3] = -1.0, 2.0 * height
+    return m
+
+
+_FLIP_Y = np.diag([1.0, -1.0, 1.0, 1.0])
+
+
+def mirrored_camera(camera: CameraView, height: float) -> CameraView:
+    """The camera mirrored below the plane y = ``height``: at y' = 2h - y, pitch inverted.
+
+    Its view is flip_y @ view @ mirror: a proper rotation (two reflections), so triangles
+    keep their winding, and its image is the mirror image upside down.
+    """
+    view = _FLIP_Y @ np.asarray(camera.view, np.float64) @ reflection_matrix(height)
+    position = np.asarray(camera.position, np.float32).copy()
+    position[1] = 2.0 * height - position[1]
+    return CameraView(
+        view=view.astype(np.float32),
+        projection=camera.projection,
+        position=position,
+        near=camera.near,
+        far=camera.far,
+    )
+
+
+def camera_pitch(view: np.ndarray) -> float:
+    """Degrees above the horizon the camera of ``view`` looks (its -Z axis)."""
+    forward = -np.asarray(view, np.float64)[2, :3]
+    return math.degrees(math.asin(max(-1.0, min(1.0, forward[1] / np.linalg.norm(forward)))))
+
+
+def reflection_clip_plane(height: float, offset: float = CLIP_OFFSET) -> np.ndarray:
+    """Keeps what is above the surface (y > height - offset): (0, 1, 0, -height + offset)."""
+    return np.array([0.0, 1.0, 0.0, -height + offset], dtype=np.float32)
+
+
+def refraction_clip_plane(height: float, offset: float = CLIP_OFFSET) -> np.ndarray:
+    """Keeps what is below the surface (y < height + offset): (0, -1, 0, height + offset)."""
+    return np.array([0.0, -1.0, 0.0, height + offset], dtype=np.float32)
+
+
+def fresnel(cos_theta, f0: float = WATER_F0):
+    """Share of light reflected (Schlick): ``f0`` looking straight down (cos 1), 1 at grazing
+    angles (cos 0). The water shader computes the same expression."""
+    c = np.clip(np.abs(np.asarray(cos_theta, dtype=np.float64)), 0.0, 1.0)
+    m = 1.0 - c
+    return f0 + (1.0 - f0) * (m * m) * (m * m) * m
+
+
+def wave_offset(speed: float, time: float) -> float:
+    """How far (in map repeats, 0-1) the wave maps have drifted after ``time`` seconds."""
+    return float((speed * time) % 1.0)
+
+
+def group_by_height(tiles: list[WaterSurface]) -> list[tuple[float, list[WaterSurface]]]:
+    """Tiles grouped by height (to HEIGHT_QUANTUM), lowest first: one reflection per group."""
+    groups: dict[int, list[WaterSurface]] = {}
+    for tile in tiles:
+        groups.setdefault(round(tile.height / HEIGHT_QUANTUM), []).append(tile)
+    return [(members[0].height, members) for _, members in sorted(groups.items())]
+
+
+def tile_corners(tile: WaterSurface) -> np.ndarray:
+    """(4, 3) world corners of a tile, counter-clockwise seen from above."""
+    x, z = tile.centre
+    r = tile.size / 2.0
+    return np.array(
+        [[x - r, tile.height, z - r], [x - r, tile.height, z + r],
+         [x + r, tile.height, z + r], [x + r, tile.height, z - r]],
+    )  # fmt: skip
+
+
+def screen_rect(view_projection: np.ndarray, corners: np.ndarray):
+    """NDC rectangle (x0, y0, x1, y1) that a convex polygon covers, clamped to the screen,
+    or None when it lies wholly behind the camera or off screen."""
+    clip = np.c_[corners, np.ones(len(corners))] @ np.asarray(view_projection, np.float64).T
+    kept = _clip_near(clip)
+    if len(kept) == 0:
+        return None
+    ndc = kept[:, :2] / kept[:, 3:4]
+    lo, hi = np.clip(ndc.min(axis=0), -1, 1), np.clip(ndc.max(axis=0), -1, 1)
+    if np.any(hi <= lo):
+        return None
+    return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+
+def _clip_near(points: np.ndarray) -> np.ndarray:
+    """Sutherland-Hodgman against the near plane (z + w >= 0) in clip space."""
+    out = []
+    count = len(points)
+    for i in range(count):
+        a, b = points[i], points[(i + 1) % count]
+        da, db = a[2] + a[3], b[2] + b[3]
+        if da >= 0:
+            out.append(a)
+        if (da >= 0) != (db >= 0):
+            out.append(a + (b - a) * (da / (da - db)))
+    return np.array(out).reshape(-1, 4)
+
+
+def rect_projection(rect: tuple[float, float, float, float]) -> np.ndarray:
+    """NDC -> NDC map taking ``rect`` to the whole screen: left of a projection, it gives
+    the frustum of that part of the screen alone."""
+    x0, y0, x1, y1 = rect
+    m = np.eye(4)
+    m[0, 0], m[0, 3] = 2.0 / (x1 - x0), -(x1 + x0) / (x1 - x0)
+    m[1, 1], m[1, 3] = 2.0 / (y1 - y0), -(y1 + y0) / (y1 - y0)
+    return m
+
+
+def _union(rects: list[tuple[float, ...]], pad: float) -> tuple[float, float, float, float]:
+    r = np.array(rects)
+    lo = np.clip(r[:, :2].min(axis=0) - pad, -1, 1)
+    hi = np.clip(r[:, 2:].max(axis=0) + pad, -1, 1)
+    return (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+
+
+# extraction
+
+
+def extract_water(world: World, queue: RenderQueue, batches: list[Batch]) -> WaterFrame | None:
+    """The frame's water: visible tiles by height, each height's reflection queue.
+
+    ``queue`` is the main view's queue (its batches already culled and lit); ``batches`` is
+    every batch in the world, since the reflection sees things the camera does not.
+    None when no water tile is in view, so no water pass does any work.
+    """
+    tiles = [tile for _, tile in world.get_component(WaterSurface)]
+    settings = world.try_resource(WaterSettings) or WaterSettings()
+    if not tiles or not settings.enabled:
+        return None
+    view_projection = queue.camera.view_projection
+    planes = frustum_planes(view_projection)
+    clock = world.try_resource(Clock)
+    time = clock.time if clock is not None else 0.0
+    levels = []
+    for height, members in group_by_height(tiles):
+        seen, rects = [], []
+        for tile in members:
+            rect = _tile_rect(planes, view_projection, tile)
+            if rect is not None:
+                seen.append(tile)
+                rects.append(rect)
+        if not seen:
+            continue
+        pad = SCREEN_MARGIN + 2.0 * max(t.wave_strength for t in seen)
+        level = WaterLevel(
+            height=height,
+            tiles=seen,
+            screen_rect=_union(rects, pad),
+            wave_offset=np.array([wave_offset(t.wave_speed, time) for t in seen], np.float32),
+        )
+        if queue.camera.position[1] > height:
+            level.reflection = reflection_queue(world, queue, batches, level, settings)
+        # Drawn in "pass" mode, or where the main target's depth cannot be copied.
+        level.refraction = replace(queue, clip_plane=refraction_clip_plane(height))
+        levels.append(level)
+    if not levels:
+        return None
+    return WaterFrame(
+        levels=levels,
+        reflection_scale=settings.reflection_scale,
+        refraction=settings.refraction,
+        refraction_scale=settings.refraction_scale,
+    )
+
+
+def _tile_rect(planes: np.ndarray, view_projection: np.ndarray, tile: WaterSurface):
+    corners = tile_corners(tile)
+    lo, hi = corners.min(axis=0) - 0.05, corners.max(axis=0) + 0.05
+    if not boxes_visible(planes, lo, hi)[0]:
+        return None
+    return screen_rect(view_projection, corners)
+
+
+def reflection_queue(
+    world: World,
+    queue: RenderQueue,
+    batches: list[Batch],
+    level: WaterLevel,
+    settings: WaterSettings,
+) -> RenderQueue:
+    """What the mirrored camera draws for ``level``: the instances and terrain chunks inside
+    the frustum of the water's part of the screen and above the surface, big enough to
+    see at the reflection's size; no shadows, no water."""
+    camera = mirrored_camera(queue.camera, level.height)
+    x0, y0, x1, y1 = level.screen_rect
+    narrow = rect_projection((x0, -y1, x1, -y0)) @ np.asarray(camera.projection, np.float64)
+    clip = reflection_clip_plane(level.height)
+    planes = np.vstack([frustum_planes(narrow @ camera.view), clip.astype(np.float64)])
+    viewport = world.try_resource(Viewport) or Viewport()
+    pixels_per_radian = float(camera.projection[1, 1]) * viewport.height * settings.reflection_scale
+    cache = world.try_resource(ReflectionCache)
+    if cache is None:
+        cache = ReflectionCache()
+        world.set_resource(cache)
+    reflected = cache.cull(
+        _height_key(level.height),
+        planes,
+        batches,
+        camera.position,
+        0.5 * pixels_per_radian,
+        settings.reflection_min_pixels,
+    )
+    shown = {b.id for b in queue.batches}
+    fresh = [b for b in reflected if b.id not in shown]
+    assign_lights(fresh, queue.lights)
+    queue.live_batch_ids.update(b.id for b in fresh)
+    culling_view = replace(camera, projection=narrow.astype(np.float32))
+    terrain = _above(extract_terrain(world, culling_view, queue.lights), clip)
+    return replace(
+        queue,
+        camera=camera,
+        clip_plane=clip,
+        batches=reflected,
+        culled_batches=len(batches) - len(reflected),
+        terrain=terrain,
+        shadows=None,
+    )
+
+
+def _height_key(height: float) -> int:
+    return round(height / HEIGHT_QUANTUM)
+
+
+def _above(draws: TerrainDraws, plane: np.ndarray) -> TerrainDraws:
+    """Drop chunks wholly on the clipped side of a horizontal ``plane``."""
+    keep = [i for i, chunk in enumerate(draws.chunks) if chunk.hi[1] * plane[1] + plane[3] >= 0]
+    if len(keep) == len(draws.chunks):
+        return draws
+    return TerrainDraws(
+        chunks=[draws.chunks[i] for i in keep],
+        lights=[draws.lights[i] for i in keep],
+        live=draws.live,
+        culled=draws.culled + len(draws.chunks) - len(keep),
+    )

@@ -1,0 +1,128 @@
+"""Which instances a water reflection draws: culled one by one, not batch by batch.
+
+Batches group a model's instances per map cell, so a batch's bounding sphere is tens of
+metres wide and the narrow frustum of a lake's reflection would draw whole forests through
+it. Here each instance's own sphere is tested (and dropped when it would cover under a
+pixel or so of the reflection); a batch with only some instances left is drawn as a
+sub-batch, kept between frames while its instances and their selection stay the same, so
+its instance buffer is uploaded only when the selection changes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.assets.mesh import MeshData
+from engine.math.frustum import spheres_visible
+from engine.render.queue import Batch
+
+
+@dataclass(slots=True)
+class _Spheres:
+    version: int
+    centres: np.ndarray  # (N, 3)
+    radii: np.ndarray  # (N,)
+
+
+@dataclass(slots=True)
+class ReflectionCache:
+    """World resource: per-instance spheres of batches and the reflections' sub-batches."""
+
+    spheres: dict[int, _Spheres] = field(default_factory=dict)
+    subsets: dict[tuple[int, int], tuple[int, bytes, Batch]] = field(default_factory=dict)
+    mesh_bounds: dict[int, tuple[MeshData, np.ndarray, float]] = field(default_factory=dict)
+
+    def cull(
+        self,
+        level: int,
+        planes: np.ndarray,
+        batches: list[Batch],
+        eye: np.ndarray,
+        pixels_per_unit_angle: float,
+        min_pixels: float,
+    ) -> list[Batch]:
+        """The batches (or sub-batches) whose instances lie inside ``planes`` and look at
+        least ``min_pixels`` in radius from ``eye``; nearest first."""
+        eye = np.asarray(eye, np.float64)
+        if not batches:
+            return []
+        coarse = spheres_visible(
+            planes, np.array([b.centre for b in batches]), np.array([b.radius for b in batches])
+        )
+        picked: list[Batch] = []
+        live_keys = set()
+        for batch, near in zip(batches, coarse, strict=True):
+            if not near or batch.instance_count == 0:
+                continue
+            spheres = self._spheres(batch)
+            mask = spheres_visible(planes, spheres.centres, spheres.radii)
+            if min_pixels > 0:
+                dist = np.linalg.norm(spheres.centres - eye, axis=1)
+                size = spheres.radii / np.maximum(dist, 1e-6) * pixels_per_unit_angle
+                mask &= size >= min_pixels
+            if not mask.any():
+                continue
+            if mask.all():
+                picked.append(batch)
+                continue
+            key = (level, batch.id)
+            live_keys.add(key)
+            picked.append(self._subset(key, batch, mask, spheres))
+        self._forget(level, live_keys, batches)
+        picked.sort(key=lambda b: float(np.sum((b.centre - eye) ** 2)))
+        return picked
+
+    def _forget(self, level: int, live_keys: set, batches: list[Batch]) -> None:
+        """Drop this level's sub-batches not used now, and what batches that left held."""
+        for key in [k for k in self.subsets if k[0] == level and k not in live_keys]:
+            del self.subsets[key]
+        live = {b.id for b in batches}
+        for key in [k for k in self.spheres if k not in live]:
+            del self.spheres[key]
+        meshes = {id(b.mesh) for b in batches}
+        for key in [k for k in self.mesh_bounds if k not in meshes]:
+            del self.mesh_bounds[key]
+
+    def _spheres(self, batch: Batch) -> _Spheres:
+        cached = self.spheres.get(batch.id)
+        if cached is not None and cached.version == batch.version:
+            return cached
+        centre, radius = self._mesh_bounds(batch.mesh)
+        m = batch.matrices.astype(np.float64)
+        centres = m[:, :3, :3] @ centre + m[:, :3, 3]
+        scales = np.linalg.norm(m[:, :3, :3], axis=1).max(axis=1)
+        cached = _Spheres(batch.version, centres, radius * scales)
+        self.spheres[batch.id] = cached
+        return cached
+
+    def _mesh_bounds(self, mesh: MeshData) -> tuple[np.ndarray, float]:
+        entry = self.mesh_bounds.get(id(mesh))
+        if entry is None or entry[0] is not mesh:
+            centre, radius = mesh.bounds()
+            entry = (mesh, centre.astype(np.float64), float(radius))
+            self.mesh_bounds[id(mesh)] = entry
+        return entry[1], entry[2]
+
+    def _subset(self, key, batch: Batch, mask: np.ndarray, spheres: _Spheres) -> Batch:
+        signature = np.packbits(mask).tobytes()
+        cached = self.subsets.get(key)
+        if cached is not None and cached[0] == batch.version and cached[1] == signature:
+            return cached[2]
+        centres, radii = spheres.centres[mask], spheres.radii[mask]
+        centre = centres.mean(axis=0)
+        sub = Batch(
+            batch.mesh,
+            batch.material,
+            batch.rows[mask],
+            batch.part_matrix,
+            matrices=np.ascontiguousarray(batch.matrices[mask]),
+            atlas=batch.atlas[mask],
+            centre=centre.astype(np.float32),
+            radius=float((np.linalg.norm(centres - centre, axis=1) + radii).max()),
+            casts_shadows=False,
+            built_tick=batch.built_tick,
+        )
+        self.subsets[key] = (batch.version, signature, sub)
+        return sub

@@ -1,0 +1,87 @@
+#version 330 core
+// The water surface: five texture taps a pixel. Two of the wave map (DuDv in .rg, the
+// matching normal's x and z in .ba; the second tap is bent by the first so the waves swirl
+// rather than slide), one of the refraction depth, one each of the refraction and (variant
+// REFLECTION 1) reflection colour.
+//  - The scene under the surface comes from the refraction texture (the main pass's colour
+//    before the water), bent by the waves; its depth gives the water's depth under each
+//    pixel, which fades the water into the shore, calms the waves in the shallows and
+//    tints deep water.
+//  - The reflection is the scene from the camera mirrored under the surface, sampled with
+//    the screen's y flipped. The Fresnel factor (per vertex) mixes the two: clear looking
+//    straight down, a mirror at grazing angles. The normal map gives the sun's highlights.
+// Variant PROBE: no shading at all, for the occlusion query of water hidden last frame.
+// Colours are mixed in near-linear light: decoded with c*c and encoded with sqrt, an exact
+// inverse pair (what shows through the shallows comes out unchanged) at a fraction of the
+// cost of pow(). Uniform colours arrive already in that space (see passes/water.py).
+
+#ifndef REFLECTION
+#define REFLECTION 1
+#endif
+
+in vec2 v_uv;
+in vec3 v_half;
+in float v_fresnel;
+in float v_visibility;
+in float v_view_depth;
+
+uniform sampler2D u_waves;
+uniform sampler2D u_refraction;
+uniform sampler2D u_depth;
+uniform sampler2D u_reflection;
+uniform vec2 u_screen_inverse;   // 1 / the main target's size in pixels
+uniform vec2 u_depth_params;     // (n f / (f - n), f / (f - n)): depth -> view distance
+uniform vec4 u_reflection_rect;  // the part of the reflection texture drawn this frame
+uniform float u_height_above;    // camera height over the surface (negative under it)
+uniform float u_wave_offset;
+uniform float u_wave_strength;
+uniform vec3 u_deep_color;       // the tint as lit by the sun and sky
+uniform vec3 u_highlight_color;  // sun colour times the tile's reflectivity
+uniform vec3 u_fog;              // fog colour
+uniform float u_murk_depth;
+uniform float u_edge_softness;
+uniform float u_shine;
+
+const float CALM_DEPTH = 1.2;        // metres of water under which waves bend light fully
+const float NORMAL_FLATNESS = 2.0;   // > 1 tames the map's slopes for the highlights
+
+out vec4 out_color;
+
+vec3 decode(vec3 c) {
+    return c * c;
+}
+
+#ifdef PROBE
+// Depth-tested occlusion probe (colour and depth writes off): samples nothing.
+void main() {
+    out_color = vec4(0.0);
+}
+#else
+void main() {
+    vec2 screen = gl_FragCoord.xy * u_screen_inverse;
+    float floor_z = u_depth_params.x / (u_depth_params.y - texture(u_depth, screen).r);
+    // The floor lies on the same view ray, floor_z / surface_z times as far from the eye.
+    float depth = max(u_height_above * (floor_z / v_view_depth - 1.0), 0.0);
+    float calm = clamp(depth * (1.0 / CALM_DEPTH), 0.0, 1.0);
+
+    vec2 drift = texture(u_waves, vec2(v_uv.x + u_wave_offset, v_uv.y)).rg * 0.1;
+    vec4 waves = texture(u_waves, v_uv + vec2(drift.x, drift.y + u_wave_offset));
+    vec2 distortion = (waves.rg * 2.0 - 1.0) * (u_wave_strength * calm);
+
+    vec3 refraction = decode(texture(u_refraction, screen + distortion).rgb);
+    vec3 color = mix(refraction, u_deep_color, depth / (depth + u_murk_depth));
+#if REFLECTION
+    vec2 reflect_uv = clamp(vec2(screen.x, 1.0 - screen.y) + distortion,
+                            u_reflection_rect.xy, u_reflection_rect.zw);
+    color = mix(color, decode(texture(u_reflection, reflect_uv).rgb), v_fresnel);
+#endif
+    vec2 slope = waves.ba * 2.0 - 1.0;
+    vec3 normal = normalize(vec3(slope.x, NORMAL_FLATNESS, slope.y));
+    float highlight = pow(max(dot(normal, normalize(v_half)), 0.0), u_shine);
+    color += u_highlight_color * (highlight * calm);
+    color = mix(u_fog, color, v_visibility);
+    // At the shore the water thins to nothing: fade into the ground beneath.
+    color = mix(refraction, color, clamp(depth / u_edge_softness, 0.0, 1.0));
+    out_color = vec4(sqrt(max(color, vec3(0.0))), 1.0);
+}
+#endif

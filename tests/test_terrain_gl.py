@@ -1,0 +1,258 @@
+"""Terrain on the GPU: golden images of a heightmap terrain and a procedural one with a blend
+map, the tutorials' heightmap and blend map, no cracks between chunks or terrains, the clip
+plane, point-lit chunks, and GPU objects released with the terrain."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from engine.assets.image import load_image
+from engine.assets.textures import dirt_texture, grass_texture, path_texture, rock_texture
+from engine.components import Camera, DirectionalLight, PointLight, Transform
+from engine.components.terrain import Terrain, TerrainLayer
+from engine.math.matrices import quat_from_yaw_pitch
+from engine.render.framebuffer import RenderTarget, read_pixels
+from engine.render.renderer import Renderer
+from engine.resources import ActiveCamera, Environment
+from engine.systems.render import RenderSystem
+from engine.systems.transform import TransformSystem
+from engine.terrain import (
+    HeightGenerator,
+    blend_map_image,
+    height_at,
+    path_distance,
+    slope_field,
+    smooth_path,
+    terrain_from_function,
+    terrain_from_heightmap,
+)
+from engine.testing import make_world, tick
+from tests.conftest import require_testdata
+from tests.gl_scene import SIZE, render
+
+pytestmark = pytest.mark.gl
+OUT = Path(__file__).resolve().parents[1] / "out"
+MAGENTA = (1.0, 0.0, 1.0)
+
+
+def _layers(size: int = 64) -> tuple[TerrainLayer, ...]:
+    return (
+        TerrainLayer(grass_texture(size, 1), 4.0),
+        TerrainLayer(dirt_texture(size, 2), 3.0),
+        TerrainLayer(rock_texture(size, 3), 5.0),
+        TerrainLayer(path_texture(size, 4), 2.0),
+    )
+
+
+def _world(terrain: Terrain, position, yaw=0.0, pitch=-20.0, fog=0.004, sun=True):
+    world = make_world(SIZE)
+    world.create_entity(terrain)
+    cam = world.create_entity(
+        Transform(position=position, rotation=quat_from_yaw_pitch(yaw, pitch)),
+        Camera(far=1000.0),
+    )
+    world.resource(ActiveCamera).entity = cam
+    env = world.resource(Environment)
+    env.fog_color, env.fog_density = (0.62, 0.72, 0.82), fog
+    if sun:
+        world.create_entity(DirectionalLight(direction=(-0.5, -0.8, -0.3)))
+    return world
+
+
+def _save(name: str, pixels: np.ndarray) -> None:
+    OUT.mkdir(exist_ok=True)
+    Image.fromarray(pixels).save(OUT / f"{name}.png")
+
+
+def _hill_png(path: Path) -> None:
+    n = 33
+    t = np.linspace(-1.0, 1.0, n)
+    x, z = np.meshgrid(t, t)
+    h = np.exp(-((x - 0.2) ** 2 + (z + 0.1) ** 2) * 4.0) + 0.25 * np.sin(x * 6.0) * (z + 1) / 2
+    h = (h - h.min()) / (h.max() - h.min())
+    Image.fromarray((h * 65535).astype(np.uint16)).save(path)
+
+
+def test_heightmap_terrain_golden(ctx, golden, tmp_path):
+    _hill_png(tmp_path / "hill.png")
+    terrain = terrain_from_heightmap(
+        tmp_path / "hill.png", size=32.0, min_height=0.0, max_height=8.0, origin=(-16.0, -16.0)
+    )
+    terrain.layers = (TerrainLayer(grass_texture(64, 1), 4.0), *_layers()[1:])
+    world = _world(terrain, (0.0, 13.0, 15.0), pitch=-28.0)
+    pixels, stats = render(ctx, world)
+    _save("terrain_heightmap", pixels)
+    assert stats.draw_calls == 1 and stats.triangles >= 2 * 32 * 32
+    green = pixels[90:120].reshape(-1, 3).astype(int)
+    assert (green[:, 1] > green[:, 0]).mean() > 0.8  # grass in front
+    golden("terrain_heightmap", pixels)
+
+
+def _procedural(n=65, size=64.0, origin=(-32.0, -32.0)) -> Terrain:
+    gen = HeightGenerator(seed=5, octaves=((16.0, 0.7), (8.0, 0.2), (4.0, 0.1)), amplitude=40.0)
+    terrain = terrain_from_function(gen.grid, n, size, origin, layers=_layers(), chunk_cells=16)
+    slope = slope_field(terrain, 128)
+    line = smooth_path(np.array([(-30.0, 20.0), (-5.0, 5.0), (5.0, -10.0), (30.0, -25.0)]))
+    path = np.clip(2.0 - path_distance(terrain, 128, line, 4.0), 0.0, 1.0)
+    dirt = np.zeros((128, 128))
+    dirt[:, :40] = 1.0
+    rock = np.clip((slope - 18.0) / 8.0, 0.0, 1.0)
+    terrain.blend_map = blend_map_image(dirt * (1 - path), rock * (1 - path), path)
+    return terrain
+
+
+def test_procedural_terrain_with_blend_map_golden(ctx, golden):
+    terrain = _procedural()
+    y = height_at(terrain, 0.0, 28.0)
+    world = _world(terrain, (0.0, y + 14.0, 28.0), pitch=-30.0)
+    pixels, stats = render(ctx, world)
+    _save("terrain_blend", pixels)
+    assert stats.draw_calls >= 4
+    colours = pixels.reshape(-1, 3).astype(int)
+    brown = (colours[:, 0] > colours[:, 1] + 10).mean()  # dirt strip and path
+    green = (colours[:, 1] > colours[:, 0] + 10).mean()
+    assert brown > 0.05 and green > 0.1
+    golden("terrain_blend", pixels)
+
+
+def test_tutorial_heightmap_and_blend_map_render(ctx, golden):
+    folder = require_testdata() / "terrain" / "thinmatrix"
+    layers = _layers()
+    terrain = terrain_from_heightmap(
+        folder / "heightmap.png",
+        size=800.0,
+        min_height=-40.0,
+        max_height=40.0,
+        origin=(-400.0, -800.0),
+        blend_map=load_image(folder / "blendMap.png"),
+        layers=(layers[0], layers[1], TerrainLayer(grass_texture(64, 9), 6.0), layers[3]),
+    )
+    # Over the south-west corner of the map, looking north-east across the paths.
+    world = _world(terrain, (-330.0, 70.0, -70.0), yaw=-35.0, pitch=-22.0, fog=0.002)
+    pixels, stats = render(ctx, world)
+    _save("terrain_thinmatrix", pixels)
+    assert stats.draw_calls > 4
+    golden("terrain_thinmatrix", pixels, tolerance=3.0)
+
+
+def _top_down(ctx, terrains, height=70.0, size=(128, 128)):
+    world = make_world(size)
+    for terrain in terrains:
+        world.create_entity(terrain)
+    cam = world.create_entity(
+        Transform(position=(0.0, height, 0.0), rotation=quat_from_yaw_pitch(0.0, -89.9)),
+        Camera(fov_y=60.0, far=1000.0),
+    )
+    world.resource(ActiveCamera).entity = cam
+    env = world.resource(Environment)
+    env.fog_color, env.fog_density = MAGENTA, 0.0
+    world.create_entity(DirectionalLight(direction=(0.0, -1.0, 0.0)))
+    tick(world, TransformSystem())
+    lods = set(RenderSystem().extract(world).terrain.lods)
+    return (*render(ctx, world), lods)
+
+
+def _magenta(pixels: np.ndarray) -> np.ndarray:
+    p = pixels.astype(int)
+    return (p[..., 0] > 200) & (p[..., 2] > 200) & (p[..., 1] < 60)
+
+
+def test_no_cracks_between_chunks_at_different_detail_or_between_terrains(ctx):
+    gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=60.0)
+    terrains = [
+        terrain_from_function(gen.grid, 65, 64.0, (x, z), chunk_cells=8, lod_distance=70.0)
+        for x in (-64.0, 0.0)
+        for z in (-64.0, 0.0)
+    ]
+    pixels, stats, lods = _top_down(ctx, terrains)
+    _save("terrain_cracks", pixels)
+    assert stats.draw_calls > 100 and len(lods) > 1  # neighbours at different detail
+    # The camera sees only terrain: any background showing through is a crack.
+    assert _magenta(pixels).sum() == 0
+    for terrain in terrains:
+        terrain.max_lod = 0
+        terrain.revision += 1
+    full, _, lods = _top_down(ctx, terrains)
+    assert lods == {0} and _magenta(full).sum() == 0
+
+
+def test_clip_plane_cuts_the_terrain(ctx):
+    terrain = _procedural()
+    world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
+    tick(world, TransformSystem())
+    queue = RenderSystem().extract(world)
+    renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
+    try:
+        renderer.render(queue, target.fbo)
+        whole = read_pixels(target.fbo)
+        clipped = dataclasses.replace(queue, clip_plane=np.array([0, 1, 0, -100.0], np.float32))
+        renderer.render(clipped, target.fbo)
+        cut = read_pixels(target.fbo)
+    finally:
+        target.release()
+        renderer.release()
+    fog = np.array(queue.fog_color) * 255
+    assert np.abs(whole[100].astype(float) - fog).mean() > 20
+    assert np.abs(cut[100].astype(float) - fog).mean() < 2
+
+
+def test_a_lamp_lights_the_chunks_it_reaches(ctx):
+    flat = Terrain(np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=8)
+    world = _world(flat, (0.0, 10.0, 14.0), pitch=-40.0, sun=False)
+    world.create_entity(DirectionalLight(color=(0.0, 0.0, 0.0)))  # night: only the lamp
+    world.resource(Environment).ambient = 0.05
+    dark, _ = render(ctx, world)
+    world.create_entity(
+        Transform(position=(0.0, 0.5, 2.0)),
+        PointLight(color=(1.0, 0.6, 0.2), intensity=3.0, attenuation=(1.0, 0.3, 0.6)),
+    )
+    lit, _ = render(ctx, world)
+    _save("terrain_lamp", np.hstack([dark, lit]))
+    centre = lit[58:70, 56:70].astype(float).mean(axis=(0, 1))
+    assert centre.sum() > dark[58:70, 56:70].astype(float).mean(axis=(0, 1)).sum() + 150
+    assert centre[0] > centre[2]  # warm light
+    corner = np.abs(lit[5:15, 5:15].astype(float) - dark[5:15, 5:15]).mean()
+    assert corner < 8  # far from the lamp nothing changes
+
+
+def test_terrain_gpu_objects_are_released_with_the_terrain(ctx):
+    terrain = _procedural()
+    world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
+    renderer, system, target = Renderer(ctx), RenderSystem(), RenderTarget(ctx, (32, 32))
+    terrain_pass = renderer.pass_named("terrain")
+    try:
+        tick(world, TransformSystem())
+        renderer.render(system.extract(world), target.fbo)
+        assert terrain_pass._chunks and terrain_pass._textures and terrain_pass._shared
+        world.delete_entity(next(e for e, _ in world.get_component(Terrain)))
+        renderer.render(system.extract(world), target.fbo)
+        assert not terrain_pass._chunks and not terrain_pass._textures
+        assert not terrain_pass._shared
+    finally:
+        target.release()
+        renderer.release()
+
+
+def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx):
+    from engine.assets.mesh import Material, Model
+    from engine.assets.shapes import box
+    from engine.components import MeshRenderer
+
+    flat = Terrain(np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=16)
+    world = _world(flat, (0.0, 12.0, 12.0), pitch=-45.0, sun=False, fog=0.0)
+    world.create_entity(DirectionalLight(direction=(0.0, -1.0, 0.0)))  # straight down
+    plain, _ = render(ctx, world)
+    slab = Model.single(box(4.0, 0.2, 4.0), Material(base_color=(1.0, 0.0, 0.0, 1.0)))
+    world.create_entity(Transform(position=(0.0, 3.0, -4.0)), MeshRenderer(slab))
+    shaded, _ = render(ctx, world)
+    _save("terrain_shadow", np.hstack([plain, shaded]))
+    reds = shaded.astype(int)
+    ground = (reds[..., 0] - reds[..., 1] < 30) & (np.abs(shaded.astype(int) - plain).sum(-1) > 60)
+    assert ground.sum() > 50  # a patch of terrain went dark, and it is not the red slab
+    far = np.abs(shaded[110:, :20].astype(int) - plain[110:, :20]).mean()
+    assert far < 2

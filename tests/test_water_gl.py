@@ -1,0 +1,210 @@
+"""Water on a headless context: refraction from above, reflection at grazing angles, soft
+shores, occlusion skipping, and the two refraction modes."""
+
+import numpy as np
+import pytest
+
+from engine.assets.shapes import box, plane
+from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
+from engine.components.water import WaterSurface
+from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch
+from engine.render.framebuffer import RenderTarget, read_pixels
+from engine.render.renderer import Renderer
+from engine.resources import ActiveCamera, Environment
+from engine.systems.render import RenderSystem
+from engine.systems.transform import TransformSystem
+from engine.systems.water import WaterSettings
+from engine.testing import make_world, tick
+from tests.gl_scene import SIZE, model
+
+pytestmark = pytest.mark.gl
+
+FLOOR = (0.75, 0.45, 0.25)  # sandy orange: far from the sky's colour
+SKY = (0.55, 0.7, 0.9)
+PILLAR = (0.95, 0.85, 0.1)
+
+
+class Frames:
+    """One renderer and target kept across frames, as the App does."""
+
+    def __init__(self, ctx, world):
+        self.world, self.system = world, RenderSystem()
+        self.renderer, self.target = Renderer(ctx), RenderTarget(ctx, SIZE)
+
+    def render(self) -> np.ndarray:
+        tick(self.world, TransformSystem())
+        self.renderer.render(self.system.extract(self.world), self.target.fbo)
+        return read_pixels(self.target.fbo).astype(np.int16)
+
+    def close(self):
+        self.target.release()
+        self.renderer.release()
+
+
+@pytest.fixture
+def frames(ctx):
+    made = []
+
+    def make(world):
+        made.append(Frames(ctx, world))
+        return made[-1]
+
+    yield make
+    for f in made:
+        f.close()
+
+
+def _pool(camera_position, yaw, pitch, water=True, pillar=True, **tile):
+    """A flat floor 0.6 m under a 12 m water tile, a yellow pillar beyond it, a sun."""
+    world = make_world(SIZE)
+    env = world.resource(Environment)
+    env.fog_color, env.fog_density, env.ambient = SKY, 0.0, 0.35
+    world.create_entity(Transform(position=(0, -0.6, 0)), MeshRenderer(model(plane(40, 40), FLOOR)))
+    if pillar:
+        world.create_entity(
+            Transform(position=(0, 1.2, -8.5)), MeshRenderer(model(box(1.5, 3.6, 1.5), PILLAR))
+        )
+    if water:
+        world.create_entity(WaterSurface(size=12.0, height=0.0, **tile))
+    cam = world.create_entity(
+        Transform(position=camera_position, rotation=quat_from_yaw_pitch(yaw, pitch)), Camera()
+    )
+    world.resource(ActiveCamera).entity = cam
+    world.create_entity(DirectionalLight(direction=(0.3, -1.0, 0.5)))
+    return world, cam
+
+
+def _pair(frames, *args, **kw):
+    """The view with water, and the same view without it."""
+    wet = frames(_pool(*args, **kw)[0]).render()
+    dry = frames(_pool(*args, water=False, **kw)[0]).render()
+    return wet, dry
+
+
+def test_from_above_the_floor_shows_through(frames, golden):
+    wet, dry = _pair(frames, (0, 6, 0), 0, -90)
+    golden("water_above", wet.astype(np.uint8))
+    centre, floor = wet[40:88, 40:88].mean(axis=(0, 1)), dry[40:88, 40:88].mean(axis=(0, 1))
+    # Refraction dominates: still the floor's warm colour, a little darkened and tinted.
+    assert centre[0] > centre[2] + 20
+    assert np.abs(centre - floor).max() < 60
+    assert np.abs(centre - SKY_RGB).max() > 60  # not the sky's reflection
+    # The waves bend the floor's texture-free colour only a little, but visibly move.
+    assert wet[40:88, 40:88].std(axis=(0, 1)).max() > 0.5
+
+
+SKY_RGB = np.array(SKY) * 255
+
+
+def test_from_a_low_angle_the_water_mirrors_the_pillar_and_sky(frames, golden):
+    wet, dry = _pair(frames, (0, 0.6, 7.5), 0, -4)
+    golden("water_low_angle", wet.astype(np.uint8))
+    no_pillar = frames(_pool((0, 0.6, 7.5), 0, -4, pillar=False)[0]).render()
+    # Below the pillar's base the water shows it upside down: yellow where the dry floor is
+    # orange and the pillar-free water is sky-coloured.
+    rows, column = slice(64, 80), slice(58, 70)
+    mirrored = wet[rows, column].mean(axis=(0, 1))
+    assert mirrored[0] > 130 and mirrored[2] < mirrored[1] - 50
+    assert np.abs(mirrored - no_pillar[rows, column].mean(axis=(0, 1))).max() > 40
+    # Away from the pillar, grazing water reflects the sky: bluish where the floor is orange.
+    side, floor = wet[rows, 5:30].mean(axis=(0, 1)), dry[rows, 5:30].mean(axis=(0, 1))
+    assert side[2] > floor[2] + 50 and floor[2] < floor[0] - 50
+
+
+def _shore(edge_softness: float, reflectivity: float = 0.8):
+    """A ramp rising out of the water towards the top of the image."""
+    world = make_world(SIZE)
+    env = world.resource(Environment)
+    env.fog_color, env.fog_density, env.ambient = SKY, 0.0, 0.4
+    ramp = quat_from_axis_angle((1.0, 0.0, 0.0), 12.0)  # rises towards -z
+    world.create_entity(
+        Transform(position=(0, 0.0, -2.0), rotation=ramp),
+        MeshRenderer(model(plane(30, 30), FLOOR)),
+    )
+    world.create_entity(
+        WaterSurface(
+            size=30.0,
+            tint=(0.05, 0.15, 0.35),
+            murk_depth=0.4,
+            edge_softness=edge_softness,
+            reflectivity=reflectivity,
+        )
+    )
+    cam = world.create_entity(
+        Transform(position=(0, 5.0, 1.0), rotation=quat_from_yaw_pitch(0, -75)), Camera()
+    )
+    world.resource(ActiveCamera).entity = cam
+    world.create_entity(DirectionalLight(direction=(0.3, -1.0, 0.5)))
+    return world
+
+
+def _steepest_step(pixels) -> float:
+    """The biggest colour change from one row to the next, averaged across the image."""
+    rows = pixels[:, 8:120].mean(axis=1)
+    return float(np.abs(np.diff(rows, axis=0)).max())
+
+
+def test_shoreline_fades_softly_into_the_ground(frames, golden):
+    soft = frames(_shore(0.4)).render()
+    golden("water_shoreline", soft.astype(np.uint8))
+    # Dry ground at the top, deep tinted water at the bottom.
+    top, bottom = soft[5:15].mean(axis=(0, 1)), soft[-15:-5].mean(axis=(0, 1))
+    assert top[0] > top[2] + 80
+    assert bottom[2] - bottom[0] > top[2] - top[0] + 80
+    # Without the sun's glints (which the shallows calm anyway), compare with a hard edge.
+    hard = _steepest_step(frames(_shore(0.001, reflectivity=0.0)).render())
+    assert hard > 6, "a hard shore should show a line (test sanity)"
+    assert _steepest_step(frames(_shore(0.4, reflectivity=0.0)).render()) < 0.4 * hard
+
+
+def test_hidden_water_skips_its_reflection(frames):
+    world, _ = _pool((0, 0.6, 7.5), 0, -4)
+    wall = world.create_entity(
+        Transform(position=(0, 1, 6.5)), MeshRenderer(model(box(20, 6, 0.2), (0.3, 0.3, 0.3)))
+    )
+    frame = frames(world)
+    reflection = frame.renderer.pass_named("water_reflection")
+    frame.render()
+    assert reflection.results[0] is not None  # no history yet: drawn
+    frame.render()
+    assert reflection.results == [None]  # the depth test hid every water pixel
+    world.delete_entity(wall)
+    first = frame.render()  # visible again: shown without a reflection for one frame
+    assert reflection.results == [None]
+    second = frame.render()
+    assert reflection.results[0] is not None
+    assert np.abs(first - second).mean() > 1.0
+
+
+def test_refraction_drawn_as_a_pass_looks_like_the_copy(frames):
+    world, _ = _pool((0, 2.5, 7.0), 0, -20)
+    copy = frames(world).render()
+    world.set_resource(WaterSettings(refraction="pass", refraction_scale=1.0))
+    drawn = frames(world).render()
+    assert np.abs(copy - drawn).mean() < 3.0
+    dry = frames(_pool((0, 2.5, 7.0), 0, -20, water=False)[0]).render()
+    assert np.abs(copy - dry).mean() > 3.0  # the water is there in both
+
+
+def test_a_target_without_a_readable_depth_draws_the_refraction_instead(ctx):
+    # A window's default framebuffer: its depth format is the driver's, so no blit copy.
+    world, _ = _pool((0, 2.5, 7.0), 0, -20)
+    tick(world, TransformSystem())
+    renderer = Renderer(ctx)
+    color = ctx.texture(SIZE, 4)
+    depth = ctx.depth_renderbuffer(SIZE)
+    with_depth = ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
+    without = ctx.framebuffer(color_attachments=[color])
+    try:
+        refraction = renderer.pass_named("water_refraction")
+        renderer.render(RenderSystem().extract(world), with_depth)
+        assert refraction.results[0][0] is refraction._copy.color
+        renderer.render(RenderSystem().extract(world), without)
+        assert refraction.results[0][0] is refraction._drawn[0].color
+    finally:
+        ctx.detect_framebuffer(0).use()
+        without.release()
+        with_depth.release()
+        depth.release()
+        color.release()
+        renderer.release()
