@@ -47,6 +47,7 @@ class Population:
     broadleaves: int = 70
     rocks: int = 45
     bushes: int = 90
+    ferns: int = 160
     variants: int = 3
 
 
@@ -54,16 +55,23 @@ def _rules(land: Land) -> dict[str, ScatterRule]:
     """Where each kind may stand: trees keep off steep ground, rock, the path and the basin."""
     lake_x, lake_z = land.lake_centre
 
-    def playable(x: np.ndarray, z: np.ndarray) -> np.ndarray:
-        radius = np.hypot(x, z)
-        dry = np.hypot(x - lake_x, z - lake_z) > land.lake_radius * 1.25
-        return (radius > CLEARING_RADIUS) & (radius < PLAY_RADIUS) & dry
+    def within(clearing: float):
+        def accept(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+            radius = np.hypot(x, z)
+            dry = np.hypot(x - lake_x, z - lake_z) > land.lake_radius * 1.25
+            return (radius > clearing) & (radius < PLAY_RADIUS) & dry
+
+        return accept
+
+    playable = within(CLEARING_RADIUS)
 
     trees = ScatterRule(max_slope=22.0, avoid=("green", "blue"), where=playable)
     return {
         "tree": trees,
         "bush": ScatterRule(max_slope=28.0, avoid=("blue",), where=playable),
         "rock": ScatterRule(max_slope=40.0, avoid=("blue",), max_avoid_weight=0.2, where=playable),
+        # Ferns grow right up to the start, so the first view shows the undergrowth.
+        "fern": ScatterRule(max_slope=30.0, avoid=("blue", "green"), where=within(2.5)),
     }
 
 
@@ -94,6 +102,7 @@ def build_scene(
         variants = [make(seed * 31 + v) for v in range(pop.variants)]
         terrain, kind_seed = land.terrain, seed * 101 + index
         scatter_entities(world, terrain, variants, count, kind_seed, rules[rule], scale, 0.05)
+    _add_ferns(app, land, rules["fern"], pop.ferns, seed)
     _add_lamp(app, land)
     add_lake(app, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
@@ -114,6 +123,17 @@ def _add_sky(app: App, seed: int) -> None:
     """The four time-of-day skies and the clock that blends them, starting at START_HOURS."""
     app.world.create_entity(Sky(sky_cubemaps(SKY_FACE_SIZE, seed)))
     set_time(app.world, START_HOURS)
+
+
+def _add_ferns(app: App, land: Land, rule: ScatterRule, count: int, seed: int) -> None:
+    """Ferns of four kinds from one atlas: one model, so one draw per cell for all of them."""
+    fern = models.fern(seed)
+    ferns = scatter_entities(
+        app.world, land.terrain, [fern], count, seed * 101 + 7, rule, (0.9, 1.6), 0.02
+    )
+    kinds = np.random.default_rng([seed, 7]).integers(0, models.FERN_VARIANTS, len(ferns))
+    for entity, kind in zip(ferns, kinds, strict=True):
+        app.world.add_component(entity, MeshRenderer(fern, atlas_index=int(kind)))
 
 
 def _add_lamp(app: App, land: Land) -> None:
