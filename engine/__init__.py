@@ -21,6 +21,7 @@ from engine.components import (
     Terrain,
     TerrainLayer,
     Transform,
+    WaterSurface,
 )
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
@@ -59,6 +60,7 @@ __all__ = [
     "TimeOfDay",
     "Transform",
     "Viewport",
+    "WaterSurface",
     "World",
     "load_model",
 ]

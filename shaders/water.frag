@@ -8,7 +8,7 @@
 //    pixel, which fades the water into the shore, calms the waves in the shallows and
 //    tints deep water.
 //  - The reflection is the scene from the camera mirrored under the surface, sampled with
-//    the screen's y flipped. The Fresnel factor (per vertex) mixes the two: clear looking
+//    the screen's y flipped. The Fresnel factor (per vertex, rippled by the waves) mixes the two: clear looking
 //    straight down, a mirror at grazing angles. The normal map gives the sun's highlights.
 // Variant PROBE: no shading at all, for the occlusion query of water hidden last frame.
 // Colours are mixed in near-linear light: decoded with c*c and encoded with sqrt, an exact
@@ -22,6 +22,7 @@
 in vec2 v_uv;
 in vec3 v_half;
 in float v_fresnel;
+in vec2 v_fresnel_slope;
 in float v_visibility;
 in float v_view_depth;
 
@@ -73,9 +74,12 @@ void main() {
 #if REFLECTION
     vec2 reflect_uv = clamp(vec2(screen.x, 1.0 - screen.y) + distortion,
                             u_reflection_rect.xy, u_reflection_rect.zw);
-    color = mix(color, decode(texture(u_reflection, reflect_uv).rgb), v_fresnel);
-#endif
     vec2 slope = waves.ba * 2.0 - 1.0;
+    float fresnel = clamp(v_fresnel + dot(v_fresnel_slope, slope), 0.0, 1.0);
+    color = mix(color, decode(texture(u_reflection, reflect_uv).rgb), fresnel);
+#else
+    vec2 slope = waves.ba * 2.0 - 1.0;
+#endif
     vec3 normal = normalize(vec3(slope.x, NORMAL_FLATNESS, slope.y));
     float highlight = pow(max(dot(normal, normalize(v_half)), 0.0), u_shine);
     color += u_highlight_color * (highlight * calm);

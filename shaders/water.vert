@@ -15,10 +15,14 @@ uniform vec3 u_camera_position;
 uniform vec3 u_sun_direction;
 
 const float F0 = 0.02;      // Fresnel reflectance of water straight down
+// How much of the waves' slope (see water.frag's normal) the Fresnel factor feels: the full
+// slope makes grazing views flicker between sky and lake bed, which reads as ice.
+const float FRESNEL_WAVES = 0.125;
 
 out vec2 v_uv;
 out vec3 v_half;            // between the directions to the sun and to the eye
 out float v_fresnel;
+out vec2 v_fresnel_slope;   // d(fresnel) / d(wave slope): the waves' ripple in it
 out float v_visibility;
 out float v_view_depth;
 
@@ -31,6 +35,9 @@ void main() {
     float m = 1.0 - clamp(abs(to_eye.y), 0.0, 1.0);
     float m2 = m * m;
     v_fresnel = F0 + (1.0 - F0) * m2 * m2 * m;
+    // A wave tilting towards the eye raises cos(theta) by about slope . to_eye.xz, so to
+    // first order the factor changes by its derivative times that: one dot a fragment.
+    v_fresnel_slope = -5.0 * (1.0 - F0) * m2 * m2 * FRESNEL_WAVES * to_eye.xz;
     vec3 view_pos = (u_view * world).xyz;
     v_visibility = fog_visibility(length(view_pos));
     v_view_depth = -view_pos.z;

@@ -243,7 +243,7 @@ def _crate() -> Model:
 
 
 def _lake_world(camera_y=3.0, pitch=-15.0, tiles=((0.0, -15.0),), height=0.0):
-    world = make_world((256, 128))
+    world = make_world((1280, 720))
     for x, z in tiles:
         world.create_entity(WaterSurface(size=10.0, height=height, centre=(x, z)))
     cam = world.create_entity(

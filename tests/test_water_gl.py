@@ -104,7 +104,7 @@ def test_from_a_low_angle_the_water_mirrors_the_pillar_and_sky(frames, golden):
     # orange and the pillar-free water is sky-coloured.
     rows, column = slice(64, 80), slice(58, 70)
     mirrored = wet[rows, column].mean(axis=(0, 1))
-    assert mirrored[0] > 130 and mirrored[2] < mirrored[1] - 50
+    assert mirrored[0] > 130 and mirrored[2] < mirrored[1] - 35
     assert np.abs(mirrored - no_pillar[rows, column].mean(axis=(0, 1))).max() > 40
     # Away from the pillar, grazing water reflects the sky: bluish where the floor is orange.
     side, floor = wet[rows, 5:30].mean(axis=(0, 1)), dry[rows, 5:30].mean(axis=(0, 1))

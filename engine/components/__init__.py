@@ -6,6 +6,7 @@ from engine.components.mesh_renderer import MeshRenderer
 from engine.components.sky import Sky
 from engine.components.terrain import OnTerrain, Terrain, TerrainLayer
 from engine.components.transform import Transform
+from engine.components.water import WaterSurface
 
 __all__ = [
     "Camera",
@@ -19,4 +20,5 @@ __all__ = [
     "Terrain",
     "TerrainLayer",
     "Transform",
+    "WaterSurface",
 ]

@@ -48,10 +48,10 @@ class WaterSettings:
     """
 
     enabled: bool = True
-    reflection_scale: float = 0.5
+    reflection_scale: float = 0.25
     refraction: str = "copy"
     refraction_scale: float = 0.5
-    reflection_min_pixels: float = 1.5
+    reflection_min_pixels: float = 2.0
 
     def __post_init__(self) -> None:
         for name in ("reflection_scale", "refraction_scale"):
@@ -113,7 +113,8 @@ def refraction_clip_plane(height: float, offset: float = CLIP_OFFSET) -> np.ndar
 
 def fresnel(cos_theta, f0: float = WATER_F0):
     """Share of light reflected (Schlick): ``f0`` looking straight down (cos 1), 1 at grazing
-    angles (cos 0). The water shader computes the same expression."""
+    angles (cos 0). water.vert computes the same per vertex, for the flat surface; the
+    fragment shader ripples it to first order with the waves' slope."""
     c = np.clip(np.abs(np.asarray(cos_theta, dtype=np.float64)), 0.0, 1.0)
     m = 1.0 - c
     return f0 + (1.0 - f0) * (m * m) * (m * m) * m
