@@ -59,7 +59,7 @@ class App:
         self.stats = FrameStats()
         self.frames_done = 0
         self._window = None
-        self._target: RenderTarget | None = None
+        self._target: RenderTarget
         self._open_context(title, vsync)
         self.renderer = Renderer(self.ctx)
 
@@ -82,15 +82,21 @@ class App:
             *self.size, caption=title, resizable=True, vsync=vsync, config=config
         )
         self.ctx = attach_to_window()
+        self._target = RenderTarget(self.ctx, self._window.get_framebuffer_size())
         connect(self._window, self.input)
         self._window.on_draw = lambda: None
         self._window.on_resize = self._on_resize
 
     def _on_resize(self, width: int, height: int) -> None:
+        """Follow the window: the viewport resource and an off-screen target of its size."""
         viewport = self.world.resource(Viewport)
         fb_w, fb_h = self._window.get_framebuffer_size() if self._window else (width, height)
         viewport.width, viewport.height = max(fb_w, 1), max(fb_h, 1)
-        self.ctx.viewport = (0, 0, viewport.width, viewport.height)
+        size = (viewport.width, viewport.height)
+        if self._target.size != size:
+            self._target.release()
+            self._target = RenderTarget(self.ctx, size)
+        self.ctx.viewport = (0, 0, *size)
 
     # building the game
 
@@ -112,14 +118,23 @@ class App:
         start, cpu_start = time.perf_counter(), time.thread_time()
         for _ in range(self.fixed.advance(frame_dt)):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=True)
-        target = self._target.fbo if self._target else self.ctx.screen
-        self._render(target)
+        self._render(self._target.fbo)
         if self._window is None:
             self.ctx.finish()
+        else:
+            self._present()
         self.clock.frame += 1
         self.frames_done += 1
         self.stats.cpu_ms.append((time.thread_time() - cpu_start) * 1000)
         self.stats.frame_ms.append((time.perf_counter() - start) * 1000)
+
+    def _present(self) -> None:
+        """Copy the frame's colour to the window. Rendering off-screen in a window too keeps
+        one path for both modes: passes can copy the target's depth (water refraction), and a
+        screenshot is the frame the player saw."""
+        screen = self.ctx.screen
+        screen.use()
+        self.ctx.copy_framebuffer(screen, self._target.color_only)
 
     def _render(self, target) -> None:
         start = time.perf_counter()
@@ -161,25 +176,18 @@ class App:
         return self.stats
 
     def screenshot(self, path: str | Path) -> Path:
-        """Render the current state off-screen and save it as a PNG."""
+        """Save the last frame as a PNG (rendering one first if none was drawn yet)."""
         path = Path(path)
         if path.parent and not path.parent.exists():
             path.parent.mkdir(parents=True)
-        if self._target is None:
-            viewport = self.world.resource(Viewport)
-            target = RenderTarget(self.ctx, (viewport.width, viewport.height))
-            self._render(target.fbo)
-            pixels = read_pixels(target.fbo)
-            target.release()
-        else:
-            pixels = read_pixels(self._target.fbo)
-        save_png(pixels, str(path))
+        if self.frames_done == 0:
+            self._render(self._target.fbo)
+        save_png(read_pixels(self._target.fbo), str(path))
         return path
 
     def close(self) -> None:
         self.renderer.release()
-        if self._target is not None:
-            self._target.release()
+        self._target.release()
         if self._window is not None:
             self._window.close()
             self._window = None

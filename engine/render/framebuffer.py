@@ -15,13 +15,17 @@ class RenderTarget:
         self.color = ctx.texture(size, 4, samples=samples)
         self.depth = ctx.depth_texture(size, samples=samples)
         self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+        # The same colour without depth: a blit source whose depth format cannot clash with
+        # the destination's (a window's depth bits are the driver's choice).
+        self.color_only = ctx.framebuffer(color_attachments=[self.color])
         self.ctx = ctx
 
     def release(self) -> None:
         """Unbind before deleting, or the context keeps a dead framebuffer as its current one."""
-        if self.ctx.fbo is self.fbo:
+        if self.ctx.fbo in (self.fbo, self.color_only):
             fallback = self.ctx.screen or self.ctx.detect_framebuffer(0)
             fallback.use()
+        self.color_only.release()
         self.fbo.release()
         self.color.release()
         self.depth.release()
