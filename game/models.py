@@ -15,6 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.assets import foliage as foliage_module
+from engine.assets import noise as noise_module
+from engine.assets import textures as textures_module
+from engine.assets.cache import cached_image
 from engine.assets.foliage import fern_atlas
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.assets.noise import fbm2, fbm3
@@ -48,6 +52,8 @@ _GENERATORS: dict[str, Callable[[int, int], ImageData]] = {
     "wood": wood_texture,
 }
 _TEXTURE_SIZE = 256
+# Generated images are cached on disk; editing these modules invalidates them.
+_SOURCES = (textures_module, foliage_module, noise_module)
 GRASS_TILE_METRES = 5.0  # one grass texture repeat on the ground (40 across 200 m)
 SINK = 0.05  # how far rocks and bushes dip below their foot, hiding their open base
 
@@ -82,7 +88,9 @@ def texture(name: str, seed: int = 0) -> ImageData:
     """The shared procedural texture ``name`` ("grass", "bark", ...), generated once per seed."""
     key = (name, seed)
     if key not in _TEXTURES:
-        _TEXTURES[key] = _GENERATORS[name](_TEXTURE_SIZE, seed)
+        _TEXTURES[key] = cached_image(
+            f"texture-{name}-{seed}", lambda: _GENERATORS[name](_TEXTURE_SIZE, seed), _SOURCES
+        )
     return _TEXTURES[key]
 
 
@@ -117,7 +125,7 @@ def fern_material(seed: int = 0) -> Material:
     if key not in _MATERIALS:
         _MATERIALS[key] = Material(
             "fern",
-            texture=fern_atlas(256, seed),
+            texture=cached_image(f"fern-atlas-{seed}", lambda: fern_atlas(256, seed), _SOURCES),
             shine_damper=4.0,
             reflectivity=0.02,
             double_sided=True,

@@ -8,10 +8,15 @@ blend map and every placement agree. The basin is left dry: its floor lies below
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
 
+import engine.terrain as terrain_package
+from engine.assets import noise, textures
+from engine.assets.cache import cached_arrays, cached_image
+from engine.assets.mesh import ImageData
 from engine.assets.noise import tileable_fbm
 from engine.assets.textures import path_texture
 from engine.components.terrain import Terrain, TerrainLayer
@@ -49,6 +54,15 @@ PATH_POINTS = (
 )
 PATH_WIDTH = 1.6  # half width, metres
 TILES = (6.0, 5.0, 7.0, 4.0)  # metres per repeat: grass, dirt, rock, path
+
+# Editing the generators invalidates the cached land.
+_SOURCES = (
+    noise,
+    textures,
+    terrain_package.generator,
+    terrain_package.build,
+    sys.modules[__name__],
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -119,12 +133,26 @@ def build_land(seed: int = 0, resolution: int = DEFAULT_RESOLUTION) -> Land:
     """The demo's terrain for ``seed``: hills, basin, blend map and the four textures."""
     half = LAND_SIZE / 2
     heights = LandHeights(seed)
-    terrain = terrain_from_function(heights, resolution, LAND_SIZE, (-half, -half))
-    terrain.blend_map = blend_map(terrain, heights.lake_level, seed)
+
+    def build() -> dict[str, np.ndarray]:
+        made = terrain_from_function(heights, resolution, LAND_SIZE, (-half, -half))
+        blend = blend_map(made, heights.lake_level, seed)
+        return {"heights": made.heights, "normals": made.normals, "blend": blend.pixels}
+
+    # Heights, normals and blend map are the slow part of a start: cached on disk.
+    land = cached_arrays(f"land-{seed}-{resolution}", (seed, resolution), build, _SOURCES)
+    terrain = Terrain(
+        heights=land["heights"],
+        size=LAND_SIZE,
+        origin=(-half, -half),
+        normals=land["normals"],
+        blend_map=ImageData(land["blend"], f"<demo blend map {seed}>"),
+    )
+    path = cached_image(f"path-{seed}", lambda: path_texture(256, seed), _SOURCES)
     terrain.layers = (
         TerrainLayer(models.texture("grass"), TILES[0]),
         TerrainLayer(models.texture("dirt"), TILES[1]),
         TerrainLayer(models.texture("rock"), TILES[2]),
-        TerrainLayer(path_texture(256, seed), TILES[3]),
+        TerrainLayer(path, TILES[3]),
     )
     return Land(terrain, heights.lake_level)

@@ -57,7 +57,7 @@ void main() {
     vec3 diffuse;
     vec3 specular;
     vec3 normal = surface_normal();
-    float sun = sun_visibility(v_world_pos, normal, v_view_depth);
+    float sun = sun_visibility(v_view_depth);
     phong_shadowed(normal, to_eye, v_world_pos, u_shine_damper, reflectivity, sun, diffuse, specular);
     vec3 lit = albedo.rgb * diffuse + specular;
     vec3 color = mix(srgb_to_linear(u_fog_color), lit, v_visibility);

@@ -1,5 +1,6 @@
 #version 330 core
 #include "fog.glsl"
+#include "shadow_coords.glsl"
 // Instanced static meshes: one model matrix and atlas cell offset per instance.
 // Variants: NORMAL_MAP (tangent frame passed on), FAKE_LIGHTING is a uniform.
 in vec3 in_position;
@@ -39,5 +40,6 @@ void main() {
     vec3 view_pos = (u_view * world).xyz;
     v_visibility = fog_visibility(length(view_pos));
     v_view_depth = -view_pos.z;
+    shadow_coords(world.xyz, v_normal);
     gl_Position = u_view_projection * world;
 }

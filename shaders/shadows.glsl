@@ -1,5 +1,6 @@
-// Sun shadows from the cascaded shadow-map atlas. SHADOW_CASCADES (0-4) and SHADOW_TAPS
-// (1, 4 or 9 hardware-filtered taps) are defined per variant; 0 cascades means no shadows.
+// Fragment side of the sun's shadows, from the cascaded shadow-map atlas. SHADOW_CASCADES
+// (0-4) and SHADOW_TAPS (1, 4 or 9 hardware-filtered taps) are defined per variant; 0
+// cascades means no shadows. The coordinates come from shadow_coords.glsl.
 #ifndef SHADOW_CASCADES
 #define SHADOW_CASCADES 0
 #endif
@@ -9,13 +10,12 @@
 
 #if SHADOW_CASCADES > 0
 uniform sampler2DShadow u_shadow_map;
-uniform mat4 u_shadow_matrix[SHADOW_CASCADES];
 uniform float u_cascade_far[SHADOW_CASCADES];
-uniform float u_shadow_texel[SHADOW_CASCADES];
 uniform vec4 u_shadow_tile[SHADOW_CASCADES];
 uniform float u_shadow_distance;
 uniform float u_shadow_fade;
 uniform vec2 u_shadow_atlas_texel;
+in vec3 v_shadow_coord[SHADOW_CASCADES];  // from shadow_coords() in the vertex shader
 
 float shadow_taps(vec3 s) {
 #if SHADOW_TAPS == 1
@@ -38,20 +38,18 @@ float shadow_taps(vec3 s) {
 }
 
 // 1 where the sun reaches this point, 0 in full shadow; fades to 1 towards the distance.
-float sun_visibility(vec3 world_pos, vec3 normal, float view_depth) {
+float sun_visibility(float view_depth) {
     if (view_depth >= u_shadow_distance) {
         return 1.0;
     }
-    int c = 0;
-    for (int i = 0; i < SHADOW_CASCADES - 1; ++i) {
-        if (view_depth > u_cascade_far[i]) {
-            c = i + 1;
+    vec3 s = v_shadow_coord[0];
+    vec4 tile = u_shadow_tile[0];
+    for (int i = 1; i < SHADOW_CASCADES; ++i) {  // unrolled: constant indices only
+        if (view_depth > u_cascade_far[i - 1]) {
+            s = v_shadow_coord[i];
+            tile = u_shadow_tile[i];
         }
     }
-    // Normal offset: step off the surface by about a texel so it does not shadow itself.
-    vec3 offset_pos = world_pos + normal * u_shadow_texel[c] * 1.5;
-    vec3 s = (u_shadow_matrix[c] * vec4(offset_pos, 1.0)).xyz;
-    vec4 tile = u_shadow_tile[c];
     if (any(lessThan(s.xy, tile.xy)) || any(greaterThan(s.xy, tile.zw))) {
         return 1.0;  // a far cascade lagging the camera: outside its map, call it lit
     }
@@ -60,7 +58,7 @@ float sun_visibility(vec3 world_pos, vec3 normal, float view_depth) {
     return mix(1.0, shadow_taps(s), fade);
 }
 #else
-float sun_visibility(vec3 world_pos, vec3 normal, float view_depth) {
+float sun_visibility(float view_depth) {
     return 1.0;
 }
 #endif

@@ -72,7 +72,7 @@ vec3 albedo_at(vec2 xz) {
 void main() {
     vec3 albedo = albedo_at(v_world_pos.xz);
 #if SHADOW_CASCADES > 0
-    float sun = sun_visibility(v_world_pos, normalize(v_normal), v_view_depth);
+    float sun = sun_visibility(v_view_depth);
 #else
     float sun = 1.0;
 #endif

@@ -12,6 +12,7 @@
 #define SHADOW_CASCADES 0
 #endif
 #include "fog.glsl"
+#include "shadow_coords.glsl"
 #if !PIXEL_LIGHTING
 #include "lighting.glsl"
 #endif
@@ -72,6 +73,7 @@ void main() {
 #if SHADOW_CASCADES > 0
     v_view_depth = -view_pos.z;
 #endif
+    shadow_coords(world.xyz, normal);
     v_visibility = fog_visibility(length(view_pos));
     gl_Position = u_view_projection * world;
 }

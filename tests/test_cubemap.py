@@ -176,36 +176,15 @@ def test_generation_is_deterministic_and_seeded():
 # the disk cache
 
 
-def test_cache_round_trip_and_recovery(tmp_path, monkeypatch):
+def test_sky_maps_are_read_back_from_the_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
     first = sky_cubemaps(8, seed=4)
-    files = list(tmp_path.glob("sky-*.npz"))
-    assert len(files) == 1 and not list(tmp_path.glob("*.tmp"))
+    assert len(list(tmp_path.glob("sky-8-4-*.npz"))) == 1
     calls = []
     monkeypatch.setattr(generate, "generate_sky_maps", lambda *a: calls.append(a) or first)
     again = sky_cubemaps(8, seed=4)
     assert not calls  # read back, not regenerated
     for old, new in zip(first, again, strict=True):
         assert np.array_equal(old.to_array(), new.to_array())
-    files[0].write_bytes(b"not a zip")
-    sky_cubemaps(8, seed=4)
-    assert calls == [(8, 4)]  # a broken entry is regenerated
-    stale = tmp_path / "sky-v0-8-4-0123456789abcdef.npz"
-    stale.write_bytes(b"")
-    monkeypatch.setattr(generate, "GENERATOR_VERSION", 99)
-    sky_cubemaps(8, seed=4)
-    assert not stale.exists() and len(list(tmp_path.glob("sky-*.npz"))) == 1
-
-
-def test_an_unwritable_cache_only_logs(tmp_path, monkeypatch, caplog):
-    blocker = tmp_path / "file"
-    blocker.write_text("")
-    monkeypatch.setenv("NATURA_CACHE_DIR", str(blocker / "sub"))
-    maps = sky_cubemaps(8, seed=4)
-    assert len(maps) == 4
-    assert "cannot cache" in caplog.text
-
-
-def test_cache_key_follows_the_parameters():
-    assert generate.cache_key(8, 1) != generate.cache_key(8, 2)
-    assert generate.cache_key(8, 1) != generate.cache_key(16, 1)
+    sky_cubemaps(8, seed=5)
+    assert calls == [(8, 5)]  # another seed is another entry

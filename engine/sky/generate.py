@@ -13,22 +13,22 @@ a disk cache keyed by the generator version and every parameter.
 
 from __future__ import annotations
 
-import hashlib
 import logging
-import os
-import tempfile
-import zipfile
-from pathlib import Path
+import sys
 
 import numpy as np
 
+from engine.assets import noise
+from engine.assets.cache import cached_arrays
 from engine.assets.cubemap import CubeMapData
 from engine.assets.noise import fbm2, hash_floats
+from engine.sky import cycle
 from engine.sky.cycle import MAP_NAMES, PALETTES, Palette, smoothstep, srgb_to_linear
 
 log = logging.getLogger("engine")
 
-GENERATOR_VERSION = 1
+# Editing these modules invalidates cached skies.
+_SOURCES = (noise, cycle, sys.modules[__name__])
 DEFAULT_FACE_SIZE = 256
 CLOUD_SCALE = 1.5  # noise cells per unit of the cloud plane
 CLOUD_OCTAVES = 5
@@ -184,88 +184,22 @@ def generate_sky_maps(size: int = DEFAULT_FACE_SIZE, seed: int = 0) -> tuple[Cub
     return tuple(maps)
 
 
-# the disk cache
-
-
-def cache_dir() -> Path:
-    """``$NATURA_CACHE_DIR``, else ``$XDG_CACHE_HOME/natura``, else ``~/.cache/natura``."""
-    explicit = os.environ.get("NATURA_CACHE_DIR")
-    if explicit:
-        return Path(explicit)
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(base) / "natura"
-
-
-def cache_key(size: int, seed: int) -> str:
-    """Changes whenever the generator, its constants or the palettes do."""
-    params = (
-        GENERATOR_VERSION,
-        size,
-        seed,
-        PALETTES,
-        CLOUD_SCALE,
-        CLOUD_OCTAVES,
-        STAR_CELLS,
-        STAR_RADIUS,
-        STAR_DENSITY,
-    )
-    digest = hashlib.sha1(repr(params).encode()).hexdigest()[:16]
-    return f"sky-v{GENERATOR_VERSION}-{size}-{seed}-{digest}"
-
-
-def _read_cache(path: Path, size: int) -> tuple[CubeMapData, ...] | None:
-    try:
-        with np.load(path) as data:
-            arrays = [data[name] for name in MAP_NAMES]
-    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):  # truncated, not npz
-        return None
-    if any(a.shape != (6, size, size, 4) or a.dtype != np.uint8 for a in arrays):
-        return None
-    return tuple(
-        CubeMapData.from_array(a, f"<sky:{name}>")
-        for name, a in zip(MAP_NAMES, arrays, strict=True)
-    )
-
-
-def _write_cache(path: Path, maps: tuple[CubeMapData, ...]) -> None:
-    """Write atomically (a temporary file renamed into place), so readers never see half."""
-    tmp: str | None = None
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        handle, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
-        with os.fdopen(handle, "wb") as out:
-            np.savez(out, **{n: m.to_array() for n, m in zip(MAP_NAMES, maps, strict=True)})
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-        tmp = None
-    except OSError as exc:
-        log.warning("cannot cache the sky cube maps in %s: %s", path.parent, exc)
-    finally:
-        if tmp is not None:
-            Path(tmp).unlink(missing_ok=True)
-
-
 def sky_cubemaps(
     size: int = DEFAULT_FACE_SIZE, seed: int = 0, cache: bool = True
 ) -> tuple[CubeMapData, ...]:
-    """The four generated cube maps, read from the disk cache when an identical set is there.
+    """The four generated cube maps, read from the asset cache (engine.assets.cache) when an
+    identical set is there."""
 
-    A missing, stale or unreadable cache entry is regenerated; a cache folder that cannot be
-    written is only logged, never an error.
-    """
-    if not cache:
-        return generate_sky_maps(size, seed)
-    path = cache_dir() / f"{cache_key(size, seed)}.npz"
-    maps = _read_cache(path, size) if path.is_file() else None
-    if maps is None:
+    def build() -> dict[str, np.ndarray]:
         maps = generate_sky_maps(size, seed)
-        _write_cache(path, maps)
-        _prune(path, size, seed)
-    return maps
+        return {name: m.to_array() for name, m in zip(MAP_NAMES, maps, strict=True)}
 
+    def valid(arrays: dict[str, np.ndarray]) -> bool:
+        shape = (6, size, size, 4)
+        return all(
+            n in arrays and arrays[n].shape == shape and arrays[n].dtype == np.uint8
+            for n in MAP_NAMES
+        )
 
-def _prune(keep: Path, size: int, seed: int) -> None:
-    """Remove entries for the same size and seed left by older generators or palettes."""
-    for stale in keep.parent.glob(f"sky-v*-{size}-{seed}-*.npz"):
-        if stale != keep:
-            stale.unlink(missing_ok=True)
+    arrays = cached_arrays(f"sky-{size}-{seed}", (size, seed), build, _SOURCES, valid, cache)
+    return tuple(CubeMapData.from_array(arrays[n], f"<sky:{n}>") for n in MAP_NAMES)

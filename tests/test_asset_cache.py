@@ -1,0 +1,65 @@
+import logging
+
+import numpy as np
+
+from engine.assets import cache
+from engine.assets.cache import cache_path, cached_arrays
+
+
+def _builder(calls, value=1.0):
+    def build():
+        calls.append(value)
+        return {"a": np.full((2, 2), value, np.float32)}
+
+    return build
+
+
+def test_round_trip_recovery_and_pruning(tmp_path, monkeypatch):
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    calls = []
+    first = cached_arrays("thing", (1,), _builder(calls))
+    again = cached_arrays("thing", (1,), _builder(calls))
+    assert calls == [1.0] and np.array_equal(first["a"], again["a"])
+    assert not list(tmp_path.glob("*.tmp"))
+    cache_path("thing", (1,)).write_bytes(b"not a zip")
+    cached_arrays("thing", (1,), _builder(calls))
+    assert calls == [1.0, 1.0]  # a broken entry is rebuilt
+    cached_arrays("thing", (2,), _builder(calls, 2.0))
+    assert len(list(tmp_path.glob("thing-*.npz"))) == 1  # the older entry is pruned
+
+
+def test_entries_that_fail_validation_are_rebuilt(tmp_path, monkeypatch):
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    calls = []
+    cached_arrays("v", (), _builder(calls))
+    cached_arrays("v", (), _builder(calls), valid=lambda arrays: arrays["a"].shape == (3, 3))
+    assert len(calls) == 2
+
+
+def test_key_follows_parameters_and_generator_source(tmp_path, monkeypatch):
+    assert cache_path("n", (1,)) != cache_path("n", (2,))
+    assert cache_path("n", (1,)) != cache_path("n", (1,), sources=(cache,))
+    module = tmp_path / "gen.py"
+    module.write_text("A = 1\n")
+    fake = type("M", (), {"__file__": str(module), "__name__": "gen"})
+    before = cache_path("n", (1,), sources=(fake,))
+    module.write_text("A = 2\n")
+    assert cache_path("n", (1,), sources=(fake,)) != before
+
+
+def test_an_unwritable_cache_only_logs(tmp_path, monkeypatch, caplog):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(blocker / "sub"))
+    with caplog.at_level(logging.WARNING):
+        arrays = cached_arrays("x", (), _builder([]))
+    assert arrays["a"].shape == (2, 2)
+    assert "cannot write the asset cache" in caplog.text
+
+
+def test_disabled_cache_always_builds(tmp_path, monkeypatch):
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    calls = []
+    cached_arrays("d", (), _builder(calls), enabled=False)
+    cached_arrays("d", (), _builder(calls), enabled=False)
+    assert len(calls) == 2 and not list(tmp_path.iterdir())
