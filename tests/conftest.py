@@ -18,6 +18,15 @@ TESTDATA = Path(__file__).resolve().parents[1].parent / "shared" / "testdata"
 ON_CI = os.environ.get("CI", "").lower() == "true"
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    """Generated assets go to a cache of this run's own (shared with subprocesses), so tests
+    neither read a user's stale entries nor fill their home folder."""
+    if "NATURA_CACHE_DIR" not in os.environ:
+        import tempfile
+
+        os.environ["NATURA_CACHE_DIR"] = tempfile.mkdtemp(prefix="natura-test-cache-")
+
+
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption(
         "--regen-golden", action="store_true", help="rewrite golden PNGs from this run"
