@@ -26,6 +26,7 @@ from engine.components import (
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.systems.base import System
+from engine.systems.shadow import ShadowSettings
 from engine.world import World
 
 if TYPE_CHECKING:
@@ -53,6 +54,7 @@ __all__ = [
     "OrbitController",
     "PointLight",
     "ShaderError",
+    "ShadowSettings",
     "Sky",
     "System",
     "Terrain",
