@@ -115,3 +115,19 @@ def golden(request: pytest.FixtureRequest):
             )
 
     return compare
+
+
+@pytest.fixture
+def frames(ctx):
+    """frames(world) -> a tests.gl_scene.Frames rendering ``world`` frame after frame."""
+    from tests.gl_scene import Frames
+
+    made = []
+
+    def make(world):
+        made.append(Frames(ctx, world))
+        return made[-1]
+
+    yield make
+    for frame in made:
+        frame.close()

@@ -67,3 +67,20 @@ def render(ctx, world) -> tuple[np.ndarray, object]:
     finally:
         target.release()
         renderer.release()
+
+
+class Frames:
+    """One renderer and target kept across frames, as the App keeps them."""
+
+    def __init__(self, ctx, world, size=SIZE):
+        self.world, self.system = world, RenderSystem()
+        self.renderer, self.target = Renderer(ctx), RenderTarget(ctx, size)
+
+    def render(self, dtype=np.uint8) -> np.ndarray:
+        tick(self.world, TransformSystem())
+        self.renderer.render(self.system.extract(self.world), self.target.fbo)
+        return read_pixels(self.target.fbo).astype(dtype)
+
+    def close(self) -> None:
+        self.target.release()
+        self.renderer.release()

@@ -6,13 +6,9 @@ import pytest
 from engine.assets.shapes import box, plane
 from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
 from engine.math.matrices import quat_from_yaw_pitch
-from engine.render.framebuffer import RenderTarget, read_pixels
-from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Environment
-from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowSettings
-from engine.systems.transform import TransformSystem
-from engine.testing import make_world, tick
+from engine.testing import make_world
 from game.models import fern
 from tests.gl_scene import SIZE, model
 
@@ -32,36 +28,6 @@ def _scene(sun=(1.0, -1.0, 0.0), settings=None):
     if settings is not None:
         world.set_resource(settings)
     return world, cam
-
-
-class Frames:
-    """One renderer and target kept across frames, as the App does."""
-
-    def __init__(self, ctx, world):
-        self.world, self.system = world, RenderSystem()
-        self.renderer, self.target = Renderer(ctx), RenderTarget(ctx, SIZE)
-
-    def render(self) -> np.ndarray:
-        tick(self.world, TransformSystem())
-        self.renderer.render(self.system.extract(self.world), self.target.fbo)
-        return read_pixels(self.target.fbo)
-
-    def close(self):
-        self.target.release()
-        self.renderer.release()
-
-
-@pytest.fixture
-def frames(ctx):
-    made = []
-
-    def make(world):
-        made.append(Frames(ctx, world))
-        return made[-1]
-
-    yield make
-    for f in made:
-        f.close()
 
 
 def _luma(pixels):

@@ -8,7 +8,6 @@ from engine.assets.shapes import box, plane
 from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
 from engine.components.water import WaterSurface
 from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch
-from engine.render.framebuffer import RenderTarget, read_pixels
 from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Environment
 from engine.systems.render import RenderSystem
@@ -22,36 +21,6 @@ pytestmark = pytest.mark.gl
 FLOOR = (0.75, 0.45, 0.25)  # sandy orange: far from the sky's colour
 SKY = (0.55, 0.7, 0.9)
 PILLAR = (0.95, 0.85, 0.1)
-
-
-class Frames:
-    """One renderer and target kept across frames, as the App does."""
-
-    def __init__(self, ctx, world):
-        self.world, self.system = world, RenderSystem()
-        self.renderer, self.target = Renderer(ctx), RenderTarget(ctx, SIZE)
-
-    def render(self) -> np.ndarray:
-        tick(self.world, TransformSystem())
-        self.renderer.render(self.system.extract(self.world), self.target.fbo)
-        return read_pixels(self.target.fbo).astype(np.int16)
-
-    def close(self):
-        self.target.release()
-        self.renderer.release()
-
-
-@pytest.fixture
-def frames(ctx):
-    made = []
-
-    def make(world):
-        made.append(Frames(ctx, world))
-        return made[-1]
-
-    yield make
-    for f in made:
-        f.close()
 
 
 def _pool(camera_position, yaw, pitch, water=True, pillar=True, **tile):
@@ -76,8 +45,8 @@ def _pool(camera_position, yaw, pitch, water=True, pillar=True, **tile):
 
 def _pair(frames, *args, **kw):
     """The view with water, and the same view without it."""
-    wet = frames(_pool(*args, **kw)[0]).render()
-    dry = frames(_pool(*args, water=False, **kw)[0]).render()
+    wet = frames(_pool(*args, **kw)[0]).render(np.int16)
+    dry = frames(_pool(*args, water=False, **kw)[0]).render(np.int16)
     return wet, dry
 
 
@@ -99,7 +68,7 @@ SKY_RGB = np.array(SKY) * 255
 def test_from_a_low_angle_the_water_mirrors_the_pillar_and_sky(frames, golden):
     wet, dry = _pair(frames, (0, 0.6, 7.5), 0, -4)
     golden("water_low_angle", wet.astype(np.uint8))
-    no_pillar = frames(_pool((0, 0.6, 7.5), 0, -4, pillar=False)[0]).render()
+    no_pillar = frames(_pool((0, 0.6, 7.5), 0, -4, pillar=False)[0]).render(np.int16)
     # Below the pillar's base the water shows it upside down: yellow where the dry floor is
     # orange and the pillar-free water is sky-coloured.
     rows, column = slice(64, 80), slice(58, 70)
@@ -145,16 +114,16 @@ def _steepest_step(pixels) -> float:
 
 
 def test_shoreline_fades_softly_into_the_ground(frames, golden):
-    soft = frames(_shore(0.4)).render()
+    soft = frames(_shore(0.4)).render(np.int16)
     golden("water_shoreline", soft.astype(np.uint8))
     # Dry ground at the top, deep tinted water at the bottom.
     top, bottom = soft[5:15].mean(axis=(0, 1)), soft[-15:-5].mean(axis=(0, 1))
     assert top[0] > top[2] + 80
     assert bottom[2] - bottom[0] > top[2] - top[0] + 80
     # Without the sun's glints (which the shallows calm anyway), compare with a hard edge.
-    hard = _steepest_step(frames(_shore(0.001, reflectivity=0.0)).render())
+    hard = _steepest_step(frames(_shore(0.001, reflectivity=0.0)).render(np.int16))
     assert hard > 6, "a hard shore should show a line (test sanity)"
-    assert _steepest_step(frames(_shore(0.4, reflectivity=0.0)).render()) < 0.4 * hard
+    assert _steepest_step(frames(_shore(0.4, reflectivity=0.0)).render(np.int16)) < 0.4 * hard
 
 
 def test_hidden_water_skips_its_reflection(frames):
@@ -164,25 +133,25 @@ def test_hidden_water_skips_its_reflection(frames):
     )
     frame = frames(world)
     reflection = frame.renderer.pass_named("water_reflection")
-    frame.render()
+    frame.render(np.int16)
     assert reflection.results[0] is not None  # no history yet: drawn
-    frame.render()
+    frame.render(np.int16)
     assert reflection.results == [None]  # the depth test hid every water pixel
     world.delete_entity(wall)
-    first = frame.render()  # visible again: shown without a reflection for one frame
+    first = frame.render(np.int16)  # visible again: shown without a reflection for one frame
     assert reflection.results == [None]
-    second = frame.render()
+    second = frame.render(np.int16)
     assert reflection.results[0] is not None
     assert np.abs(first - second).mean() > 1.0
 
 
 def test_refraction_drawn_as_a_pass_looks_like_the_copy(frames):
     world, _ = _pool((0, 2.5, 7.0), 0, -20)
-    copy = frames(world).render()
+    copy = frames(world).render(np.int16)
     world.set_resource(WaterSettings(refraction="pass", refraction_scale=1.0))
-    drawn = frames(world).render()
+    drawn = frames(world).render(np.int16)
     assert np.abs(copy - drawn).mean() < 3.0
-    dry = frames(_pool((0, 2.5, 7.0), 0, -20, water=False)[0]).render()
+    dry = frames(_pool((0, 2.5, 7.0), 0, -20, water=False)[0]).render(np.int16)
     assert np.abs(copy - dry).mean() > 3.0  # the water is there in both
 
 
