@@ -68,13 +68,14 @@ class _Surface:
     glossy_highlights: bool = False  # the texture's brightness is also its specular map
 
 
+# Foliage, bark and soil are matte (reflectivity 0): their shader variant skips highlights.
 _SURFACES: dict[str, _Surface] = {
-    "grass": _Surface("grass", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
-    "bark": _Surface("bark", (1.0, 1.0, 1.0, 1.0), 6.0, 0.04),
-    "leaves": _Surface("leaves", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
-    "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.02),
-    "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.02),
-    "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.02),
+    "grass": _Surface("grass", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
+    "bark": _Surface("bark", (1.0, 1.0, 1.0, 1.0), 6.0, 0.0),
+    "leaves": _Surface("leaves", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
+    "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.0),
+    "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.0),
+    "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
     "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.6, relief=6.0, glossy_highlights=True),
     "wood": _Surface("wood", (1.0, 1.0, 1.0, 1.0), 10.0, 0.08),
     "lantern": _Surface(None, (1.0, 0.94, 0.72, 1.0), 30.0, 1.0),
@@ -127,7 +128,7 @@ def fern_material(seed: int = 0) -> Material:
             "fern",
             texture=cached_image(f"fern-atlas-{seed}", lambda: fern_atlas(256, seed), _SOURCES),
             shine_damper=4.0,
-            reflectivity=0.02,
+            reflectivity=0.0,
             double_sided=True,
             atlas_rows=2,
             alpha_cutoff=0.5,

@@ -1,6 +1,7 @@
 // The one colour pipeline: textures are sampled as sRGB (decoded to linear by the sampler),
-// colours the scene sets (base colours, fog) are given in sRGB and decoded here, lighting is
-// done in linear light, and every shader writes its result through encode_output().
+// colours the scene sets (base colours, fog) are given in sRGB and decoded here or, when they
+// are uniforms, once on the CPU (engine.render.passes.common.srgb_to_linear, the same curve),
+// lighting is done in linear light, and every shader writes through encode_output().
 vec3 srgb_to_linear(vec3 c) {
     return pow(c, vec3(2.2));
 }

@@ -21,12 +21,13 @@ uniform vec4 u_specular_mask;
 #endif
 
 uniform sampler2D u_texture;
-uniform vec4 u_base_color;
+uniform vec4 u_base_color;  // linear light: decoded once on the CPU, not per pixel
 uniform float u_shine_damper;
 uniform float u_reflectivity;
 uniform float u_alpha_cutoff;
 uniform bool u_fake_lighting;
 uniform vec3 u_camera_position;
+uniform vec3 u_fog_linear;  // the fog colour in linear light
 
 out vec4 out_color;
 
@@ -43,7 +44,7 @@ vec3 surface_normal() {
 }
 
 void main() {
-    vec4 albedo = texture(u_texture, v_uv) * vec4(srgb_to_linear(u_base_color.rgb), u_base_color.a);
+    vec4 albedo = texture(u_texture, v_uv) * u_base_color;
 #ifdef ALPHA_TEST
     if (albedo.a < u_alpha_cutoff) {
         discard;
@@ -60,6 +61,6 @@ void main() {
     float sun = sun_visibility(v_view_depth);
     phong_shadowed(normal, to_eye, v_world_pos, u_shine_damper, reflectivity, sun, diffuse, specular);
     vec3 lit = albedo.rgb * diffuse + specular;
-    vec3 color = mix(srgb_to_linear(u_fog_color), lit, v_visibility);
+    vec3 color = mix(u_fog_linear, lit, v_visibility);
     out_color = encode_output(color, 1.0);
 }

@@ -1,7 +1,11 @@
-// Phong lighting shared by every lit fragment shader. POINT_LIGHTS (0-4) is defined by the
-// renderer for each variant, so the light loop has a constant bound and unrolls.
+// Phong lighting shared by every lit shader. POINT_LIGHTS (0-4) is defined by the renderer
+// for each variant, so the light loop has a constant bound and unrolls; SPECULAR 0 drops the
+// highlights (a pow per light per pixel) for matte materials such as leaves and bark.
 #ifndef POINT_LIGHTS
 #define POINT_LIGHTS 0
+#endif
+#ifndef SPECULAR
+#define SPECULAR 1
 #endif
 const int MAX_POINT_LIGHTS = 4;
 
@@ -22,8 +26,10 @@ void phong_shadowed(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper
     vec3 to_sun = normalize(-u_sun_direction);
     vec3 sun = u_sun_color * sun_light;
     diffuse = sun * max(dot(n, to_sun), 0.0);
-    vec3 half_sun = normalize(to_sun + to_eye);
-    specular = sun * pow(max(dot(n, half_sun), 0.0), shine_damper * 4.0);
+    specular = vec3(0.0);
+#if SPECULAR
+    specular = sun * pow(max(dot(n, normalize(to_sun + to_eye)), 0.0), shine_damper * 4.0);
+#endif
     for (int i = 0; i < POINT_LIGHTS; ++i) {
         vec3 to_light = u_point_position[i] - world_pos;
         float dist = length(to_light);
@@ -32,7 +38,9 @@ void phong_shadowed(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper
         float falloff = 1.0 / (att.x + att.y * dist + att.z * dist * dist);
         vec3 light = u_point_color[i] * falloff;
         diffuse += light * max(dot(n, l), 0.0);
+#if SPECULAR
         specular += light * pow(max(dot(n, normalize(l + to_eye)), 0.0), shine_damper * 4.0);
+#endif
     }
     diffuse = max(diffuse, vec3(u_ambient));
     specular *= reflectivity;

@@ -8,6 +8,18 @@ import numpy as np
 from engine.render.queue import MAX_POINT_LIGHTS, Lights, RenderQueue
 
 GL_CLIP_DISTANCE0 = 0x3000
+GAMMA = 2.2  # as color.glsl's srgb_to_linear and encode_output
+
+
+def srgb_to_linear(color) -> tuple[float, ...]:
+    """An sRGB colour the scene sets, in linear light; alpha (a 4th value) stays as it is.
+
+    Done once per draw here rather than per pixel in the shader: a pow per channel per pixel
+    is a measurable share of a pass on a CPU rasteriser.
+    """
+    values = [float(c) for c in color]
+    rgb = [max(c, 0.0) ** GAMMA for c in values[:3]]
+    return (*rgb, *values[3:])
 
 
 def set_uniform(program: moderngl.Program, name: str, value: object) -> None:
@@ -62,6 +74,7 @@ def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
     set_uniform(program, "u_ambient", lights.ambient)
     write_point_lights(program, lights, nearest_lights(lights, cam.position))
     set_uniform(program, "u_fog_color", tuple(queue.fog_color))
+    set_uniform(program, "u_fog_linear", srgb_to_linear(queue.fog_color))
     set_uniform(program, "u_fog_density", queue.fog_density)
     set_uniform(program, "u_fog_gradient", queue.fog_gradient)
     set_uniform(program, "u_clip_plane", tuple(queue.clip_plane))

@@ -10,7 +10,12 @@ import moderngl
 
 from engine.assets.mesh import Material
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_uniform, write_frame_uniforms, write_point_lights
+from engine.render.passes.common import (
+    set_uniform,
+    srgb_to_linear,
+    write_frame_uniforms,
+    write_point_lights,
+)
 from engine.render.passes.shadow import shadow_defines
 from engine.render.queue import RenderQueue
 
@@ -26,6 +31,8 @@ TEXTURE_UNIT, NORMAL_UNIT, SPECULAR_UNIT = 0, 1, 2
 def variant(material: Material, point_lights: int) -> dict[str, int]:
     """The shader defines a batch needs."""
     defines = {"POINT_LIGHTS": point_lights}
+    if material.reflectivity <= 0.0 and material.specular_map is None:
+        defines["SPECULAR"] = 0
     if material.normal_map is not None:
         defines["NORMAL_MAP"] = 1
     if material.specular_map is not None:
@@ -65,7 +72,7 @@ class EntityPass(RenderPass):
 
     @staticmethod
     def _bind_material(renderer, program: moderngl.Program, material: Material) -> None:
-        set_uniform(program, "u_base_color", tuple(material.base_color))
+        set_uniform(program, "u_base_color", srgb_to_linear(material.base_color))
         set_uniform(program, "u_shine_damper", material.shine_damper)
         set_uniform(program, "u_reflectivity", material.reflectivity)
         set_uniform(program, "u_atlas_rows", material.atlas_rows)

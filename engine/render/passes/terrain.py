@@ -103,9 +103,6 @@ class TerrainPass(RenderPass):
                     write_frame_uniforms(program, queue)
                     if "SHADOW_CASCADES" in defines:
                         renderer.pass_named("shadow").bind(program, queue.shadows)
-                    # As color.glsl's srgb_to_linear does for colours the scene sets.
-                    fog = tuple(float(c) ** 2.2 for c in queue.fog_color)
-                    set_uniform(program, "u_fog_linear", fog)
                     ready.add(id(program))
                 if bound != (id(program), id(terrain)):
                     self._bind_terrain(renderer, program, terrain)
