@@ -20,6 +20,7 @@ from engine.math.frustum import frustum_planes, spheres_visible
 from engine.math.matrices import perspective, view_from_world
 from engine.render.queue import Batch, CameraView, RenderQueue
 from engine.resources import ActiveCamera, Environment, Viewport
+from engine.systems.instance_culling import instance_culler
 from engine.systems.lights import assign_lights, gather_lights
 from engine.systems.shadow import ShadowPlanner, ShadowSettings
 from engine.systems.sky import extract_sky
@@ -61,7 +62,9 @@ class RenderSystem:
         lights = gather_lights(world, env.ambient)
         assign_lights(visible, lights)
         shadow_settings = world.try_resource(ShadowSettings) or ShadowSettings()
-        shadows = self._shadows.plan(camera, lights.sun_direction, batches, shadow_settings)
+        culler = instance_culler(world)
+        culler.retain(batches)
+        shadows = self._shadows.plan(camera, lights.sun_direction, batches, shadow_settings, culler)
         queue = RenderQueue(
             camera=camera,
             lights=lights,
@@ -75,6 +78,8 @@ class RenderSystem:
             terrain=extract_terrain(world, camera, lights),
             sky=extract_sky(world),
         )
+        if shadows is not None:  # sub-batches drawn only into shadow maps
+            queue.live_batch_ids.update(b.id for c in shadows.cascades for b in c.casters)
         queue.water = extract_water(world, queue, batches)
         return queue
 

@@ -13,10 +13,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.math.frustum import frustum_planes
 from engine.math.matrices import orthographic
 from engine.render.queue import Batch, CameraView, ShadowCascade, ShadowFrame
+from engine.systems.instance_culling import InstanceCuller
 
 MAX_CASCADES = 4
+CULL_LEVEL = 1000  # InstanceCuller views 1000.. are the shadow cascades
 # How far towards the sun a box reaches beyond its slice, so casters outside the view
 # (a tree behind the camera, a hill) still throw their shadow into it.
 CASTER_REACH = 80.0
@@ -135,8 +138,13 @@ class ShadowPlanner:
         sun_direction: np.ndarray,
         casters: list[Batch],
         settings: ShadowSettings,
+        culler: InstanceCuller | None = None,
     ) -> ShadowFrame | None:
-        """Cascades for this frame, or None when shadows are off or the sun is down."""
+        """Cascades for this frame, or None when shadows are off or the sun is down.
+
+        With a ``culler``, casters are picked instance by instance (sub-batches), so the near
+        cascade draws the few trees around the camera, not every batch its box touches.
+        """
         self._frame += 1
         if not settings.enabled or sun_direction[1] >= -0.02:
             self._sun, self._held = None, []
@@ -151,7 +159,12 @@ class ShadowPlanner:
         cascades = []
         for index, (near, far) in enumerate(itertools.pairwise(splits)):
             box = self._box(index, camera, float(near), float(far), rotation, settings)
-            touching = _box_touches(box[0], shadow_casters)
+            if culler is None:
+                touching = _box_touches(box[0], shadow_casters)
+            else:
+                planes = frustum_planes(box[0])
+                level = CULL_LEVEL + index
+                touching = culler.cull(level, planes, shadow_casters, camera.position, 0.0, 0.0)
             cascades.append(ShadowCascade(box[0], float(near), float(far), box[1], touching))
         return ShadowFrame(
             cascades=cascades,

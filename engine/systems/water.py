@@ -20,9 +20,9 @@ from engine.math.frustum import boxes_visible, frustum_planes
 from engine.render.queue import Batch, CameraView, RenderQueue
 from engine.render.water_queue import WaterFrame, WaterLevel
 from engine.resources import Clock, Viewport
+from engine.systems.instance_culling import instance_culler
 from engine.systems.lights import assign_lights
 from engine.systems.terrain import extract_terrain
-from engine.systems.water_reflection import ReflectionCache
 from engine.terrain.chunks import TerrainDraws
 from engine.world import World
 
@@ -263,11 +263,7 @@ def reflection_queue(
     planes = np.vstack([frustum_planes(narrow @ camera.view), clip.astype(np.float64)])
     viewport = world.try_resource(Viewport) or Viewport()
     pixels_per_radian = float(camera.projection[1, 1]) * viewport.height * settings.reflection_scale
-    cache = world.try_resource(ReflectionCache)
-    if cache is None:
-        cache = ReflectionCache()
-        world.set_resource(cache)
-    reflected = cache.cull(
+    reflected = instance_culler(world).cull(
         _height_key(level.height),
         planes,
         batches,

@@ -148,7 +148,7 @@ class ShadowPass(RenderPass):
 def _signature(cascade: ShadowCascade) -> tuple:
     return (
         cascade.view_projection.tobytes(),
-        tuple((b.id, b.version) for b in cascade.casters),
+        tuple(sorted((b.id, b.version) for b in cascade.casters)),  # draw order is irrelevant
     )
 
 

@@ -1,9 +1,10 @@
-"""Which instances a water reflection draws: culled one by one, not batch by batch.
+"""Which instances a secondary view draws (a water reflection, a shadow cascade): culled
+one by one, not batch by batch.
 
 Batches group a model's instances per map cell, so a batch's bounding sphere is tens of
-metres wide and the narrow frustum of a lake's reflection would draw whole forests through
-it. Here each instance's own sphere is tested (and dropped when it would cover under a
-pixel or so of the reflection); a batch with only some instances left is drawn as a
+metres wide and a narrow view (a lake's reflection, the near shadow cascade) would draw
+whole forests through it. Here each instance's own sphere is tested (and dropped when it
+would cover under a pixel or so of the view); a batch with only some instances left is drawn as a
 sub-batch, kept between frames while its instances and their selection stay the same, so
 its instance buffer is uploaded only when the selection changes.
 """
@@ -27,8 +28,9 @@ class _Spheres:
 
 
 @dataclass(slots=True)
-class ReflectionCache:
-    """World resource: per-instance spheres of batches and the reflections' sub-batches."""
+class InstanceCuller:
+    """World resource: per-instance spheres of batches, and each view's sub-batches (a view
+    is named by ``level``: an int the caller keeps distinct per view)."""
 
     spheres: dict[int, _Spheres] = field(default_factory=dict)
     subsets: dict[tuple[int, int], tuple[int, bytes, Batch]] = field(default_factory=dict)
@@ -70,17 +72,18 @@ class ReflectionCache:
             key = (level, batch.id)
             live_keys.add(key)
             picked.append(self._subset(key, batch, mask, spheres))
-        self._forget(level, live_keys, batches)
+        for key in [k for k in self.subsets if k[0] == level and k not in live_keys]:
+            del self.subsets[key]
         picked.sort(key=lambda b: float(np.sum((b.centre - eye) ** 2)))
         return picked
 
-    def _forget(self, level: int, live_keys: set, batches: list[Batch]) -> None:
-        """Drop this level's sub-batches not used now, and what batches that left held."""
-        for key in [k for k in self.subsets if k[0] == level and k not in live_keys]:
-            del self.subsets[key]
+    def retain(self, batches: list[Batch]) -> None:
+        """Forget what batches that left the world held (call once a frame with all batches)."""
         live = {b.id for b in batches}
         for key in [k for k in self.spheres if k not in live]:
             del self.spheres[key]
+        for key in [k for k in self.subsets if k[1] not in live]:
+            del self.subsets[key]
         meshes = {id(b.mesh) for b in batches}
         for key in [k for k in self.mesh_bounds if k not in meshes]:
             del self.mesh_bounds[key]
@@ -126,3 +129,12 @@ class ReflectionCache:
         )
         self.subsets[key] = (batch.version, signature, sub)
         return sub
+
+
+def instance_culler(world) -> InstanceCuller:
+    """The world's culler, made on first use; shared by every secondary view."""
+    culler = world.try_resource(InstanceCuller)
+    if culler is None:
+        culler = InstanceCuller()
+        world.set_resource(culler)
+    return culler
