@@ -131,3 +131,24 @@ def test_far_cascades_follow_the_camera_every_few_frames():
         previous = boxes
     assert changes[0] == 11  # the near cascade follows every frame
     assert 2 <= changes[1] <= 3  # the far one every fourth
+
+
+def test_near_cascade_draws_only_the_instances_near_the_camera():
+    from engine.assets.shapes import box
+    from engine.render.queue import Batch
+    from engine.systems.instance_culling import InstanceCuller
+    from engine.systems.shadow import ShadowPlanner
+
+    mesh = box(1, 1, 1)
+    xs = np.arange(0, 200, 4.0)
+    matrices = np.tile(np.eye(4, dtype=np.float32), (len(xs), 1, 1))
+    matrices[:, 0, 3] = xs
+    matrices[:, 2, 3] = -3.0
+    batch = Batch(
+        mesh, None, np.arange(len(xs)), np.eye(4), matrices=matrices, atlas=np.zeros(len(xs))
+    )
+    batch.centre, batch.radius, batch.version = np.array([100, 0, -3], np.float32), 101.0, 1
+    cam = _camera((0, 2, 0), (0, 1, -10))
+    frame = ShadowPlanner().plan(cam, SUN, [batch], ShadowSettings(cascades=2), InstanceCuller())
+    near, far = (sum(b.instance_count for b in c.casters) for c in frame.cascades)
+    assert 0 < near < far < len(xs)  # each cascade draws what its box holds, not the batch
