@@ -33,3 +33,12 @@ def check_gl_error(ctx: moderngl.Context, where: str) -> None:
     error = ctx.error
     if error != "GL_NO_ERROR":
         raise ContextError(f"OpenGL error {error} {where}")
+
+
+_SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast")
+
+
+def is_software_renderer(ctx: moderngl.Context) -> bool:
+    """True on a CPU rasteriser (Mesa llvmpipe), where fill rate decides the defaults."""
+    renderer = str(ctx.info.get("GL_RENDERER", "")).lower()
+    return any(name in renderer for name in _SOFTWARE_RENDERERS)

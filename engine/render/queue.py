@@ -95,7 +95,7 @@ class ShadowFrame:
     map_size: int
     distance: float
     fade: float
-    filter_taps: int
+    filter_taps: int | None
 
 
 @dataclass(slots=True)

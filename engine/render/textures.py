@@ -6,15 +6,12 @@ import moderngl
 import numpy as np
 
 from engine.assets.mesh import ImageData
+from engine.render.context import is_software_renderer
 
 HARDWARE_ANISOTROPY = 8.0
-_SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast")
-
-
 def default_anisotropy(ctx: moderngl.Context) -> float:
     """8x on a GPU; off on a CPU rasteriser, where it measured 3x the main pass's cost."""
-    renderer = str(ctx.info.get("GL_RENDERER", "")).lower()
-    if any(name in renderer for name in _SOFTWARE_RENDERERS):
+    if is_software_renderer(ctx):
         return 1.0
     return min(HARDWARE_ANISOTROPY, ctx.max_anisotropy)
 

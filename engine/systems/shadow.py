@@ -34,7 +34,7 @@ class ShadowSettings:
     distance: float = 60.0
     cascades: int = 2
     split_lambda: float = 0.7
-    filter_taps: int = 4
+    filter_taps: int | None = None  # 1, 4 or 9; None: the renderer's choice (1 on a CPU)
     fade: float = 0.15  # last fraction of ``distance`` over which shadows fade out
     far_refresh: int = 4  # cascades past the first follow the camera every N frames
 
@@ -45,7 +45,7 @@ class ShadowSettings:
             raise ValueError("shadow map_size must be >= 16 and distance positive")
         if self.far_refresh < 1:
             raise ValueError("shadow far_refresh must be at least 1")
-        if self.filter_taps not in (1, 4, 9):
+        if self.filter_taps not in (None, 1, 4, 9):
             raise ValueError("shadow filter_taps must be 1, 4 or 9")
 
 

@@ -12,11 +12,16 @@ import math
 import moderngl
 import numpy as np
 
+from engine.render.context import is_software_renderer
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform, write_array
 from engine.render.queue import RenderQueue, ShadowCascade, ShadowFrame
 
 SHADOW_UNIT = 3
+# Taps when the settings leave it to the renderer: one hardware-filtered tap (a bilinear
+# 2x2 depth comparison, still a soft edge) on a CPU rasteriser, where four measured about
+# 10 ms more at 1280x720; four on a GPU.
+SOFTWARE_TAPS = 1
 # Depth bias in the depth pass: slope-scaled (factor) plus a constant (units).
 POLYGON_OFFSET = (1.5, 2.0)
 # Clip space [-1, 1] -> texture space [0, 1].
@@ -158,4 +163,5 @@ def shadow_defines(renderer, queue: RenderQueue) -> dict[str, int]:
     shadow = renderer.pass_named("shadow")
     if frame is None or shadow is None:
         return {}
-    return {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": frame.filter_taps}
+    taps = frame.filter_taps or (SOFTWARE_TAPS if is_software_renderer(renderer.ctx) else 4)
+    return {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": taps}
