@@ -10,6 +10,8 @@ sloping ground instead of floating over it. Reuse one Model for many entities wh
 
 from __future__ import annotations
 
+import functools
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -17,8 +19,9 @@ import numpy as np
 
 from engine.assets import foliage as foliage_module
 from engine.assets import noise as noise_module
+from engine.assets import shapes as shapes_module
 from engine.assets import textures as textures_module
-from engine.assets.cache import cached_image
+from engine.assets.cache import cached_arrays, cached_image
 from engine.assets.foliage import fern_atlas
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.assets.noise import fbm2, fbm3
@@ -54,6 +57,7 @@ _GENERATORS: dict[str, Callable[[int, int], ImageData]] = {
 _TEXTURE_SIZE = 256
 # Generated images are cached on disk; editing these modules invalidates them.
 _SOURCES = (textures_module, foliage_module, noise_module)
+_MESH_SOURCES = (noise_module, shapes_module, sys.modules[__name__])
 GRASS_TILE_METRES = 5.0  # one grass texture repeat on the ground (40 across 200 m)
 SINK = 0.05  # how far rocks and bushes dip below their foot, hiding their open base
 
@@ -146,6 +150,50 @@ def fern(seed: int = 0) -> Model:
     return Model([ModelPart(mesh, fern_material(seed))], source=f"<procedural fern {seed}>")
 
 
+def _model_arrays(model: Model) -> dict[str, np.ndarray]:
+    arrays: dict[str, np.ndarray] = {}
+    for i, part in enumerate(model.parts):
+        mesh = part.mesh
+        for field_name in ("positions", "normals", "uvs", "indices"):
+            arrays[f"{i}.{field_name}"] = getattr(mesh, field_name)
+        arrays[f"{i}.matrix"] = part.matrix
+        arrays[f"{i}.material"] = np.array(part.material.name)
+        arrays[f"{i}.name"] = np.array(mesh.name)
+    return arrays
+
+
+def _model_from_arrays(arrays: dict[str, np.ndarray], source: str) -> Model:
+    parts = []
+    for i in range(len({key.split(".")[0] for key in arrays})):
+        mesh = MeshData(
+            *(arrays[f"{i}.{f}"] for f in ("positions", "normals", "uvs", "indices")),
+            name=str(arrays[f"{i}.name"]),
+        )
+        parts.append(ModelPart(mesh, material(str(arrays[f"{i}.material"])), arrays[f"{i}.matrix"]))
+    return Model(parts, source=source)
+
+
+def _cached_model(make: Callable[..., Model]) -> Callable[..., Model]:
+    """Generated meshes (noise-displaced spheres) read back from the asset cache on a warm
+    start; materials are the shared ones, looked up by name."""
+
+    @functools.wraps(make)
+    def cached(*args: object, **kwargs: object) -> Model:
+        made: list[Model] = []
+
+        def build() -> dict[str, np.ndarray]:
+            made.append(make(*args, **kwargs))
+            return _model_arrays(made[-1])
+
+        values = [*map(str, args), *(f"{k}={v}" for k, v in sorted(kwargs.items()))]
+        name = f"model-{make.__name__}-" + "-".join(values)
+        arrays = cached_arrays(name, (args, sorted(kwargs.items())), build, _MESH_SOURCES)
+        source = f"<procedural {make.__name__} {' '.join(values)}>"
+        return made[0] if made else _model_from_arrays(arrays, source)
+
+    return cached
+
+
 def _with_positions(mesh: MeshData, positions: np.ndarray) -> MeshData:
     return MeshData(positions, mesh.normals, mesh.uvs, mesh.indices, name=mesh.name)
 
@@ -180,6 +228,7 @@ def _wobble(mesh: MeshData, amount: float, seed: int) -> MeshData:
     return _with_positions(mesh, pos)
 
 
+@_cached_model
 def pine_tree(seed: int = 0) -> Model:
     """A conifer: a tapering trunk under 3-4 stacked, slightly irregular cones (~130 tris)."""
     rng = np.random.default_rng(seed)
@@ -225,6 +274,7 @@ def _crown(radius: float, centre_y: float, rng: np.random.Generator, seed: int) 
     return merge(lumps, "crown")
 
 
+@_cached_model
 def broadleaf_tree(seed: int = 0) -> Model:
     """A deciduous tree: a stout trunk into a crown of three lumpy spheres (~500 tris)."""
     rng = np.random.default_rng(seed)
@@ -238,6 +288,7 @@ def broadleaf_tree(seed: int = 0) -> Model:
     )
 
 
+@_cached_model
 def rock(seed: int = 0, size: float = 1.0) -> Model:
     """A boulder about ``size`` metres across: lumpy, flattened and turned per seed (320 tris)."""
     rng = np.random.default_rng(seed)
@@ -248,6 +299,7 @@ def rock(seed: int = 0, size: float = 1.0) -> Model:
     return Model([ModelPart(mesh, material("rock"))], source=f"<procedural rock {seed}>")
 
 
+@_cached_model
 def bush(seed: int = 0) -> Model:
     """A low shrub of three overlapping leafy lumps with a flat base (~240 tris)."""
     rng = np.random.default_rng(seed)
