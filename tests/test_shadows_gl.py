@@ -46,8 +46,23 @@ def test_cube_shadow_falls_away_from_the_sun_with_a_soft_edge(frames, golden):
     at = lambda x: luma[64, int(64 + x * px_per_m)]  # noqa: E731
     assert at(1.0) < 0.7 * at(-1.5)  # shadow on the far side from the sun
     assert at(-1.0) == pytest.approx(at(-3.0), abs=3)  # lit ground is even: no acne
-    edge = luma[64, int(64 + 1.2 * px_per_m) : int(64 + 1.9 * px_per_m)]
-    assert len(np.unique(np.round(edge))) >= 3  # a ramp, not a hard step
+
+
+def test_percentage_closer_filtering_widens_the_soft_edge(frames):
+    """More taps, a wider penumbra; even one hardware-filtered tap is a ramp, not a step."""
+    widths = []
+    for taps in (1, 4, 9):
+        # A coarse map, so one shadow texel spans a couple of pixels and the filter shows.
+        settings = ShadowSettings(map_size=128, filter_taps=taps, cascades=1, distance=12)
+        world, _ = _scene(settings=settings)
+        world.create_entity(
+            Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
+        )
+        row = _luma(frames(world).render())[64, 72:100]  # from the cube's foot outwards
+        shadow, lit = row.min(), row.max()
+        assert lit - shadow > 50, "no shadow beside the cube"
+        widths.append(int(((row > shadow + 4) & (row < lit - 4)).sum()))
+    assert widths[0] >= 2 and widths[0] < widths[1] <= widths[2], widths
 
 
 def test_flat_ground_under_a_low_sun_has_no_acne(frames):

@@ -20,6 +20,7 @@ from engine.systems.instance_culling import InstanceCuller
 
 MAX_CASCADES = 4
 CULL_LEVEL = 1000  # InstanceCuller views 1000.. are the shadow cascades
+SNAP_TEXELS = 16  # light boxes move in steps of this many texels
 # How far towards the sun a box reaches beyond its slice, so casters outside the view
 # (a tree behind the camera, a hill) still throw their shadow into it.
 CASTER_REACH = 80.0
@@ -90,16 +91,23 @@ def frustum_slice_corners(camera: CameraView, near: float, far: float) -> np.nda
 def fit_cascade(
     corners: np.ndarray, rotation: np.ndarray, map_size: int
 ) -> tuple[np.ndarray, float]:
-    """Orthographic light matrix around the corners' bounding sphere, snapped to texels."""
+    """Orthographic light matrix around the corners' bounding sphere, snapped to texels.
+
+    The box's centre moves in steps of SNAP_TEXELS texels (x, y and depth), inside a margin
+    of that many texels, so a walking camera changes the box (and redraws the map) only
+    every few frames, and when it does, shadow edges land on the same texel grid.
+    """
     centre = corners.mean(axis=0)
     radius = float(np.linalg.norm(corners - centre, axis=1).max())
     radius = math.ceil(radius * 16.0) / 16.0  # steady size as the slice's shape jitters
-    texel = 2.0 * radius / map_size
+    texel = 2.0 * radius / (map_size - 2 * SNAP_TEXELS)
+    half = radius + SNAP_TEXELS * texel  # = texel * map_size / 2
+    step = SNAP_TEXELS * texel
     light_centre = (rotation @ np.append(centre, 1.0))[:3]
-    light_centre[:2] = np.floor(light_centre[:2] / texel) * texel
+    light_centre = np.round(light_centre / step) * step
     x, y, z = light_centre
     projection = orthographic(
-        x - radius, x + radius, y - radius, y + radius, -(z + radius + CASTER_REACH), -(z - radius)
+        x - half, x + half, y - half, y + half, -(z + half + CASTER_REACH), -(z - half)
     )
     return (projection.astype(np.float64) @ rotation).astype(np.float32), texel
 
