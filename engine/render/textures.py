@@ -9,6 +9,8 @@ from engine.assets.mesh import ImageData
 from engine.render.context import is_software_renderer
 
 HARDWARE_ANISOTROPY = 8.0
+
+
 def default_anisotropy(ctx: moderngl.Context) -> float:
     """8x on a GPU; off on a CPU rasteriser, where it measured 3x the main pass's cost."""
     if is_software_renderer(ctx):
