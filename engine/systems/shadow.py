@@ -138,6 +138,7 @@ class ShadowPlanner:
     def __init__(self) -> None:
         self._sun: np.ndarray | None = None
         self._held: list[tuple[np.ndarray, float]] = []
+        self._picked: dict[int, tuple[tuple, list[Batch]]] = {}
         self._frame = 0
 
     def plan(
@@ -164,15 +165,11 @@ class ShadowPlanner:
         distance = min(settings.distance, camera.far)
         splits = cascade_splits(camera.near, distance, settings.cascades, settings.split_lambda)
         shadow_casters = [b for b in casters if b.casts_shadows]
+        world_state = tuple((b.id, b.version) for b in shadow_casters)
         cascades = []
         for index, (near, far) in enumerate(itertools.pairwise(splits)):
             box = self._box(index, camera, float(near), float(far), rotation, settings)
-            if culler is None:
-                touching = _box_touches(box[0], shadow_casters)
-            else:
-                planes = frustum_planes(box[0])
-                level = CULL_LEVEL + index
-                touching = culler.cull(level, planes, shadow_casters, camera.position, 0.0, 0.0)
+            touching = self._casters(index, box[0], shadow_casters, world_state, culler)
             cascades.append(ShadowCascade(box[0], float(near), float(far), box[1], touching))
         return ShadowFrame(
             cascades=cascades,
@@ -181,6 +178,28 @@ class ShadowPlanner:
             fade=settings.fade,
             filter_taps=settings.filter_taps,
         )
+
+    def _casters(
+        self,
+        index: int,
+        view_projection: np.ndarray,
+        casters: list[Batch],
+        world_state: tuple,
+        culler: InstanceCuller | None,
+    ) -> list[Batch]:
+        """What cascade ``index`` draws; the last answer while its box and the batches stay
+        the same (most frames, boxes being snapped), since culling costs Python per batch."""
+        key = (view_projection.tobytes(), world_state)
+        held = self._picked.get(index)
+        if held is not None and held[0] == key:
+            return held[1]
+        if culler is None:
+            picked = _box_touches(view_projection, casters)
+        else:
+            planes = frustum_planes(view_projection)
+            picked = culler.cull(CULL_LEVEL + index, planes, casters, np.zeros(3), 0.0, 0.0)
+        self._picked[index] = (key, picked)
+        return picked
 
     def _take_sun(self, direction: np.ndarray, settings: ShadowSettings) -> bool:
         direction = direction / np.linalg.norm(direction)
