@@ -7,6 +7,7 @@ import numpy as np
 
 from engine.assets.mesh import ImageData
 from engine.render.context import is_software_renderer
+from engine.render.mipmaps import upload_mipmaps
 
 HARDWARE_ANISOTROPY = 8.0
 
@@ -39,7 +40,7 @@ def upload_image(
         (image.width, image.height), 4, pixels.tobytes(), internal_format=internal
     )
     if mipmaps:
-        texture.build_mipmaps()
+        upload_mipmaps(texture, pixels, internal)
         texture.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         texture.anisotropy = max(1.0, min(anisotropy, ctx.max_anisotropy))
     else:
