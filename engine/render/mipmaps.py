@@ -41,9 +41,11 @@ def _halve(a: np.ndarray) -> np.ndarray:
     """One box-filtered level: 2x2 means (a side of 1 stays 1; an odd last row or column is
     dropped, as GL's floor(size / 2) levels do)."""
     h, w = a.shape[:2]
-    h2, w2 = max(h // 2, 1), max(w // 2, 1)
-    fy, fx = (2 if h > 1 else 1), (2 if w > 1 else 1)
-    return a[: h2 * fy, : w2 * fx].reshape(h2, fy, w2, fx, -1).mean(axis=(1, 3))
+    if h > 1:
+        a = (a[0 : h - 1 : 2] + a[1:h:2]) * 0.5
+    if w > 1:
+        a = (a[:, 0 : w - 1 : 2] + a[:, 1:w:2]) * 0.5
+    return a
 
 
 def mip_chain(pixels: np.ndarray, srgb: bool) -> list[np.ndarray]:
