@@ -15,7 +15,6 @@ uniform float u_ambient;
 uniform vec3 u_point_position[MAX_POINT_LIGHTS];
 uniform vec3 u_point_color[MAX_POINT_LIGHTS];
 uniform vec3 u_point_attenuation[MAX_POINT_LIGHTS];
-uniform vec3 u_fog_color;
 
 // Diffuse and specular light reaching a surface; specular is kept apart so the caller can add
 // it on top of the texture colour instead of tinting it.

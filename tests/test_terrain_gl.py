@@ -221,6 +221,8 @@ def test_a_lamp_lights_the_chunks_it_reaches(ctx):
 
 
 def test_terrain_gpu_objects_are_released_with_the_terrain(ctx):
+    from engine.render.textures import IDLE_FRAMES
+
     terrain = _procedural()
     world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
     renderer, system, target = Renderer(ctx), RenderSystem(), RenderTarget(ctx, (32, 32))
@@ -228,11 +230,13 @@ def test_terrain_gpu_objects_are_released_with_the_terrain(ctx):
     try:
         tick(world, TransformSystem())
         renderer.render(system.extract(world), target.fbo)
-        assert terrain_pass._chunks and terrain_pass._textures and terrain_pass._shared
+        assert terrain_pass._chunks and terrain_pass._shared and renderer.textures.count
         world.delete_entity(next(e for e, _ in world.get_component(Terrain)))
         renderer.render(system.extract(world), target.fbo)
-        assert not terrain_pass._chunks and not terrain_pass._textures
-        assert not terrain_pass._shared
+        assert not terrain_pass._chunks and not terrain_pass._shared
+        for _ in range(IDLE_FRAMES + 1):  # its textures go once the cache sees them idle
+            renderer.render(system.extract(world), target.fbo)
+        assert renderer.textures.count == 0
     finally:
         target.release()
         renderer.release()

@@ -62,22 +62,30 @@ class TextureCache:
     def __init__(self, ctx: moderngl.Context, anisotropy: float | None = None) -> None:
         self.ctx = ctx
         self.anisotropy = default_anisotropy(ctx) if anisotropy is None else anisotropy
-        self._textures: dict[tuple[int, bool], tuple[ImageData, moderngl.Texture]] = {}
-        self._last_used: dict[tuple[int, bool], int] = {}
+        self._textures: dict[tuple, tuple[ImageData, moderngl.Texture]] = {}
+        self._last_used: dict[tuple, int] = {}
         self._frame = 0
         white = ImageData(np.full((1, 1, 4), 255, dtype=np.uint8), "<white>")
         self.white = upload_image(ctx, white, mipmaps=False)
 
-    def get(self, image: ImageData | None, srgb: bool = True) -> moderngl.Texture:
-        """The GPU copy of ``image`` (white when None); ``srgb=False`` for data maps."""
+    def get(
+        self, image: ImageData | None, srgb: bool = True, filter: tuple[int, int] | None = None
+    ) -> moderngl.Texture:
+        """The GPU copy of ``image`` (white when None); ``srgb=False`` for data maps.
+
+        ``filter`` (min, mag) overrides trilinear filtering; each filter is its own copy, as
+        moderngl ties filtering to the texture.
+        """
         if image is None:
             return self.white
-        key = (id(image), srgb)
+        key = (id(image), srgb, filter)
         entry = self._textures.get(key)
         if entry is None or entry[0] is not image:
             if entry is not None:
                 entry[1].release()
             texture = upload_image(self.ctx, image, anisotropy=self.anisotropy, srgb=srgb)
+            if filter is not None:
+                texture.filter = filter
             entry = (image, texture)
             self._textures[key] = entry
         self._last_used[key] = self._frame

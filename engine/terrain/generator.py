@@ -91,6 +91,14 @@ def _mix(a: np.ndarray, b: np.ndarray, f: np.ndarray) -> np.ndarray:
     return a * (1.0 - f) + b * f
 
 
+def _cells(coords: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """Lattice indices of ``coords`` for points ``spacing`` apart, and the cosine weight of
+    the way to the next one."""
+    scaled = coords / spacing
+    cell = np.floor(scaled)
+    return cell.astype(np.int64), cosine_weight(scaled - cell)
+
+
 @dataclass(frozen=True, slots=True)
 class HeightGenerator:
     """Deterministic procedural heights for world (x, z); every parameter is configurable.
@@ -138,11 +146,7 @@ class HeightGenerator:
         xs, zs = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(z, np.float64))
         total = np.zeros(xs.shape)
         for index, (frequency, weight) in enumerate(self.octaves):
-            d = self.scale * frequency
-            u, v = xs / d, zs / d
-            i, k = np.floor(u), np.floor(v)
-            fx, fz = cosine_weight(u - i), cosine_weight(v - k)
-            i, k = i.astype(np.int64), k.astype(np.int64)
+            (i, fx), (k, fz) = (_cells(c, self.scale * frequency) for c in (xs, zs))
             seed = self._octave_seed(index)
             row0 = _mix(smooth_noise(seed, i, k), smooth_noise(seed, i + 1, k), fx)
             row1 = _mix(smooth_noise(seed, i, k + 1), smooth_noise(seed, i + 1, k + 1), fx)
@@ -158,11 +162,7 @@ class HeightGenerator:
         if not len(xs) or not len(zs):
             return total
         for index, (frequency, weight) in enumerate(self.octaves):
-            d = self.scale * frequency
-            u, v = xs / d, zs / d
-            i, k = np.floor(u), np.floor(v)
-            fx, fz = cosine_weight(u - i), cosine_weight(v - k)
-            i, k = i.astype(np.int64), k.astype(np.int64)
+            (i, fx), (k, fz) = (_cells(c, self.scale * frequency) for c in (xs, zs))
             i0, k0 = int(i.min()), int(k.min())
             table = smooth_block(
                 self._octave_seed(index), i0, k0, int(i.max()) - i0 + 2, int(k.max()) - k0 + 2

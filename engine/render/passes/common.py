@@ -73,7 +73,6 @@ def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
     set_uniform(program, "u_sun_color", tuple(lights.sun_color))
     set_uniform(program, "u_ambient", lights.ambient)
     write_point_lights(program, lights, nearest_lights(lights, cam.position))
-    set_uniform(program, "u_fog_color", tuple(queue.fog_color))
     set_uniform(program, "u_fog_linear", srgb_to_linear(queue.fog_color))
     set_uniform(program, "u_fog_density", queue.fog_density)
     set_uniform(program, "u_fog_gradient", queue.fog_gradient)

@@ -1,8 +1,9 @@
 """Terrain chunks: a scene pass after the entities, so trees in front hide the ground early.
 
 GPU objects are made once and cached by the pass: per chunk size one grid buffer and one index
-buffer shared by every chunk of that size, per chunk a buffer of heights and normals, per
-terrain texture one texture. Chunks that leave the world (``TerrainDraws.live``) are released.
+buffer shared by every chunk of that size, per chunk a buffer of heights and normals. Chunks
+that leave the world (``TerrainDraws.live``) are released; textures come from the renderer's
+TextureCache (with single-mip filtering), which frees them once idle.
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform, write_frame_uniforms, write_point_lights
 from engine.render.passes.shadow import SHADOW_UNIT, shadow_defines
 from engine.render.queue import RenderQueue
-from engine.render.textures import upload_image
 from engine.terrain.chunks import TerrainChunk
 from engine.terrain.mesh import chunk_grid, chunk_indices
 
@@ -77,8 +77,6 @@ class TerrainPass(RenderPass):
     def __init__(self) -> None:
         self._shared: dict[tuple, moderngl.Buffer] = {}
         self._chunks: dict[int, _ChunkGpu] = {}
-        self._textures: dict[int, tuple[ImageData, moderngl.Texture]] = {}
-        self._white: moderngl.Texture | None = None
         self._means: dict[int, tuple[ImageData | None, tuple[float, float, float]]] = {}
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
@@ -135,32 +133,17 @@ class TerrainPass(RenderPass):
             member.write(np.array(means, dtype=np.float32).tobytes())
         if terrain.blend_map is not None:
             set_uniform(program, "u_blend_map", BLEND_UNIT)
-            self._texture(renderer, terrain.blend_map, srgb=False).use(BLEND_UNIT)
+            renderer.textures.get(terrain.blend_map, False, TERRAIN_FILTER).use(BLEND_UNIT)
         for unit, name, layer in zip(LAYER_UNITS, _LAYER_UNIFORMS, terrain.layers, strict=True):
             if program.get(name, None) is None:
                 continue
             set_uniform(program, name, unit)
-            self._texture(renderer, layer.texture, srgb=True).use(unit)
+            renderer.textures.get(layer.texture, True, TERRAIN_FILTER).use(unit)
 
     def _mean(self, image: ImageData | None) -> tuple[float, float, float]:
         entry = self._means.get(id(image))
         if entry is None or entry[0] is not image:
             entry = self._means[id(image)] = (image, mean_linear_colour(image))
-        return entry[1]
-
-    def _texture(self, renderer, image: ImageData | None, srgb: bool) -> moderngl.Texture:
-        if image is None:
-            if self._white is None:
-                white = ImageData(np.full((1, 1, 4), 255, np.uint8), "<white>")
-                self._white = upload_image(renderer.ctx, white, mipmaps=False)
-            return self._white
-        entry = self._textures.get(id(image))
-        if entry is None or entry[0] is not image:
-            anisotropy = renderer.textures.anisotropy
-            texture = upload_image(renderer.ctx, image, anisotropy=anisotropy, srgb=srgb)
-            texture.filter = TERRAIN_FILTER
-            entry = (image, texture)
-            self._textures[id(image)] = entry
         return entry[1]
 
     def _vertex_array(
@@ -188,28 +171,16 @@ class TerrainPass(RenderPass):
         return buffer
 
     def _evict(self, live: set[int]) -> None:
-        gone = [key for key in self._chunks if key not in live]
-        for key in gone:
+        """Release chunks that left; textures go by themselves once idle (TextureCache)."""
+        for key in [key for key in self._chunks if key not in live]:
             self._chunks.pop(key).release()
-        if not gone:
-            return
         if not self._chunks:
             self._release_shared()
-            return
-        terrains = {id(g.terrain): g.terrain for g in self._chunks.values()}.values()
-        used = {id(t.blend_map) for t in terrains} | {
-            id(layer.texture) for t in terrains for layer in t.layers
-        }
-        for key in [k for k in self._textures if k not in used]:
-            self._textures.pop(key)[1].release()
 
     def _release_shared(self) -> None:
         for buffer in self._shared.values():
             buffer.release()
         self._shared.clear()
-        for _, texture in self._textures.values():
-            texture.release()
-        self._textures.clear()
         self._means.clear()
 
     def release(self) -> None:
@@ -217,6 +188,3 @@ class TerrainPass(RenderPass):
             gpu.release()
         self._chunks.clear()
         self._release_shared()
-        if self._white is not None:
-            self._white.release()
-            self._white = None
