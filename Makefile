@@ -10,9 +10,16 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
-setup: $(STAMP)
+# Bytecode for the project's own modules, refreshed whenever a source changes, so a start
+# does not compile them (about 0.1 s), even where PYTHONDONTWRITEBYTECODE is set.
+BYTECODE := $(VENV)/.bytecode
+$(BYTECODE): $(STAMP) $(shell find engine game -name '*.py')
+	$(PY) -m compileall -q engine game > /dev/null
+	touch $(BYTECODE)
 
-demo: $(STAMP)
+setup: $(STAMP) $(BYTECODE)
+
+demo: $(STAMP) $(BYTECODE)
 	$(PY) -m game $(ARGS)
 
 lint: $(STAMP)
@@ -23,7 +30,7 @@ format: $(STAMP)
 	$(VENV)/bin/ruff format .
 	$(VENV)/bin/ruff check --fix .
 
-test: lint
+test: lint $(BYTECODE)
 	$(PY) -m pytest -q $(ARGS)
 
 clean:

@@ -98,3 +98,26 @@ def test_error_line_is_right_in_a_variant_with_defines(ctx, tmp_path):
     with pytest.raises(ShaderError) as info:
         create_program(ctx, "def", tmp_path, defines={"X": 1, "Y": 2})
     assert info.value.line in (4, 5)
+
+
+def test_library_reads_each_file_once_across_variants(ctx, tmp_path, monkeypatch):
+    import engine.render.shaders as shaders
+
+    (tmp_path / "common.glsl").write_text("float half_of(float x) { return x * 0.5; }\n")
+    (tmp_path / "s.vert").write_text(
+        "#version 330 core\nin vec2 p;\nvoid main() { gl_Position = vec4(p, 0, 1); }\n"
+    )
+    (tmp_path / "s.frag").write_text(
+        '#version 330 core\n#include "common.glsl"\nout vec4 c;\n'
+        "void main() { c = vec4(half_of(float(K))); }\n"
+    )
+    reads = []
+    real = shaders.load_source
+    monkeypatch.setattr(
+        shaders, "load_source", lambda path, *seen: reads.append(path) or real(path, *seen)
+    )
+    library = shaders.ShaderLibrary(ctx, tmp_path)
+    first, second = library.get("s", K=1), library.get("s", K=2)
+    assert first is not second and library.get("s", K=1) is first
+    assert sorted(p.name for p in reads) == ["common.glsl", "s.frag", "s.vert"]
+    library.release()

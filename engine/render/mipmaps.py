@@ -24,42 +24,66 @@ _GL_RGBA8 = 0x8058
 _LIBRARIES = ("libOpenGL.so.0", "libGL.so.1")
 SCRATCH_UNIT = 15  # the last unit GL 3.3 guarantees (16 combined); no pass uses it
 _GAMMA = 2.4  # the sRGB curve's exponent, near enough for averaging texels
-_DECODE = np.where(
-    np.arange(256) / 255.0 <= 0.04045,
-    np.arange(256) / 255.0 / 12.92,
-    ((np.arange(256) / 255.0 + 0.055) / 1.055) ** _GAMMA,
-).astype(np.float32)
+# Linear light as 16-bit integers: fine enough that every sRGB step survives the round trip
+# (the darkest one is about 20 units), so levels are averaged in integers and encoded by table.
+_LINEAR_ONE = 65535
 
 
-def _encode(linear: np.ndarray) -> np.ndarray:
-    c = np.clip(linear, 0.0, 1.0)
-    srgb = np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1.0 / _GAMMA) - 0.055)
-    return np.round(srgb * 255.0).astype(np.uint8)
+def _srgb_to_linear(srgb: np.ndarray) -> np.ndarray:
+    return np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** _GAMMA)
+
+
+def _linear_to_srgb(linear: np.ndarray) -> np.ndarray:
+    return np.where(linear <= 0.0031308, linear * 12.92, 1.055 * linear ** (1.0 / _GAMMA) - 0.055)
+
+
+_DECODE = np.round(_srgb_to_linear(np.arange(256) / 255.0) * _LINEAR_ONE).astype(np.uint16)
+_ALPHA_SCALE = _LINEAR_ONE // 255  # alpha rides along in the same 16-bit scale, exactly
+
+
+@functools.cache
+def _encode_table() -> np.ndarray:
+    """16-bit linear light -> sRGB bytes; built on first use, not at import."""
+    linear = np.arange(_LINEAR_ONE + 1) / _LINEAR_ONE
+    return np.round(_linear_to_srgb(linear) * 255.0).astype(np.uint8)
+
+
+def _lookup(table: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``table[values]``; np.take over the flat array is the fastest way numpy has."""
+    return np.take(table, values.reshape(-1)).reshape(values.shape)
 
 
 def _halve(a: np.ndarray) -> np.ndarray:
-    """One box-filtered level: 2x2 means (a side of 1 stays 1; an odd last row or column is
-    dropped, as GL's floor(size / 2) levels do)."""
+    """One box-filtered level, rounded, of unsigned integers (summed in 32 bits): 2x2 means
+    (a side of 1 stays 1; an odd last row or column is dropped, as GL's floor(size / 2)
+    levels do)."""
     h, w = a.shape[:2]
+    count = 1
     if h > 1:
-        a = (a[0 : h - 1 : 2] + a[1:h:2]) * 0.5
+        a = np.add(a[0 : h - 1 : 2], a[1:h:2], dtype=np.uint32)
+        count *= 2
     if w > 1:
-        a = (a[:, 0 : w - 1 : 2] + a[:, 1:w:2]) * 0.5
-    return a
+        a = np.add(a[:, 0 : w - 1 : 2], a[:, 1:w:2], dtype=np.uint32)
+        count *= 2
+    return (a + count // 2) // count
 
 
 def mip_chain(pixels: np.ndarray, srgb: bool) -> list[np.ndarray]:
     """Levels 1..n (down to 1x1) of an (H, W, 4) uint8 image; alpha is averaged linearly."""
-    rgba = pixels.astype(np.float32) / 255.0
     if srgb:
-        rgba[..., :3] = _DECODE[pixels[..., :3]]
+        texels = _lookup(_DECODE, pixels)
+        texels[..., 3] = pixels[..., 3] * np.uint16(_ALPHA_SCALE)
+    else:
+        texels = pixels
     levels = []
-    while rgba.shape[0] > 1 or rgba.shape[1] > 1:
-        rgba = _halve(rgba)
-        level = np.empty(rgba.shape, dtype=np.uint8)
-        level[..., :3] = _encode(rgba[..., :3]) if srgb else np.round(rgba[..., :3] * 255.0)
-        level[..., 3] = np.round(rgba[..., 3] * 255.0)
-        levels.append(np.ascontiguousarray(level))
+    while texels.shape[0] > 1 or texels.shape[1] > 1:
+        texels = _halve(texels)
+        if srgb:
+            level = _lookup(_encode_table(), texels)
+            level[..., 3] = (texels[..., 3] + _ALPHA_SCALE // 2) // _ALPHA_SCALE
+        else:
+            level = texels.astype(np.uint8)
+        levels.append(level)
     return levels
 
 

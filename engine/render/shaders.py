@@ -7,6 +7,7 @@ the driver ("0:12(5): error: ...") is reported against the real file and line.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -91,14 +92,16 @@ def create_program(
     name: str,
     shader_dir: Path | None = None,
     defines: dict[str, int | float] | None = None,
+    load: Callable[[Path], ShaderSource] = load_source,
 ) -> moderngl.Program:
-    """Compile and link ``name``.vert/.frag (and .geom if present) from the shader folder."""
+    """Compile and link ``name``.vert/.frag (and .geom if present) from the shader folder;
+    ``load`` reads and expands one file (a library passes one that remembers)."""
     folder = Path(shader_dir) if shader_dir is not None else SHADER_DIR
     sources: dict[str, ShaderSource] = {}
     for stage, ext in _STAGES.items():
         path = folder / f"{name}.{ext}"
         if path.exists():
-            sources[stage] = with_defines(load_source(path), defines or {})
+            sources[stage] = with_defines(load(path), defines or {})
     for required in ("vertex_shader", "fragment_shader"):
         if required not in sources:
             missing = folder / f"{name}.{_STAGES[required]}"
@@ -110,19 +113,27 @@ def create_program(
 
 
 class ShaderLibrary:
-    """Programs compiled once per context and shared by every pass that uses them."""
+    """Programs compiled once per context and shared by every pass that uses them; each file
+    is read and expanded once, however many variants are compiled from it."""
 
     def __init__(self, ctx: moderngl.Context, shader_dir: Path | None = None) -> None:
         self.ctx = ctx
         self.shader_dir = shader_dir
         self._programs: dict[tuple, moderngl.Program] = {}
+        self._sources: dict[Path, ShaderSource] = {}
+
+    def _load(self, path: Path) -> ShaderSource:
+        source = self._sources.get(path)
+        if source is None:
+            source = self._sources[path] = load_source(path)
+        return source
 
     def get(self, name: str, **defines: int | float) -> moderngl.Program:
         """The program ``name`` compiled with ``defines`` (one compile per distinct set)."""
         key = (name, tuple(sorted(defines.items())))
         program = self._programs.get(key)
         if program is None:
-            program = create_program(self.ctx, name, self.shader_dir, defines)
+            program = create_program(self.ctx, name, self.shader_dir, defines, self._load)
             self._programs[key] = program
         return program
 
