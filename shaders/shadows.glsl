@@ -11,9 +11,8 @@
 #if SHADOW_CASCADES > 0
 uniform sampler2DShadow u_shadow_map;
 uniform float u_cascade_far[SHADOW_CASCADES];
-uniform vec4 u_shadow_tile[SHADOW_CASCADES];
 uniform float u_shadow_distance;
-uniform float u_shadow_fade;
+uniform vec2 u_shadow_fade_ramp;  // view depth -> how far faded out: depth * x + y
 uniform vec2 u_shadow_atlas_texel;
 in vec3 v_shadow_coord[SHADOW_CASCADES];  // from shadow_coords() in the vertex shader
 
@@ -38,24 +37,20 @@ float shadow_taps(vec3 s) {
 }
 
 // 1 where the sun reaches this point, 0 in full shadow; fades to 1 towards the distance.
+// Every instruction here runs for every lit pixel, and on a CPU rasteriser branches only
+// pay off when a whole block of pixels takes them: so one early exit for pixels past the
+// distance, the cascade picked by selects, and no bounds check (the planner keeps each
+// cascade's box around every pixel its depth range selects, taps included).
 float sun_visibility(float view_depth) {
     if (view_depth >= u_shadow_distance) {
         return 1.0;
     }
     vec3 s = v_shadow_coord[0];
-    vec4 tile = u_shadow_tile[0];
     for (int i = 1; i < SHADOW_CASCADES; ++i) {  // unrolled: constant indices only
-        if (view_depth > u_cascade_far[i - 1]) {
-            s = v_shadow_coord[i];
-            tile = u_shadow_tile[i];
-        }
+        s = view_depth > u_cascade_far[i - 1] ? v_shadow_coord[i] : s;
     }
-    if (any(lessThan(s.xy, tile.xy)) || any(greaterThan(s.xy, tile.zw))) {
-        return 1.0;  // a far cascade lagging the camera: outside its map, call it lit
-    }
-    float fade_span = max(u_shadow_distance * u_shadow_fade, 1e-3);
-    float fade = clamp((u_shadow_distance - view_depth) / fade_span, 0.0, 1.0);
-    return mix(1.0, shadow_taps(s), fade);
+    float faded = clamp(view_depth * u_shadow_fade_ramp.x + u_shadow_fade_ramp.y, 0.0, 1.0);
+    return mix(shadow_taps(s), 1.0, faded);
 }
 #else
 float sun_visibility(float view_depth) {

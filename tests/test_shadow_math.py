@@ -152,3 +152,27 @@ def test_near_cascade_draws_only_the_instances_near_the_camera():
     frame = ShadowPlanner().plan(cam, SUN, [batch], ShadowSettings(cascades=2), InstanceCuller())
     near, far = (sum(b.instance_count for b in c.casters) for c in frame.cascades)
     assert 0 < near < far < len(xs)  # each cascade draws what its box holds, not the batch
+
+
+def test_held_far_box_is_refitted_when_a_fast_turn_leaves_it():
+    from engine.systems.shadow import ShadowPlanner, box_holds, slice_sphere
+
+    planner, settings = ShadowPlanner(), ShadowSettings(cascades=2, far_refresh=1000)
+    planner.plan(_camera((0, 2, 0), (0, 1, -10)), SUN, [], settings)
+    held = planner.plan(_camera((0, 2, 0), (0, 1, -10)), SUN, [], settings).cascades[1]
+    nudged = planner.plan(_camera((0.05, 2, 0), (0.05, 1, -10)), SUN, [], settings).cascades[1]
+    assert np.array_equal(nudged.view_projection, held.view_projection)  # not due: held
+    turned_camera = _camera((0, 2, 0), (10, 1, 0))
+    turned = planner.plan(turned_camera, SUN, [], settings).cascades[1]
+    assert not np.array_equal(turned.view_projection, held.view_projection)
+    sphere = slice_sphere(frustum_slice_corners(turned_camera, turned.near, turned.far))
+    assert box_holds(turned.view_projection, *sphere, margin=0.0)
+    assert not box_holds(held.view_projection, *sphere, margin=0.0)
+
+
+def test_fade_ramp_runs_over_the_last_part_of_the_distance():
+    from engine.render.passes.shadow import fade_ramp
+
+    a, b = fade_ramp(60.0, 0.25)
+    assert 45.0 * a + b == pytest.approx(0.0)
+    assert 60.0 * a + b == pytest.approx(1.0)

@@ -24,6 +24,9 @@ SNAP_TEXELS = 16  # light boxes move in steps of this many texels
 # How far towards the sun a box reaches beyond its slice, so casters outside the view
 # (a tree behind the camera, a hill) still throw their shadow into it.
 CASTER_REACH = 80.0
+# A held far box is refitted early once its slice comes nearer its rim than this: a fast
+# turn must not carry receivers past the map's edge (filter taps and normal offset reach 3).
+HELD_MARGIN_TEXELS = 4
 
 
 @dataclass(slots=True)
@@ -97,8 +100,7 @@ def fit_cascade(
     of that many texels, so a walking camera changes the box (and redraws the map) only
     every few frames, and when it does, shadow edges land on the same texel grid.
     """
-    centre = corners.mean(axis=0)
-    radius = float(np.linalg.norm(corners - centre, axis=1).max())
+    centre, radius = slice_sphere(corners)
     radius = math.ceil(radius * 16.0) / 16.0  # steady size as the slice's shape jitters
     texel = 2.0 * radius / (map_size - 2 * SNAP_TEXELS)
     half = radius + SNAP_TEXELS * texel  # = texel * map_size / 2
@@ -110,6 +112,23 @@ def fit_cascade(
         x - half, x + half, y - half, y + half, -(z + half + CASTER_REACH), -(z - half)
     )
     return (projection.astype(np.float64) @ rotation).astype(np.float32), texel
+
+
+def slice_sphere(corners: np.ndarray) -> tuple[np.ndarray, float]:
+    """Centre and radius of the sphere a cascade's box is fitted around."""
+    centre = corners.mean(axis=0)
+    return centre, float(np.linalg.norm(corners - centre, axis=1).max())
+
+
+def box_holds(view_projection: np.ndarray, centre: np.ndarray, radius: float, margin: float):
+    """Whether a cascade's box holds the sphere with ``margin`` (clip units) to spare in x and
+    y: receivers sample a cascade without checking its bounds, so whatever its depth range
+    selects must lie inside, filter taps included."""
+    m = view_projection.astype(np.float64)
+    clip = m[:3, :3] @ centre + m[:3, 3]
+    scale = np.linalg.norm(m[:3, :3], axis=1)
+    reach = radius * scale + np.array([margin, margin, 0.0])
+    return bool(np.all(np.abs(clip) + reach <= 1.0))
 
 
 def _box_touches(view_projection: np.ndarray, batches: list[Batch]) -> list[Batch]:
@@ -210,10 +229,14 @@ class ShadowPlanner:
         return True
 
     def _box(self, index, camera, near, far, rotation, settings) -> tuple[np.ndarray, float]:
+        corners = frustum_slice_corners(camera, near, far)
         due = index == 0 or (self._frame + index) % settings.far_refresh == 0
         if index < len(self._held) and not due:
-            return self._held[index]
-        box = fit_cascade(frustum_slice_corners(camera, near, far), rotation, settings.map_size)
+            held = self._held[index]
+            margin = 2.0 * HELD_MARGIN_TEXELS / settings.map_size
+            if box_holds(held[0], *slice_sphere(corners), margin):
+                return held
+        box = fit_cascade(corners, rotation, settings.map_size)
         if index < len(self._held):
             self._held[index] = box
         else:

@@ -124,23 +124,11 @@ class ShadowPass(RenderPass):
         write_array(program, "u_shadow_matrix", matrices.reshape(count, 16))
         write_array(program, "u_cascade_far", np.array([[c.far] for c in frame.cascades]))
         write_array(program, "u_shadow_texel", np.array([[c.texel] for c in frame.cascades]))
-        write_array(program, "u_shadow_tile", self._tile_rects(count))
         set_uniform(program, "u_shadow_distance", frame.distance)
-        set_uniform(program, "u_shadow_fade", frame.fade)
+        set_uniform(program, "u_shadow_fade_ramp", fade_ramp(frame.distance, frame.fade))
         set_uniform(program, "u_shadow_atlas_texel", tuple(1.0 / np.array(self._map.size)))
         set_uniform(program, "u_shadow_map", SHADOW_UNIT)
         self._map.use(SHADOW_UNIT)
-
-    def _tile_rects(self, count: int) -> np.ndarray:
-        """Each cascade's tile in atlas texture coordinates, inset by a texel and a half."""
-        columns, rows = atlas_layout(count)
-        inset = 1.5 / np.array(self._map.size, dtype=np.float32)
-        rects = []
-        for index in range(count):
-            low = np.array([(index % columns) / columns, (index // columns) / rows])
-            high = low + np.array([1.0 / columns, 1.0 / rows])
-            rects.append([*(low + inset), *(high - inset)])
-        return np.array(rects, dtype=np.float32)
 
     def release(self) -> None:
         if self._fbo is not None:
@@ -148,6 +136,13 @@ class ShadowPass(RenderPass):
             self._map.release()
         self._fbo = self._map = None
         self._layout = None
+
+
+def fade_ramp(distance: float, fade: float) -> tuple[float, float]:
+    """(a, b) such that clamp(depth * a + b, 0, 1) rises from 0 to 1 over the last ``fade``
+    of the shadow distance: one multiply-add a pixel instead of a division."""
+    span = max(distance * fade, 1e-3)
+    return 1.0 / span, 1.0 - distance / span
 
 
 def _signature(cascade: ShadowCascade) -> tuple:
