@@ -12,7 +12,7 @@
 uniform sampler2DShadow u_shadow_map;
 uniform float u_cascade_far[SHADOW_CASCADES];
 uniform float u_shadow_distance;
-uniform vec2 u_shadow_fade_ramp;  // view depth -> how far faded out: depth * x + y
+uniform vec2 u_shadow_fade_ramp;  // eye distance -> how far faded out: distance * x + y
 uniform vec2 u_shadow_atlas_texel;
 in vec3 v_shadow_coord[SHADOW_CASCADES];  // from shadow_coords() in the vertex shader
 
@@ -41,19 +41,19 @@ float shadow_taps(vec3 s) {
 // pay off when a whole block of pixels takes them: so one early exit for pixels past the
 // distance, the cascade picked by selects, and no bounds check (the planner keeps each
 // cascade's box around every pixel its depth range selects, taps included).
-float sun_visibility(float view_depth) {
-    if (view_depth >= u_shadow_distance) {
+float sun_visibility(float eye_distance) {
+    if (eye_distance >= u_shadow_distance) {
         return 1.0;
     }
     vec3 s = v_shadow_coord[0];
     for (int i = 1; i < SHADOW_CASCADES; ++i) {  // unrolled: constant indices only
-        s = view_depth > u_cascade_far[i - 1] ? v_shadow_coord[i] : s;
+        s = eye_distance > u_cascade_far[i - 1] ? v_shadow_coord[i] : s;
     }
-    float faded = clamp(view_depth * u_shadow_fade_ramp.x + u_shadow_fade_ramp.y, 0.0, 1.0);
+    float faded = clamp(eye_distance * u_shadow_fade_ramp.x + u_shadow_fade_ramp.y, 0.0, 1.0);
     return mix(shadow_taps(s), 1.0, faded);
 }
 #else
-float sun_visibility(float view_depth) {
+float sun_visibility(float eye_distance) {
     return 1.0;
 }
 #endif

@@ -28,7 +28,7 @@ in float v_visibility;
 in vec3 v_normal;
 #endif
 #if SHADOW_CASCADES > 0
-in float v_view_depth;
+in float v_eye_distance;
 #endif
 #if PIXEL_LIGHTING
 uniform float u_shine_damper;
@@ -72,7 +72,7 @@ vec3 albedo_at(vec2 xz) {
 void main() {
     vec3 albedo = albedo_at(v_world_pos.xz);
 #if SHADOW_CASCADES > 0
-    float sun = sun_visibility(v_view_depth);
+    float sun = sun_visibility(v_eye_distance);
 #else
     float sun = 1.0;
 #endif

@@ -37,7 +37,7 @@ out float v_visibility;
 out vec3 v_normal;
 #endif
 #if SHADOW_CASCADES > 0
-out float v_view_depth;
+out float v_eye_distance;  // cascades are picked, and fade out, by distance
 #endif
 #if !PIXEL_LIGHTING
 uniform vec3 u_camera_position;
@@ -69,11 +69,11 @@ void main() {
     // The blend map stretches once over the terrain; image row 0 lies at the smallest z (and
     // textures are uploaded bottom row first, so that row is at v = 1).
     v_blend_uv = vec2(grid.x / u_last, 1.0 - grid.y / u_last);
-    vec3 view_pos = (u_view * world).xyz;
+    float eye_distance = length((u_view * world).xyz);
 #if SHADOW_CASCADES > 0
-    v_view_depth = -view_pos.z;
+    v_eye_distance = eye_distance;
 #endif
     shadow_coords(world.xyz, normal);
-    v_visibility = fog_visibility(length(view_pos));
+    v_visibility = fog_visibility(eye_distance);
     gl_Position = u_view_projection * world;
 }

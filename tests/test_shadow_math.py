@@ -116,21 +116,21 @@ def test_planner_holds_the_sun_until_it_turns_a_texel():
     )
 
 
-def test_far_cascades_follow_the_camera_every_few_frames():
+def test_boxes_are_held_while_the_slice_stays_inside():
     from engine.systems.shadow import ShadowPlanner
 
-    planner, settings = ShadowPlanner(), ShadowSettings(cascades=2, far_refresh=4)
+    planner, settings = ShadowPlanner(), ShadowSettings(cascades=2)
     changes = [0, 0]
     previous = None
-    for step in range(12):
-        cam = _camera((step * 1.0, 2, 0), (step * 1.0, 1, -10))
+    for step in range(40):
+        cam = _camera((step * 0.05, 2, 0), (step * 0.05, 1, -10))  # walking 3 m/s at 60 Hz
         boxes = [c.view_projection for c in planner.plan(cam, SUN, [], settings).cascades]
         if previous is not None:
             for i in range(2):
                 changes[i] += not np.array_equal(boxes[i], previous[i])
         previous = boxes
-    assert changes[0] == 11  # the near cascade follows every frame
-    assert 2 <= changes[1] <= 3  # the far one every fourth
+    assert 1 <= changes[0] <= 20  # the near box moves every few frames
+    assert changes[1] <= 2  # the far one, with more slack, hardly ever
 
 
 def test_near_cascade_draws_only_the_instances_near_the_camera():
@@ -154,20 +154,18 @@ def test_near_cascade_draws_only_the_instances_near_the_camera():
     assert 0 < near < far < len(xs)  # each cascade draws what its box holds, not the batch
 
 
-def test_held_far_box_is_refitted_when_a_fast_turn_leaves_it():
-    from engine.systems.shadow import ShadowPlanner, box_holds, slice_sphere
+def test_far_box_ignores_turns_and_is_refitted_once_the_camera_leaves_it():
+    from engine.systems.shadow import ShadowPlanner, box_holds
 
-    planner, settings = ShadowPlanner(), ShadowSettings(cascades=2, far_refresh=1000)
-    planner.plan(_camera((0, 2, 0), (0, 1, -10)), SUN, [], settings)
+    planner, settings = ShadowPlanner(), ShadowSettings(cascades=2)
     held = planner.plan(_camera((0, 2, 0), (0, 1, -10)), SUN, [], settings).cascades[1]
-    nudged = planner.plan(_camera((0.05, 2, 0), (0.05, 1, -10)), SUN, [], settings).cascades[1]
-    assert np.array_equal(nudged.view_projection, held.view_projection)  # not due: held
-    turned_camera = _camera((0, 2, 0), (10, 1, 0))
-    turned = planner.plan(turned_camera, SUN, [], settings).cascades[1]
-    assert not np.array_equal(turned.view_projection, held.view_projection)
-    sphere = slice_sphere(frustum_slice_corners(turned_camera, turned.near, turned.far))
-    assert box_holds(turned.view_projection, *sphere, margin=0.0)
-    assert not box_holds(held.view_projection, *sphere, margin=0.0)
+    turned = planner.plan(_camera((0, 2, 0), (10, 1, 0)), SUN, [], settings).cascades[1]
+    assert np.array_equal(turned.view_projection, held.view_projection)  # turning: held
+    jumped_eye = np.array([30.0, 2.0, 0.0])
+    jumped = planner.plan(_camera(jumped_eye, (30, 1, -10)), SUN, [], settings).cascades[1]
+    assert not np.array_equal(jumped.view_projection, held.view_projection)
+    assert box_holds(jumped.view_projection, jumped_eye, jumped.far, margin=0.0)
+    assert not box_holds(held.view_projection, jumped_eye, jumped.far, margin=0.0)
 
 
 def test_fade_ramp_runs_over_the_last_part_of_the_distance():

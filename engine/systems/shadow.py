@@ -20,12 +20,16 @@ from engine.systems.instance_culling import InstanceCuller
 
 MAX_CASCADES = 4
 CULL_LEVEL = 1000  # InstanceCuller views 1000.. are the shadow cascades
-SNAP_TEXELS = 16  # light boxes move in steps of this many texels
+# Slack (texels) between a box and its slice: the box moves in steps of this many texels,
+# and only once its slice drifts out, so a walking or turning camera redraws a map every so
+# often. Far cascades, costly to redraw (every tree in a wide box), get more slack.
+SNAP_TEXELS = 16
+FAR_SNAP_TEXELS = 48
 # How far towards the sun a box reaches beyond its slice, so casters outside the view
 # (a tree behind the camera, a hill) still throw their shadow into it.
 CASTER_REACH = 80.0
-# A held far box is refitted early once its slice comes nearer its rim than this: a fast
-# turn must not carry receivers past the map's edge (filter taps and normal offset reach 3).
+# A held box is refitted once its slice comes nearer its rim than this: receivers must not
+# sample past the map's edge (filter taps and normal offset reach 3 texels).
 HELD_MARGIN_TEXELS = 4
 
 
@@ -40,15 +44,12 @@ class ShadowSettings:
     split_lambda: float = 0.7
     filter_taps: int | None = None  # 1, 4 or 9; None: the renderer's choice (1 on a CPU)
     fade: float = 0.15  # last fraction of ``distance`` over which shadows fade out
-    far_refresh: int = 4  # cascades past the first follow the camera every N frames
 
     def __post_init__(self) -> None:
         if not 1 <= self.cascades <= MAX_CASCADES:
             raise ValueError(f"shadow cascades must be 1..{MAX_CASCADES}, got {self.cascades}")
         if self.map_size < 16 or self.distance <= 0:
             raise ValueError("shadow map_size must be >= 16 and distance positive")
-        if self.far_refresh < 1:
-            raise ValueError("shadow far_refresh must be at least 1")
         if self.filter_taps not in (None, 1, 4, 9):
             raise ValueError("shadow filter_taps must be 1, 4 or 9")
 
@@ -92,19 +93,25 @@ def frustum_slice_corners(camera: CameraView, near: float, far: float) -> np.nda
 
 
 def fit_cascade(
-    corners: np.ndarray, rotation: np.ndarray, map_size: int
+    corners: np.ndarray, rotation: np.ndarray, map_size: int, snap_texels: int = SNAP_TEXELS
 ) -> tuple[np.ndarray, float]:
-    """Orthographic light matrix around the corners' bounding sphere, snapped to texels.
+    """Orthographic light matrix around the corners' bounding sphere, snapped to texels."""
+    return fit_sphere(*slice_sphere(corners), rotation, map_size, snap_texels)
 
-    The box's centre moves in steps of SNAP_TEXELS texels (x, y and depth), inside a margin
-    of that many texels, so a walking camera changes the box (and redraws the map) only
-    every few frames, and when it does, shadow edges land on the same texel grid.
+
+def fit_sphere(
+    centre: np.ndarray, radius: float, rotation: np.ndarray, map_size: int, snap_texels: int
+) -> tuple[np.ndarray, float]:
+    """Orthographic light matrix (and its texel size) around a sphere, snapped to texels.
+
+    The box's centre moves in steps of ``snap_texels`` texels (x, y and depth), inside a
+    margin of that many texels, so when it moves, shadow edges land on the same texel grid
+    (no shimmering).
     """
-    centre, radius = slice_sphere(corners)
-    radius = math.ceil(radius * 16.0) / 16.0  # steady size as the slice's shape jitters
-    texel = 2.0 * radius / (map_size - 2 * SNAP_TEXELS)
-    half = radius + SNAP_TEXELS * texel  # = texel * map_size / 2
-    step = SNAP_TEXELS * texel
+    radius = steady_radius(radius)
+    texel = 2.0 * radius / (map_size - 2 * snap_texels)
+    half = radius + snap_texels * texel  # = texel * map_size / 2
+    step = snap_texels * texel
     light_centre = (rotation @ np.append(centre, 1.0))[:3]
     light_centre = np.round(light_centre / step) * step
     x, y, z = light_centre
@@ -112,6 +119,11 @@ def fit_cascade(
         x - half, x + half, y - half, y + half, -(z + half + CASTER_REACH), -(z - half)
     )
     return (projection.astype(np.float64) @ rotation).astype(np.float32), texel
+
+
+def steady_radius(radius: float) -> float:
+    """The radius a box is sized for: rounded up to 1/16 m, steady as the slice jitters."""
+    return math.ceil(radius * 16.0) / 16.0
 
 
 def slice_sphere(corners: np.ndarray) -> tuple[np.ndarray, float]:
@@ -148,17 +160,15 @@ class ShadowPlanner:
     """Plans each frame's cascades, holding back changes too small or too far to see.
 
     The sun's direction is only taken up once it has turned by about a texel's angle, so a
-    day/night cycle does not redraw every map every frame; cascades past the first follow the
-    camera at most every ``settings.far_refresh`` frames (staggered), reusing their previous
-    box in between (receivers sample with the same matrix, so shadows stay correct, slightly
-    late far away).
+    day/night cycle does not redraw every map every frame; a cascade keeps its box while its
+    slice of the view stays inside (receivers sample with the same matrix, so shadows stay
+    correct), and is refitted, and redrawn, once it would not.
     """
 
     def __init__(self) -> None:
         self._sun: np.ndarray | None = None
-        self._held: list[tuple[np.ndarray, float]] = []
+        self._held: list[tuple[np.ndarray, float, float]] = []  # matrix, texel, radius
         self._picked: dict[int, tuple[tuple, list[Batch]]] = {}
-        self._frame = 0
 
     def plan(
         self,
@@ -173,7 +183,6 @@ class ShadowPlanner:
         With a ``culler``, casters are picked instance by instance (sub-batches), so the near
         cascade draws the few trees around the camera, not every batch its box touches.
         """
-        self._frame += 1
         if not settings.enabled or sun_direction[1] >= -0.02:
             self._sun, self._held = None, []
             return None
@@ -187,7 +196,7 @@ class ShadowPlanner:
         world_state = tuple((b.id, b.version) for b in shadow_casters)
         cascades = []
         for index, (near, far) in enumerate(itertools.pairwise(splits)):
-            box = self._box(index, camera, float(near), float(far), rotation, settings)
+            box = self._box(index, camera, float(near), float(far), rotation, settings)[:2]
             touching = self._casters(index, box[0], shadow_casters, world_state, culler)
             cascades.append(ShadowCascade(box[0], float(near), float(far), box[1], touching))
         return ShadowFrame(
@@ -228,15 +237,25 @@ class ShadowPlanner:
         self._sun = direction
         return True
 
-    def _box(self, index, camera, near, far, rotation, settings) -> tuple[np.ndarray, float]:
-        corners = frustum_slice_corners(camera, near, far)
-        due = index == 0 or (self._frame + index) % settings.far_refresh == 0
-        if index < len(self._held) and not due:
+    def _box(self, index, camera, near, far, rotation, settings) -> tuple[np.ndarray, float, float]:
+        """Receivers pick cascades by distance from the eye: the first covers the view's slice
+        up to ``far``, each further one the ball of radius ``far`` round the eye, which holds
+        all it is picked for, is tighter than the slice's sphere on a wide screen, and does
+        not move as the camera turns (no redraw)."""
+        if index == 0:
+            centre, radius = slice_sphere(frustum_slice_corners(camera, near, far))
+        else:
+            centre, radius = np.asarray(camera.position, dtype=np.float64), far
+        if index < len(self._held):
             held = self._held[index]
             margin = 2.0 * HELD_MARGIN_TEXELS / settings.map_size
-            if box_holds(held[0], *slice_sphere(corners), margin):
+            if held[2] == steady_radius(radius) and box_holds(held[0], centre, radius, margin):
                 return held
-        box = fit_cascade(corners, rotation, settings.map_size)
+        snap = SNAP_TEXELS if index == 0 else FAR_SNAP_TEXELS
+        box = (
+            *fit_sphere(centre, radius, rotation, settings.map_size, snap),
+            steady_radius(radius),
+        )
         if index < len(self._held):
             self._held[index] = box
         else:
