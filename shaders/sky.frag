@@ -1,26 +1,13 @@
 #version 330 core
-#include "color.glsl"
-// Two of the four time-of-day cube maps mixed by u_blend, or one (BLEND 0: a single tap),
-// plus the halo, faded into the fog colour near the horizon.
-#ifndef BLEND
-#define BLEND 1
-#endif
+// The sky dome's pixels: the baked sky (sky_bake.frag), already display-encoded, one tap.
+in vec3 v_dir;  // a point on the dome's flat triangle: its direction is exact, not its length
 
-in vec3 v_dir;
-in vec4 v_glow_fog;
-flat in vec3 v_fog;
-
-uniform samplerCube u_sky_a;
-uniform samplerCube u_sky_b;
-uniform float u_blend;
+uniform sampler2D u_sky_now;
 
 out vec4 out_color;
 
 void main() {
-#if BLEND
-    vec3 sky = mix(texture(u_sky_a, v_dir).rgb, texture(u_sky_b, v_dir).rgb, u_blend);
-#else
-    vec3 sky = texture(u_sky_a, v_dir).rgb;
-#endif
-    out_color = encode_output(mix(sky + v_glow_fog.rgb, v_fog, v_glow_fog.a), 1.0);
+    // The stereographic projection of the direction: xz / (1 + y) for a unit vector.
+    vec2 disk = v_dir.xz / (length(v_dir) + v_dir.y);
+    out_color = texture(u_sky_now, disk * 0.5 + 0.5);
 }

@@ -85,15 +85,18 @@ def test_the_sun_disc_is_where_the_light_comes_from(ctx, maps):
 
 
 def test_rotation_turns_the_clouds_but_not_the_sun(ctx, maps):
-    def shot(rotation):
-        world = sky_world(Sky(maps, rotation=rotation, rotation_speed=0.0), 180.0, 40.0)
+    def shot(cubemaps, rotation):
+        world = sky_world(Sky(cubemaps, rotation=rotation, rotation_speed=0.0), 180.0, 40.0)
         set_time(world, 12.0)
         return render(ctx, world)[0]
 
-    still, turned = shot(0.0), shot(30.0)
+    still, turned = shot(maps, 0.0), shot(maps, 30.0)
     assert np.abs(still.astype(int) - turned).mean() > 3  # the clouds moved
+    # Over a clear sky the sun is the one brightest spot; a cloud in its glow can match it.
+    clear = tuple(_solid((0.2, 0.4, 0.9)) for _ in maps)
     sun = [
-        np.unravel_index(p.astype(int).sum(axis=2).argmax(), p.shape[:2]) for p in (still, turned)
+        np.unravel_index(p.astype(int).sum(axis=2).argmax(), p.shape[:2])
+        for p in (shot(clear, 0.0), shot(clear, 30.0))
     ]
     assert np.abs(np.subtract(*sun)).max() <= 1  # the sun stayed where the light is
 
@@ -188,3 +191,21 @@ def test_renderer_release_frees_the_sky_textures(ctx, maps):
         target.release()
         renderer.release()
     assert sky_pass._cubemaps is None
+
+
+def test_sky_is_baked_once_while_it_looks_the_same(ctx, maps):
+    from tests.gl_scene import Frames
+
+    world = sky_world(Sky(maps, rotation_speed=0.0), 180.0, 40.0)
+    set_time(world, 12.0)
+    frames = Frames(ctx, world)
+    try:
+        first = frames.render()
+        assert np.array_equal(frames.render(), first)
+        sky = frames.renderer.pass_named("sky")
+        assert sky.bakes == 1  # the second frame reused the map
+        set_time(world, 18.0)
+        dusk = frames.render()
+        assert sky.bakes == 2 and np.abs(dusk.astype(int) - first).mean() > 10
+    finally:
+        frames.close()

@@ -1,11 +1,12 @@
 """The skybox: the last scene pass, filling only the pixels nothing else drew.
 
-The sky is sampled from cube maps, drawn on a dome at infinity (``gl_Position = pos.xyww``,
-depth 1.0) with a less-or-equal depth test and no depth writes: on the depth buffer the
-terrain and entities filled, the sky's fragments are rejected before shading, so it costs
-only the visible sky. Only the half above the horizon is drawn, because below it the sky is
-the fog colour the scene was cleared to. One cube-map tap while a single time-of-day map
-shows, two while two are blended; the sun and moon are two small squares drawn on top.
+The sky is drawn on a dome at infinity (``gl_Position = pos.xyww``, depth 1.0) with a
+less-or-equal depth test and no depth writes: on the depth buffer the terrain and entities
+filled, the sky's fragments are rejected before shading, so it costs only the visible sky.
+Only the half above the horizon is drawn, because below it the sky is the fog colour the
+scene was cleared to. What the dome shows (the time-of-day cube maps blended, the sun's
+glow, the fog band) is baked into a 2D hemisphere map whenever it changes by a visible
+step, so each pixel is a single tap; the sun and moon are two small squares drawn on top.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 
 from engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeMapCache
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_uniform
+from engine.render.passes.common import set_uniform, srgb_to_linear
 from engine.render.queue import CameraView, RenderQueue, SkyDraw
 
 # Elevations (degrees) of the dome's rings, dense through the fog band above the horizon,
@@ -29,6 +30,13 @@ DOME_SEGMENTS = 24
 SUN_SIZE, SUN_DISC = math.tan(math.radians(7.0)), 0.15
 MOON_SIZE, MOON_DISC = math.tan(math.radians(2.5)), 0.36
 SUN_CORE = 1.2  # the tight glow round the sun, times the halo colour
+# The baked hemisphere map: about 4.5 texels a degree at the horizon and 2.2 at the zenith,
+# next to the 2.8 of the 256-texel cube faces it is made from.
+BAKE_SIZE = 512
+# Steps the baked sky moves in: blend and colours in 1/255, the sun (in the sky's frame, as
+# it turns) in 1/256 of a radian, where its wide glow moves by far less than a texel.
+COLOR_STEPS = 255
+SUN_STEPS = 256
 MOON_CORE = 0.04
 _CORNERS = np.array([[-1, -1], [1, -1], [-1, 1], [1, 1]], dtype=np.float32)
 
@@ -88,6 +96,11 @@ class SkyPass(RenderPass):
         self._triangles = 0
         self._disc_buffer: moderngl.Buffer | None = None
         self._disc_vao: moderngl.VertexArray | None = None
+        self._baked: moderngl.Texture | None = None
+        self._bake_fbo: moderngl.Framebuffer | None = None
+        self._bake_vao: moderngl.VertexArray | None = None
+        self._baked_key: tuple | None = None
+        self.bakes = 0  # how many times the map was baked, for tests and stats
 
     def _vertex_array(self, ctx: moderngl.Context, program: moderngl.Program):
         vao = self._vaos.get(program.glo)
@@ -109,14 +122,14 @@ class SkyPass(RenderPass):
         if self._cubemaps is None:
             self._cubemaps = CubeMapCache(ctx)
         self._cubemaps.retain({id(m) for m in sky.cubemaps})
-        program = renderer.shaders.get(self.program_name, BLEND=int(sky.blend > 0.0))
-        self._write_uniforms(program, queue, sky)
-        self._cubemaps.get(sky.cubemaps[sky.first]).use(0)
-        if sky.blend > 0.0:
-            self._cubemaps.get(sky.cubemaps[sky.second]).use(1)
+        self._bake(renderer, queue, sky, target)
+        program = renderer.shaders.get(self.program_name)
+        matrix = sky_view_projection(queue.camera, sky.rotation)
+        set_uniform(program, "u_sky_view_projection", tuple(matrix.T.flatten()))
+        set_uniform(program, "u_sky_now", 0)
+        self._baked.use(0)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
-        ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
         ctx.depth_func = "<="
         target.depth_mask = False
         try:
@@ -159,20 +172,59 @@ class SkyPass(RenderPass):
             renderer.stats.triangles += 2
         ctx.blend_func = moderngl.DEFAULT_BLENDING
 
-    @staticmethod
-    def _write_uniforms(program: moderngl.Program, queue: RenderQueue, sky: SkyDraw) -> None:
-        matrix = sky_view_projection(queue.camera, sky.rotation)
-        set_uniform(program, "u_sky_view_projection", tuple(matrix.T.flatten()))
-        set_uniform(program, "u_fog_color", tuple(queue.fog_color))
+    def _bake(self, renderer, queue: RenderQueue, sky: SkyDraw, target) -> None:
+        """Bake the dome's sky into the hemisphere map, unless it would look the same."""
+        to_sky = rotation_y(sky.rotation).T  # the bake works in the sky's own frame
+        to_sun = to_sky @ np.asarray(sky.to_sun, dtype=np.float32)
+        fog = srgb_to_linear(queue.fog_color)
+        blended = sky.blend > 0.0
+        key = (
+            id(sky.cubemaps[sky.first]),
+            id(sky.cubemaps[sky.second]) if blended else None,
+            round(float(sky.blend) * COLOR_STEPS),
+            tuple(np.round(to_sun * SUN_STEPS).astype(int)),
+            tuple(np.round(np.asarray(sky.glow) * COLOR_STEPS).astype(int)),
+            tuple(np.round(np.asarray(fog) * COLOR_STEPS).astype(int)),
+        )
+        if key == self._baked_key and self._baked is not None:
+            return
+        ctx = renderer.ctx
+        program = renderer.shaders.get("sky_bake", BLEND=int(blended))
+        if self._baked is None:
+            self._baked = ctx.texture((BAKE_SIZE, BAKE_SIZE), 4)
+            self._baked.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            self._baked.repeat_x = self._baked.repeat_y = False
+            self._bake_fbo = ctx.framebuffer([self._baked])
+        if self._bake_vao is None or self._bake_vao.program is not program:
+            if self._bake_vao is not None:
+                self._bake_vao.release()
+            self._bake_vao = ctx.vertex_array(program, [])
         set_uniform(program, "u_sky_a", 0)
         set_uniform(program, "u_sky_b", 1)
         set_uniform(program, "u_blend", float(sky.blend))
-        # The shader works in the sky's frame: turn world directions back by the rotation.
-        to_sky = rotation_y(sky.rotation).T
-        set_uniform(program, "u_to_sun", tuple(to_sky @ sky.to_sun))
+        set_uniform(program, "u_fog_linear", fog)
+        set_uniform(program, "u_to_sun", tuple(to_sun))
         set_uniform(program, "u_glow", tuple(sky.glow))
+        self._cubemaps.get(sky.cubemaps[sky.first]).use(0)
+        if blended:
+            self._cubemaps.get(sky.cubemaps[sky.second]).use(1)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
+        ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
+        self._bake_fbo.use()
+        self._bake_vao.render(moderngl.TRIANGLES, vertices=3)
+        target.use()
+        self._baked_key = key
+        self.bakes += 1
 
     def release(self) -> None:
+        if self._baked is not None:
+            self._bake_fbo.release()
+            self._baked.release()
+            self._baked = self._bake_fbo = None
+            self._baked_key = None
+        if self._bake_vao is not None:
+            self._bake_vao.release()
+            self._bake_vao = None
         if self._disc_vao is not None:
             self._disc_vao.release()
             self._disc_buffer.release()
