@@ -174,3 +174,23 @@ def test_fade_ramp_runs_over_the_last_part_of_the_distance():
     a, b = fade_ramp(60.0, 0.25)
     assert 45.0 * a + b == pytest.approx(0.0)
     assert 60.0 * a + b == pytest.approx(1.0)
+
+
+def test_a_turning_sun_redraws_the_coarse_far_cascade_less_often():
+    from engine.systems.shadow import ShadowPlanner, sun_step
+
+    planner, settings = ShadowPlanner(), ShadowSettings(cascades=2)
+    cam = _camera((0, 2, 0), (0, 1, -10))
+    changes, previous = [0, 0], None
+    for step in range(60):  # about 1.7 degrees of sun, high in the sky
+        angle = np.radians(50.0 + step * 0.03)
+        sun = np.array([np.cos(angle), -np.sin(angle), 0.2])
+        boxes = [c.view_projection for c in planner.plan(cam, sun, [], settings).cascades]
+        if previous is not None:
+            for i in range(2):
+                changes[i] += not np.array_equal(boxes[i], previous[i])
+        previous = boxes
+    assert changes[0] >= 2 * max(changes[1], 1)  # 3 cm texels against 13 cm
+    high, low = np.array([0.0, -1.0, 0.0]), np.array([0.0, -0.1, 1.0]) / np.sqrt(1.01)
+    assert sun_step(0.13, high, 1024) > sun_step(0.03, high, 1024)  # coarser texels: later
+    assert sun_step(0.13, low, 1024) == pytest.approx(2.0 / 1024)  # a low sun: the floor

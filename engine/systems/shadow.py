@@ -31,6 +31,7 @@ CASTER_REACH = 80.0
 # A held box is refitted once its slice comes nearer its rim than this: receivers must not
 # sample past the map's edge (filter taps and normal offset reach 3 texels).
 HELD_MARGIN_TEXELS = 4
+TALLEST_CASTER = 15.0  # metres: trees; whose shadow moving by a texel means a redraw
 
 
 @dataclass(slots=True)
@@ -156,18 +157,40 @@ def _box_touches(view_projection: np.ndarray, batches: list[Batch]) -> list[Batc
     return [b for b, keep in zip(batches, inside, strict=True) if keep]
 
 
+def sun_step(texel: float, sun: np.ndarray, map_size: int) -> float:
+    """How far (radians) the sun may turn before a cascade with ``texel`` must be redrawn.
+
+    A turn of d moves the shadow of something h tall by about h * d / sin(elevation)^2 on
+    the ground, so the tallest casters' shadows move by one texel at texel * sin^2 / h; and
+    never less than a texel's angle at the box's rim (2 / map_size), below which a low sun
+    would redraw every frame.
+    """
+    elevation_sin = max(-float(sun[1]), 0.0)
+    return max(2.0 / map_size, texel * elevation_sin**2 / TALLEST_CASTER)
+
+
+@dataclass(slots=True)
+class _HeldBox:
+    """A cascade's box as last fitted, and what it was fitted for."""
+
+    matrix: np.ndarray
+    texel: float
+    radius: float
+    sun: np.ndarray
+    map_size: int
+
+
 class ShadowPlanner:
     """Plans each frame's cascades, holding back changes too small or too far to see.
 
-    The sun's direction is only taken up once it has turned by about a texel's angle, so a
-    day/night cycle does not redraw every map every frame; a cascade keeps its box while its
-    slice of the view stays inside (receivers sample with the same matrix, so shadows stay
-    correct), and is refitted, and redrawn, once it would not.
+    Each cascade keeps its box while its region of the view stays inside (receivers sample
+    with the same matrix, so shadows stay correct) and until the sun has turned far enough
+    to move a shadow by one of its texels (:func:`sun_step`), so a day/night cycle redraws
+    the coarse far maps less often than the near one; then it is refitted and redrawn.
     """
 
     def __init__(self) -> None:
-        self._sun: np.ndarray | None = None
-        self._held: list[tuple[np.ndarray, float, float]] = []  # matrix, texel, radius
+        self._held: list[_HeldBox] = []
         self._picked: dict[int, tuple[tuple, list[Batch]]] = {}
 
     def plan(
@@ -184,21 +207,21 @@ class ShadowPlanner:
         cascade draws the few trees around the camera, not every batch its box touches.
         """
         if not settings.enabled or sun_direction[1] >= -0.02:
-            self._sun, self._held = None, []
-            return None
-        sun_moved = self._take_sun(np.asarray(sun_direction, dtype=np.float64), settings)
-        if sun_moved or len(self._held) != settings.cascades:
             self._held = []
-        rotation = light_rotation(self._sun)
+            return None
+        sun = np.asarray(sun_direction, dtype=np.float64)
+        sun = sun / np.linalg.norm(sun)
+        if len(self._held) != settings.cascades or self._held[0].map_size != settings.map_size:
+            self._held = []
         distance = min(settings.distance, camera.far)
         splits = cascade_splits(camera.near, distance, settings.cascades, settings.split_lambda)
         shadow_casters = [b for b in casters if b.casts_shadows]
         world_state = tuple((b.id, b.version) for b in shadow_casters)
         cascades = []
         for index, (near, far) in enumerate(itertools.pairwise(splits)):
-            box = self._box(index, camera, float(near), float(far), rotation, settings)[:2]
-            touching = self._casters(index, box[0], shadow_casters, world_state, culler)
-            cascades.append(ShadowCascade(box[0], float(near), float(far), box[1], touching))
+            box = self._box(index, camera, float(near), float(far), sun, settings)
+            touching = self._casters(index, box.matrix, shadow_casters, world_state, culler)
+            cascades.append(ShadowCascade(box.matrix, float(near), float(far), box.texel, touching))
         return ShadowFrame(
             cascades=cascades,
             map_size=settings.map_size,
@@ -229,15 +252,7 @@ class ShadowPlanner:
         self._picked[index] = (key, picked)
         return picked
 
-    def _take_sun(self, direction: np.ndarray, settings: ShadowSettings) -> bool:
-        direction = direction / np.linalg.norm(direction)
-        step = 2.0 / settings.map_size  # radians: about one texel at a box's rim
-        if self._sun is not None and float(np.dot(direction, self._sun)) > math.cos(step):
-            return False
-        self._sun = direction
-        return True
-
-    def _box(self, index, camera, near, far, rotation, settings) -> tuple[np.ndarray, float, float]:
+    def _box(self, index, camera, near, far, sun, settings) -> _HeldBox:
         """Receivers pick cascades by distance from the eye: the first covers the view's slice
         up to ``far``, each further one the ball of radius ``far`` round the eye, which holds
         all it is picked for, is tighter than the slice's sphere on a wide screen, and does
@@ -249,13 +264,16 @@ class ShadowPlanner:
         if index < len(self._held):
             held = self._held[index]
             margin = 2.0 * HELD_MARGIN_TEXELS / settings.map_size
-            if held[2] == steady_radius(radius) and box_holds(held[0], centre, radius, margin):
+            turned = math.acos(min(float(np.dot(sun, held.sun)), 1.0))
+            if (
+                held.radius == steady_radius(radius)
+                and turned <= sun_step(held.texel, sun, settings.map_size)
+                and box_holds(held.matrix, centre, radius, margin)
+            ):
                 return held
         snap = SNAP_TEXELS if index == 0 else FAR_SNAP_TEXELS
-        box = (
-            *fit_sphere(centre, radius, rotation, settings.map_size, snap),
-            steady_radius(radius),
-        )
+        matrix, texel = fit_sphere(centre, radius, light_rotation(sun), settings.map_size, snap)
+        box = _HeldBox(matrix, texel, steady_radius(radius), sun, settings.map_size)
         if index < len(self._held):
             self._held[index] = box
         else:
