@@ -4,14 +4,14 @@
 // The sky as the dome shows it, baked into a 2D map whenever the time of day has moved it
 // (about every half second): two of the four time-of-day cube maps mixed by u_blend (or one,
 // BLEND 0), the glow round the sun, faded into the fog colour towards the horizon, and
-// already display-encoded, so the dome's every pixel is one plain 2D tap. The map is the
-// upper hemisphere seen from below the nadir (a stereographic projection): the zenith in the
-// middle, the horizon on the unit circle, and outside it the fog colour.
+// already display-encoded, so the dome's every pixel is one plain 2D tap. The map is laid
+// out by sky_bake.vert; outside the horizon's circle it keeps the fog colour it was
+// cleared to.
 #ifndef BLEND
 #define BLEND 1
 #endif
 
-in vec2 v_disk;
+in vec3 v_dir;
 
 uniform samplerCube u_sky_a;
 uniform samplerCube u_sky_b;
@@ -23,12 +23,7 @@ uniform vec3 u_glow;
 out vec4 out_color;
 
 void main() {
-    float r2 = dot(v_disk, v_disk);
-    if (r2 >= 1.0) {
-        out_color = encode_output(u_fog_linear, 1.0);  // below the horizon: fog
-        return;
-    }
-    vec3 dir = vec3(2.0 * v_disk.x, 1.0 - r2, 2.0 * v_disk.y) / (1.0 + r2);
+    vec3 dir = normalize(v_dir);
 #if BLEND
     vec3 sky = mix(texture(u_sky_a, dir).rgb, texture(u_sky_b, dir).rgb, u_blend);
 #else

@@ -209,3 +209,22 @@ def test_sky_is_baked_once_while_it_looks_the_same(ctx, maps):
         assert sky.bakes == 2 and np.abs(dusk.astype(int) - first).mean() > 10
     finally:
         frames.close()
+
+
+def test_sun_and_moon_discs_are_skipped_when_out_of_view():
+    from engine.math.matrices import look_at, perspective
+    from engine.render.passes.sky import SUN_SIZE, in_view
+    from engine.render.queue import CameraView
+
+    eye = np.zeros(3, np.float32)
+    camera = CameraView(
+        view=look_at(eye, np.array([0.0, 0.0, -1.0], np.float32)),
+        projection=perspective(60.0, 16 / 9, 0.1, 500.0),
+        position=eye,
+        near=0.1,
+        far=500.0,
+    )
+    ahead, behind = np.array([0.0, 0.3, -1.0]), np.array([0.0, 0.3, 1.0])
+    edge = np.array([np.tan(np.radians(50.0)), 0.0, -1.0])  # centre 4 degrees off screen
+    assert in_view(camera, ahead, SUN_SIZE) and not in_view(camera, behind, SUN_SIZE)
+    assert in_view(camera, edge, SUN_SIZE)  # its disc still reaches in

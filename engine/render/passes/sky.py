@@ -18,7 +18,7 @@ import numpy as np
 
 from engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeMapCache
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_uniform, srgb_to_linear
+from engine.render.passes.common import GAMMA, set_uniform, srgb_to_linear
 from engine.render.queue import CameraView, RenderQueue, SkyDraw
 
 # Elevations (degrees) of the dome's rings, dense through the fog band above the horizon,
@@ -85,6 +85,16 @@ def sky_view_projection(camera: CameraView, rotation: float) -> np.ndarray:
     return camera.projection @ view @ turn
 
 
+def in_view(camera: CameraView, direction: np.ndarray, size: float) -> bool:
+    """Whether a disc of half-size ``size`` (a tangent) round a world ``direction`` can show
+    on screen: its angle from the view axis against the view's half diagonal."""
+    forward = -camera.view[2, :3]
+    half_diagonal = math.hypot(1.0 / camera.projection[0, 0], 1.0 / camera.projection[1, 1])
+    reach = math.atan(half_diagonal) + math.atan(size * math.sqrt(2.0))
+    cosine = float(np.dot(forward, direction)) / max(float(np.linalg.norm(direction)), 1e-9)
+    return cosine >= math.cos(min(reach, math.pi))
+
+
 class SkyPass(RenderPass):
     name = "sky"
     program_name = "sky"
@@ -98,7 +108,6 @@ class SkyPass(RenderPass):
         self._disc_vao: moderngl.VertexArray | None = None
         self._baked: moderngl.Texture | None = None
         self._bake_fbo: moderngl.Framebuffer | None = None
-        self._bake_vao: moderngl.VertexArray | None = None
         self._baked_key: tuple | None = None
         self.bakes = 0  # how many times the map was baked, for tests and stats
 
@@ -149,7 +158,11 @@ class SkyPass(RenderPass):
             (sky.to_sun, SUN_SIZE, SUN_DISC, sky.sun_disc, sky.glow * SUN_CORE),
             (sky.to_moon, MOON_SIZE, MOON_DISC, sky.moon_disc, sky.moon_disc * MOON_CORE),
         )
-        visible = [d for d in discs if d[0][1] > -SUN_SIZE and (d[3].any() or d[4].any())]
+        visible = [
+            d
+            for d in discs
+            if d[0][1] > -SUN_SIZE and (d[3].any() or d[4].any()) and in_view(queue.camera, *d[:2])
+        ]
         if not visible:
             return
         ctx = renderer.ctx
@@ -175,16 +188,15 @@ class SkyPass(RenderPass):
     def _bake(self, renderer, queue: RenderQueue, sky: SkyDraw, target) -> None:
         """Bake the dome's sky into the hemisphere map, unless it would look the same."""
         to_sky = rotation_y(sky.rotation).T  # the bake works in the sky's own frame
-        to_sun = to_sky @ np.asarray(sky.to_sun, dtype=np.float32)
+        to_sun = (to_sky @ np.asarray(sky.to_sun, dtype=np.float32)).tolist()
         fog = srgb_to_linear(queue.fog_color)
         blended = sky.blend > 0.0
         key = (
             id(sky.cubemaps[sky.first]),
             id(sky.cubemaps[sky.second]) if blended else None,
             round(float(sky.blend) * COLOR_STEPS),
-            tuple(np.round(to_sun * SUN_STEPS).astype(int)),
-            tuple(np.round(np.asarray(sky.glow) * COLOR_STEPS).astype(int)),
-            tuple(np.round(np.asarray(fog) * COLOR_STEPS).astype(int)),
+            *(round(c * SUN_STEPS) for c in to_sun),
+            *(round(float(c) * COLOR_STEPS) for c in (*sky.glow, *fog)),
         )
         if key == self._baked_key and self._baked is not None:
             return
@@ -195,10 +207,6 @@ class SkyPass(RenderPass):
             self._baked.filter = (moderngl.LINEAR, moderngl.LINEAR)
             self._baked.repeat_x = self._baked.repeat_y = False
             self._bake_fbo = ctx.framebuffer([self._baked])
-        if self._bake_vao is None or self._bake_vao.program is not program:
-            if self._bake_vao is not None:
-                self._bake_vao.release()
-            self._bake_vao = ctx.vertex_array(program, [])
         set_uniform(program, "u_sky_a", 0)
         set_uniform(program, "u_sky_b", 1)
         set_uniform(program, "u_blend", float(sky.blend))
@@ -211,7 +219,8 @@ class SkyPass(RenderPass):
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
         self._bake_fbo.use()
-        self._bake_vao.render(moderngl.TRIANGLES, vertices=3)
+        self._bake_fbo.clear(*(c ** (1.0 / GAMMA) for c in fog), 1.0)  # below the horizon
+        self._vertex_array(ctx, program).render(moderngl.TRIANGLES)
         target.use()
         self._baked_key = key
         self.bakes += 1
@@ -222,9 +231,6 @@ class SkyPass(RenderPass):
             self._baked.release()
             self._baked = self._bake_fbo = None
             self._baked_key = None
-        if self._bake_vao is not None:
-            self._bake_vao.release()
-            self._bake_vao = None
         if self._disc_vao is not None:
             self._disc_vao.release()
             self._disc_buffer.release()
