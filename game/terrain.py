@@ -35,6 +35,12 @@ from game import models
 LAND_SIZE = 400.0  # metres along each side, centred on the origin
 DEFAULT_RESOLUTION = 257  # vertices along a side: 256 cells of 1.56 m
 BLEND_MAP_PIXELS = 512
+# Chunks of about 50 m that drop a level of detail from 50 m on: on llvmpipe, where every
+# triangle costs, that measured 7 ms a frame less than the engine's defaults (100 m chunks,
+# from 100 m on; 118k -> 76k triangles a frame), and the screenshots differ only along the
+# far hills' rim.
+CHUNK_SIZE = 50.0
+LOD_DISTANCE = 50.0
 LAKE_CENTRE = (-17.0, -36.0)
 LAKE_RADIUS = 15.0
 LAKE_DEPTH = 4.2  # of the bowl below the levelled shore
@@ -129,6 +135,13 @@ def blend_map(terrain: Terrain, lake_level: float, seed: int, pixels: int = BLEN
     return blend_map_image(red, rock * (1.0 - bed), path, source=f"<demo blend map {seed}>")
 
 
+def chunk_cells(resolution: int) -> int:
+    """Cells a side of a chunk about CHUNK_SIZE across: a power of two, so every level of
+    detail keeps the chunk's rim vertices, from 16 (coarse land) to 128 (a fine one)."""
+    spacing = LAND_SIZE / (resolution - 1)
+    return int(np.clip(2 ** round(np.log2(CHUNK_SIZE / spacing)), 16, 128))
+
+
 def build_land(seed: int = 0, resolution: int = DEFAULT_RESOLUTION) -> Land:
     """The demo's terrain for ``seed``: hills, basin, blend map and the four textures."""
     half = LAND_SIZE / 2
@@ -147,6 +160,8 @@ def build_land(seed: int = 0, resolution: int = DEFAULT_RESOLUTION) -> Land:
         origin=(-half, -half),
         normals=land["normals"],
         blend_map=ImageData(land["blend"], f"<demo blend map {seed}>"),
+        chunk_cells=chunk_cells(resolution),
+        lod_distance=LOD_DISTANCE,
     )
     path = cached_image(f"path-{seed}", lambda: path_texture(256, seed), _SOURCES)
     terrain.layers = (
