@@ -150,26 +150,31 @@ def fern(seed: int = 0) -> Model:
     return Model([ModelPart(mesh, fern_material(seed))], source=f"<procedural fern {seed}>")
 
 
+_MESH_FIELDS = ("positions", "normals", "uvs", "indices")
+
+
 def _model_arrays(model: Model) -> dict[str, np.ndarray]:
     arrays: dict[str, np.ndarray] = {}
     for i, part in enumerate(model.parts):
-        mesh = part.mesh
-        for field_name in ("positions", "normals", "uvs", "indices"):
-            arrays[f"{i}.{field_name}"] = getattr(mesh, field_name)
+        for prefix, mesh in ((f"{i}", part.mesh), (f"{i}.lod", part.lod_mesh)):
+            for field_name in _MESH_FIELDS if mesh is not None else ():
+                arrays[f"{prefix}.{field_name}"] = getattr(mesh, field_name)
         arrays[f"{i}.matrix"] = part.matrix
         arrays[f"{i}.material"] = np.array(part.material.name)
-        arrays[f"{i}.name"] = np.array(mesh.name)
+        arrays[f"{i}.name"] = np.array(part.mesh.name)
     return arrays
 
 
 def _model_from_arrays(arrays: dict[str, np.ndarray], source: str) -> Model:
     parts = []
     for i in range(len({key.split(".")[0] for key in arrays})):
-        mesh = MeshData(
-            *(arrays[f"{i}.{f}"] for f in ("positions", "normals", "uvs", "indices")),
-            name=str(arrays[f"{i}.name"]),
-        )
-        parts.append(ModelPart(mesh, material(str(arrays[f"{i}.material"])), arrays[f"{i}.matrix"]))
+        name = str(arrays[f"{i}.name"])
+        mesh = MeshData(*(arrays[f"{i}.{f}"] for f in _MESH_FIELDS), name=name)
+        lod = None
+        if f"{i}.lod.positions" in arrays:
+            lod = MeshData(*(arrays[f"{i}.lod.{f}"] for f in _MESH_FIELDS), name=f"{name} lod")
+        matrix = arrays[f"{i}.matrix"]
+        parts.append(ModelPart(mesh, material(str(arrays[f"{i}.material"])), matrix, lod))
     return Model(parts, source=source)
 
 
@@ -235,30 +240,33 @@ def pine_tree(seed: int = 0) -> Model:
     height = rng.uniform(5.0, 7.5)
     trunk = cylinder(0.03 * height, 0.01 * height, 0.85 * height, 8, caps=False)
     tiers = int(rng.integers(3, 5))
-    cones = []
+    cones, coarse = [], []
     for i in range(tiers):
         f = i / tiers
         radius = height * (0.26 - 0.15 * f) * rng.uniform(0.9, 1.1)
         cone_h = height * (0.42 - 0.12 * f) * rng.uniform(0.9, 1.1)
         base_y = min(height * (0.2 + 0.6 * f), height - cone_h)
-        cone = _wobble(cylinder(radius, 0.0, cone_h, 14), 0.12, seed * 31 + i)
         offset = rng.normal(0.0, 0.03 * radius, 2)
         m = transform_matrix((offset[0], base_y, offset[1]), rng.uniform(0, 2 * np.pi))
-        cones.append((cone, m))
+        for sides, out in ((14, cones), (7, coarse)):
+            out.append((_wobble(cylinder(radius, 0.0, cone_h, sides), 0.12, seed * 31 + i), m))
     return Model(
         [
             ModelPart(trunk, material("bark")),
-            ModelPart(merge(cones, "needles"), material("needles")),
+            ModelPart(merge(cones, "needles"), material("needles"), lod_mesh=merge(coarse)),
         ],
         source=f"<procedural pine_tree {seed}>",
     )
 
 
-def _crown(radius: float, centre_y: float, rng: np.random.Generator, seed: int) -> MeshData:
-    """A broad, squashed main lump with two smaller lumps bulging out of its sides."""
+def _crown(
+    radius: float, centre_y: float, rng: np.random.Generator, seed: int
+) -> tuple[MeshData, MeshData]:
+    """A broad, squashed main lump with two smaller lumps bulging out of its sides; and the
+    same lumps a subdivision coarser (a quarter of the triangles), the crown's LOD stand-in."""
     lumps = [
         (
-            _lumpy_sphere(2, 0.22, seed),
+            (2, 0.22, seed),
             transform_matrix((0.0, centre_y, 0.0), 0.0, (radius, radius * 0.8, radius)),
         )
     ]
@@ -270,8 +278,11 @@ def _crown(radius: float, centre_y: float, rng: np.random.Generator, seed: int) 
             np.cos(angle) * spread,
         )
         scale = radius * rng.uniform(0.55, 0.7)
-        lumps.append((_lumpy_sphere(1, 0.25, seed * 7 + k + 1), transform_matrix(at, angle, scale)))
-    return merge(lumps, "crown")
+        lumps.append(((1, 0.25, seed * 7 + k + 1), transform_matrix(at, angle, scale)))
+    return tuple(
+        merge([(_lumpy_sphere(s - coarser, r, sd), m) for (s, r, sd), m in lumps], "crown")
+        for coarser in (0, 1)
+    )
 
 
 @_cached_model
@@ -281,9 +292,12 @@ def broadleaf_tree(seed: int = 0) -> Model:
     trunk_h = rng.uniform(1.6, 2.3)
     radius = rng.uniform(1.6, 2.1)
     trunk = cylinder(0.22, 0.12, trunk_h + 0.6 * radius, 8, caps=False)
-    crown = _crown(radius, trunk_h + 0.7 * radius, rng, seed)
+    crown, coarse = _crown(radius, trunk_h + 0.7 * radius, rng, seed)
     return Model(
-        [ModelPart(trunk, material("bark")), ModelPart(crown, material("leaves"))],
+        [
+            ModelPart(trunk, material("bark")),
+            ModelPart(crown, material("leaves"), lod_mesh=coarse),
+        ],
         source=f"<procedural broadleaf_tree {seed}>",
     )
 
@@ -293,10 +307,14 @@ def rock(seed: int = 0, size: float = 1.0) -> Model:
     """A boulder about ``size`` metres across: lumpy, flattened and turned per seed (320 tris)."""
     rng = np.random.default_rng(seed)
     scale = size * 0.5 * np.array([1.0, rng.uniform(0.45, 0.7), rng.uniform(0.65, 0.95)])
-    lumpy = _lumpy_sphere(2, 0.3, seed)
-    placed = merge([(lumpy, transform_matrix(rotate_y=rng.uniform(0, 2 * np.pi), scale=scale))])
-    mesh = _flatten_base(placed, floor=-0.35 * scale[1])
-    return Model([ModelPart(mesh, material("rock"))], source=f"<procedural rock {seed}>")
+    placement = transform_matrix(rotate_y=rng.uniform(0, 2 * np.pi), scale=scale)
+    mesh, coarse = (
+        _flatten_base(merge([(_lumpy_sphere(s, 0.3, seed), placement)]), floor=-0.35 * scale[1])
+        for s in (2, 1)
+    )
+    return Model(
+        [ModelPart(mesh, material("rock"), lod_mesh=coarse)], source=f"<procedural rock {seed}>"
+    )
 
 
 @_cached_model
@@ -308,11 +326,14 @@ def bush(seed: int = 0) -> Model:
         r = rng.uniform(0.35, 0.55)
         spread = rng.uniform(0.25, 0.4)
         at = (np.sin(angle) * spread, r * 0.6, np.cos(angle) * spread)
-        lumps.append(
-            (_lumpy_sphere(1, 0.25, seed * 5 + k), transform_matrix(at, angle, (r, r * 0.8, r)))
-        )
-    mesh = _flatten_base(merge(lumps, "bush"), floor=0.0)
-    return Model([ModelPart(mesh, material("bush"))], source=f"<procedural bush {seed}>")
+        lumps.append((seed * 5 + k, transform_matrix(at, angle, (r, r * 0.8, r))))
+    mesh, coarse = (
+        _flatten_base(merge([(_lumpy_sphere(s, 0.25, sd), m) for sd, m in lumps], "bush"), 0.0)
+        for s in (1, 0)
+    )
+    return Model(
+        [ModelPart(mesh, material("bush"), lod_mesh=coarse)], source=f"<procedural bush {seed}>"
+    )
 
 
 def tree_stump(seed: int = 0) -> Model:

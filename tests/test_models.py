@@ -144,3 +144,17 @@ def test_ground_uvs_repeat_the_grass_texture_about_40_times():
     assert np.ptp(mesh.uvs[:, 0]) == pytest.approx(40.0)
     assert np.ptp(mesh.uvs[:, 1]) == pytest.approx(40.0)
     assert models.ground().parts[0].material.texture is models.texture("grass")
+
+
+@pytest.mark.parametrize("name", ["broadleaf_tree", "pine_tree", "rock", "bush"])
+def test_lod_stand_ins_are_coarser_but_the_same_shape(name):
+    make = getattr(models, name)
+    for model in (make(5), make(5)):  # made, then read back from the asset cache
+        parts = [p for p in model.parts if p.lod_mesh is not None]
+        assert parts, "the bulky part has a stand-in"
+        for part in parts:
+            assert_well_formed(part.lod_mesh)
+            assert part.lod_mesh.triangle_count <= 0.6 * part.mesh.triangle_count
+            (c_full, r_full), (c_lod, r_lod) = part.mesh.bounds(), part.lod_mesh.bounds()
+            assert abs(r_lod - r_full) <= 0.1 * r_full
+            assert np.linalg.norm(c_lod - c_full) <= 0.1 * r_full

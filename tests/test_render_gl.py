@@ -113,3 +113,21 @@ def test_clip_plane_cuts_away_geometry_below_it(ctx):
     assert np.abs(without_ground[110].astype(float) - fog).mean() < 2  # ground clipped
     target.release()
     renderer.release()
+
+
+def test_far_batches_draw_their_lod_stand_in(ctx):
+    from engine.assets.mesh import Material, Model, ModelPart
+    from engine.assets.shapes import uv_sphere
+    from engine.components import MeshRenderer, Transform
+    from engine.render.passes.entities import LOD_DISTANCE
+
+    fine, coarse = uv_sphere(1.0, 32, 16), uv_sphere(1.0, 8, 4)
+    ball = Model([ModelPart(fine, Material(name="ball"), lod_mesh=coarse)])
+
+    def drawn(distance: float) -> int:
+        world = lit_world()
+        world.create_entity(Transform(position=(0.0, 1.0, -distance)), MeshRenderer(ball))
+        return render(ctx, world)[1].triangles
+
+    near, far = drawn(5.0), drawn(LOD_DISTANCE + 20.0)
+    assert near - far == fine.triangle_count - coarse.triangle_count

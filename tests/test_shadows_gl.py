@@ -122,3 +122,19 @@ def test_still_scene_does_not_redraw_shadow_maps(frames):
     assert shadow.redrawn == 2
     frame.render()
     assert shadow.redrawn == 0
+
+
+def test_far_cascades_draw_casters_lod_stand_ins(frames):
+    from engine.assets.mesh import Material, Model, ModelPart
+    from engine.assets.shapes import uv_sphere
+
+    fine, coarse = uv_sphere(0.5, 32, 16), uv_sphere(0.5, 8, 4)
+    world, _ = _scene()
+    ball = Model([ModelPart(fine, Material(name="ball"), lod_mesh=coarse)])
+    world.create_entity(Transform(position=(0, 0.5, 0)), MeshRenderer(ball))
+    frame = frames(world)
+    frame.render()
+    shadow = frame.renderer.pass_named("shadow")
+    assert shadow.redrawn == 2  # both cascades drawn, and the ball is in both boxes
+    ground = 2  # the plane's two triangles, in each cascade
+    assert shadow.triangles == fine.triangle_count + coarse.triangle_count + 2 * ground

@@ -127,23 +127,29 @@ class ModelPart:
 
     A normal-mapped material needs tangents, and tangents need UVs: checked here, at load,
     so a bad pairing is an error naming the mesh rather than garbage on screen.
+    ``lod_mesh`` is an optional coarser stand-in for ``mesh`` (same place, same material):
+    batches far from the eye and the far shadow cascades draw it instead.
     """
 
     mesh: MeshData
     material: Material
     matrix: np.ndarray = field(default_factory=lambda: np.eye(4, dtype=np.float32))
+    lod_mesh: MeshData | None = None
 
     def __post_init__(self) -> None:
-        if self.material.normal_map is None or self.mesh.tangents is not None:
+        if self.material.normal_map is None:
             return
-        if not self.mesh.has_uvs:
-            raise AssetError(
-                self.mesh.name,
-                f"material {self.material.name!r} has a normal map but the mesh has no UVs",
-            )
         from engine.assets.tangents import compute_tangents
 
-        self.mesh.tangents = compute_tangents(self.mesh)
+        for mesh in (self.mesh, self.lod_mesh):
+            if mesh is None or mesh.tangents is not None:
+                continue
+            if not mesh.has_uvs:
+                raise AssetError(
+                    mesh.name,
+                    f"material {self.material.name!r} has a normal map but the mesh has no UVs",
+                )
+            mesh.tangents = compute_tangents(mesh)
 
 
 @dataclass(eq=False, slots=True)

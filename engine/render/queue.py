@@ -63,6 +63,7 @@ class Batch:
     radius: float = 0.0
     lights: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     casts_shadows: bool = True
+    lod_mesh: MeshData | None = None  # the part's far stand-in, if it has one
     version: int = 0
     built_tick: int = -1
     id: int = field(default_factory=lambda: next(_batch_ids))

@@ -29,8 +29,7 @@ class _InstanceBuffer:
     buffer: moderngl.Buffer
     version: int
     batch: Batch
-    vao: moderngl.VertexArray | None = None
-    program: moderngl.Program | None = None
+    vaos: dict[tuple[int, int], moderngl.VertexArray] = field(default_factory=dict)
 
 
 class Renderer:
@@ -57,8 +56,12 @@ class Renderer:
     def mesh_count(self) -> int:
         return len(self._meshes)
 
-    def batch_vertex_array(self, batch: Batch, program: moderngl.Program) -> moderngl.VertexArray:
-        """The batch's VAO; its instance buffer is rewritten only when the batch changed."""
+    def batch_vertex_array(
+        self, batch: Batch, program: moderngl.Program, mesh: MeshData | None = None
+    ) -> moderngl.VertexArray:
+        """The batch's VAO for ``program``, drawing ``mesh`` (the batch's own by default, or
+        its LOD stand-in) over its instances; the instance buffer is rewritten only when the
+        batch changed, and one VAO is kept per program and mesh."""
         entry = self._instances.get(batch.id)
         if entry is None or entry.version != batch.version:
             data = instance_data(batch.matrices, batch.atlas, batch.material.atlas_rows)
@@ -70,16 +73,16 @@ class Renderer:
                     entry.buffer.orphan(len(data))
                 entry.buffer.write(data)
                 entry.version = batch.version
-        if entry.vao is None or entry.program is not program:
-            if entry.vao is not None:
-                entry.vao.release()
-            entry.vao = self.gpu_mesh(batch.mesh).vertex_array(program, entry.buffer)
-            entry.program = program
-        return entry.vao
+        mesh = mesh or batch.mesh
+        vao = entry.vaos.get((program.glo, id(mesh)))
+        if vao is None:
+            vao = self.gpu_mesh(mesh).vertex_array(program, entry.buffer)
+            entry.vaos[(program.glo, id(mesh))] = vao
+        return vao
 
-    def stats_draw(self, batch: Batch) -> None:
+    def stats_draw(self, batch: Batch, mesh: MeshData | None = None) -> None:
         self.stats.draw_calls += 1
-        self.stats.triangles += batch.triangle_count
+        self.stats.triangles += (mesh or batch.mesh).triangle_count * batch.instance_count
 
     def pass_named(self, name: str) -> RenderPass | None:
         return next((p for ps in self.passes.values() for p in ps if p.name == name), None)
@@ -132,13 +135,13 @@ class Renderer:
         gone = [b for b in self._instances if b not in live]
         for batch_id in gone:
             entry = self._instances.pop(batch_id)
-            if entry.vao is not None:
-                entry.vao.release()
+            for vao in entry.vaos.values():
+                vao.release()
             entry.buffer.release()
         if not gone:
             return
         batches = [entry.batch for entry in self._instances.values()]
-        used_meshes = {id(b.mesh) for b in batches}
+        used_meshes = {id(m) for b in batches for m in (b.mesh, b.lod_mesh) if m is not None}
         for key in [k for k in self._meshes if k not in used_meshes]:
             self._meshes.pop(key)[1].release()
 

@@ -125,6 +125,7 @@ class InstanceCuller:
             centre=centre.astype(np.float32),
             radius=float((np.linalg.norm(centres - centre, axis=1) + radii).max()),
             casts_shadows=False,
+            lod_mesh=batch.lod_mesh,
             built_tick=batch.built_tick,
         )
         self.subsets[key] = (batch.version, signature, sub)

@@ -113,7 +113,13 @@ class RenderSystem:
                 fresh[key] = old
                 continue
             fresh[key] = Batch(
-                part.mesh, part.material, rows, part.matrix, atlas=atlas, casts_shadows=casts[key]
+                part.mesh,
+                part.material,
+                rows,
+                part.matrix,
+                atlas=atlas,
+                casts_shadows=casts[key],
+                lod_mesh=part.lod_mesh,
             )
         self._batches = fresh
 
@@ -127,6 +133,7 @@ def _same_batch(old: Batch | None, part, rows: np.ndarray, atlas: np.ndarray) ->
     return (
         old is not None
         and old.mesh is part.mesh
+        and old.lod_mesh is part.lod_mesh
         and old.material is part.material
         and np.array_equal(old.rows, rows)
         and np.array_equal(old.atlas, atlas)

@@ -7,8 +7,9 @@ alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern 
 from __future__ import annotations
 
 import moderngl
+import numpy as np
 
-from engine.assets.mesh import Material
+from engine.assets.mesh import Material, MeshData
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import (
     set_uniform,
@@ -17,7 +18,7 @@ from engine.render.passes.common import (
     write_point_lights,
 )
 from engine.render.passes.shadow import shadow_defines
-from engine.render.queue import RenderQueue
+from engine.render.queue import Batch, RenderQueue
 
 _CHANNEL_MASKS = {
     "r": (1.0, 0.0, 0.0, 0.0),
@@ -26,6 +27,9 @@ _CHANNEL_MASKS = {
     "a": (0.0, 0.0, 0.0, 1.0),
 }
 TEXTURE_UNIT, NORMAL_UNIT, SPECULAR_UNIT = 0, 1, 2
+# Batches wholly this far from the eye draw their parts' LOD stand-ins: past the shadow
+# distance, where fog has begun and a lumpy crown's 120 triangles look like its 480.
+LOD_DISTANCE = 60.0
 
 
 def variant(material: Material, point_lights: int) -> dict[str, int]:
@@ -40,6 +44,14 @@ def variant(material: Material, point_lights: int) -> dict[str, int]:
     if material.alpha_cutoff > 0.0:
         defines["ALPHA_TEST"] = 1
     return defines
+
+
+def lod_mesh_for(batch: Batch, eye) -> MeshData:
+    """The batch's stand-in once all of it is LOD_DISTANCE from the eye, else its mesh."""
+    if batch.lod_mesh is None:
+        return batch.mesh
+    gap = float(np.linalg.norm(np.asarray(batch.centre) - np.asarray(eye))) - batch.radius
+    return batch.lod_mesh if gap > LOD_DISTANCE else batch.mesh
 
 
 class EntityPass(RenderPass):
@@ -64,9 +76,10 @@ class EntityPass(RenderPass):
             self._bind_material(renderer, program, batch.material)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
-            vao = renderer.batch_vertex_array(batch, program)
+            mesh = lod_mesh_for(batch, queue.camera.position)
+            vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
-            renderer.stats_draw(batch)
+            renderer.stats_draw(batch, mesh)
             if batch.material.double_sided:
                 ctx.enable(moderngl.CULL_FACE)
 

@@ -12,10 +12,11 @@ import math
 import moderngl
 import numpy as np
 
+from engine.assets.mesh import MeshData
 from engine.render.context import is_software_renderer
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform, write_array
-from engine.render.queue import RenderQueue, ShadowCascade, ShadowFrame
+from engine.render.queue import Batch, RenderQueue, ShadowCascade, ShadowFrame
 
 SHADOW_UNIT = 3
 # Taps when the settings leave it to the renderer: one hardware-filtered tap (a bilinear
@@ -54,9 +55,10 @@ class ShadowPass(RenderPass):
         self._layout: tuple[int, int, int] | None = None
         self._signatures: list[tuple] = []
         self.redrawn = 0  # cascades drawn in the last frame, for stats and tests
+        self.triangles = 0  # and the triangles they drew
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
-        self.redrawn = 0
+        self.redrawn = self.triangles = 0
         frame = queue.shadows
         if frame is None:
             return
@@ -108,8 +110,10 @@ class ShadowPass(RenderPass):
                 set_uniform(program, "u_alpha_cutoff", batch.material.alpha_cutoff)
                 set_uniform(program, "u_texture", 0)
                 renderer.textures.get(batch.material.texture).use(0)
-            vao = renderer.batch_vertex_array(batch, program)
+            mesh = caster_mesh(batch, index)
+            vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
+            self.triangles += mesh.triangle_count * batch.instance_count
         self._fbo.scissor = None
 
     def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None:
@@ -136,6 +140,14 @@ class ShadowPass(RenderPass):
             self._map.release()
         self._fbo = self._map = None
         self._layout = None
+
+
+def caster_mesh(batch: Batch, cascade: int) -> MeshData:
+    """What a caster draws into cascade ``cascade``: past the first, whose texels are a few
+    centimetres, its LOD stand-in where it has one (cut-outs keep their exact outline)."""
+    if cascade > 0 and batch.lod_mesh is not None and batch.material.alpha_cutoff <= 0.0:
+        return batch.lod_mesh
+    return batch.mesh
 
 
 def fade_ramp(distance: float, fade: float) -> tuple[float, float]:
