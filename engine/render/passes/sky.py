@@ -21,11 +21,11 @@ from engine.render.passes.base import RenderPass
 from engine.render.passes.common import GAMMA, set_uniform, srgb_to_linear
 from engine.render.queue import CameraView, RenderQueue, SkyDraw
 
-# Elevations (degrees) of the dome's rings, dense through the fog band above the horizon,
-# and its segments round: fine enough for the per-vertex halo and fog band, coarse enough
-# that triangle setup stays cheap (on llvmpipe a 48-segment dome measured up to 0.4 ms more).
-DOME_RINGS = (0.0, 2.0, 4.0, 7.0, 12.0, 20.0, 32.0, 50.0, 70.0)
-DOME_SEGMENTS = 24
+# Elevations (degrees) of the dome's rings, and its segments round. The baked map is drawn
+# from these same triangles, so any tessellation shows the sky exactly: few triangles, as
+# each costs setup on a CPU rasteriser, but enough that no one is wider than the view.
+DOME_RINGS = (0.0, 10.0, 25.0, 45.0, 70.0)
+DOME_SEGMENTS = 16
 # Sun and moon squares: tangent of the half angle, and the disc's radius inside them.
 SUN_SIZE, SUN_DISC = math.tan(math.radians(7.0)), 0.15
 MOON_SIZE, MOON_DISC = math.tan(math.radians(2.5)), 0.36
