@@ -6,8 +6,7 @@ from engine.render.queue import CameraView
 from engine.systems.shadow import (
     ShadowSettings,
     cascade_splits,
-    fit_cascade,
-    frustum_slice_corners,
+    fit_sphere,
     light_rotation,
     plan_shadows,
 )
@@ -39,33 +38,39 @@ def test_splits_run_from_near_to_distance_and_grow():
     np.testing.assert_allclose(cascade_splits(1, 9, 2, 0.0), [1, 5, 9])
 
 
-def test_slice_corners_are_at_the_requested_view_depths():
-    cam = _camera((0, 2, 0), (0, 2, -1))
-    corners = frustum_slice_corners(cam, 1.0, 10.0)
-    depths = -(np.hstack([corners, np.ones((8, 1))]) @ cam.view.T)[:, 2]
-    np.testing.assert_allclose(depths, [1, 1, 1, 1, 10, 10, 10, 10], rtol=1e-4)
+def _view_points(cam: CameraView, count: int, rng) -> np.ndarray:
+    """Random world points inside the camera's frustum, out to 100 m of view depth."""
+    ndc = np.column_stack([rng.uniform(-1, 1, (count, 2)), np.ones(count)])
+    inverse = np.linalg.inv(cam.view_projection.astype(np.float64))
+    far = np.hstack([ndc, np.ones((count, 1))]) @ inverse.T
+    far = far[:, :3] / far[:, 3:]
+    eye = np.asarray(cam.position, np.float64)
+    return eye + (far - eye) * rng.uniform(0.0, 100.0 / cam.far, (count, 1))
 
 
 @pytest.mark.parametrize("seed", range(20))
-def test_fitted_box_contains_the_frustum_slice_for_many_poses(seed):
+def test_each_box_holds_every_point_its_cascade_is_picked_for(seed):
     rng = np.random.default_rng(seed)
     eye = rng.uniform(-50, 50, 3)
     cam = _camera(eye, eye + rng.normal(size=3), aspect=rng.uniform(0.5, 2.5))
-    near, far = sorted(rng.uniform(0.1, 80, 2))
-    corners = frustum_slice_corners(cam, near, far + 0.5)
     sun = rng.normal(size=3)
     sun[1] = -abs(sun[1]) - 0.1
-    matrix, _ = fit_cascade(corners, light_rotation(sun), 1024)
-    clip = _to_clip(matrix, corners)
-    assert np.all(np.abs(clip) <= 1.0 + 1e-4)
+    frame = plan_shadows(cam, sun, [], ShadowSettings(cascades=3, distance=80.0))
+    points = _view_points(cam, 2000, rng)
+    distance = np.linalg.norm(points - eye, axis=1)
+    lower = 0.0
+    for cascade in frame.cascades:  # receivers pick by distance from the eye
+        picked = points[(distance > lower) & (distance <= cascade.far)]
+        assert np.all(np.abs(_to_clip(cascade.view_projection, picked)) <= 1.0 + 1e-4)
+        lower = cascade.far
 
 
 def test_box_moves_in_whole_texels_as_the_camera_moves():
     rotation = light_rotation(SUN)
     origins = []
     for step in np.linspace(0.0, 3.0, 25):
-        cam = _camera((step, 2.0, 0.3 * step), (step, 1.0, -10.0))
-        matrix, _ = fit_cascade(frustum_slice_corners(cam, 0.1, 20.0), rotation, 1024)
+        eye = np.array([step, 2.0, 0.3 * step])
+        matrix, _ = fit_sphere(eye, 20.0, rotation, 1024, 16)
         # Where the world origin lands in the map, in texels: snapping keeps it on the grid.
         origin = _to_clip(matrix, np.zeros((1, 3)))[0, :2] * 512
         origins.append(origin)
@@ -73,14 +78,16 @@ def test_box_moves_in_whole_texels_as_the_camera_moves():
     assert frac.max() < 1e-2
 
 
-def test_turning_the_camera_in_place_keeps_the_box_size():
-    rotation = light_rotation(SUN)
-    texels = set()
+def test_turning_the_camera_in_place_keeps_every_box():
+    from engine.systems.shadow import ShadowPlanner
+
+    planner, settings = ShadowPlanner(), ShadowSettings(cascades=3)
+    first = None
     for yaw in np.linspace(0, 2 * np.pi, 12):
         cam = _camera((0, 2, 0), (np.sin(yaw), 1.8, np.cos(yaw)))
-        _, texel = fit_cascade(frustum_slice_corners(cam, 0.1, 20.0), rotation, 1024)
-        texels.add(round(texel, 9))
-    assert len(texels) == 1
+        boxes = [c.view_projection for c in planner.plan(cam, SUN, [], settings).cascades]
+        first = first or boxes
+        assert all(np.array_equal(a, b) for a, b in zip(first, boxes, strict=True))
 
 
 def test_plan_gives_one_box_per_cascade_and_none_at_night():

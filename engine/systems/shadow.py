@@ -78,28 +78,6 @@ def light_rotation(direction: np.ndarray) -> np.ndarray:
     return m
 
 
-def frustum_slice_corners(camera: CameraView, near: float, far: float) -> np.ndarray:
-    """The 8 world-space corners of the camera frustum between view depths near and far."""
-    inv = np.linalg.inv(camera.view_projection.astype(np.float64))
-    corners = []
-    for depth in (near, far):
-        # NDC z of a point at view depth d under the camera's projection.
-        p = camera.projection.astype(np.float64) @ np.array([0.0, 0.0, -depth, 1.0])
-        z = p[2] / p[3]
-        for x in (-1.0, 1.0):
-            for y in (-1.0, 1.0):
-                h = inv @ np.array([x, y, z, 1.0])
-                corners.append(h[:3] / h[3])
-    return np.array(corners)
-
-
-def fit_cascade(
-    corners: np.ndarray, rotation: np.ndarray, map_size: int, snap_texels: int = SNAP_TEXELS
-) -> tuple[np.ndarray, float]:
-    """Orthographic light matrix around the corners' bounding sphere, snapped to texels."""
-    return fit_sphere(*slice_sphere(corners), rotation, map_size, snap_texels)
-
-
 def fit_sphere(
     centre: np.ndarray, radius: float, rotation: np.ndarray, map_size: int, snap_texels: int
 ) -> tuple[np.ndarray, float]:
@@ -123,14 +101,8 @@ def fit_sphere(
 
 
 def steady_radius(radius: float) -> float:
-    """The radius a box is sized for: rounded up to 1/16 m, steady as the slice jitters."""
+    """The radius a box is sized for: rounded up to 1/16 m."""
     return math.ceil(radius * 16.0) / 16.0
-
-
-def slice_sphere(corners: np.ndarray) -> tuple[np.ndarray, float]:
-    """Centre and radius of the sphere a cascade's box is fitted around."""
-    centre = corners.mean(axis=0)
-    return centre, float(np.linalg.norm(corners - centre, axis=1).max())
 
 
 def box_holds(view_projection: np.ndarray, centre: np.ndarray, radius: float, margin: float):
@@ -219,7 +191,7 @@ class ShadowPlanner:
         world_state = tuple((b.id, b.version) for b in shadow_casters)
         cascades = []
         for index, (near, far) in enumerate(itertools.pairwise(splits)):
-            box = self._box(index, camera, float(near), float(far), sun, settings)
+            box = self._box(index, camera, float(far), sun, settings)
             touching = self._casters(index, box.matrix, shadow_casters, world_state, culler)
             cascades.append(ShadowCascade(box.matrix, float(near), float(far), box.texel, touching))
         return ShadowFrame(
@@ -252,15 +224,13 @@ class ShadowPlanner:
         self._picked[index] = (key, picked)
         return picked
 
-    def _box(self, index, camera, near, far, sun, settings) -> _HeldBox:
-        """Receivers pick cascades by distance from the eye: the first covers the view's slice
-        up to ``far``, each further one the ball of radius ``far`` round the eye, which holds
-        all it is picked for, is tighter than the slice's sphere on a wide screen, and does
-        not move as the camera turns (no redraw)."""
-        if index == 0:
-            centre, radius = slice_sphere(frustum_slice_corners(camera, near, far))
-        else:
-            centre, radius = np.asarray(camera.position, dtype=np.float64), far
+    def _box(self, index, camera, far, sun, settings) -> _HeldBox:
+        """Receivers pick cascades by distance from the eye, so each cascade's box is fitted
+        round the ball of radius ``far`` about the eye: that holds every pixel it is picked
+        for, is tighter than the sphere round the view's slice on a wide screen (10.7 m
+        against 13.7 m for the demo's near cascade), and does not move as the camera turns,
+        so turning never redraws a map."""
+        centre, radius = np.asarray(camera.position, dtype=np.float64), far
         if index < len(self._held):
             held = self._held[index]
             margin = 2.0 * HELD_MARGIN_TEXELS / settings.map_size
