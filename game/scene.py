@@ -26,7 +26,6 @@ from engine.components import (
 from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
-from engine.systems.shadow import ShadowSettings
 from engine.systems.terrain import TerrainFollowSystem
 from engine.terrain import ScatterRule, height_at, scatter_entities
 from game import models
@@ -37,10 +36,6 @@ PLAY_RADIUS = 95.0  # things are scattered within this distance of the start
 CLEARING_RADIUS = 9.0
 SKY_COLOR = (0.62, 0.74, 0.86)
 FOG_DENSITY = 0.009
-# Shadows end (fading out over their last 15%) where this fog has made them faint; past
-# 45 m the screenshots showed no difference from 60 m, and on llvmpipe the shorter reach
-# measured about 1 ms a frame less and sharper cascades (1.7 cm texels near, 9.7 cm far).
-SHADOW_DISTANCE = 45.0
 START_HOURS = 10.0  # the demo starts mid-morning; --time-of-day changes it
 SKY_FACE_SIZE = 256
 
@@ -95,7 +90,6 @@ def build_scene(
     world = app.world
     env = world.resource(Environment)
     env.fog_color, env.fog_density, env.ambient = SKY_COLOR, FOG_DENSITY, 0.12
-    world.set_resource(ShadowSettings(distance=SHADOW_DISTANCE))
     land = build_land(seed, terrain_size)
     world.create_entity(land.terrain)
     rules = _rules(land)
