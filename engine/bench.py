@@ -9,6 +9,7 @@ table by registering a function ``(count, repeats) -> (ms, naive_ms)`` with
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib
 import itertools
 import json
@@ -32,6 +33,7 @@ from engine.resources import ActiveCamera
 from engine.simulation import DEFAULT_STEP, Scheduler
 from engine.stats import FrameStats
 from engine.systems.base import System
+from engine.systems.shadow import ShadowSettings
 from engine.systems.transform import TransformSystem
 from engine.testing import make_world
 from engine.world import World
@@ -151,6 +153,51 @@ def run_scene(
         return app.stats.summary(app.size)
     finally:
         app.close()
+
+
+# What the shadows benchmark compares, each against shadows off: the scene's own settings
+# (or the defaults), and a single cascade.
+SHADOW_VARIANTS = ("off", "default", "one_cascade")
+BLOCK_FRAMES = 3  # measured frames per variant per block, after one unmeasured
+
+
+def run_shadows(
+    size: tuple[int, int],
+    blocks: int,
+    build: Callable[[App], object] = build_bench_scene,
+    moving: bool = False,
+) -> dict:
+    """Frame-time medians with shadows off, on, and with one cascade, measured in one App
+    in interleaved blocks, so a host whose speed drifts (a shared machine) shifts all three
+    alike; and the cost of each setting as its difference from off."""
+    app = App(size=size, headless=True)
+    try:
+        build(app)
+        if moving:
+            app.add_system(Dolly())
+        own = app.world.try_resource(ShadowSettings) or ShadowSettings()
+        settings = {
+            "off": dataclasses.replace(own, enabled=False),
+            "default": own,
+            "one_cascade": dataclasses.replace(own, cascades=1),
+        }
+        times: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
+        for _ in range(blocks):
+            for name in SHADOW_VARIANTS:
+                app.world.set_resource(settings[name])
+                app.run(1)  # the switch's own frame: maps redrawn, variants compiled
+                app.stats = FrameStats()
+                app.run(BLOCK_FRAMES)
+                times[name].extend(app.stats.frame_ms)
+    finally:
+        app.close()
+    medians = {name: statistics.median(values) for name, values in times.items()}
+    return {
+        "size": list(size),
+        "frames_per_variant": blocks * BLOCK_FRAMES,
+        "frame_ms": medians,
+        "cost_ms": {name: medians[name] - medians["off"] for name in SHADOW_VARIANTS[1:]},
+    }
 
 
 def scene_rows(summary: dict) -> list[tuple[str, str]]:
@@ -406,12 +453,13 @@ def write_json(path: Path, value: object) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``scene`` and ``ticks`` subcommands; bad flags become one-line usage errors."""
+    """The ``scene``, ``shadows`` and ``ticks`` subcommands; bad flags become one-line usage
+    errors."""
     parser = CliParser(
         prog="python -m engine.bench",
         description="Benchmark the engine: render a fixed scene, or time systems per tick.",
     )
-    commands = parser.add_subparsers(dest="command", required=True, metavar="{scene,ticks}")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="{scene,shadows,ticks}")
     scene = commands.add_parser("scene", help="render the benchmark scene headless")
     scene.add_argument(
         "--size", type=parse_size, default=(1280, 720), metavar="WxH", help="(1280x720)"
@@ -434,6 +482,30 @@ def build_parser() -> argparse.ArgumentParser:
         help="a function(app) that builds the scene, e.g. game.scene:build_scene (built-in)",
     )
     scene.add_argument("--json", type=Path, metavar="PATH", help="also write the summary here")
+    shadows = commands.add_parser(
+        "shadows", help="what shadows cost a frame: off, on and one cascade, A/B in one run"
+    )
+    shadows.add_argument(
+        "--size", type=parse_size, default=(1280, 720), metavar="WxH", help="(1280x720)"
+    )
+    shadows.add_argument(
+        "--blocks",
+        type=positive_int,
+        default=20,
+        metavar="N",
+        help=f"interleaved blocks, {BLOCK_FRAMES} measured frames per variant each (20)",
+    )
+    shadows.add_argument(
+        "--moving", action="store_true", help="walk and turn the camera while measuring"
+    )
+    shadows.add_argument(
+        "--scene",
+        type=scene_builder,
+        default=build_bench_scene,
+        metavar="MODULE:FUNC",
+        help="a function(app) that builds the scene (built-in)",
+    )
+    shadows.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
     ticks = commands.add_parser("ticks", help="time systems per tick vs naive esper")
     ticks.add_argument(
         "--counts",
@@ -456,6 +528,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             args.size, args.frames, args.warmup, args.passes, args.scene, args.moving
         )
         print_table(("metric", "value"), scene_rows(result))
+    elif args.command == "shadows":
+        result = run_shadows(args.size, args.blocks, args.scene, args.moving)
+        ms, cost = result["frame_ms"], result["cost_ms"]
+        rows = [("off", f"{ms['off']:.2f}", "")]
+        rows += [(name, f"{ms[name]:.2f}", f"{cost[name]:+.2f}") for name in SHADOW_VARIANTS[1:]]
+        print_table(("shadows", "frame_ms median", "cost_ms"), rows)
     else:
         result = run_ticks(args.counts, args.repeats)
         header = ("system", "entities", "ms", "naive_ms", "speedup", "repeats/naive")

@@ -123,3 +123,16 @@ def test_bad_subcommand_in_a_subprocess_is_one_line():
 def test_bad_input_is_one_line_and_nonzero(args, capsys):
     assert run_cli(main, "bench", args) == 2
     assert_one_line_error(capsys.readouterr().err)
+
+
+@pytest.mark.gl
+def test_shadows_compares_settings_in_one_run(tmp_path, gl_context):
+    out = tmp_path / "shadows.json"
+    result = bench("shadows", "--size", "64x64", "--blocks", "1", "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(out.read_text())
+    assert set(summary["frame_ms"]) == {"off", "default", "one_cascade"}
+    assert summary["frames_per_variant"] == 3
+    for name, cost in summary["cost_ms"].items():
+        assert cost == pytest.approx(summary["frame_ms"][name] - summary["frame_ms"]["off"])
+    assert "one_cascade" in result.stdout
