@@ -132,6 +132,19 @@ class Dolly(System):
         t.position = t.position + forward * self.SPEED * dt
 
 
+def _scene_app(size: tuple[int, int], build: Callable[[App], object], moving: bool) -> App:
+    """A headless App with the scene built, and the camera walking when ``moving``."""
+    app = App(size=size, headless=True)
+    try:
+        build(app)
+    except BaseException:
+        app.close()
+        raise
+    if moving:
+        app.add_system(Dolly())
+    return app
+
+
 def run_scene(
     size: tuple[int, int],
     frames: int,
@@ -141,11 +154,8 @@ def run_scene(
     moving: bool = False,
 ) -> dict:
     """Warm up (shader compiles, uploads), then measure ``frames`` frames; the stats summary."""
-    app = App(size=size, headless=True)
+    app = _scene_app(size, build, moving)
     try:
-        build(app)
-        if moving:
-            app.add_system(Dolly())
         app.renderer.profile = passes
         app.run(warmup)
         app.stats = FrameStats()
@@ -170,11 +180,8 @@ def run_shadows(
     """Frame-time medians with shadows off, on, and with one cascade, measured in one App
     in interleaved blocks, so a host whose speed drifts (a shared machine) shifts all three
     alike; and the cost of each setting as its difference from off."""
-    app = App(size=size, headless=True)
+    app = _scene_app(size, build, moving)
     try:
-        build(app)
-        if moving:
-            app.add_system(Dolly())
         own = app.world.try_resource(ShadowSettings) or ShadowSettings()
         settings = {
             "off": dataclasses.replace(own, enabled=False),
@@ -452,6 +459,24 @@ def write_json(path: Path, value: object) -> None:
     path.write_text(json.dumps(value, indent=2) + "\n")
 
 
+def _add_scene_flags(command: argparse.ArgumentParser) -> None:
+    """The flags every subcommand that renders a scene takes."""
+    command.add_argument(
+        "--size", type=parse_size, default=(1280, 720), metavar="WxH", help="(1280x720)"
+    )
+    command.add_argument(
+        "--moving", action="store_true", help="walk and turn the camera while measuring"
+    )
+    command.add_argument(
+        "--scene",
+        type=scene_builder,
+        default=build_bench_scene,
+        metavar="MODULE:FUNC",
+        help="a function(app) that builds the scene, e.g. game.scene:build_scene (built-in)",
+    )
+    command.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``scene``, ``shadows`` and ``ticks`` subcommands; bad flags become one-line usage
     errors."""
@@ -461,9 +486,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     commands = parser.add_subparsers(dest="command", required=True, metavar="{scene,shadows,ticks}")
     scene = commands.add_parser("scene", help="render the benchmark scene headless")
-    scene.add_argument(
-        "--size", type=parse_size, default=(1280, 720), metavar="WxH", help="(1280x720)"
-    )
+    _add_scene_flags(scene)
     scene.add_argument(
         "--frames", type=positive_int, default=120, metavar="N", help="frames measured (120)"
     )
@@ -471,23 +494,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--warmup", type=non_negative_int, default=10, metavar="K", help="frames before (10)"
     )
     scene.add_argument("--passes", action="store_true", help="time each render pass (GL sync)")
-    scene.add_argument(
-        "--moving", action="store_true", help="walk and turn the camera while measuring"
-    )
-    scene.add_argument(
-        "--scene",
-        type=scene_builder,
-        default=build_bench_scene,
-        metavar="MODULE:FUNC",
-        help="a function(app) that builds the scene, e.g. game.scene:build_scene (built-in)",
-    )
-    scene.add_argument("--json", type=Path, metavar="PATH", help="also write the summary here")
     shadows = commands.add_parser(
         "shadows", help="what shadows cost a frame: off, on and one cascade, A/B in one run"
     )
-    shadows.add_argument(
-        "--size", type=parse_size, default=(1280, 720), metavar="WxH", help="(1280x720)"
-    )
+    _add_scene_flags(shadows)
     shadows.add_argument(
         "--blocks",
         type=positive_int,
@@ -495,17 +505,6 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="N",
         help=f"interleaved blocks, {BLOCK_FRAMES} measured frames per variant each (20)",
     )
-    shadows.add_argument(
-        "--moving", action="store_true", help="walk and turn the camera while measuring"
-    )
-    shadows.add_argument(
-        "--scene",
-        type=scene_builder,
-        default=build_bench_scene,
-        metavar="MODULE:FUNC",
-        help="a function(app) that builds the scene (built-in)",
-    )
-    shadows.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
     ticks = commands.add_parser("ticks", help="time systems per tick vs naive esper")
     ticks.add_argument(
         "--counts",
