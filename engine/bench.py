@@ -29,6 +29,7 @@ from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.cli import CliParser, int_list, non_negative_int, parse_size, positive_int, run_cli
 from engine.components import Camera, DirectionalLight, MeshRenderer, PointLight, Transform
 from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch, quat_multiply
+from engine.render.passes import default_passes
 from engine.resources import ActiveCamera
 from engine.simulation import DEFAULT_STEP, Scheduler
 from engine.stats import FrameStats
@@ -204,6 +205,52 @@ def run_shadows(
         "frames_per_variant": blocks * BLOCK_FRAMES,
         "frame_ms": medians,
         "cost_ms": {name: medians[name] - medians["off"] for name in SHADOW_VARIANTS[1:]},
+    }
+
+
+PASS_WARMUP = 5  # frames before measuring: shader compiles, uploads, the first bakes
+DEFAULT_PAIRS = 150
+
+
+def pass_names() -> list[str]:
+    """Every render pass a benchmark can switch off, in drawing order."""
+    return [p.name for stage in default_passes().values() for p in stage]
+
+
+def run_pass_cost(
+    size: tuple[int, int],
+    name: str,
+    pairs: int,
+    build: Callable[[App], object] = build_bench_scene,
+    moving: bool = False,
+) -> dict:
+    """What one render pass costs a frame: frames alternately with the pass and without it
+    (ABBA order, in one App), so whatever the pass's work shares with the rest of the frame
+    (a CPU rasteriser bins a whole frame's draws and shades each tile while it is in cache)
+    is counted as in a real frame. Timing the pass alone between GL finishes, as ``scene
+    --passes`` does, would count a flush and cold tiles that a real frame does not pay."""
+    app = _scene_app(size, build, moving)
+    try:
+        render_pass = app.renderer.pass_named(name)
+        app.run(PASS_WARMUP)
+        times: dict[bool, list[float]] = {True: [], False: []}
+        for pair in range(pairs):
+            for enabled in (True, False) if pair % 2 == 0 else (False, True):
+                render_pass.enabled = enabled
+                app.stats = FrameStats()
+                app.run(1)
+                times[enabled].extend(app.stats.frame_ms)
+    finally:
+        app.close()
+    on, off = statistics.median(times[True]), statistics.median(times[False])
+    paired = [a - b for a, b in zip(times[True], times[False], strict=True)]
+    return {
+        "pass": name,
+        "size": list(size),
+        "pairs": pairs,
+        "frame_ms": {"with": on, "without": off},
+        "cost_ms": on - off,
+        "paired_cost_ms": statistics.median(paired),
     }
 
 
@@ -478,13 +525,15 @@ def _add_scene_flags(command: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``scene``, ``shadows`` and ``ticks`` subcommands; bad flags become one-line usage
-    errors."""
+    """The ``scene``, ``shadows``, ``pass`` and ``ticks`` subcommands; bad flags become
+    one-line usage errors."""
     parser = CliParser(
         prog="python -m engine.bench",
         description="Benchmark the engine: render a fixed scene, or time systems per tick.",
     )
-    commands = parser.add_subparsers(dest="command", required=True, metavar="{scene,shadows,ticks}")
+    commands = parser.add_subparsers(
+        dest="command", required=True, metavar="{scene,shadows,pass,ticks}"
+    )
     scene = commands.add_parser("scene", help="render the benchmark scene headless")
     _add_scene_flags(scene)
     scene.add_argument(
@@ -504,6 +553,18 @@ def build_parser() -> argparse.ArgumentParser:
         default=20,
         metavar="N",
         help=f"interleaved blocks, {BLOCK_FRAMES} measured frames per variant each (20)",
+    )
+    cost = commands.add_parser(
+        "pass", help="what one render pass costs a frame: frames with and without it, A/B"
+    )
+    cost.add_argument("name", choices=pass_names(), help="the render pass")
+    _add_scene_flags(cost)
+    cost.add_argument(
+        "--pairs",
+        type=positive_int,
+        default=DEFAULT_PAIRS,
+        metavar="N",
+        help=f"frame pairs, one with the pass and one without ({DEFAULT_PAIRS})",
     )
     ticks = commands.add_parser("ticks", help="time systems per tick vs naive esper")
     ticks.add_argument(
@@ -533,6 +594,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         rows = [("off", f"{ms['off']:.2f}", "")]
         rows += [(name, f"{ms[name]:.2f}", f"{cost[name]:+.2f}") for name in SHADOW_VARIANTS[1:]]
         print_table(("shadows", "frame_ms median", "cost_ms"), rows)
+    elif args.command == "pass":
+        result = run_pass_cost(args.size, args.name, args.pairs, args.scene, args.moving)
+        ms = result["frame_ms"]
+        rows = [
+            (f"frame_ms median with {args.name}", f"{ms['with']:.2f}"),
+            (f"frame_ms median without {args.name}", f"{ms['without']:.2f}"),
+            ("cost_ms (difference of medians)", f"{result['cost_ms']:+.2f}"),
+            ("cost_ms (median of pair differences)", f"{result['paired_cost_ms']:+.2f}"),
+        ]
+        print_table(("metric", "value"), rows)
     else:
         result = run_ticks(args.counts, args.repeats)
         header = ("system", "entities", "ms", "naive_ms", "speedup", "repeats/naive")

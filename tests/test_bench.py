@@ -117,6 +117,8 @@ def test_bad_subcommand_in_a_subprocess_is_one_line():
         ["ticks", "--bogus"],
         ["scene", "--scene", "game.scene"],
         ["scene", "--scene", "game.scene:missing"],
+        ["pass", "bogus"],
+        ["pass", "sky", "--pairs", "0"],
         [],
     ],
 )
@@ -136,3 +138,27 @@ def test_shadows_compares_settings_in_one_run(tmp_path, gl_context):
     for name, cost in summary["cost_ms"].items():
         assert cost == pytest.approx(summary["frame_ms"][name] - summary["frame_ms"]["off"])
     assert "one_cascade" in result.stdout
+
+
+@pytest.mark.gl
+def test_pass_cost_alternates_frames_with_and_without_the_pass(tmp_path, gl_context):
+    from engine.bench import PASS_WARMUP, build_bench_scene, run_pass_cost
+
+    drawn = []
+
+    def build(app):
+        build_bench_scene(app)
+        terrain = app.renderer.pass_named("terrain")
+        real = terrain.draw
+        terrain.draw = lambda *args: drawn.append(1) or real(*args)
+
+    result = run_pass_cost((64, 64), "terrain", 3, build)
+    assert len(drawn) == PASS_WARMUP + 3  # once a pair, besides the warm-up frames
+    assert result["pairs"] == 3
+    assert result["cost_ms"] == pytest.approx(
+        result["frame_ms"]["with"] - result["frame_ms"]["without"]
+    )
+    out = tmp_path / "pass.json"
+    run = bench("pass", "sky", "--size", "64x64", "--pairs", "2", "--json", str(out))
+    assert run.returncode == 0, run.stderr
+    assert json.loads(out.read_text())["pass"] == "sky" and "pair differences" in run.stdout

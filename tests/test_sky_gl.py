@@ -228,3 +228,31 @@ def test_sun_and_moon_discs_are_skipped_when_out_of_view():
     edge = np.array([np.tan(np.radians(50.0)), 0.0, -1.0])  # centre 4 degrees off screen
     assert in_view(camera, ahead, SUN_SIZE) and not in_view(camera, behind, SUN_SIZE)
     assert in_view(camera, edge, SUN_SIZE)  # its disc still reaches in
+
+
+def test_a_switched_off_pass_draws_nothing_until_switched_back_on(ctx, maps):
+    from tests.gl_scene import Frames
+
+    world = sky_world(Sky(maps, rotation_speed=0.0), 180.0, 40.0)
+    frames = Frames(ctx, world)
+    try:
+        with_sky = frames.render()
+        sky = frames.renderer.pass_named("sky")
+        sky.enabled = False
+        without = frames.render()
+        fog = np.round(np.asarray(world.resource(Environment).fog_color) * 255)
+        assert np.abs(without.reshape(-1, 3) - fog).max() <= 1  # only the clear colour
+        assert np.abs(with_sky.reshape(-1, 3) - fog).max() > 20
+        sky.enabled = True
+        assert np.array_equal(frames.render(), with_sky)
+    finally:
+        frames.close()
+
+
+def test_directions_turn_into_the_sky_frame_as_the_rotation_matrix_does():
+    from engine.render.passes.sky import rotation_y, to_sky_frame
+
+    rng = np.random.default_rng(3)
+    for direction, angle in zip(rng.normal(size=(8, 3)), rng.uniform(-7, 7, 8), strict=True):
+        expected = rotation_y(angle).T @ direction
+        assert np.allclose(to_sky_frame(direction, angle), expected, atol=1e-6)

@@ -99,6 +99,8 @@ class Renderer:
         target.clear(*queue.fog_color, 1.0, depth=1.0)
         self.ctx.enable_direct(GL_CLIP_DISTANCE0)
         for render_pass in self.passes["scene"]:
+            if not render_pass.enabled:
+                continue
             if label is None:
                 render_pass.draw(self, queue, target)
             else:
@@ -110,9 +112,12 @@ class Renderer:
         the GL queue around it (timer queries return nothing useful on llvmpipe)."""
         self.stats = DrawStats()
         for render_pass in self.passes["pre"]:
-            self._timed(render_pass.name, render_pass.draw, queue, target)
+            if render_pass.enabled:
+                self._timed(render_pass.name, render_pass.draw, queue, target)
         self._timed("main", lambda _r, q, t: self.draw_scene(q, t, "main"), queue, target)
         for render_pass in self.passes["post"]:
+            if not render_pass.enabled:
+                continue
             target.use()
             self._timed(render_pass.name, render_pass.draw, queue, target)
         self._evict(queue.live_batch_ids)

@@ -15,6 +15,9 @@ class RenderPass:
     """Draws one thing. It sets the GL state it needs and leaves none that the next relies on."""
 
     name = "pass"
+    # Off, the Renderer skips the pass wherever it would run (main view and reflections):
+    # a debug and benchmark switch (``python -m engine.bench pass``), not a quality setting.
+    enabled = True
 
     def draw(self, renderer: Renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         raise NotImplementedError

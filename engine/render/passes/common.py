@@ -29,6 +29,14 @@ def set_uniform(program: moderngl.Program, name: str, value: object) -> None:
         member.value = value
 
 
+def set_matrix(program: moderngl.Program, name: str, matrix: np.ndarray) -> None:
+    """Write a mat4 uniform (row-major numpy in, column-major GL out) if the program uses it;
+    as bytes, which is several times cheaper than a tuple of 16 floats."""
+    member = program.get(name, None)
+    if member is not None:
+        member.write(np.ascontiguousarray(matrix.T, dtype=np.float32).tobytes())
+
+
 def write_array(program: moderngl.Program, name: str, values: np.ndarray) -> None:
     """Write a uniform array of rows, sized to what the compiler kept (it drops unreachable
     trailing elements, or the whole array)."""
@@ -66,8 +74,8 @@ def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
     """Camera, sun, fog and clip plane: the same for every draw of the frame. Point lights
     nearest the camera are written too; passes that choose lights per draw overwrite them."""
     cam, lights = queue.camera, queue.lights
-    set_uniform(program, "u_view_projection", tuple(cam.view_projection.T.flatten()))
-    set_uniform(program, "u_view", tuple(cam.view.T.flatten()))
+    set_matrix(program, "u_view_projection", cam.view_projection)
+    set_matrix(program, "u_view", cam.view)
     set_uniform(program, "u_camera_position", tuple(cam.position))
     set_uniform(program, "u_sun_direction", tuple(lights.sun_direction))
     set_uniform(program, "u_sun_color", tuple(lights.sun_color))

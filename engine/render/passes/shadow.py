@@ -15,7 +15,7 @@ import numpy as np
 from engine.assets.mesh import MeshData
 from engine.render.context import is_software_renderer
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_uniform, write_array
+from engine.render.passes.common import set_matrix, set_uniform, write_array
 from engine.render.queue import Batch, RenderQueue, ShadowCascade, ShadowFrame
 
 SHADOW_UNIT = 3
@@ -100,11 +100,10 @@ class ShadowPass(RenderPass):
         self._fbo.viewport = viewport
         self._fbo.scissor = viewport
         self._fbo.clear(depth=1.0)
-        matrix = tuple(cascade.view_projection.T.flatten())
         for batch in cascade.casters:
             cutout = batch.material.alpha_cutoff > 0.0
             program = renderer.shaders.get("shadow_depth", **({"ALPHA_TEST": 1} if cutout else {}))
-            set_uniform(program, "u_light_view_projection", matrix)
+            set_matrix(program, "u_light_view_projection", cascade.view_projection)
             set_uniform(program, "u_atlas_rows", batch.material.atlas_rows)
             if cutout:
                 set_uniform(program, "u_alpha_cutoff", batch.material.alpha_cutoff)

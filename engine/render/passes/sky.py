@@ -18,7 +18,7 @@ import numpy as np
 
 from engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeMapCache
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import GAMMA, set_uniform, srgb_to_linear
+from engine.render.passes.common import GAMMA, set_matrix, set_uniform, srgb_to_linear
 from engine.render.queue import CameraView, RenderQueue, SkyDraw
 
 # Elevations (degrees) of the dome's rings, and its segments round. The baked map is drawn
@@ -76,22 +76,30 @@ def rotation_y(angle: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]], dtype=np.float32)
 
 
+def to_sky_frame(direction, rotation: float) -> tuple[float, float, float]:
+    """A world direction in the sky's own frame, which has turned by ``rotation`` about +Y:
+    ``rotation_y(rotation).T @ direction``, in plain floats (it runs every frame)."""
+    c, s = math.cos(rotation), math.sin(rotation)
+    x, y, z = (float(v) for v in direction)
+    return (c * x - s * z, y, s * x + c * z)
+
+
 def sky_view_projection(camera: CameraView, rotation: float) -> np.ndarray:
     """Clip matrix of the sky's frame: the camera's rotation only, then the sky's turn."""
     view = np.eye(4, dtype=np.float32)
-    view[:3, :3] = camera.view[:3, :3]
-    turn = np.eye(4, dtype=np.float32)
-    turn[:3, :3] = rotation_y(rotation)
-    return camera.projection @ view @ turn
+    view[:3, :3] = camera.view[:3, :3] @ rotation_y(rotation)
+    return camera.projection @ view
 
 
 def in_view(camera: CameraView, direction: np.ndarray, size: float) -> bool:
     """Whether a disc of half-size ``size`` (a tangent) round a world ``direction`` can show
     on screen: its angle from the view axis against the view's half diagonal."""
-    forward = -camera.view[2, :3]
-    half_diagonal = math.hypot(1.0 / camera.projection[0, 0], 1.0 / camera.projection[1, 1])
+    fx, fy, fz = camera.view[2, :3].tolist()  # the view looks down -z
+    x, y, z = (float(v) for v in direction)
+    projection = camera.projection
+    half_diagonal = math.hypot(1.0 / float(projection[0, 0]), 1.0 / float(projection[1, 1]))
     reach = math.atan(half_diagonal) + math.atan(size * math.sqrt(2.0))
-    cosine = float(np.dot(forward, direction)) / max(float(np.linalg.norm(direction)), 1e-9)
+    cosine = -(fx * x + fy * y + fz * z) / max(math.sqrt(x * x + y * y + z * z), 1e-9)
     return cosine >= math.cos(min(reach, math.pi))
 
 
@@ -134,7 +142,7 @@ class SkyPass(RenderPass):
         self._bake(renderer, queue, sky, target)
         program = renderer.shaders.get(self.program_name)
         matrix = sky_view_projection(queue.camera, sky.rotation)
-        set_uniform(program, "u_sky_view_projection", tuple(matrix.T.flatten()))
+        set_matrix(program, "u_sky_view_projection", matrix)
         set_uniform(program, "u_sky_now", 0)
         self._baked.use(0)
         ctx.enable(moderngl.DEPTH_TEST)
@@ -145,15 +153,15 @@ class SkyPass(RenderPass):
             self._vertex_array(ctx, program).render(moderngl.TRIANGLES)
             renderer.stats.draw_calls += 1
             renderer.stats.triangles += self._triangles
-            self._draw_discs(renderer, queue, sky)
+            self._draw_discs(renderer, queue, sky, matrix)
         finally:
             ctx.disable(moderngl.BLEND)
             target.depth_mask = True
             ctx.depth_func = "<"
 
-    def _draw_discs(self, renderer, queue: RenderQueue, sky: SkyDraw) -> None:
-        """The sun and the moon, screen-blended over the dome where they are above the horizon."""
-        to_sky = rotation_y(sky.rotation).T
+    def _draw_discs(self, renderer, queue: RenderQueue, sky: SkyDraw, matrix: np.ndarray) -> None:
+        """The sun and the moon, screen-blended over the dome where they are above the horizon;
+        ``matrix`` is the dome's clip matrix."""
         discs = (
             (sky.to_sun, SUN_SIZE, SUN_DISC, sky.sun_disc, sky.glow * SUN_CORE),
             (sky.to_moon, MOON_SIZE, MOON_DISC, sky.moon_disc, sky.moon_disc * MOON_CORE),
@@ -170,12 +178,11 @@ class SkyPass(RenderPass):
         if self._disc_vao is None:
             self._disc_buffer = ctx.buffer(_CORNERS.tobytes())
             self._disc_vao = ctx.vertex_array(program, [(self._disc_buffer, "2f", "in_corner")])
-        matrix = sky_view_projection(queue.camera, sky.rotation)
-        set_uniform(program, "u_sky_view_projection", tuple(matrix.T.flatten()))
+        set_matrix(program, "u_sky_view_projection", matrix)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_COLOR
         for direction, size, radius, disc, core in visible:
-            set_uniform(program, "u_center", tuple(to_sky @ direction))
+            set_uniform(program, "u_center", to_sky_frame(direction, sky.rotation))
             set_uniform(program, "u_size", size)
             set_uniform(program, "u_disc_radius", radius)
             set_uniform(program, "u_disc_color", tuple(disc))
@@ -187,16 +194,16 @@ class SkyPass(RenderPass):
 
     def _bake(self, renderer, queue: RenderQueue, sky: SkyDraw, target) -> None:
         """Bake the dome's sky into the hemisphere map, unless it would look the same."""
-        to_sky = rotation_y(sky.rotation).T  # the bake works in the sky's own frame
-        to_sun = (to_sky @ np.asarray(sky.to_sun, dtype=np.float32)).tolist()
+        to_sun = to_sky_frame(sky.to_sun, sky.rotation)  # the bake works in the sky's frame
         fog = srgb_to_linear(queue.fog_color)
+        glow = sky.glow.tolist()
         blended = sky.blend > 0.0
         key = (
             id(sky.cubemaps[sky.first]),
             id(sky.cubemaps[sky.second]) if blended else None,
             round(float(sky.blend) * COLOR_STEPS),
             *(round(c * SUN_STEPS) for c in to_sun),
-            *(round(float(c) * COLOR_STEPS) for c in (*sky.glow, *fog)),
+            *(round(c * COLOR_STEPS) for c in (*glow, *fog)),
         )
         if key == self._baked_key and self._baked is not None:
             return
@@ -211,8 +218,8 @@ class SkyPass(RenderPass):
         set_uniform(program, "u_sky_b", 1)
         set_uniform(program, "u_blend", float(sky.blend))
         set_uniform(program, "u_fog_linear", fog)
-        set_uniform(program, "u_to_sun", tuple(to_sun))
-        set_uniform(program, "u_glow", tuple(sky.glow))
+        set_uniform(program, "u_to_sun", to_sun)
+        set_uniform(program, "u_glow", tuple(glow))
         self._cubemaps.get(sky.cubemaps[sky.first]).use(0)
         if blended:
             self._cubemaps.get(sky.cubemaps[sky.second]).use(1)

@@ -20,7 +20,7 @@ from engine.assets.mesh import ImageData
 from engine.assets.water_maps import water_maps
 from engine.components.water import WaterSurface
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_uniform
+from engine.render.passes.common import set_matrix, set_uniform
 from engine.render.queue import RenderQueue
 from engine.render.textures import upload_image
 from engine.render.water_queue import WaterFrame, WaterLevel
@@ -291,8 +291,8 @@ class WaterPass(RenderPass):
 
     def _draw_hidden(self, renderer, queue, level: WaterLevel, target, query) -> None:
         program = renderer.shaders.get(self.program_name, PROBE=1)
-        set_uniform(program, "u_view_projection", tuple(queue.camera.view_projection.T.flatten()))
-        set_uniform(program, "u_view", tuple(queue.camera.view.T.flatten()))
+        set_matrix(program, "u_view_projection", queue.camera.view_projection)
+        set_matrix(program, "u_view", queue.camera.view)
         target.color_mask = (False, False, False, False)
         target.depth_mask = False
         try:
@@ -305,8 +305,8 @@ class WaterPass(RenderPass):
     def _bind(self, renderer, program, queue: RenderQueue, level, size, reflected, refracted):
         cam = queue.camera
         near, far = float(cam.near), float(cam.far)
-        set_uniform(program, "u_view_projection", tuple(cam.view_projection.T.flatten()))
-        set_uniform(program, "u_view", tuple(cam.view.T.flatten()))
+        set_matrix(program, "u_view_projection", cam.view_projection)
+        set_matrix(program, "u_view", cam.view)
         set_uniform(program, "u_camera_position", tuple(float(v) for v in cam.position))
         set_uniform(program, "u_sun_direction", tuple(queue.lights.sun_direction))
         set_uniform(program, "u_fog", tuple(srgb_to_working(queue.fog_color)))
