@@ -138,3 +138,23 @@ def test_far_cascades_draw_casters_lod_stand_ins(frames):
     assert shadow.redrawn == 2  # both cascades drawn, and the ball is in both boxes
     ground = 2  # the plane's two triangles, in each cascade
     assert shadow.triangles == fine.triangle_count + coarse.triangle_count + 2 * ground
+
+
+def test_only_batches_within_the_shadow_distance_receive(frames):
+    world, cam = _scene(settings=ShadowSettings(distance=20.0))
+    world.component(cam, Transform).rotation = quat_from_yaw_pitch(0, -10)  # looking along -z
+    near = model(box(1, 1, 1), (0.8, 0.3, 0.2))
+    far = model(box(1, 1, 1), (0.2, 0.3, 0.8))
+    world.create_entity(Transform(position=(0, 0.5, -8)), MeshRenderer(near))
+    world.create_entity(Transform(position=(0, 0.5, -60)), MeshRenderer(far))
+    frame = frames(world)
+    shaders = frame.renderer.shaders
+    asked: list[tuple[str, dict]] = []
+    real_get = shaders.get
+    shaders.get = lambda name, **defines: asked.append((name, defines)) or real_get(name, **defines)
+    frame.render()
+    entity_draws = [d for name, d in asked if name == "entity"]
+    receiving = [d for d in entity_draws if d.get("SHADOW_CASCADES", 0) > 0]
+    # The main view draws three batches (ground, near box, far box): the far one past the
+    # 20 m reach without the shadow variant.
+    assert len(entity_draws) == 3 and len(receiving) == 2

@@ -53,29 +53,39 @@ class InstanceCuller:
         coarse = spheres_visible(
             planes, np.array([b.centre for b in batches]), np.array([b.radius for b in batches])
         )
+        near = [b for b, c in zip(batches, coarse, strict=True) if c and b.instance_count > 0]
+        spheres = [self._spheres(b) for b in near]
         picked: list[Batch] = []
         live_keys = set()
-        for batch, near in zip(batches, coarse, strict=True):
-            if not near or batch.instance_count == 0:
-                continue
-            spheres = self._spheres(batch)
-            mask = spheres_visible(planes, spheres.centres, spheres.radii)
+        if near:
+            # Every instance of every batch near the view in one test: a numpy call per
+            # batch cost more than the tests themselves.
+            centres = np.concatenate([s.centres for s in spheres])
+            mask = spheres_visible(planes, centres, np.concatenate([s.radii for s in spheres]))
             if min_pixels > 0:
-                dist = np.linalg.norm(spheres.centres - eye, axis=1)
-                size = spheres.radii / np.maximum(dist, 1e-6) * pixels_per_unit_angle
-                mask &= size >= min_pixels
-            if not mask.any():
-                continue
-            if mask.all():
-                picked.append(batch)
-                continue
-            key = (level, batch.id)
-            live_keys.add(key)
-            picked.append(self._subset(key, batch, mask, spheres))
+                dist = np.linalg.norm(centres - eye, axis=1)
+                radii = np.concatenate([s.radii for s in spheres])
+                mask &= radii / np.maximum(dist, 1e-6) * pixels_per_unit_angle >= min_pixels
+            starts = np.cumsum([0] + [len(s.radii) for s in spheres[:-1]])
+            counts = np.add.reduceat(mask.astype(np.int64), starts).tolist()
+            for batch, sphere, start, count in zip(near, spheres, starts, counts, strict=True):
+                if count == 0:
+                    continue
+                if count == len(sphere.radii):
+                    picked.append(batch)
+                    continue
+                key = (level, batch.id)
+                live_keys.add(key)
+                picked.append(
+                    self._subset(key, batch, mask[start : start + len(sphere.radii)], sphere)
+                )
         for key in [k for k in self.subsets if k[0] == level and k not in live_keys]:
             del self.subsets[key]
-        picked.sort(key=lambda b: float(np.sum((b.centre - eye) ** 2)))
-        return picked
+        if not picked:
+            return picked
+        offsets = np.array([b.centre for b in picked], dtype=np.float64) - eye
+        order = np.argsort(np.einsum("ij,ij->i", offsets, offsets), kind="stable")
+        return [picked[i] for i in order.tolist()]
 
     def retain(self, batches: list[Batch]) -> None:
         """Forget what batches that left the world held (call once a frame with all batches)."""

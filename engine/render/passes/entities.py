@@ -46,11 +46,16 @@ def variant(material: Material, point_lights: int) -> dict[str, int]:
     return defines
 
 
-def lod_mesh_for(batch: Batch, eye) -> MeshData:
-    """The batch's stand-in once all of it is LOD_DISTANCE from the eye, else its mesh."""
+def gap_to(batch: Batch, eye) -> float:
+    """How far the nearest of the batch's bounds is from the eye (0 or less inside them)."""
+    return float(np.linalg.norm(np.asarray(batch.centre) - np.asarray(eye))) - batch.radius
+
+
+def lod_mesh_for(batch: Batch, gap: float) -> MeshData:
+    """The batch's stand-in once all of it is LOD_DISTANCE from the eye (``gap``, from
+    :func:`gap_to`), else its mesh."""
     if batch.lod_mesh is None:
         return batch.mesh
-    gap = float(np.linalg.norm(np.asarray(batch.centre) - np.asarray(eye))) - batch.radius
     return batch.lod_mesh if gap > LOD_DISTANCE else batch.mesh
 
 
@@ -64,19 +69,25 @@ class EntityPass(RenderPass):
         ctx.disable(moderngl.BLEND)
         ready: set[int] = set()
         shadows = shadow_defines(renderer, queue)
+        shadow_reach = queue.shadows.distance if shadows else 0.0
+        eye = queue.camera.position
         for batch in queue.batches:
-            defines = variant(batch.material, len(batch.lights)) | shadows
+            gap = gap_to(batch, eye)
+            # Past the shadow distance the receiver's shader would only skip its shadow:
+            # the variant without it saves the coordinates' work per vertex as well.
+            receives = gap < shadow_reach
+            defines = variant(batch.material, len(batch.lights)) | (shadows if receives else {})
             program = renderer.shaders.get(self.program_name, **defines)
             if id(program) not in ready:
                 write_frame_uniforms(program, queue)
-                if shadows:
+                if receives:
                     renderer.pass_named("shadow").bind(program, queue.shadows)
                 ready.add(id(program))
             write_point_lights(program, queue.lights, batch.lights)
             self._bind_material(renderer, program, batch.material)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
-            mesh = lod_mesh_for(batch, queue.camera.position)
+            mesh = lod_mesh_for(batch, gap)
             vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
             renderer.stats_draw(batch, mesh)
