@@ -54,6 +54,7 @@ class ShadowPass(RenderPass):
         self._fbo: moderngl.Framebuffer | None = None
         self._layout: tuple[int, int, int] | None = None
         self._signatures: list[tuple] = []
+        self._receiver_frame: tuple[ShadowFrame, dict] | None = None
         self.redrawn = 0  # cascades drawn in the last frame, for stats and tests
         self.triangles = 0  # and the triangles they drew
 
@@ -119,19 +120,38 @@ class ShadowPass(RenderPass):
         """Give a receiving shader the atlas and each cascade's matrix and depth range."""
         if self._map is None or "u_shadow_map" not in program:
             return
+        uniforms = self._receiver_uniforms(frame)
+        for name, rows in uniforms["arrays"].items():
+            write_array(program, name, rows)
+        for name, value in uniforms["values"].items():
+            set_uniform(program, name, value)
+        self._map.use(SHADOW_UNIT)
+
+    def _receiver_uniforms(self, frame: ShadowFrame) -> dict:
+        """What :meth:`bind` writes, worked out once a frame however many programs receive
+        (half a dozen, in the main view and reflections)."""
+        if self._receiver_frame is not None and self._receiver_frame[0] is frame:
+            return self._receiver_frame[1]
         count = len(frame.cascades)
         matrices = np.array(
             [(tile_matrix(i, count) @ c.view_projection).T for i, c in enumerate(frame.cascades)],
             dtype=np.float32,
         )
-        write_array(program, "u_shadow_matrix", matrices.reshape(count, 16))
-        write_array(program, "u_cascade_far", np.array([[c.far] for c in frame.cascades]))
-        write_array(program, "u_shadow_texel", np.array([[c.texel] for c in frame.cascades]))
-        set_uniform(program, "u_shadow_distance", frame.distance)
-        set_uniform(program, "u_shadow_fade_ramp", fade_ramp(frame.distance, frame.fade))
-        set_uniform(program, "u_shadow_atlas_texel", tuple(1.0 / np.array(self._map.size)))
-        set_uniform(program, "u_shadow_map", SHADOW_UNIT)
-        self._map.use(SHADOW_UNIT)
+        uniforms = {
+            "arrays": {
+                "u_shadow_matrix": matrices.reshape(count, 16),
+                "u_cascade_far": np.array([[c.far] for c in frame.cascades]),
+                "u_shadow_texel": np.array([[c.texel] for c in frame.cascades]),
+            },
+            "values": {
+                "u_shadow_distance": frame.distance,
+                "u_shadow_fade_ramp": fade_ramp(frame.distance, frame.fade),
+                "u_shadow_atlas_texel": tuple(1.0 / np.array(self._map.size)),
+                "u_shadow_map": SHADOW_UNIT,
+            },
+        }
+        self._receiver_frame = (frame, uniforms)
+        return uniforms
 
     def release(self) -> None:
         if self._fbo is not None:
@@ -139,6 +159,7 @@ class ShadowPass(RenderPass):
             self._map.release()
         self._fbo = self._map = None
         self._layout = None
+        self._receiver_frame = None
 
 
 def caster_mesh(batch: Batch, cascade: int) -> MeshData:
