@@ -11,7 +11,6 @@
 #if SHADOW_CASCADES > 0
 uniform sampler2DShadow u_shadow_map;
 uniform float u_cascade_far[SHADOW_CASCADES];
-uniform float u_shadow_distance;
 uniform vec2 u_shadow_fade_ramp;  // eye distance -> how far faded out: distance * x + y
 uniform vec2 u_shadow_atlas_texel;
 in vec3 v_shadow_coord[SHADOW_CASCADES];  // from shadow_coords() in the vertex shader
@@ -37,14 +36,13 @@ float shadow_taps(vec3 s) {
 }
 
 // 1 where the sun reaches this point, 0 in full shadow; fades to 1 towards the distance.
-// Every instruction here runs for every lit pixel, and on a CPU rasteriser branches only
-// pay off when a whole block of pixels takes them: so one early exit for pixels past the
-// distance, the cascade picked by selects, and no bounds check (the planner keeps each
-// cascade's box around every pixel its depth range selects, taps included).
+// Every instruction here runs for every pixel of a receiving draw: a CPU rasteriser runs
+// both sides of a branch under a mask, even when a whole block takes one side (measured: an
+// early exit for pixels past the distance saved nothing). So the cascade is picked with
+// selects, and there is no bounds check: the planner keeps each cascade's box around every
+// pixel its distance range picks, taps included, and past the distance, where a tap may
+// land outside every box, the fade has reached 1 and the tap counts for nothing.
 float sun_visibility(float eye_distance) {
-    if (eye_distance >= u_shadow_distance) {
-        return 1.0;
-    }
     vec3 s = v_shadow_coord[0];
     for (int i = 1; i < SHADOW_CASCADES; ++i) {  // unrolled: constant indices only
         s = eye_distance > u_cascade_far[i - 1] ? v_shadow_coord[i] : s;

@@ -158,3 +158,22 @@ def test_only_batches_within_the_shadow_distance_receive(frames):
     # The main view draws three batches (ground, near box, far box): the far one past the
     # 20 m reach without the shadow variant.
     assert len(entity_draws) == 3 and len(receiving) == 2
+
+
+def test_shadows_end_at_the_shadow_distance(frames):
+    """Past the distance the fade has reached 1: no shadow, however the map's taps land."""
+    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
+
+    def shade(distance: float) -> tuple[float, float]:
+        settings = ShadowSettings(distance=distance, fade=0.1)
+        world, _ = _scene(settings=settings)
+        world.create_entity(
+            Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
+        )
+        luma = _luma(frames(world).render())
+        return luma[64, int(64 + 1.0 * px_per_m)], luma[64, int(64 - 1.5 * px_per_m)]
+
+    shadowed, lit = shade(20.0)  # the ground under the camera is 8 m away
+    assert shadowed < 0.7 * lit
+    beyond, lit = shade(6.0)
+    assert beyond == pytest.approx(lit, abs=2)

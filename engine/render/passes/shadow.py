@@ -144,7 +144,6 @@ class ShadowPass(RenderPass):
                 "u_shadow_texel": np.array([[c.texel] for c in frame.cascades]),
             },
             "values": {
-                "u_shadow_distance": frame.distance,
                 "u_shadow_fade_ramp": fade_ramp(frame.distance, frame.fade),
                 "u_shadow_atlas_texel": tuple(1.0 / np.array(self._map.size)),
                 "u_shadow_map": SHADOW_UNIT,
