@@ -23,11 +23,12 @@ void phong_shadowed(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper
                     float reflectivity, float sun_light, out vec3 diffuse, out vec3 specular) {
     vec3 n = normalize(normal);
     vec3 to_sun = normalize(-u_sun_direction);
-    vec3 sun = u_sun_color * sun_light;
-    diffuse = sun * max(dot(n, to_sun), 0.0);
+    // The shadow term scales scalars, not colours: a multiply a pixel, not three.
+    diffuse = u_sun_color * (max(dot(n, to_sun), 0.0) * sun_light);
     specular = vec3(0.0);
 #if SPECULAR
-    specular = sun * pow(max(dot(n, normalize(to_sun + to_eye)), 0.0), shine_damper * 4.0);
+    float highlight = pow(max(dot(n, normalize(to_sun + to_eye)), 0.0), shine_damper * 4.0);
+    specular = u_sun_color * (highlight * sun_light);
 #endif
     for (int i = 0; i < POINT_LIGHTS; ++i) {
         vec3 to_light = u_point_position[i] - world_pos;

@@ -24,7 +24,7 @@
 in vec3 v_world_pos;
 in vec2 v_blend_uv;
 in float v_visibility;
-#if PIXEL_LIGHTING || SHADOW_CASCADES > 0
+#if PIXEL_LIGHTING
 in vec3 v_normal;
 #endif
 #if SHADOW_CASCADES > 0
@@ -82,12 +82,14 @@ void main() {
     vec3 specular;
     phong_shadowed(v_normal, to_eye, v_world_pos, u_shine_damper, u_reflectivity, sun,
                    diffuse, specular);
-#else
-    // Lit per vertex with the sun unblocked; in shadow only the ambient light is left.
-    vec3 diffuse = mix(vec3(u_ambient), v_diffuse, sun);
-    vec3 specular = v_specular * sun;
-#endif
     vec3 lit = albedo * diffuse + specular;
+#elif SHADOW_CASCADES > 0
+    // Lit per vertex; v_diffuse is the unblocked light over ambient (terrain.vert), which is
+    // all that shadow takes away.
+    vec3 lit = albedo * u_ambient + (albedo * v_diffuse + v_specular) * sun;
+#else
+    vec3 lit = albedo * v_diffuse + v_specular;
+#endif
     vec3 color = mix(u_fog_linear, lit, v_visibility);
     out_color = encode_output(color, 1.0);
 }

@@ -33,7 +33,7 @@ uniform float u_skirt_depth; // how far the chunk's skirts hang below its rim
 out vec3 v_world_pos;
 out vec2 v_blend_uv;
 out float v_visibility;
-#if PIXEL_LIGHTING || SHADOW_CASCADES > 0
+#if PIXEL_LIGHTING
 out vec3 v_normal;
 #endif
 #if SHADOW_CASCADES > 0
@@ -43,7 +43,11 @@ out float v_eye_distance;  // cascades are picked, and fade out, by distance
 uniform vec3 u_camera_position;
 uniform float u_shine_damper;
 uniform float u_reflectivity;
-out vec3 v_diffuse;   // with the sun unblocked; the fragment mixes towards ambient in shadow
+// Lit with the sun unblocked. With shadows, v_diffuse is what that light adds over the
+// ambient floor, which is all that shadowed ground keeps: the fragment then scales it by the
+// sun's visibility in one multiply-add a channel (each instruction a pixel counts on a CPU
+// rasteriser).
+out vec3 v_diffuse;
 out vec3 v_specular;
 #endif
 
@@ -59,12 +63,14 @@ void main() {
     gl_ClipDistance[0] = dot(world, u_clip_plane);
     vec2 nxz = in_surface.yz;
     vec3 normal = vec3(nxz.x, sqrt(max(1.0 - dot(nxz, nxz), 0.0)), nxz.y);
-#if PIXEL_LIGHTING || SHADOW_CASCADES > 0
+#if PIXEL_LIGHTING
     v_normal = normal;
-#endif
-#if !PIXEL_LIGHTING
+#else
     vec3 to_eye = normalize(u_camera_position - world.xyz);
     phong(normal, to_eye, world.xyz, u_shine_damper, u_reflectivity, v_diffuse, v_specular);
+#if SHADOW_CASCADES > 0
+    v_diffuse -= vec3(u_ambient);
+#endif
 #endif
     // The blend map stretches once over the terrain; image row 0 lies at the smallest z (and
     // textures are uploaded bottom row first, so that row is at v = 1).
