@@ -40,15 +40,17 @@ float shadow_taps(vec3 s) {
 // both sides of a branch under a mask, even when a whole block takes one side (measured: an
 // early exit for pixels past the distance saved nothing). So the cascade is picked with
 // selects, and there is no bounds check: the planner keeps each cascade's box around every
-// pixel its distance range picks, taps included, and past the distance, where a tap may
-// land outside every box, the fade has reached 1 and the tap counts for nothing.
+// pixel its distance range picks, taps included.
 float sun_visibility(float eye_distance) {
     vec3 s = v_shadow_coord[0];
     for (int i = 1; i < SHADOW_CASCADES; ++i) {  // unrolled: constant indices only
         s = eye_distance > u_cascade_far[i - 1] ? v_shadow_coord[i] : s;
     }
-    float faded = clamp(eye_distance * u_shadow_fade_ramp.x + u_shadow_fade_ramp.y, 0.0, 1.0);
-    return mix(shadow_taps(s), 1.0, faded);
+    // The fade: lifted to a ramp that reaches 1 at the distance, so shadows lighten towards
+    // it and any tap past it (perhaps outside every box) counts for nothing. Three
+    // instructions, where clamping the ramp and mixing towards 1 took five.
+    float ramp = eye_distance * u_shadow_fade_ramp.x + u_shadow_fade_ramp.y;
+    return min(max(shadow_taps(s), ramp), 1.0);
 }
 #else
 float sun_visibility(float eye_distance) {

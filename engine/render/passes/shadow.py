@@ -170,8 +170,8 @@ def caster_mesh(batch: Batch, cascade: int) -> MeshData:
 
 
 def fade_ramp(distance: float, fade: float) -> tuple[float, float]:
-    """(a, b) such that clamp(depth * a + b, 0, 1) rises from 0 to 1 over the last ``fade``
-    of the shadow distance: one multiply-add a pixel instead of a division."""
+    """(a, b) such that distance * a + b rises from 0 to 1 over the last ``fade`` of the
+    shadow distance (and past 1 beyond it): one multiply-add a pixel instead of a division."""
     span = max(distance * fade, 1e-3)
     return 1.0 / span, 1.0 - distance / span
 
