@@ -43,8 +43,11 @@ def write_array(program: moderngl.Program, name: str, values: np.ndarray) -> Non
     member = program.get(name, None)
     if member is None:
         return
-    padded = np.zeros((member.array_length, member.dimension), dtype=np.float32)
     rows = np.asarray(values, dtype=np.float32).reshape(-1, member.dimension)
+    if len(rows) == member.array_length:  # the usual case: no padding to build
+        member.write(rows.tobytes())
+        return
+    padded = np.zeros((member.array_length, member.dimension), dtype=np.float32)
     used = rows[: member.array_length]
     padded[: len(used)] = used
     member.write(padded.tobytes())
