@@ -170,6 +170,10 @@ def run_scene(
 # (or the defaults), and a single cascade.
 SHADOW_VARIANTS = ("off", "default", "one_cascade")
 BLOCK_FRAMES = 3  # measured frames per variant per block, after one unmeasured
+# On a shared machine a frame's time swings by several ms, more than the differences
+# measured: 60 blocks (180 frames a variant, about a minute for the demo) gave costs within
+# about a millisecond of each other from run to run, where 20 blocks gave a 3 ms spread.
+DEFAULT_BLOCKS = 60
 
 
 def run_shadows(
@@ -550,9 +554,10 @@ def build_parser() -> argparse.ArgumentParser:
     shadows.add_argument(
         "--blocks",
         type=positive_int,
-        default=20,
+        default=DEFAULT_BLOCKS,
         metavar="N",
-        help=f"interleaved blocks, {BLOCK_FRAMES} measured frames per variant each (20)",
+        help=f"interleaved blocks, {BLOCK_FRAMES} measured frames per variant each"
+        f" ({DEFAULT_BLOCKS})",
     )
     cost = commands.add_parser(
         "pass", help="what one render pass costs a frame: frames with and without it, A/B"
