@@ -171,8 +171,8 @@ def run_scene(
 SHADOW_VARIANTS = ("off", "default", "one_cascade")
 BLOCK_FRAMES = 3  # measured frames per variant per block, after one unmeasured
 # On a shared machine a frame's time swings by several ms, more than the differences
-# measured: 60 blocks (180 frames a variant, about a minute for the demo) gave costs within
-# about a millisecond of each other from run to run, where 20 blocks gave a 3 ms spread.
+# measured: runs of 60 blocks (180 frames a variant, about a minute for the demo) in one
+# period agreed within about a millisecond, where runs of 20 spread over 3 ms.
 DEFAULT_BLOCKS = 60
 
 
