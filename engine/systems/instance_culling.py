@@ -61,10 +61,10 @@ class InstanceCuller:
             # Every instance of every batch near the view in one test: a numpy call per
             # batch cost more than the tests themselves.
             centres = np.concatenate([s.centres for s in spheres])
-            mask = spheres_visible(planes, centres, np.concatenate([s.radii for s in spheres]))
+            radii = np.concatenate([s.radii for s in spheres])
+            mask = spheres_visible(planes, centres, radii)
             if min_pixels > 0:
                 dist = np.linalg.norm(centres - eye, axis=1)
-                radii = np.concatenate([s.radii for s in spheres])
                 mask &= radii / np.maximum(dist, 1e-6) * pixels_per_unit_angle >= min_pixels
             starts = np.cumsum([0] + [len(s.radii) for s in spheres[:-1]])
             counts = np.add.reduceat(mask.astype(np.int64), starts).tolist()
