@@ -177,3 +177,18 @@ def test_shadows_end_at_the_shadow_distance(frames):
     assert shadowed < 0.7 * lit
     beyond, lit = shade(6.0)
     assert beyond == pytest.approx(lit, abs=2)
+
+
+def test_switching_the_shadow_pass_off_turns_shadows_off(frames):
+    world, _ = _scene()
+    world.create_entity(
+        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
+    )
+    frame = frames(world)
+    shadowed = _luma(frame.render())
+    frame.renderer.pass_named("shadow").enabled = False
+    plain = _luma(frame.render())
+    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
+    under, open_ground = int(64 + 1.0 * px_per_m), int(64 - 1.5 * px_per_m)
+    assert shadowed[64, under] < 0.7 * shadowed[64, open_ground]
+    assert plain[64, under] == pytest.approx(plain[64, open_ground], abs=2)  # not sampled stale

@@ -184,10 +184,11 @@ def _signature(cascade: ShadowCascade) -> tuple:
 
 
 def shadow_defines(renderer, queue: RenderQueue) -> dict[str, int]:
-    """Shader defines for receivers: how many cascades to sample and how many taps."""
+    """Shader defines for receivers: how many cascades to sample and how many taps; none
+    when there are no maps to sample (no shadows this frame, or the pass switched off)."""
     frame = queue.shadows
     shadow = renderer.pass_named("shadow")
-    if frame is None or shadow is None:
+    if frame is None or shadow is None or not shadow.enabled:
         return {}
     taps = frame.filter_taps or (SOFTWARE_TAPS if is_software_renderer(renderer.ctx) else 4)
     return {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": taps}
