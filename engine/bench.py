@@ -1,5 +1,6 @@
 """Benchmarks: ``python -m engine.bench scene`` renders a fixed scene and reports frame stats;
-``python -m engine.bench ticks`` times systems per tick against a naive per-entity esper loop.
+``shadows`` and ``pass NAME`` measure what shadows, or one render pass, cost a frame by A/B
+within one run; ``ticks`` times systems per tick against a naive per-entity esper loop.
 
 Both are deterministic (seeded) so numbers from two commits compare. A system joins the ticks
 table by registering a function ``(count, repeats) -> (ms, naive_ms)`` with
