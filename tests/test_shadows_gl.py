@@ -34,16 +34,29 @@ def _luma(pixels):
     return pixels.astype(float).mean(axis=2)
 
 
-def test_cube_shadow_falls_away_from_the_sun_with_a_soft_edge(frames, golden):
-    world, _ = _scene()
+# The top-down camera 8 m over the ground with a 60-degree view: image pixels per metre.
+PX_PER_M = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
+
+
+def _add_cube(world) -> None:
+    """A 1 m cube standing at the origin, which the default sun shadows towards +x."""
     world.create_entity(
         Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
     )
+
+
+def _beside_cube(luma) -> tuple[float, float]:
+    """(ground 1 m on the cube's shadow side, open ground 1.5 m on its sunny side)."""
+    return luma[64, int(64 + 1.0 * PX_PER_M)], luma[64, int(64 - 1.5 * PX_PER_M)]
+
+
+def test_cube_shadow_falls_away_from_the_sun_with_a_soft_edge(frames, golden):
+    world, _ = _scene()
+    _add_cube(world)
     pixels = frames(world).render()
     golden("shadow_cube", pixels)
     luma = _luma(pixels)
-    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
-    at = lambda x: luma[64, int(64 + x * px_per_m)]  # noqa: E731
+    at = lambda x: luma[64, int(64 + x * PX_PER_M)]  # noqa: E731
     assert at(1.0) < 0.7 * at(-1.5)  # shadow on the far side from the sun
     assert at(-1.0) == pytest.approx(at(-3.0), abs=3)  # lit ground is even: no acne
 
@@ -55,9 +68,7 @@ def test_percentage_closer_filtering_widens_the_soft_edge(frames):
         # A coarse map, so one shadow texel spans a couple of pixels and the filter shows.
         settings = ShadowSettings(map_size=128, filter_taps=taps, cascades=1, distance=12)
         world, _ = _scene(settings=settings)
-        world.create_entity(
-            Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
-        )
+        _add_cube(world)
         row = _luma(frames(world).render())[64, 72:100]  # from the cube's foot outwards
         shadow, lit = row.min(), row.max()
         assert lit - shadow > 50, "no shadow beside the cube"
@@ -74,14 +85,9 @@ def test_flat_ground_under_a_low_sun_has_no_acne(frames):
 
 def test_shadows_can_be_turned_off(frames):
     world, _ = _scene(settings=ShadowSettings(enabled=False))
-    world.create_entity(
-        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
-    )
-    luma = _luma(frames(world).render())
-    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
-    assert luma[64, int(64 + 1.0 * px_per_m)] == pytest.approx(
-        luma[64, int(64 - 1.5 * px_per_m)], abs=2
-    )
+    _add_cube(world)
+    under, open_ground = _beside_cube(_luma(frames(world).render()))
+    assert under == pytest.approx(open_ground, abs=2)
 
 
 def test_cutout_fern_casts_the_shadow_of_its_leaves(frames, golden):
@@ -96,15 +102,12 @@ def test_cutout_fern_casts_the_shadow_of_its_leaves(frames, golden):
 
 def test_moving_camera_keeps_shadow_pixels_stable(frames):
     world, cam = _scene()
-    world.create_entity(
-        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
-    )
+    _add_cube(world)
     frame = frames(world)
     # Slide the camera sideways by whole pixels: the image should shift, the shadow not shimmer.
-    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
     shots = []
     for step in range(3):
-        world.component(cam, Transform).position = (step * 4 / px_per_m, 8, 0)
+        world.component(cam, Transform).position = (step * 4 / PX_PER_M, 8, 0)
         shots.append(_luma(frame.render()))
     for step in (1, 2):
         shifted = np.roll(shots[0], -4 * step, axis=1)[:, 16:-16]
@@ -113,9 +116,7 @@ def test_moving_camera_keeps_shadow_pixels_stable(frames):
 
 def test_still_scene_does_not_redraw_shadow_maps(frames):
     world, _ = _scene()
-    world.create_entity(
-        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
-    )
+    _add_cube(world)
     frame = frames(world)
     shadow = frame.renderer.pass_named("shadow")
     frame.render()
@@ -162,16 +163,12 @@ def test_only_batches_within_the_shadow_distance_receive(frames):
 
 def test_shadows_end_at_the_shadow_distance(frames):
     """Past the distance the fade has reached 1: no shadow, however the map's taps land."""
-    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
 
     def shade(distance: float) -> tuple[float, float]:
         settings = ShadowSettings(distance=distance, fade=0.1)
         world, _ = _scene(settings=settings)
-        world.create_entity(
-            Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
-        )
-        luma = _luma(frames(world).render())
-        return luma[64, int(64 + 1.0 * px_per_m)], luma[64, int(64 - 1.5 * px_per_m)]
+        _add_cube(world)
+        return _beside_cube(_luma(frames(world).render()))
 
     shadowed, lit = shade(20.0)  # the ground under the camera is 8 m away
     assert shadowed < 0.7 * lit
@@ -181,14 +178,10 @@ def test_shadows_end_at_the_shadow_distance(frames):
 
 def test_switching_the_shadow_pass_off_turns_shadows_off(frames):
     world, _ = _scene()
-    world.create_entity(
-        Transform(position=(0, 0.5, 0)), MeshRenderer(model(box(1, 1, 1), (0.8, 0.3, 0.2)))
-    )
+    _add_cube(world)
     frame = frames(world)
-    shadowed = _luma(frame.render())
+    under, open_ground = _beside_cube(_luma(frame.render()))
+    assert under < 0.7 * open_ground
     frame.renderer.pass_named("shadow").enabled = False
-    plain = _luma(frame.render())
-    px_per_m = SIZE[0] / (2 * 8 * np.tan(np.radians(30)))
-    under, open_ground = int(64 + 1.0 * px_per_m), int(64 - 1.5 * px_per_m)
-    assert shadowed[64, under] < 0.7 * shadowed[64, open_ground]
-    assert plain[64, under] == pytest.approx(plain[64, open_ground], abs=2)  # not sampled stale
+    under, open_ground = _beside_cube(_luma(frame.render()))
+    assert under == pytest.approx(open_ground, abs=2)  # no stale map sampled
