@@ -70,15 +70,16 @@ class _Surface:
     reflectivity: float
     relief: float = 0.0  # > 0: a normal map from the texture's own brightness, this strong
     glossy_highlights: bool = False  # the texture's brightness is also its specular map
+    vertex_shadows: bool = False  # small triangles: shadows per vertex (see Material)
 
 
 # Foliage, bark and soil are matte (reflectivity 0): their shader variant skips highlights.
 _SURFACES: dict[str, _Surface] = {
     "grass": _Surface("grass", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
     "bark": _Surface("bark", (1.0, 1.0, 1.0, 1.0), 6.0, 0.0),
-    "leaves": _Surface("leaves", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
+    "leaves": _Surface("leaves", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0, vertex_shadows=True),
     "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.0),
-    "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.0),
+    "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.0, vertex_shadows=True),
     "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
     "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.6, relief=6.0, glossy_highlights=True),
     "wood": _Surface("wood", (1.0, 1.0, 1.0, 1.0), 10.0, 0.08),
@@ -117,6 +118,7 @@ def material(name: str, seed: int = 0) -> Material:
             s.reflectivity,
             normal_map=normal_map,
             specular_map=specular_map,
+            vertex_shadows=s.vertex_shadows,
         )
     return _MATERIALS[key]
 

@@ -40,6 +40,6 @@ void main() {
     vec3 view_pos = (u_view * world).xyz;
     v_eye_distance = length(view_pos);
     v_visibility = fog_visibility(v_eye_distance);
-    shadow_coords(world.xyz, v_normal);
+    shadow_coords(world.xyz, v_normal, v_eye_distance);
     gl_Position = u_view_projection * world;
 }

@@ -1,56 +1,22 @@
-// Fragment side of the sun's shadows, from the cascaded shadow-map atlas. SHADOW_CASCADES
-// (0-4) and SHADOW_TAPS (1, 4 or 9 hardware-filtered taps) are defined per variant; 0
-// cascades means no shadows. The coordinates come from shadow_coords.glsl.
+// Fragment side of the sun's shadows. SHADOW_CASCADES (0-4) is defined per variant; 0 means
+// no shadows. SHADOW_VERTEX: the vertex shader already looked the sun's visibility up
+// (shadow_coords.glsl), for meshes whose triangles are a few pixels across.
 #ifndef SHADOW_CASCADES
 #define SHADOW_CASCADES 0
 #endif
-#ifndef SHADOW_TAPS
-#define SHADOW_TAPS 4
-#endif
 
-#if SHADOW_CASCADES > 0
-uniform sampler2DShadow u_shadow_map;
-uniform float u_cascade_far[SHADOW_CASCADES];
-uniform vec2 u_shadow_fade_ramp;  // eye distance -> how far faded out: distance * x + y
-uniform vec2 u_shadow_atlas_texel;
+#if SHADOW_CASCADES > 0 && defined(SHADOW_VERTEX)
+in float v_sun_visibility;
+
+float sun_visibility(float eye_distance) {
+    return v_sun_visibility;
+}
+#elif SHADOW_CASCADES > 0
+#include "shadow_sampling.glsl"
 in vec3 v_shadow_coord[SHADOW_CASCADES];  // from shadow_coords() in the vertex shader
 
-float shadow_taps(vec3 s) {
-#if SHADOW_TAPS == 1
-    return texture(u_shadow_map, s);
-#elif SHADOW_TAPS == 4
-    vec2 d = u_shadow_atlas_texel * 0.75;
-    return 0.25 * (texture(u_shadow_map, vec3(s.xy + vec2(-d.x, -d.y), s.z))
-                 + texture(u_shadow_map, vec3(s.xy + vec2(d.x, -d.y), s.z))
-                 + texture(u_shadow_map, vec3(s.xy + vec2(-d.x, d.y), s.z))
-                 + texture(u_shadow_map, vec3(s.xy + vec2(d.x, d.y), s.z)));
-#else
-    float sum = 0.0;
-    for (int x = -1; x <= 1; ++x) {
-        for (int y = -1; y <= 1; ++y) {
-            sum += texture(u_shadow_map, vec3(s.xy + vec2(x, y) * u_shadow_atlas_texel, s.z));
-        }
-    }
-    return sum / 9.0;
-#endif
-}
-
-// 1 where the sun reaches this point, 0 in full shadow; fades to 1 towards the distance.
-// Every instruction here runs for every pixel of a receiving draw: a CPU rasteriser runs
-// both sides of a branch under a mask, even when a whole block takes one side (measured: an
-// early exit for pixels past the distance saved nothing). So the cascade is picked with
-// selects, and there is no bounds check: the planner keeps each cascade's box around every
-// pixel its distance range picks, taps included.
 float sun_visibility(float eye_distance) {
-    vec3 s = v_shadow_coord[0];
-    for (int i = 1; i < SHADOW_CASCADES; ++i) {  // unrolled: constant indices only
-        s = eye_distance > u_cascade_far[i - 1] ? v_shadow_coord[i] : s;
-    }
-    // The fade: lifted to a ramp that reaches 1 at the distance, so shadows lighten towards
-    // it and any tap past it (perhaps outside every box) counts for nothing. Three
-    // instructions, where clamping the ramp and mixing towards 1 took five.
-    float ramp = eye_distance * u_shadow_fade_ramp.x + u_shadow_fade_ramp.y;
-    return min(max(shadow_taps(s), ramp), 1.0);
+    return cascade_visibility(v_shadow_coord, eye_distance);
 }
 #else
 float sun_visibility(float eye_distance) {

@@ -79,7 +79,7 @@ void main() {
 #if SHADOW_CASCADES > 0
     v_eye_distance = eye_distance;
 #endif
-    shadow_coords(world.xyz, normal);
+    shadow_coords(world.xyz, normal, eye_distance);
     v_visibility = fog_visibility(eye_distance);
     gl_Position = u_view_projection * world;
 }

@@ -185,3 +185,20 @@ def test_switching_the_shadow_pass_off_turns_shadows_off(frames):
     frame.renderer.pass_named("shadow").enabled = False
     under, open_ground = _beside_cube(_luma(frame.render()))
     assert under == pytest.approx(open_ground, abs=2)  # no stale map sampled
+
+
+def test_vertex_shadows_fall_on_dense_meshes_from_the_vertex_shader(frames):
+    """A material asking for shadows per vertex gets the variant that taps in its vertex
+    shader, and on ground of small triangles the cube's shadow falls as it does per pixel."""
+    world, _ = _scene()
+    ground = model(plane(10, 10, 80, 80), (0.8, 0.8, 0.8), vertex_shadows=True)
+    world.create_entity(Transform(position=(0, 0.01, 0)), MeshRenderer(ground))
+    _add_cube(world)
+    frame = frames(world)
+    shaders = frame.renderer.shaders
+    asked: list[dict] = []
+    real_get = shaders.get
+    shaders.get = lambda name, **defines: asked.append(defines) or real_get(name, **defines)
+    under, open_ground = _beside_cube(_luma(frame.render()))
+    assert under < 0.7 * open_ground
+    assert any(d.get("SHADOW_VERTEX") and d.get("SHADOW_CASCADES", 0) > 0 for d in asked)

@@ -37,7 +37,11 @@ class Material:
     scales ``reflectivity`` per texel by its ``specular_channel``. ``atlas_rows`` > 1 makes the
     texture an N x N atlas indexed by MeshRenderer.atlas_index (0 = top left, row-major).
     Foliage: ``alpha_cutoff`` > 0 discards texels below it, ``double_sided`` skips back-face
-    culling, ``fake_lighting`` lights the surface as if its normals pointed up.
+    culling, ``fake_lighting`` lights the surface as if its normals pointed up, and
+    ``vertex_shadows`` receives the sun's shadows per vertex instead of per pixel: for dense
+    meshes whose triangles are a few pixels across (a tree's crown), where that looks the same
+    and a CPU rasteriser, shading whole 4x4 blocks for every small triangle, saves most of
+    the shadow's cost.
     """
 
     name: str = "default"
@@ -52,6 +56,7 @@ class Material:
     atlas_rows: int = 1
     alpha_cutoff: float = 0.0
     fake_lighting: bool = False
+    vertex_shadows: bool = False
 
     def __post_init__(self) -> None:
         if self.specular_channel not in ("r", "g", "b", "a"):
