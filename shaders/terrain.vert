@@ -29,7 +29,6 @@ uniform vec2 u_far_edge;     // world x, z of its last vertex (origin + size)
 uniform float u_spacing;     // world distance between vertices
 uniform float u_last;        // grid index of the last vertex along a side (n - 1)
 uniform float u_skirt_depth; // how far the chunk's skirts hang below its rim
-uniform vec2 u_shadow_split; // eye distance -> second clip distance: distance * x + y
 
 out vec3 v_world_pos;
 out vec2 v_blend_uv;
@@ -77,7 +76,6 @@ void main() {
     // textures are uploaded bottom row first, so that row is at v = 1).
     v_blend_uv = vec2(grid.x / u_last, 1.0 - grid.y / u_last);
     float eye_distance = length((u_view * world).xyz);
-    gl_ClipDistance[1] = eye_distance * u_shadow_split.x + u_shadow_split.y;
 #if SHADOW_CASCADES > 0
     v_eye_distance = eye_distance;
 #endif

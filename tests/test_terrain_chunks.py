@@ -133,24 +133,6 @@ def test_visible_chunks_come_nearest_first_and_far_ones_coarser():
     assert draws.triangles < sum(c.triangle_count(0) for c in draws.chunks)
 
 
-def test_each_visible_chunk_knows_how_far_its_nearest_and_farthest_corners_are():
-    world, _ = _world(_terrain(), position=(-150.0, 8.0, 150.0), yaw=-45.0, pitch=-5.0)
-    draws = RenderSystem().extract(world).terrain
-    eye = np.array([-150.0, 8.0, 150.0])
-    for k, chunk in enumerate(draws.chunks):
-        corners = np.array(
-            [
-                [x, y, z]
-                for x in (chunk.lo[0], chunk.hi[0])
-                for y in (chunk.lo[1], chunk.hi[1])
-                for z in (chunk.lo[2], chunk.hi[2])
-            ]
-        )
-        assert draws.reach(k) == pytest.approx(np.linalg.norm(corners - eye, axis=1).max())
-        assert draws.distance(k) <= draws.reach(k)
-    assert draws.select([1]).reaches == [draws.reach(1)]
-
-
 def test_choose_lods_doubles_the_distance_per_level():
     lods = choose_lods(np.array([0.0, 99.0, 100.0, 199.0, 250.0, 900.0]), np.full(6, 100.0), 3)
     np.testing.assert_array_equal(lods, [0, 0, 1, 1, 2, 3])

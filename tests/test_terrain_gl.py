@@ -260,33 +260,3 @@ def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx):
     assert ground.sum() > 50  # a patch of terrain went dark, and it is not the red slab
     far = np.abs(shaded[110:, :20].astype(int) - plain[110:, :20]).mean()
     assert far < 2
-
-
-def test_a_chunk_straddling_the_shadow_distance_is_split_there_without_a_crack(ctx):
-    """The part within the distance receives, the part beyond does not; where the two clip
-    regions meet nothing shows through, and with no casters it looks as unshadowed ground."""
-    from engine.render.passes.terrain import SPLIT_OVERLAP, TerrainPass
-    from engine.systems.shadow import ShadowSettings
-
-    gen = HeightGenerator(seed=4, octaves=((20.0, 1.0),), amplitude=8.0)
-    terrain = terrain_from_function(gen.grid, 65, 128.0, (-64.0, -128.0), chunk_cells=64)
-    world = _world(terrain, (0.0, 30.0, 0.0), pitch=-30.0, fog=0.0)
-    world.resource(Environment).fog_color = MAGENTA
-    drawn: list[tuple[bool, tuple]] = []
-    real_draw = TerrainPass._draw_chunk
-
-    def draw_chunk(self, renderer, program, chunk, lod):
-        drawn.append(("u_shadow_map" in program, tuple(program["u_shadow_split"].value)))
-        real_draw(self, renderer, program, chunk, lod)
-
-    TerrainPass._draw_chunk = draw_chunk
-    try:
-        world.set_resource(ShadowSettings(distance=60.0))
-        split, _ = render(ctx, world)
-        world.set_resource(ShadowSettings(enabled=False))
-        whole, _ = render(ctx, world)
-    finally:
-        TerrainPass._draw_chunk = real_draw
-    assert drawn[:2] == [(True, (-1.0, 60.0 + SPLIT_OVERLAP)), (False, (1.0, -60.0))]
-    assert _magenta(split).sum() == _magenta(whole).sum()
-    assert np.abs(split.astype(int) - whole).max() <= 2

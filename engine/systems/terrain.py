@@ -103,9 +103,8 @@ def extract_terrain(world: World, camera: CameraView, lights: Lights | None = No
     mask = boxes_visible(frustum_planes(camera.view_projection), cache.lo, cache.hi)
     index = np.flatnonzero(mask)
     eye = np.asarray(camera.position, dtype=np.float64)
-    lo, hi = cache.lo[index], cache.hi[index]
-    distance = np.sqrt(np.sum((np.clip(eye, lo, hi) - eye) ** 2, axis=1))
-    farthest = np.sqrt(np.sum(np.maximum(np.abs(eye - lo), np.abs(hi - eye)) ** 2, axis=1))
+    nearest = np.clip(eye, cache.lo[index], cache.hi[index])
+    distance = np.sqrt(np.sum((nearest - eye) ** 2, axis=1))
     sort = np.argsort(distance, kind="stable")
     order = index[sort]
     lods = choose_lods(distance[sort], cache.lod_distance[order], cache.max_lod[order])
@@ -113,7 +112,6 @@ def extract_terrain(world: World, camera: CameraView, lights: Lights | None = No
         chunks=[cache.chunks[k] for k in order],
         lods=lods.tolist(),
         distances=distance[sort].tolist(),
-        reaches=farthest[sort].tolist(),
         lights=_chunk_lights(cache.lo[order], cache.hi[order], lights),
         live={c.id for c in cache.chunks},
         culled=len(cache.chunks) - len(order),

@@ -11,7 +11,6 @@ the GPU, and far ones are drawn coarser.
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,14 +46,13 @@ class TerrainDraws:
     """The frame's terrain: visible chunks front to back, and the ids of every live chunk.
 
     ``lods[k]`` is chunk k's level of detail, ``distances[k]`` how far its box is from the
-    camera and ``reaches[k]`` how far its farthest corner is, and ``lights[k]`` indexes the
-    point lights (in ``RenderQueue.lights``) that reach it.
+    camera, and ``lights[k]`` indexes the point lights (in ``RenderQueue.lights``) that
+    reach it.
     """
 
     chunks: list[TerrainChunk] = field(default_factory=list)
     lods: list[int] = field(default_factory=list)
     distances: list[float] = field(default_factory=list)
-    reaches: list[float] = field(default_factory=list)
     lights: list[np.ndarray] = field(default_factory=list)
     live: set[int] = field(default_factory=set)
     culled: int = 0
@@ -67,11 +65,6 @@ class TerrainDraws:
         """How far chunk ``index`` is from the camera (0 when not measured)."""
         return self.distances[index] if index < len(self.distances) else 0.0
 
-    def reach(self, index: int) -> float:
-        """How far chunk ``index``'s farthest corner is from the camera (infinite when not
-        measured)."""
-        return self.reaches[index] if index < len(self.reaches) else math.inf
-
     @property
     def triangles(self) -> int:
         return sum(c.triangle_count(self.lod(k)) for k, c in enumerate(self.chunks))
@@ -82,7 +75,6 @@ class TerrainDraws:
             chunks=[self.chunks[k] for k in keep],
             lods=[self.lod(k) for k in keep],
             distances=[self.distance(k) for k in keep],
-            reaches=[self.reach(k) for k in keep],
             lights=[self.lights[k] for k in keep] if self.lights else [],
             live=self.live,
             culled=self.culled + len(self.chunks) - len(keep),

@@ -8,20 +8,13 @@ TextureCache (with single-mip filtering), which frees them once idle.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import moderngl
 import numpy as np
 
 from engine.assets.mesh import ImageData
 from engine.components.terrain import LAYER_NAMES, Terrain
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import (
-    GL_CLIP_DISTANCE0,
-    set_uniform,
-    write_frame_uniforms,
-    write_point_lights,
-)
+from engine.render.passes.common import set_uniform, write_frame_uniforms, write_point_lights
 from engine.render.passes.shadow import SHADOW_UNIT, shadow_defines
 from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
@@ -34,21 +27,6 @@ _NO_LIGHTS = np.zeros(0, np.int64)
 # the noisy ground textures hide the mip steps.
 TERRAIN_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
 _LAYER_UNIFORMS = tuple(f"u_{name}" for name in LAYER_NAMES)
-# The second clip distance splits a chunk at the shadow distance (terrain.vert): the
-# receiving side keeps eye distances below distance + overlap, the other those above
-# distance, so the two overlap where both shade alike (the fade is 1) and leave no crack.
-GL_CLIP_DISTANCE1 = GL_CLIP_DISTANCE0 + 1
-NO_SPLIT = (0.0, 1.0)
-SPLIT_OVERLAP = 0.25  # metres
-
-
-@dataclass(slots=True)
-class _DrawState:
-    """What one pass's draws have set up so far: programs given the frame's uniforms, and
-    the (program, terrain) whose textures and constants are bound."""
-
-    ready: set[int] = field(default_factory=set)
-    bound: tuple[int, int] | None = None
 
 
 def variant(terrain: Terrain, lights: np.ndarray, distance: float) -> dict[str, int]:
@@ -107,51 +85,30 @@ class TerrainPass(RenderPass):
             ctx = renderer.ctx
             ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
             ctx.disable(moderngl.BLEND)
+            ready: set[int] = set()
+            bound: tuple[int, int] | None = None
             shadows = shadow_defines(renderer, queue)
-            reach = queue.shadows.distance if shadows else 0.0
-            ctx.enable_direct(GL_CLIP_DISTANCE1)
-            try:
-                self._draw_chunks(renderer, queue, shadows, reach)
-            finally:
-                ctx.disable_direct(GL_CLIP_DISTANCE1)
+            shadow_reach = queue.shadows.distance if shadows else 0.0
+            for index, chunk in enumerate(draws.chunks):
+                lights = draws.lights[index] if draws.lights else _NO_LIGHTS
+                terrain = chunk.terrain
+                distance = draws.distance(index)
+                defines = variant(terrain, lights, distance)
+                if distance < shadow_reach:
+                    defines |= shadows
+                program = renderer.shaders.get(self.program_name, **defines)
+                if id(program) not in ready:
+                    write_frame_uniforms(program, queue)
+                    if "SHADOW_CASCADES" in defines:
+                        renderer.pass_named("shadow").bind(program, queue.shadows)
+                    ready.add(id(program))
+                if bound != (id(program), id(terrain)):
+                    self._bind_terrain(renderer, program, terrain)
+                    bound = (id(program), id(terrain))
+                if len(lights):
+                    write_point_lights(program, queue.lights, lights)
+                self._draw_chunk(renderer, program, chunk, draws.lod(index))
         self._evict(draws.live)
-
-    def _draw_chunks(self, renderer, queue: RenderQueue, shadows: dict, reach: float) -> None:
-        """Chunks within the shadow distance with the receiving variant, then those beyond
-        it without, nearest first in each. A chunk that straddles the distance is drawn in
-        both, each clipped to its side: a 50 m chunk reaches far past it, and every pixel
-        there would pay for taps that the fade has already made 1."""
-        draws = queue.terrain
-        count = len(draws.chunks)
-        within = [i for i in range(count) if draws.distance(i) < reach]
-        beyond = [i for i in range(count) if draws.reach(i) >= reach]
-        state = _DrawState()
-        for index in within:
-            split = (-1.0, reach + SPLIT_OVERLAP) if draws.reach(index) >= reach else NO_SPLIT
-            self._draw_indexed(renderer, queue, index, shadows, split, state)
-        for index in beyond:
-            split = (1.0, -reach) if draws.distance(index) < reach else NO_SPLIT
-            self._draw_indexed(renderer, queue, index, {}, split, state)
-
-    def _draw_indexed(self, renderer, queue, index: int, shadows: dict, split, state) -> None:
-        draws = queue.terrain
-        chunk = draws.chunks[index]
-        lights = draws.lights[index] if draws.lights else _NO_LIGHTS
-        terrain = chunk.terrain
-        defines = variant(terrain, lights, draws.distance(index)) | shadows
-        program = renderer.shaders.get(self.program_name, **defines)
-        if id(program) not in state.ready:
-            write_frame_uniforms(program, queue)
-            if shadows:
-                renderer.pass_named("shadow").bind(program, queue.shadows)
-            state.ready.add(id(program))
-        if state.bound != (id(program), id(terrain)):
-            self._bind_terrain(renderer, program, terrain)
-            state.bound = (id(program), id(terrain))
-        if len(lights):
-            write_point_lights(program, queue.lights, lights)
-        set_uniform(program, "u_shadow_split", split)
-        self._draw_chunk(renderer, program, chunk, draws.lod(index))
 
     def _draw_chunk(self, renderer, program: moderngl.Program, chunk: TerrainChunk, lod: int):
         set_uniform(program, "u_chunk_first", (float(chunk.first[0]), float(chunk.first[1])))
