@@ -102,7 +102,14 @@ def test_plan_gives_one_box_per_cascade_and_none_at_night():
 
 
 @pytest.mark.parametrize(
-    "kwargs", [{"cascades": 0}, {"cascades": 5}, {"map_size": 8}, {"filter_taps": 3}]
+    "kwargs",
+    [
+        {"cascades": 0},
+        {"cascades": 5},
+        {"map_size": 8},
+        {"filter_taps": 3},
+        {"vertex_distance": -1.0},
+    ],
 )
 def test_bad_settings(kwargs):
     with pytest.raises(ValueError):

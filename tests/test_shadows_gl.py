@@ -202,3 +202,21 @@ def test_vertex_shadows_fall_on_dense_meshes_from_the_vertex_shader(frames):
     under, open_ground = _beside_cube(_luma(frame.render()))
     assert under < 0.7 * open_ground
     assert any(d.get("SHADOW_VERTEX") and d.get("SHADOW_CASCADES", 0) > 0 for d in asked)
+
+
+def test_batches_wholly_past_the_vertex_distance_receive_per_vertex(frames):
+    world, cam = _scene(settings=ShadowSettings(distance=40.0, vertex_distance=20.0))
+    world.component(cam, Transform).rotation = quat_from_yaw_pitch(0, -10)  # looking along -z
+    for z, color in ((-8, (0.8, 0.3, 0.2)), (-30, (0.2, 0.3, 0.8))):
+        world.create_entity(
+            Transform(position=(0, 0.5, z)), MeshRenderer(model(box(1, 1, 1), color))
+        )
+    frame = frames(world)
+    shaders = frame.renderer.shaders
+    asked: list[tuple[float, dict]] = []
+    real_get = shaders.get
+    shaders.get = lambda name, **defines: asked.append(defines) or real_get(name, **defines)
+    frame.render()
+    receiving = [d for d in asked if d.get("SHADOW_CASCADES", 0) > 0]
+    # The ground under the camera and the near box per pixel, the box at 30 m per vertex.
+    assert sorted(bool(d.get("SHADOW_VERTEX")) for d in receiving) == [False, False, True]

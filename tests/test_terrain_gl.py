@@ -260,3 +260,27 @@ def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx):
     assert ground.sum() > 50  # a patch of terrain went dark, and it is not the red slab
     far = np.abs(shaded[110:, :20].astype(int) - plain[110:, :20]).mean()
     assert far < 2
+
+
+def test_chunks_wholly_past_the_vertex_distance_receive_per_vertex(ctx):
+    from engine.systems.shadow import ShadowSettings
+
+    flat = Terrain(np.zeros((65, 65)), size=128.0, origin=(-64.0, -128.0), chunk_cells=16)
+    world = _world(flat, (0.0, 5.0, 0.0), pitch=-10.0, fog=0.0)
+    world.set_resource(ShadowSettings(distance=100.0, vertex_distance=40.0))
+    tick(world, TransformSystem())
+    queue = RenderSystem().extract(world)
+    renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
+    asked: list[dict] = []
+    real_get = renderer.shaders.get
+    renderer.shaders.get = lambda name, **d: asked.append(d) or real_get(name, **d)
+    try:
+        renderer.render(queue, target.fbo)
+    finally:
+        target.release()
+        renderer.release()
+    terrain = [d for d in asked if "BLEND_MAP" in d]
+    draws = queue.terrain
+    expected = [40.0 < draws.distance(i) < 100.0 for i in range(len(draws.chunks))]
+    assert [bool(d.get("SHADOW_VERTEX")) for d in terrain] == expected
+    assert any(expected) and not all(expected)

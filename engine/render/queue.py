@@ -6,6 +6,7 @@ No GL here, so systems can build it and tests can assert on it without a context
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -97,6 +98,7 @@ class ShadowFrame:
     distance: float
     fade: float
     filter_taps: int | None
+    vertex_distance: float = math.inf  # batches wholly beyond it receive per vertex
 
 
 @dataclass(slots=True)

@@ -45,6 +45,9 @@ class ShadowSettings:
     split_lambda: float = 0.7
     filter_taps: int | None = None  # 1, 4 or 9; None: the renderer's choice (1 on a CPU)
     fade: float = 0.15  # last fraction of ``distance`` over which shadows fade out
+    # Batches wholly this far away receive per vertex: their triangles are a few pixels
+    # across there, where per-pixel taps cost a CPU rasteriser several times their pixels.
+    vertex_distance: float = 30.0
 
     def __post_init__(self) -> None:
         if not 1 <= self.cascades <= MAX_CASCADES:
@@ -53,6 +56,8 @@ class ShadowSettings:
             raise ValueError("shadow map_size must be >= 16 and distance positive")
         if self.filter_taps not in (None, 1, 4, 9):
             raise ValueError("shadow filter_taps must be 1, 4 or 9")
+        if not self.vertex_distance >= 0:
+            raise ValueError("shadow vertex_distance must be >= 0")
 
 
 def cascade_splits(near: float, distance: float, count: int, blend: float) -> np.ndarray:
@@ -200,6 +205,7 @@ class ShadowPlanner:
             distance=distance,
             fade=settings.fade,
             filter_taps=settings.filter_taps,
+            vertex_distance=settings.vertex_distance,
         )
 
     def _casters(

@@ -46,11 +46,6 @@ def variant(material: Material, point_lights: int) -> dict[str, int]:
     return defines
 
 
-def receiving_variant(shadows: dict[str, int], material: Material) -> dict[str, int]:
-    """The shadow defines a receiving batch adds: per vertex where its material asks."""
-    return shadows | {"SHADOW_VERTEX": 1} if material.vertex_shadows else shadows
-
-
 def gap_to(batch: Batch, eye) -> float:
     """How far the nearest of the batch's bounds is from the eye (0 or less inside them)."""
     return float(np.linalg.norm(np.asarray(batch.centre) - np.asarray(eye))) - batch.radius
@@ -80,10 +75,11 @@ class EntityPass(RenderPass):
             gap = gap_to(batch, eye)
             # Past the shadow distance the receiver's shader would only skip its shadow:
             # the variant without it saves the coordinates' work per vertex as well.
-            receives = gap < shadow_reach
+            receives = bool(shadows) and gap < shadow_reach
             defines = variant(batch.material, len(batch.lights))
             if receives:
-                defines |= receiving_variant(shadows, batch.material)
+                per_vertex = batch.material.vertex_shadows or gap > queue.shadows.vertex_distance
+                defines |= shadows | ({"SHADOW_VERTEX": 1} if per_vertex else {})
             program = renderer.shaders.get(self.program_name, **defines)
             if id(program) not in ready:
                 write_frame_uniforms(program, queue)

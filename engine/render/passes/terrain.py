@@ -96,6 +96,8 @@ class TerrainPass(RenderPass):
                 defines = variant(terrain, lights, distance)
                 if distance < shadow_reach:
                     defines |= shadows
+                    if distance > queue.shadows.vertex_distance:
+                        defines["SHADOW_VERTEX"] = 1
                 program = renderer.shaders.get(self.program_name, **defines)
                 if id(program) not in ready:
                     write_frame_uniforms(program, queue)
