@@ -185,7 +185,9 @@ def run_shadows(
 ) -> dict:
     """Frame-time medians with shadows off, on, and with one cascade, measured in one App
     in interleaved blocks, so a host whose speed drifts (a shared machine) shifts all three
-    alike; and the cost of each setting as its difference from off."""
+    alike; and the cost of each setting as its difference from off, both as a difference of
+    medians and as the median over blocks of each block's difference (which a drift within
+    the run moves less)."""
     app = _scene_app(size, build, moving)
     try:
         own = app.world.try_resource(ShadowSettings) or ShadowSettings()
@@ -195,6 +197,7 @@ def run_shadows(
             "one_cascade": dataclasses.replace(own, cascades=1),
         }
         times: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
+        block_means: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
         for _ in range(blocks):
             for name in SHADOW_VARIANTS:
                 app.world.set_resource(settings[name])
@@ -202,14 +205,20 @@ def run_shadows(
                 app.stats = FrameStats()
                 app.run(BLOCK_FRAMES)
                 times[name].extend(app.stats.frame_ms)
+                block_means[name].append(statistics.fmean(app.stats.frame_ms))
     finally:
         app.close()
     medians = {name: statistics.median(values) for name, values in times.items()}
+    off = block_means["off"]
     return {
         "size": list(size),
         "frames_per_variant": blocks * BLOCK_FRAMES,
         "frame_ms": medians,
         "cost_ms": {name: medians[name] - medians["off"] for name in SHADOW_VARIANTS[1:]},
+        "paired_cost_ms": {
+            name: statistics.median(a - b for a, b in zip(block_means[name], off, strict=True))
+            for name in SHADOW_VARIANTS[1:]
+        },
     }
 
 
@@ -596,10 +605,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print_table(("metric", "value"), scene_rows(result))
     elif args.command == "shadows":
         result = run_shadows(args.size, args.blocks, args.scene, args.moving)
-        ms, cost = result["frame_ms"], result["cost_ms"]
-        rows = [("off", f"{ms['off']:.2f}", "")]
-        rows += [(name, f"{ms[name]:.2f}", f"{cost[name]:+.2f}") for name in SHADOW_VARIANTS[1:]]
-        print_table(("shadows", "frame_ms median", "cost_ms"), rows)
+        ms, cost, paired = result["frame_ms"], result["cost_ms"], result["paired_cost_ms"]
+        rows = [("off", f"{ms['off']:.2f}", "", "")]
+        rows += [
+            (name, f"{ms[name]:.2f}", f"{cost[name]:+.2f}", f"{paired[name]:+.2f}")
+            for name in SHADOW_VARIANTS[1:]
+        ]
+        print_table(("shadows", "frame_ms median", "cost_ms", "paired cost_ms"), rows)
     elif args.command == "pass":
         result = run_pass_cost(args.size, args.name, args.pairs, args.scene, args.moving)
         ms = result["frame_ms"]
