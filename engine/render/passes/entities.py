@@ -6,6 +6,8 @@ alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern 
 
 from __future__ import annotations
 
+import math
+
 import moderngl
 import numpy as np
 
@@ -69,17 +71,20 @@ class EntityPass(RenderPass):
         ctx.disable(moderngl.BLEND)
         ready: set[int] = set()
         shadows = shadow_defines(renderer, queue)
-        shadow_reach = queue.shadows.distance if shadows else 0.0
+        vertex_shadows = shadows | {"SHADOW_VERTEX": 1}
+        # Past the shadow distance the receiver's shader would only skip its shadow: the
+        # variant without it saves the coordinates' work per vertex as well.
+        reach, vertex_from = (-math.inf, math.inf)
+        if shadows:
+            reach, vertex_from = queue.shadows.distance, queue.shadows.vertex_distance
         eye = queue.camera.position
         for batch in queue.batches:
             gap = gap_to(batch, eye)
-            # Past the shadow distance the receiver's shader would only skip its shadow:
-            # the variant without it saves the coordinates' work per vertex as well.
-            receives = bool(shadows) and gap < shadow_reach
+            receives = gap < reach
             defines = variant(batch.material, len(batch.lights))
             if receives:
-                per_vertex = batch.material.vertex_shadows or gap > queue.shadows.vertex_distance
-                defines |= shadows | ({"SHADOW_VERTEX": 1} if per_vertex else {})
+                per_vertex = batch.material.vertex_shadows or gap > vertex_from
+                defines |= vertex_shadows if per_vertex else shadows
             program = renderer.shaders.get(self.program_name, **defines)
             if id(program) not in ready:
                 write_frame_uniforms(program, queue)
