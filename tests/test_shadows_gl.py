@@ -220,3 +220,26 @@ def test_batches_wholly_past_the_vertex_distance_receive_per_vertex(frames):
     receiving = [d for d in asked if d.get("SHADOW_CASCADES", 0) > 0]
     # The ground under the camera and the near box per pixel, the box at 30 m per vertex.
     assert sorted(bool(d.get("SHADOW_VERTEX")) for d in receiving) == [False, False, True]
+
+
+def test_receivers_get_the_cascades_again_only_when_the_boxes_change(frames, monkeypatch):
+    import engine.render.passes.shadow as shadow_pass
+
+    world, cam = _scene()
+    _add_cube(world)
+    frame = frames(world)
+    writes: list[str] = []
+    real_write = shadow_pass.write_array
+    monkeypatch.setattr(
+        shadow_pass,
+        "write_array",
+        lambda p, name, rows: writes.append(name) or real_write(p, name, rows),
+    )
+    first = frame.render()
+    assert "u_shadow_matrix" in writes
+    writes.clear()
+    assert np.array_equal(frame.render(), first)  # a still scene: boxes held, nothing rewritten
+    assert writes == []
+    world.component(cam, Transform).position = (3.0, 8, 0)  # past the near box's margin
+    frame.render()
+    assert "u_shadow_matrix" in writes

@@ -54,7 +54,9 @@ class ShadowPass(RenderPass):
         self._fbo: moderngl.Framebuffer | None = None
         self._layout: tuple[int, int, int] | None = None
         self._signatures: list[tuple] = []
-        self._receiver_frame: tuple[ShadowFrame, dict] | None = None
+        self._receiver_frame: tuple[ShadowFrame, tuple[tuple, dict]] | None = None
+        self._receivers: tuple[tuple, dict] | None = None  # (key, uniforms) last worked out
+        self._written: dict[int, tuple[moderngl.Program, tuple]] = {}  # what each program has
         self.redrawn = 0  # cascades drawn in the last frame, for stats and tests
         self.triangles = 0  # and the triangles they drew
 
@@ -117,27 +119,44 @@ class ShadowPass(RenderPass):
         self._fbo.scissor = None
 
     def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None:
-        """Give a receiving shader the atlas and each cascade's matrix and depth range."""
+        """Give a receiving shader the atlas and each cascade's matrix and depth range. The
+        values are written only when they differ from what this program last got: most
+        frames the boxes are held, so the program already has them."""
         if self._map is None or "u_shadow_map" not in program:
             return
-        uniforms = self._receiver_uniforms(frame)
-        for name, rows in uniforms["arrays"].items():
-            write_array(program, name, rows)
-        for name, value in uniforms["values"].items():
-            set_uniform(program, name, value)
+        key, uniforms = self._receiver_uniforms(frame)
+        written = self._written.get(id(program))
+        if written is None or written[0] is not program or written[1] != key:
+            for name, rows in uniforms["arrays"].items():
+                write_array(program, name, rows)
+            for name, value in uniforms["values"].items():
+                set_uniform(program, name, value)
+            self._written[id(program)] = (program, key)
         self._map.use(SHADOW_UNIT)
 
-    def _receiver_uniforms(self, frame: ShadowFrame) -> dict:
-        """What :meth:`bind` writes, worked out once a frame however many programs receive
-        (half a dozen, in the main view and reflections)."""
+    def _receiver_uniforms(self, frame: ShadowFrame) -> tuple[tuple, dict]:
+        """What :meth:`bind` writes, and a key that changes whenever it does; worked out once
+        a frame however many programs receive, and kept while the boxes are held."""
         if self._receiver_frame is not None and self._receiver_frame[0] is frame:
             return self._receiver_frame[1]
+        key = (
+            tuple((c.view_projection.tobytes(), c.far, c.texel) for c in frame.cascades),
+            frame.distance,
+            frame.fade,
+            self._map.size,
+        )
+        if self._receivers is None or self._receivers[0] != key:
+            self._receivers = (key, self._compute_receiver_uniforms(frame))
+        self._receiver_frame = (frame, self._receivers)
+        return self._receivers
+
+    def _compute_receiver_uniforms(self, frame: ShadowFrame) -> dict:
         count = len(frame.cascades)
         matrices = np.array(
             [(tile_matrix(i, count) @ c.view_projection).T for i, c in enumerate(frame.cascades)],
             dtype=np.float32,
         )
-        uniforms = {
+        return {
             "arrays": {
                 "u_shadow_matrix": matrices.reshape(count, 16),
                 "u_cascade_far": np.array([[c.far] for c in frame.cascades]),
@@ -149,8 +168,6 @@ class ShadowPass(RenderPass):
                 "u_shadow_map": SHADOW_UNIT,
             },
         }
-        self._receiver_frame = (frame, uniforms)
-        return uniforms
 
     def release(self) -> None:
         if self._fbo is not None:
@@ -158,7 +175,8 @@ class ShadowPass(RenderPass):
             self._map.release()
         self._fbo = self._map = None
         self._layout = None
-        self._receiver_frame = None
+        self._receiver_frame = self._receivers = None
+        self._written.clear()
 
 
 def caster_mesh(batch: Batch, cascade: int) -> MeshData:
