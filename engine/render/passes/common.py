@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import moderngl
 import numpy as np
 
@@ -73,18 +75,42 @@ def nearest_lights(lights: Lights, point: np.ndarray) -> np.ndarray:
     return np.argsort(d)[:MAX_POINT_LIGHTS]
 
 
-def write_frame_uniforms(program: moderngl.Program, queue: RenderQueue) -> None:
-    """Camera, sun, fog and clip plane: the same for every draw of the frame. Point lights
-    nearest the camera are written too; passes that choose lights per draw overwrite them."""
+@dataclass(frozen=True, slots=True)
+class FrameUniforms:
+    """Camera, sun, fog and clip plane as the bytes each uniform takes, worked out once a
+    pass and written to every program it uses (a dozen, with their shader variants)."""
+
+    values: tuple[tuple[str, bytes], ...]
+    lights: Lights
+    nearest: np.ndarray  # the point lights nearest the camera
+
+
+def _floats(*values) -> bytes:
+    return np.array(values, dtype=np.float32).tobytes()
+
+
+def frame_uniforms(queue: RenderQueue) -> FrameUniforms:
     cam, lights = queue.camera, queue.lights
-    set_matrix(program, "u_view_projection", cam.view_projection)
-    set_matrix(program, "u_view", cam.view)
-    set_uniform(program, "u_camera_position", tuple(cam.position))
-    set_uniform(program, "u_sun_direction", tuple(lights.sun_direction))
-    set_uniform(program, "u_sun_color", tuple(lights.sun_color))
-    set_uniform(program, "u_ambient", lights.ambient)
-    write_point_lights(program, lights, nearest_lights(lights, cam.position))
-    set_uniform(program, "u_fog_linear", srgb_to_linear(queue.fog_color))
-    set_uniform(program, "u_fog_density", queue.fog_density)
-    set_uniform(program, "u_fog_gradient", queue.fog_gradient)
-    set_uniform(program, "u_clip_plane", tuple(queue.clip_plane))
+    values = (
+        ("u_view_projection", np.ascontiguousarray(cam.view_projection.T, np.float32).tobytes()),
+        ("u_view", np.ascontiguousarray(cam.view.T, np.float32).tobytes()),
+        ("u_camera_position", _floats(*cam.position)),
+        ("u_sun_direction", _floats(*lights.sun_direction)),
+        ("u_sun_color", _floats(*lights.sun_color)),
+        ("u_ambient", _floats(lights.ambient)),
+        ("u_fog_linear", _floats(*srgb_to_linear(queue.fog_color))),
+        ("u_fog_density", _floats(queue.fog_density)),
+        ("u_fog_gradient", _floats(queue.fog_gradient)),
+        ("u_clip_plane", _floats(*queue.clip_plane)),
+    )
+    return FrameUniforms(values, lights, nearest_lights(lights, cam.position))
+
+
+def write_frame_uniforms(program: moderngl.Program, frame: FrameUniforms) -> None:
+    """The same for every draw of the frame. Point lights nearest the camera are written
+    too; passes that choose lights per draw overwrite them."""
+    for name, data in frame.values:
+        member = program.get(name, None)
+        if member is not None:
+            member.write(data)
+    write_point_lights(program, frame.lights, frame.nearest)

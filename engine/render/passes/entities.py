@@ -14,6 +14,7 @@ import numpy as np
 from engine.assets.mesh import Material, MeshData
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import (
+    frame_uniforms,
     set_uniform,
     srgb_to_linear,
     write_frame_uniforms,
@@ -70,6 +71,7 @@ class EntityPass(RenderPass):
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
         ready: set[int] = set()
+        frame = frame_uniforms(queue)
         shadows = shadow_defines(renderer, queue)
         vertex_shadows = shadows | {"SHADOW_VERTEX": 1}
         # Past the shadow distance the receiver's shader would only skip its shadow: the
@@ -87,7 +89,7 @@ class EntityPass(RenderPass):
                 defines |= vertex_shadows if per_vertex else shadows
             program = renderer.shaders.get(self.program_name, **defines)
             if id(program) not in ready:
-                write_frame_uniforms(program, queue)
+                write_frame_uniforms(program, frame)
                 if receives:
                     renderer.pass_named("shadow").bind(program, queue.shadows)
                 ready.add(id(program))

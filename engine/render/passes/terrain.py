@@ -14,7 +14,12 @@ import numpy as np
 from engine.assets.mesh import ImageData
 from engine.components.terrain import LAYER_NAMES, Terrain
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_uniform, write_frame_uniforms, write_point_lights
+from engine.render.passes.common import (
+    frame_uniforms,
+    set_uniform,
+    write_frame_uniforms,
+    write_point_lights,
+)
 from engine.render.passes.shadow import SHADOW_UNIT, shadow_defines
 from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
@@ -86,6 +91,7 @@ class TerrainPass(RenderPass):
             ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
             ctx.disable(moderngl.BLEND)
             ready: set[int] = set()
+            frame = frame_uniforms(queue)
             bound: tuple[int, int] | None = None
             shadows = shadow_defines(renderer, queue)
             shadow_reach = queue.shadows.distance if shadows else 0.0
@@ -100,7 +106,7 @@ class TerrainPass(RenderPass):
                         defines["SHADOW_VERTEX"] = 1
                 program = renderer.shaders.get(self.program_name, **defines)
                 if id(program) not in ready:
-                    write_frame_uniforms(program, queue)
+                    write_frame_uniforms(program, frame)
                     if "SHADOW_CASCADES" in defines:
                         renderer.pass_named("shadow").bind(program, queue.shadows)
                     ready.add(id(program))
