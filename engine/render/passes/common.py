@@ -36,7 +36,12 @@ def set_matrix(program: moderngl.Program, name: str, matrix: np.ndarray) -> None
     as bytes, which is several times cheaper than a tuple of 16 floats."""
     member = program.get(name, None)
     if member is not None:
-        member.write(np.ascontiguousarray(matrix.T, dtype=np.float32).tobytes())
+        member.write(matrix_bytes(matrix))
+
+
+def matrix_bytes(matrix: np.ndarray) -> bytes:
+    """A mat4 as GL takes it: column-major float32."""
+    return np.ascontiguousarray(matrix.T, dtype=np.float32).tobytes()
 
 
 def write_array(program: moderngl.Program, name: str, values: np.ndarray) -> None:
@@ -92,8 +97,8 @@ def _floats(*values) -> bytes:
 def frame_uniforms(queue: RenderQueue) -> FrameUniforms:
     cam, lights = queue.camera, queue.lights
     values = (
-        ("u_view_projection", np.ascontiguousarray(cam.view_projection.T, np.float32).tobytes()),
-        ("u_view", np.ascontiguousarray(cam.view.T, np.float32).tobytes()),
+        ("u_view_projection", matrix_bytes(cam.view_projection)),
+        ("u_view", matrix_bytes(cam.view)),
         ("u_camera_position", _floats(*cam.position)),
         ("u_sun_direction", _floats(*lights.sun_direction)),
         ("u_sun_color", _floats(*lights.sun_color)),
