@@ -198,28 +198,65 @@ def run_shadows(
         }
         times: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
         block_means: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
+        block_cpu: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
         for _ in range(blocks):
             for name in SHADOW_VARIANTS:
                 app.world.set_resource(settings[name])
                 app.run(1)  # the switch's own frame: maps redrawn, variants compiled
                 app.stats = FrameStats()
+                cpu_start = time.process_time()
                 app.run(BLOCK_FRAMES)
+                block_cpu[name].append((time.process_time() - cpu_start) * 1000 / BLOCK_FRAMES)
                 times[name].extend(app.stats.frame_ms)
                 block_means[name].append(statistics.fmean(app.stats.frame_ms))
     finally:
         app.close()
     medians = {name: statistics.median(values) for name, values in times.items()}
-    off = block_means["off"]
+    cpu = {name: statistics.median(values) for name, values in block_cpu.items()}
     return {
         "size": list(size),
         "frames_per_variant": blocks * BLOCK_FRAMES,
         "frame_ms": medians,
         "cost_ms": {name: medians[name] - medians["off"] for name in SHADOW_VARIANTS[1:]},
         "paired_cost_ms": {
-            name: statistics.median(a - b for a, b in zip(block_means[name], off, strict=True))
+            name: _median_difference(block_means[name], block_means["off"])
             for name in SHADOW_VARIANTS[1:]
         },
+        "cpu_ms": cpu,
+        "cpu_cost_ms": {name: cpu[name] - cpu["off"] for name in SHADOW_VARIANTS[1:]},
     }
+
+
+def _median_difference(a: list[float], b: list[float]) -> float:
+    return statistics.median(x - y for x, y in zip(a, b, strict=True))
+
+
+SHADOW_COLUMNS = (
+    "shadows",
+    "frame_ms median",
+    "cost_ms",
+    "paired cost_ms",
+    "cpu_ms (all threads)",
+    "cpu cost_ms",
+)
+
+
+def shadow_rows(result: dict) -> list[tuple[str, ...]]:
+    """The shadows benchmark as table rows: off, then each setting with its costs."""
+    ms, cpu = result["frame_ms"], result["cpu_ms"]
+    rows = [("off", f"{ms['off']:.2f}", "", "", f"{cpu['off']:.2f}", "")]
+    for name in SHADOW_VARIANTS[1:]:
+        costs = (result["cost_ms"][name], result["paired_cost_ms"][name])
+        rows.append(
+            (
+                name,
+                f"{ms[name]:.2f}",
+                *(f"{c:+.2f}" for c in costs),
+                f"{cpu[name]:.2f}",
+                f"{result['cpu_cost_ms'][name]:+.2f}",
+            )
+        )
+    return rows
 
 
 PASS_WARMUP = 5  # frames before measuring: shader compiles, uploads, the first bakes
@@ -257,14 +294,13 @@ def run_pass_cost(
     finally:
         app.close()
     on, off = statistics.median(times[True]), statistics.median(times[False])
-    paired = [a - b for a, b in zip(times[True], times[False], strict=True)]
     return {
         "pass": name,
         "size": list(size),
         "pairs": pairs,
         "frame_ms": {"with": on, "without": off},
         "cost_ms": on - off,
-        "paired_cost_ms": statistics.median(paired),
+        "paired_cost_ms": _median_difference(times[True], times[False]),
     }
 
 
@@ -605,13 +641,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print_table(("metric", "value"), scene_rows(result))
     elif args.command == "shadows":
         result = run_shadows(args.size, args.blocks, args.scene, args.moving)
-        ms, cost, paired = result["frame_ms"], result["cost_ms"], result["paired_cost_ms"]
-        rows = [("off", f"{ms['off']:.2f}", "", "")]
-        rows += [
-            (name, f"{ms[name]:.2f}", f"{cost[name]:+.2f}", f"{paired[name]:+.2f}")
-            for name in SHADOW_VARIANTS[1:]
-        ]
-        print_table(("shadows", "frame_ms median", "cost_ms", "paired cost_ms"), rows)
+        print_table(SHADOW_COLUMNS, shadow_rows(result))
     elif args.command == "pass":
         result = run_pass_cost(args.size, args.name, args.pairs, args.scene, args.moving)
         ms = result["frame_ms"]

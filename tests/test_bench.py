@@ -137,7 +137,10 @@ def test_shadows_compares_settings_in_one_run(tmp_path, gl_context):
     assert summary["frames_per_variant"] == 3
     for name, cost in summary["cost_ms"].items():
         assert cost == pytest.approx(summary["frame_ms"][name] - summary["frame_ms"]["off"])
-    assert set(summary["paired_cost_ms"]) == {"default", "one_cascade"}
+    assert (
+        set(summary["paired_cost_ms"]) == set(summary["cpu_cost_ms"]) == {"default", "one_cascade"}
+    )
+    assert all(ms > 0 for ms in summary["cpu_ms"].values())
     assert "one_cascade" in result.stdout and "paired" in result.stdout
 
 
