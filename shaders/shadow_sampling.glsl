@@ -31,9 +31,9 @@ float shadow_taps(vec3 s) {
 }
 
 // 1 where the sun reaches this point, 0 in full shadow; fades to 1 towards the distance.
-// Every instruction here runs for every pixel of a receiving draw: a CPU rasteriser runs
-// both sides of a branch under a mask, even when a whole block takes one side (measured: an
-// early exit for pixels past the distance saved nothing). So the cascade is picked with
+// Used per pixel, every instruction here runs for every pixel of a receiving draw: a CPU
+// rasteriser runs both sides of a branch under a mask, even when a whole block takes one
+// side (measured: an early exit for pixels past the distance saved nothing). So the cascade is picked with
 // selects, and there is no bounds check: the planner keeps each cascade's box around every
 // point its distance range picks, taps included.
 float cascade_visibility(vec3 coords[SHADOW_CASCADES], float eye_distance) {

@@ -208,3 +208,16 @@ def test_a_turning_sun_redraws_the_coarse_far_cascade_less_often():
     high, low = np.array([0.0, -1.0, 0.0]), np.array([0.0, -0.1, 1.0]) / np.sqrt(1.01)
     assert sun_step(0.13, high, 1024) > sun_step(0.03, high, 1024)  # coarser texels: later
     assert sun_step(0.13, low, 1024) == pytest.approx(2.0 / 1024)  # a low sun: the floor
+
+
+def test_receivers_pick_a_variant_by_distance_or_material():
+    from engine.render.passes.shadow import Receivers
+
+    pixel = {"SHADOW_CASCADES": 2, "SHADOW_TAPS": 1}
+    vertex = pixel | {"SHADOW_VERTEX": 1}
+    shadows = Receivers(pixel, vertex, reach=60.0, vertex_from=30.0)
+    assert shadows.defines(-2.0) == shadows.defines(10.0) == pixel  # around and near the eye
+    assert shadows.defines(10.0, vertex_shadows=True) == vertex
+    assert shadows.defines(31.0) == vertex
+    assert shadows.defines(60.0) == shadows.defines(60.0, vertex_shadows=True) == {}
+    assert Receivers({}, {}).defines(-5.0) == {}  # no shadows: nothing receives

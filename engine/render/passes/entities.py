@@ -6,8 +6,6 @@ alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern 
 
 from __future__ import annotations
 
-import math
-
 import moderngl
 import numpy as np
 
@@ -20,7 +18,7 @@ from engine.render.passes.common import (
     write_frame_uniforms,
     write_point_lights,
 )
-from engine.render.passes.shadow import shadow_defines
+from engine.render.passes.shadow import receivers
 from engine.render.queue import Batch, RenderQueue
 
 _CHANNEL_MASKS = {
@@ -72,21 +70,13 @@ class EntityPass(RenderPass):
         ctx.disable(moderngl.BLEND)
         ready: set[int] = set()
         frame = frame_uniforms(queue)
-        shadows = shadow_defines(renderer, queue)
-        vertex_shadows = shadows | {"SHADOW_VERTEX": 1}
-        # Past the shadow distance the receiver's shader would only skip its shadow: the
-        # variant without it saves the coordinates' work per vertex as well.
-        reach, vertex_from = (-math.inf, math.inf)
-        if shadows:
-            reach, vertex_from = queue.shadows.distance, queue.shadows.vertex_distance
+        shadows = receivers(renderer, queue)
         eye = queue.camera.position
         for batch in queue.batches:
             gap = gap_to(batch, eye)
-            receives = gap < reach
-            defines = variant(batch.material, len(batch.lights))
-            if receives:
-                per_vertex = batch.material.vertex_shadows or gap > vertex_from
-                defines |= vertex_shadows if per_vertex else shadows
+            receiving = shadows.defines(gap, batch.material.vertex_shadows)
+            receives = bool(receiving)
+            defines = variant(batch.material, len(batch.lights)) | receiving
             program = renderer.shaders.get(self.program_name, **defines)
             if id(program) not in ready:
                 write_frame_uniforms(program, frame)

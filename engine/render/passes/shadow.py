@@ -8,6 +8,7 @@ atlas is sampled with hardware depth comparison and linear filtering (2x2 PCF pe
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import moderngl
 import numpy as np
@@ -201,12 +202,30 @@ def _signature(cascade: ShadowCascade) -> tuple:
     )
 
 
-def shadow_defines(renderer, queue: RenderQueue) -> dict[str, int]:
-    """Shader defines for receivers: how many cascades to sample and how many taps; none
+@dataclass(frozen=True, slots=True)
+class Receivers:
+    """Which shadow variant a draw gets, from how far its nearest point is from the eye:
+    none past the shadow distance, where the fade has made every tap 1; per vertex past
+    ``vertex_distance`` (or when its material asks), per pixel nearer."""
+
+    per_pixel: dict[str, int]
+    per_vertex: dict[str, int]
+    reach: float = -math.inf
+    vertex_from: float = math.inf
+
+    def defines(self, gap: float, vertex_shadows: bool = False) -> dict[str, int]:
+        if not gap < self.reach:
+            return {}
+        return self.per_vertex if vertex_shadows or gap > self.vertex_from else self.per_pixel
+
+
+def receivers(renderer, queue: RenderQueue) -> Receivers:
+    """The frame's receiving variants: how many cascades to sample and how many taps; none
     when there are no maps to sample (no shadows this frame, or the pass switched off)."""
     frame = queue.shadows
     shadow = renderer.pass_named("shadow")
     if frame is None or shadow is None or not shadow.enabled:
-        return {}
+        return Receivers({}, {})
     taps = frame.filter_taps or (SOFTWARE_TAPS if is_software_renderer(renderer.ctx) else 4)
-    return {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": taps}
+    pixel = {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": taps}
+    return Receivers(pixel, pixel | {"SHADOW_VERTEX": 1}, frame.distance, frame.vertex_distance)

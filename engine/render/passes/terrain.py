@@ -20,7 +20,7 @@ from engine.render.passes.common import (
     write_frame_uniforms,
     write_point_lights,
 )
-from engine.render.passes.shadow import SHADOW_UNIT, shadow_defines
+from engine.render.passes.shadow import SHADOW_UNIT, receivers
 from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
 from engine.terrain.mesh import chunk_grid, chunk_indices
@@ -93,17 +93,12 @@ class TerrainPass(RenderPass):
             ready: set[int] = set()
             frame = frame_uniforms(queue)
             bound: tuple[int, int] | None = None
-            shadows = shadow_defines(renderer, queue)
-            shadow_reach = queue.shadows.distance if shadows else 0.0
+            shadows = receivers(renderer, queue)
             for index, chunk in enumerate(draws.chunks):
                 lights = draws.lights[index] if draws.lights else _NO_LIGHTS
                 terrain = chunk.terrain
                 distance = draws.distance(index)
-                defines = variant(terrain, lights, distance)
-                if distance < shadow_reach:
-                    defines |= shadows
-                    if distance > queue.shadows.vertex_distance:
-                        defines["SHADOW_VERTEX"] = 1
+                defines = variant(terrain, lights, distance) | shadows.defines(distance)
                 program = renderer.shaders.get(self.program_name, **defines)
                 if id(program) not in ready:
                     write_frame_uniforms(program, frame)
