@@ -9,7 +9,6 @@ in vec3 v_world_pos;
 in vec3 v_normal;
 in vec2 v_uv;
 in float v_visibility;
-in float v_eye_distance;
 #ifdef NORMAL_MAP
 in vec3 v_tangent;
 in float v_handedness;
@@ -58,7 +57,7 @@ void main() {
     vec3 diffuse;
     vec3 specular;
     vec3 normal = surface_normal();
-    float sun = sun_visibility(v_eye_distance);
+    float sun = sun_visibility();
     phong_shadowed(normal, to_eye, v_world_pos, u_shine_damper, reflectivity, sun, diffuse, specular);
     vec3 lit = albedo.rgb * diffuse + specular;
     vec3 color = mix(u_fog_linear, lit, v_visibility);

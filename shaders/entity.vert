@@ -24,7 +24,6 @@ out vec3 v_world_pos;
 out vec3 v_normal;
 out vec2 v_uv;
 out float v_visibility;
-out float v_eye_distance;  // cascades are picked, and fade out, by distance
 
 void main() {
     vec4 world = in_model * vec4(in_position, 1.0);
@@ -38,8 +37,8 @@ void main() {
 #endif
     v_uv = (in_uv + in_atlas_offset) / float(max(u_atlas_rows, 1));
     vec3 view_pos = (u_view * world).xyz;
-    v_eye_distance = length(view_pos);
-    v_visibility = fog_visibility(v_eye_distance);
-    shadow_coords(world.xyz, v_normal, v_eye_distance);
+    float eye_distance = length(view_pos);
+    v_visibility = fog_visibility(eye_distance);
+    shadow_coords(world.xyz, v_normal, eye_distance);
     gl_Position = u_view_projection * world;
 }

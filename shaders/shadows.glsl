@@ -8,18 +8,19 @@
 #if SHADOW_CASCADES > 0 && defined(SHADOW_VERTEX)
 in float v_sun_visibility;
 
-float sun_visibility(float eye_distance) {
+float sun_visibility() {
     return v_sun_visibility;
 }
 #elif SHADOW_CASCADES > 0
 #include "shadow_sampling.glsl"
 in vec3 v_shadow_coord[SHADOW_CASCADES];  // from shadow_coords() in the vertex shader
+in float v_shadow_ramp;
 
-float sun_visibility(float eye_distance) {
-    return cascade_visibility(v_shadow_coord, eye_distance);
+float sun_visibility() {
+    return cascade_visibility(v_shadow_coord, v_shadow_ramp);
 }
 #else
-float sun_visibility(float eye_distance) {
+float sun_visibility() {
     return 1.0;
 }
 #endif

@@ -27,9 +27,6 @@ in float v_visibility;
 #if PIXEL_LIGHTING
 in vec3 v_normal;
 #endif
-#if SHADOW_CASCADES > 0
-in float v_eye_distance;
-#endif
 #if PIXEL_LIGHTING
 uniform float u_shine_damper;
 uniform float u_reflectivity;
@@ -71,11 +68,7 @@ vec3 albedo_at(vec2 xz) {
 
 void main() {
     vec3 albedo = albedo_at(v_world_pos.xz);
-#if SHADOW_CASCADES > 0
-    float sun = sun_visibility(v_eye_distance);
-#else
-    float sun = 1.0;
-#endif
+    float sun = sun_visibility();
 #if PIXEL_LIGHTING
     vec3 to_eye = normalize(u_camera_position - v_world_pos);
     vec3 diffuse;

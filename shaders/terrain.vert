@@ -36,9 +36,6 @@ out float v_visibility;
 #if PIXEL_LIGHTING
 out vec3 v_normal;
 #endif
-#if SHADOW_CASCADES > 0
-out float v_eye_distance;  // cascades are picked, and fade out, by distance
-#endif
 #if !PIXEL_LIGHTING
 uniform vec3 u_camera_position;
 uniform float u_shine_damper;
@@ -76,9 +73,6 @@ void main() {
     // textures are uploaded bottom row first, so that row is at v = 1).
     v_blend_uv = vec2(grid.x / u_last, 1.0 - grid.y / u_last);
     float eye_distance = length((u_view * world).xyz);
-#if SHADOW_CASCADES > 0
-    v_eye_distance = eye_distance;
-#endif
     shadow_coords(world.xyz, normal, eye_distance);
     v_visibility = fog_visibility(eye_distance);
     gl_Position = u_view_projection * world;

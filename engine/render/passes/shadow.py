@@ -153,6 +153,7 @@ class ShadowPass(RenderPass):
 
     def _compute_receiver_uniforms(self, frame: ShadowFrame) -> dict:
         count = len(frame.cascades)
+        ramp = fade_ramp(frame.distance, frame.fade)
         matrices = np.array(
             [(tile_matrix(i, count) @ c.view_projection).T for i, c in enumerate(frame.cascades)],
             dtype=np.float32,
@@ -160,11 +161,13 @@ class ShadowPass(RenderPass):
         return {
             "arrays": {
                 "u_shadow_matrix": matrices.reshape(count, 16),
-                "u_cascade_far": np.array([[c.far] for c in frame.cascades]),
+                "u_cascade_ramp_end": np.array(
+                    [[c.far * ramp[0] + ramp[1]] for c in frame.cascades]
+                ),
                 "u_shadow_texel": np.array([[c.texel] for c in frame.cascades]),
             },
             "values": {
-                "u_shadow_fade_ramp": fade_ramp(frame.distance, frame.fade),
+                "u_shadow_fade_ramp": ramp,
                 "u_shadow_atlas_texel": tuple(1.0 / np.array(self._map.size)),
                 "u_shadow_map": SHADOW_UNIT,
             },
