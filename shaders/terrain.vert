@@ -28,7 +28,10 @@ uniform vec2 u_origin;       // world x, z of the terrain's first vertex
 uniform vec2 u_far_edge;     // world x, z of its last vertex (origin + size)
 uniform float u_spacing;     // world distance between vertices
 uniform float u_last;        // grid index of the last vertex along a side (n - 1)
-uniform float u_skirt_depth; // how far the chunk's skirts hang below its rim
+uniform vec2 u_chunk_cells;  // cells across and down the chunk
+// How far the chunk's skirt hangs below each edge: first column, last column, first row,
+// last row (none where the neighbour there has the same level of detail).
+uniform vec4 u_skirt_depth;
 
 out vec3 v_world_pos;
 out vec2 v_blend_uv;
@@ -55,7 +58,10 @@ void main() {
     vec2 xz = u_origin + grid * u_spacing;
     xz.x = grid.x >= u_last ? u_far_edge.x : xz.x;
     xz.y = grid.y >= u_last ? u_far_edge.y : xz.y;
-    vec4 world = vec4(xz.x, in_surface.x - in_grid.z * u_skirt_depth, xz.y, 1.0);
+    vec4 on_edge = vec4(equal(in_grid.xxyy, vec4(0.0, u_chunk_cells.x, 0.0, u_chunk_cells.y)));
+    vec4 hang = on_edge * u_skirt_depth;  // a corner is on two edges and takes the deeper
+    float skirt = in_grid.z * max(max(hang.x, hang.y), max(hang.z, hang.w));
+    vec4 world = vec4(xz.x, in_surface.x - skirt, xz.y, 1.0);
     v_world_pos = world.xyz;
     gl_ClipDistance[0] = dot(world, u_clip_plane);
     vec2 nxz = in_surface.yz;

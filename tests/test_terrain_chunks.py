@@ -15,7 +15,7 @@ from engine.systems.render import RenderSystem
 from engine.systems.terrain import TerrainChunkCache, TerrainFollowSystem, choose_lods
 from engine.systems.transform import TransformSystem
 from engine.terrain import height_at, stitch
-from engine.terrain.chunks import build_chunks
+from engine.terrain.chunks import TerrainDraws, build_chunks
 from engine.terrain.grid import compute_normals
 from engine.terrain.mesh import chunk_grid, chunk_indices, chunk_ranges, chunk_surface, samples
 from engine.testing import make_world, tick
@@ -108,6 +108,21 @@ def test_skirts_hang_deep_enough_to_close_lod_gaps():
                 coarse = np.interp(np.arange(17), kept, edge[kept])
                 assert np.abs(edge - coarse).max() <= chunk.skirt
         assert chunk.lo[1] <= block.min() - chunk.skirt + 1e-6
+
+
+def test_skirts_hang_only_where_the_neighbour_differs_in_detail():
+    t = _terrain(n=49, size=48.0, origin=(0.0, 0.0), chunk_cells=16)
+    chunks = {c.first: c for c in build_chunks(t)}  # 3 x 3 chunks
+    middle, right, above = chunks[16, 16], chunks[32, 16], chunks[16, 32]
+    left, below = chunks[0, 16], chunks[16, 0]
+    draws = TerrainDraws(chunks=[middle, right, above, left, below], lods=[0, 0, 1, 0, 0])
+    skirts = dict(zip((c.first for c in draws.chunks), draws.edge_skirts(), strict=True))
+    # Same level across: the rims are the same vertices, so no skirt; another level: all of it.
+    assert skirts[16, 16] == (0.0, 0.0, 0.0, middle.skirt)
+    assert skirts[16, 32][2] == above.skirt  # its first row, against the finer middle
+    # Across the terrain's border, or a chunk not drawn (culled), the skirt stays.
+    assert skirts[0, 16] == (left.skirt, 0.0, left.skirt, left.skirt)
+    assert skirts[32, 16] == (0.0, right.skirt, right.skirt, right.skirt)
 
 
 def test_chunks_outside_the_frustum_are_culled():

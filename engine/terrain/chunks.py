@@ -69,6 +69,31 @@ class TerrainDraws:
     def triangles(self) -> int:
         return sum(c.triangle_count(self.lod(k)) for k, c in enumerate(self.chunks))
 
+    def edge_skirts(self) -> list[tuple[float, float, float, float]]:
+        """Per chunk, how far its skirt hangs along each edge: first column, last column, first
+        row, last row. Nothing where the chunk across is drawn at the same level of detail:
+        their rims are then the same vertices, with no gap to hide, and on a CPU rasteriser
+        a skirt's pixels cost as much as the ground's. The full skirt where the level differs,
+        or the chunk across is not drawn (culled, or another terrain's)."""
+        lod_at, lod_before_x, lod_before_z = {}, {}, {}
+        for k, chunk in enumerate(self.chunks):
+            (x, z), (cx, cz), owner = chunk.first, chunk.cells, id(chunk.terrain)
+            lod_at[owner, x, z] = lod_before_x[owner, x + cx, z] = self.lod(k)
+            lod_before_z[owner, x, z + cz] = self.lod(k)
+        skirts = []
+        for k, chunk in enumerate(self.chunks):
+            (x, z), (cx, cz), owner = chunk.first, chunk.cells, id(chunk.terrain)
+            across = (
+                lod_before_x.get((owner, x, z)),
+                lod_at.get((owner, x + cx, z)),
+                lod_before_z.get((owner, x, z)),
+                lod_at.get((owner, x, z + cz)),
+            )
+            lod = self.lod(k)
+            left, right, near, far = (0.0 if a == lod else chunk.skirt for a in across)
+            skirts.append((left, right, near, far))
+        return skirts
+
     def select(self, keep: list[int]) -> TerrainDraws:
         """The same frame with only chunks ``keep`` (indices, in order) left to draw."""
         return TerrainDraws(

@@ -94,6 +94,7 @@ class TerrainPass(RenderPass):
             frame = frame_uniforms(queue)
             bound: tuple[int, int] | None = None
             shadows = receivers(renderer, queue)
+            skirts = draws.edge_skirts()
             for index, chunk in enumerate(draws.chunks):
                 lights = draws.lights[index] if draws.lights else _NO_LIGHTS
                 terrain = chunk.terrain
@@ -110,12 +111,15 @@ class TerrainPass(RenderPass):
                     bound = (id(program), id(terrain))
                 if len(lights):
                     write_point_lights(program, queue.lights, lights)
-                self._draw_chunk(renderer, program, chunk, draws.lod(index))
+                self._draw_chunk(renderer, program, chunk, draws.lod(index), skirts[index])
         self._evict(draws.live)
 
-    def _draw_chunk(self, renderer, program: moderngl.Program, chunk: TerrainChunk, lod: int):
+    def _draw_chunk(
+        self, renderer, program: moderngl.Program, chunk: TerrainChunk, lod: int, skirts: tuple
+    ) -> None:
         set_uniform(program, "u_chunk_first", (float(chunk.first[0]), float(chunk.first[1])))
-        set_uniform(program, "u_skirt_depth", chunk.skirt)
+        set_uniform(program, "u_chunk_cells", (float(chunk.cells[0]), float(chunk.cells[1])))
+        set_uniform(program, "u_skirt_depth", skirts)
         self._vertex_array(renderer.ctx, chunk, lod, program).render(moderngl.TRIANGLES)
         renderer.stats.draw_calls += 1
         renderer.stats.triangles += chunk.triangle_count(lod)
