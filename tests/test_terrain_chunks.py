@@ -4,6 +4,9 @@ ground. All without GL."""
 
 from __future__ import annotations
 
+import itertools
+import math
+
 import numpy as np
 import pytest
 
@@ -236,3 +239,31 @@ def test_chunk_surface_picks_the_block_of_one_chunk():
     normals[..., 1] = 1
     surface = chunk_surface(heights, normals, (2, 1), (2, 3))
     np.testing.assert_array_equal(surface[:12, 0], heights[1:5, 2:5].reshape(-1))
+
+
+def test_a_chunk_past_the_vertex_distance_is_drawn_in_bands_by_distance():
+    from engine.render.passes.shadow import Receivers
+    from engine.render.passes.terrain import shadow_runs
+
+    pixel, vertex = {"SHADOW_CASCADES": 2}, {"SHADOW_CASCADES": 2, "SHADOW_VERTEX": 1}
+    shadows = Receivers(pixel, vertex, reach=60.0, vertex_from=30.0)
+    flat = Terrain(np.zeros((33, 33)), size=100.0, origin=(0.0, 0.0), chunk_cells=32)
+    (chunk,) = build_chunks(flat)
+    total = len(chunk_indices(32, 32))
+    # The eye over the middle of the near (z = 0) edge: rows, not columns, part by distance.
+    runs = shadow_runs(chunk, 0, 0.0, np.array([50.0, 2.0, 0.0]), shadows)
+    assert [r.defines for r in runs] == [pixel, vertex, {}]
+    assert not any(r.by_column for r in runs)
+    assert runs[0].first == 0 and runs[-1].first + runs[-1].count == total
+    assert all(a.first + a.count == b.first for a, b in itertools.pairwise(runs))
+    # Bands end on whole rows: each row of 32 quads is 192 indices.
+    assert runs[1].first % 192 == 0 and runs[1].first // 192 == math.ceil(30.0 / 3.125)
+    # Over the left edge's middle, columns part it.
+    runs = shadow_runs(chunk, 0, 0.0, np.array([0.0, 2.0, 50.0]), shadows)
+    assert all(r.by_column for r in runs) and runs[0].defines == pixel
+    # Wholly within the vertex distance, or wholly past it: drawn whole.
+    wide = Receivers(pixel, vertex, reach=100.0, vertex_from=80.0)
+    near = shadow_runs(chunk, 0, 0.0, np.array([50.0, 2.0, 50.0]), wide)
+    assert [(r.first, r.count, r.defines) for r in near] == [(0, total, pixel)]
+    far = shadow_runs(chunk, 0, 40.0, np.array([50.0, 2.0, -40.0]), shadows)
+    assert [(r.first, r.count, r.defines) for r in far] == [(0, total, vertex)]

@@ -87,7 +87,8 @@ def test_heightmap_terrain_golden(ctx, golden, tmp_path):
     world = _world(terrain, (0.0, 13.0, 15.0), pitch=-28.0)
     pixels, stats = render(ctx, world)
     _save("terrain_heightmap", pixels)
-    assert stats.draw_calls == 1 and stats.triangles >= 2 * 32 * 32
+    # One chunk, in two bands: its far rows are past the shadows' vertex distance.
+    assert stats.draw_calls == 2 and stats.triangles >= 2 * 32 * 32
     green = pixels[90:120].reshape(-1, 3).astype(int)
     assert (green[:, 1] > green[:, 0]).mean() > 0.8  # grass in front
     golden("terrain_heightmap", pixels)
@@ -262,7 +263,7 @@ def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx):
     assert far < 2
 
 
-def test_chunks_wholly_past_the_vertex_distance_receive_per_vertex(ctx):
+def test_terrain_past_the_vertex_distance_receives_per_vertex(ctx):
     from engine.systems.shadow import ShadowSettings
 
     flat = Terrain(np.zeros((65, 65)), size=128.0, origin=(-64.0, -128.0), chunk_cells=16)
@@ -279,8 +280,15 @@ def test_chunks_wholly_past_the_vertex_distance_receive_per_vertex(ctx):
     finally:
         target.release()
         renderer.release()
-    terrain = [d for d in asked if "BLEND_MAP" in d]
+    kinds = [
+        "vertex" if d.get("SHADOW_VERTEX") else "pixel" if d.get("SHADOW_CASCADES") else "none"
+        for d in asked
+        if "BLEND_MAP" in d
+    ]
     draws = queue.terrain
-    expected = [40.0 < draws.distance(i) < 100.0 for i in range(len(draws.chunks))]
-    assert [bool(d.get("SHADOW_VERTEX")) for d in terrain] == expected
-    assert any(expected) and not all(expected)
+    wholly_past = [40.0 < draws.distance(i) < 100.0 for i in range(len(draws.chunks))]
+    assert any(wholly_past) and not all(wholly_past)
+    # Chunks wholly past it are drawn whole, per vertex; the camera's own chunks in bands,
+    # per pixel near the eye and per vertex (or without shadows) beyond.
+    assert kinds.count("vertex") >= sum(wholly_past)
+    assert "pixel" in kinds and len(kinds) > len(draws.chunks)

@@ -59,13 +59,23 @@ def _quads(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.nda
     return np.stack([a, c, b, b, c, d], axis=-1).reshape(-1)
 
 
+def surface_bands(cx: int, cz: int, lod: int = 0, by_column: bool = False):
+    """The grid rows (or columns) bounding each row (column) of quads at ``lod``, and the
+    indices one such band takes: in :func:`chunk_indices` the surface comes band by band, so
+    a chunk can be drawn in bands."""
+    if by_column:
+        return samples(cx, lod), (len(samples(cz, lod)) - 1) * 6
+    return samples(cz, lod), (len(samples(cx, lod)) - 1) * 6
+
+
 @lru_cache(maxsize=64)
-def chunk_indices(cx: int, cz: int, lod: int = 0) -> np.ndarray:
+def chunk_indices(cx: int, cz: int, lod: int = 0, by_column: bool = False) -> np.ndarray:
     """Triangle indices of a chunk of cx by cz cells at ``lod`` (uint32, shared per size).
 
     Surface triangles are counter-clockwise seen from above, each cell split along the
-    diagonal from its bottom-left to its top-right vertex (as the height queries assume).
-    Skirt quads come with both windings, since they may be seen from either side.
+    diagonal from its bottom-left to its top-right vertex (as the height queries assume);
+    they come row by row, or column by column. Skirt quads follow, with both windings, since
+    they may be seen from either side.
     """
     if not 0 <= lod <= MAX_LOD:
         raise ValueError(f"lod must be 0..{MAX_LOD}, got {lod}")
@@ -73,7 +83,8 @@ def chunk_indices(cx: int, cz: int, lod: int = 0) -> np.ndarray:
     cols, rows = samples(cx, lod), samples(cz, lod)
     r0, c0 = np.meshgrid(rows[:-1], cols[:-1], indexing="ij")
     r1, c1 = np.meshgrid(rows[1:], cols[1:], indexing="ij")
-    surface = _quads(r0 * w + c0, r0 * w + c1, r1 * w + c0, r1 * w + c1)
+    corners = [r0 * w + c0, r0 * w + c1, r1 * w + c0, r1 * w + c1]
+    surface = _quads(*(c.T if by_column else c for c in corners))
     base = (cx + 1) * (cz + 1)
     offsets = np.cumsum([0, cx + 1, cx + 1, cz + 1])  # top, bottom, left, right in the rim
     skirts = []

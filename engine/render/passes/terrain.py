@@ -8,6 +8,8 @@ TextureCache (with single-mip filtering), which frees them once idle.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import moderngl
 import numpy as np
 
@@ -20,10 +22,10 @@ from engine.render.passes.common import (
     write_frame_uniforms,
     write_point_lights,
 )
-from engine.render.passes.shadow import SHADOW_UNIT, receivers
+from engine.render.passes.shadow import SHADOW_UNIT, Receivers, receivers
 from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
-from engine.terrain.mesh import chunk_grid, chunk_indices
+from engine.terrain.mesh import chunk_grid, chunk_indices, surface_bands
 
 # Texture units: the blend map, then the four layers, all clear of the shadow map's unit.
 BLEND_UNIT, *LAYER_UNITS = (unit for unit in range(6) if unit != SHADOW_UNIT)
@@ -44,6 +46,58 @@ def variant(terrain: Terrain, lights: np.ndarray, distance: float) -> dict[str, 
         "PIXEL_LIGHTING": int(len(lights) > 0),
         "POINT_LIGHTS": len(lights),
     }
+
+
+@dataclass(frozen=True, slots=True)
+class ShadowRun:
+    """Indices ``first`` to ``first + count`` of a chunk (its surface row by row, or column by
+    column when ``by_column``), drawn with shadow ``defines``."""
+
+    first: int
+    count: int
+    defines: dict[str, int]
+    by_column: bool = False
+
+
+def shadow_runs(
+    chunk: TerrainChunk, lod: int, gap: float, eye: np.ndarray, shadows: Receivers
+) -> list[ShadowRun]:
+    """How to draw a chunk's shadows: whole, with the variant its nearest point gets; or, when
+    that is per pixel and the chunk reaches past the vertex distance, in bands of rows or of
+    columns (whichever leaves fewer per pixel), each by its own nearest point: then per
+    vertex, or without shadows far off. A 50 m chunk round the camera otherwise pays per-pixel
+    lookups out to its far corner, and on a CPU rasteriser each costs its whole screen area.
+    Bands are contiguous in the index buffer and share their edge vertices, so they meet
+    exactly; the skirts go with the last band."""
+    total = len(chunk_indices(chunk.cells[0], chunk.cells[1], lod))
+    whole = shadows.defines(gap)
+    if not whole or whole != shadows.per_pixel:
+        return [ShadowRun(0, total, whole)]
+    options = [_band_runs(chunk, lod, eye, shadows, by_column) for by_column in (False, True)]
+    runs = min(options, key=lambda o: sum(r.count for r in o if r.defines == shadows.per_pixel))
+    last = runs[-1]
+    runs[-1] = ShadowRun(last.first, total - last.first, last.defines, last.by_column)
+    return runs
+
+
+def _band_runs(chunk, lod, eye, shadows: Receivers, by_column: bool) -> list[ShadowRun]:
+    """The chunk's surface in runs of bands (rows, or columns) that get the same variant."""
+    bounds, per_band = surface_bands(chunk.cells[0], chunk.cells[1], lod, by_column)
+    axis = 0 if by_column else 2  # world x runs along a row, so columns cut it
+    terrain = chunk.terrain
+    edges = terrain.origin[axis // 2] + (chunk.first[axis // 2] + bounds) * terrain.spacing
+    lo = np.tile(chunk.lo, (len(edges) - 1, 1))
+    hi = np.tile(chunk.hi, (len(edges) - 1, 1))
+    lo[:, axis], hi[:, axis] = edges[:-1], edges[1:]
+    gaps = np.linalg.norm(np.clip(eye, lo, hi) - eye, axis=1)
+    runs: list[ShadowRun] = []
+    for band, band_gap in enumerate(gaps.tolist()):
+        defines = shadows.defines(band_gap)
+        if runs and runs[-1].defines == defines:
+            runs[-1] = ShadowRun(runs[-1].first, runs[-1].count + per_band, defines, by_column)
+        else:
+            runs.append(ShadowRun(band * per_band, per_band, defines, by_column))
+    return runs
 
 
 def srgb_decode(values: np.ndarray) -> np.ndarray:
@@ -67,7 +121,7 @@ class _ChunkGpu:
     def __init__(self, buffer: moderngl.Buffer, terrain: Terrain) -> None:
         self.buffer = buffer
         self.terrain = terrain
-        self.vaos: dict[tuple[int, int], moderngl.VertexArray] = {}
+        self.vaos: dict[tuple[int, int, bool], moderngl.VertexArray] = {}
 
     def release(self) -> None:
         for vao in self.vaos.values():
@@ -95,34 +149,38 @@ class TerrainPass(RenderPass):
             bound: tuple[int, int] | None = None
             shadows = receivers(renderer, queue)
             skirts = draws.edge_skirts()
+            eye = np.asarray(queue.camera.position, dtype=np.float64)
             for index, chunk in enumerate(draws.chunks):
                 lights = draws.lights[index] if draws.lights else _NO_LIGHTS
                 terrain = chunk.terrain
-                distance = draws.distance(index)
-                defines = variant(terrain, lights, distance) | shadows.defines(distance)
-                program = renderer.shaders.get(self.program_name, **defines)
-                if id(program) not in ready:
-                    write_frame_uniforms(program, frame)
-                    if "SHADOW_CASCADES" in defines:
-                        renderer.pass_named("shadow").bind(program, queue.shadows)
-                    ready.add(id(program))
-                if bound != (id(program), id(terrain)):
-                    self._bind_terrain(renderer, program, terrain)
-                    bound = (id(program), id(terrain))
-                if len(lights):
-                    write_point_lights(program, queue.lights, lights)
-                self._draw_chunk(renderer, program, chunk, draws.lod(index), skirts[index])
+                distance, lod = draws.distance(index), draws.lod(index)
+                base = variant(terrain, lights, distance)
+                for run in shadow_runs(chunk, lod, distance, eye, shadows):
+                    defines = base | run.defines
+                    program = renderer.shaders.get(self.program_name, **defines)
+                    if id(program) not in ready:
+                        write_frame_uniforms(program, frame)
+                        if "SHADOW_CASCADES" in defines:
+                            renderer.pass_named("shadow").bind(program, queue.shadows)
+                        ready.add(id(program))
+                    if bound != (id(program), id(terrain)):
+                        self._bind_terrain(renderer, program, terrain)
+                        bound = (id(program), id(terrain))
+                    if len(lights):
+                        write_point_lights(program, queue.lights, lights)
+                    self._draw_chunk(renderer, program, chunk, lod, skirts[index], run)
         self._evict(draws.live)
 
     def _draw_chunk(
-        self, renderer, program: moderngl.Program, chunk: TerrainChunk, lod: int, skirts: tuple
+        self, renderer, program: moderngl.Program, chunk: TerrainChunk, lod: int, skirts, run
     ) -> None:
         set_uniform(program, "u_chunk_first", (float(chunk.first[0]), float(chunk.first[1])))
         set_uniform(program, "u_chunk_cells", (float(chunk.cells[0]), float(chunk.cells[1])))
         set_uniform(program, "u_skirt_depth", skirts)
-        self._vertex_array(renderer.ctx, chunk, lod, program).render(moderngl.TRIANGLES)
+        vao = self._vertex_array(renderer.ctx, chunk, lod, program, run.by_column)
+        vao.render(moderngl.TRIANGLES, vertices=run.count, first=run.first)
         renderer.stats.draw_calls += 1
-        renderer.stats.triangles += chunk.triangle_count(lod)
+        renderer.stats.triangles += run.count // 3
 
     def _bind_terrain(self, renderer, program: moderngl.Program, terrain: Terrain) -> None:
         last = terrain.resolution - 1
@@ -154,20 +212,27 @@ class TerrainPass(RenderPass):
         return entry[1]
 
     def _vertex_array(
-        self, ctx: moderngl.Context, chunk: TerrainChunk, lod: int, program: moderngl.Program
+        self,
+        ctx: moderngl.Context,
+        chunk: TerrainChunk,
+        lod: int,
+        program: moderngl.Program,
+        by_column: bool = False,
     ) -> moderngl.VertexArray:
         gpu = self._chunks.get(chunk.id)
         if gpu is None:
             data = np.ascontiguousarray(chunk.surface).tobytes()
             gpu = _ChunkGpu(ctx.buffer(data), chunk.terrain)
             self._chunks[chunk.id] = gpu
-        vao = gpu.vaos.get((id(program), lod))
+        key = (id(program), lod, by_column)
+        vao = gpu.vaos.get(key)
         if vao is None:
             grid = self._buffer(ctx, ("grid", chunk.cells), chunk_grid(*chunk.cells))
-            indices = self._buffer(ctx, (lod, chunk.cells), chunk_indices(*chunk.cells, lod))
+            order = chunk_indices(*chunk.cells, lod, by_column)
+            indices = self._buffer(ctx, (lod, chunk.cells, by_column), order)
             content = [(grid, "3f", "in_grid"), (gpu.buffer, "3f", "in_surface")]
             vao = ctx.vertex_array(program, content, indices, index_element_size=4)
-            gpu.vaos[(id(program), lod)] = vao
+            gpu.vaos[key] = vao
         return vao
 
     def _buffer(self, ctx: moderngl.Context, key: tuple, data: np.ndarray) -> moderngl.Buffer:
