@@ -292,3 +292,21 @@ def test_terrain_past_the_vertex_distance_receives_per_vertex(ctx):
     # per pixel near the eye and per vertex (or without shadows) beyond.
     assert kinds.count("vertex") >= sum(wholly_past)
     assert "pixel" in kinds and len(kinds) > len(draws.chunks)
+
+
+def test_terrain_drawn_in_pieces_by_shadow_variant_has_no_cracks(ctx):
+    from engine.systems.shadow import ShadowSettings
+
+    gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=6.0)
+    terrain = terrain_from_function(gen.grid, 65, 64.0, (-32.0, -32.0), chunk_cells=32)
+    world = _world(terrain, (0.0, 9.0, 0.0), pitch=-45.0, fog=0.0)
+    world.resource(Environment).fog_color = MAGENTA
+    # The vertex distance's sphere crosses the view: the camera's chunks are drawn in bands.
+    world.set_resource(ShadowSettings(distance=40.0, vertex_distance=12.0))
+    tick(world, TransformSystem())
+    chunks = len(RenderSystem().extract(world).terrain.chunks)
+    pixels, stats = render(ctx, world)
+    _save("terrain_pieces", pixels)
+    assert stats.draw_calls > chunks
+    lower = pixels[int(pixels.shape[0] * 0.4) :]  # ground within about 20 m
+    assert _magenta(lower).sum() == 0

@@ -146,7 +146,8 @@ class TerrainPass(RenderPass):
             ctx.disable(moderngl.BLEND)
             ready: set[int] = set()
             frame = frame_uniforms(queue)
-            bound: tuple[int, int] | None = None
+            holds: dict[int, Terrain] = {}  # program -> the terrain whose uniforms it has
+            textured: Terrain | None = None  # whose textures are on the units
             shadows = receivers(renderer, queue)
             skirts = draws.edge_skirts()
             eye = np.asarray(queue.camera.position, dtype=np.float64)
@@ -163,9 +164,12 @@ class TerrainPass(RenderPass):
                         if "SHADOW_CASCADES" in defines:
                             renderer.pass_named("shadow").bind(program, queue.shadows)
                         ready.add(id(program))
-                    if bound != (id(program), id(terrain)):
-                        self._bind_terrain(renderer, program, terrain)
-                        bound = (id(program), id(terrain))
+                    if holds.get(id(program)) is not terrain:
+                        self._terrain_uniforms(program, terrain)
+                        holds[id(program)] = terrain
+                    if textured is not terrain:
+                        self._bind_textures(renderer, terrain)
+                        textured = terrain
                     if len(lights):
                         write_point_lights(program, queue.lights, lights)
                     self._draw_chunk(renderer, program, chunk, lod, skirts[index], run)
@@ -182,7 +186,7 @@ class TerrainPass(RenderPass):
         renderer.stats.draw_calls += 1
         renderer.stats.triangles += run.count // 3
 
-    def _bind_terrain(self, renderer, program: moderngl.Program, terrain: Terrain) -> None:
+    def _terrain_uniforms(self, program: moderngl.Program, terrain: Terrain) -> None:
         last = terrain.resolution - 1
         ox, oz = terrain.origin
         set_uniform(program, "u_origin", (ox, oz))
@@ -196,13 +200,17 @@ class TerrainPass(RenderPass):
         if member is not None:
             means = [self._mean(layer.texture) for layer in terrain.layers[1:]]
             member.write(np.array(means, dtype=np.float32).tobytes())
-        if terrain.blend_map is not None:
-            set_uniform(program, "u_blend_map", BLEND_UNIT)
-            renderer.textures.get(terrain.blend_map, False, TERRAIN_FILTER).use(BLEND_UNIT)
-        for unit, name, layer in zip(LAYER_UNITS, _LAYER_UNIFORMS, terrain.layers, strict=True):
-            if program.get(name, None) is None:
-                continue
+        set_uniform(program, "u_blend_map", BLEND_UNIT)
+        for unit, name in zip(LAYER_UNITS, _LAYER_UNIFORMS, strict=True):
             set_uniform(program, name, unit)
+
+    @staticmethod
+    def _bind_textures(renderer, terrain: Terrain) -> None:
+        """The terrain's blend map and layers on their units, for whichever variant draws: a
+        chunk drawn in pieces switches programs, but not textures."""
+        if terrain.blend_map is not None:
+            renderer.textures.get(terrain.blend_map, False, TERRAIN_FILTER).use(BLEND_UNIT)
+        for unit, layer in zip(LAYER_UNITS, terrain.layers, strict=True):
             renderer.textures.get(layer.texture, True, TERRAIN_FILTER).use(unit)
 
     def _mean(self, image: ImageData | None) -> tuple[float, float, float]:
