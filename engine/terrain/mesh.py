@@ -59,13 +59,15 @@ def _quads(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray) -> np.nda
     return np.stack([a, c, b, b, c, d], axis=-1).reshape(-1)
 
 
-def surface_bands(cx: int, cz: int, lod: int = 0, by_column: bool = False):
+@lru_cache(maxsize=256)
+def surface_bands(
+    cx: int, cz: int, lod: int = 0, by_column: bool = False
+) -> tuple[tuple[int, ...], int]:
     """The grid rows (or columns) bounding each row (column) of quads at ``lod``, and the
     indices one such band takes: in :func:`chunk_indices` the surface comes band by band, so
     a chunk can be drawn in bands."""
-    if by_column:
-        return samples(cx, lod), (len(samples(cz, lod)) - 1) * 6
-    return samples(cz, lod), (len(samples(cx, lod)) - 1) * 6
+    across, along = (cx, cz) if by_column else (cz, cx)
+    return tuple(samples(across, lod).tolist()), (len(samples(along, lod)) - 1) * 6
 
 
 @lru_cache(maxsize=64)

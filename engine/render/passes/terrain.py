@@ -8,6 +8,8 @@ TextureCache (with single-mip filtering), which frees them once idle.
 
 from __future__ import annotations
 
+import bisect
+import math
 from dataclasses import dataclass
 
 import moderngl
@@ -81,22 +83,59 @@ def shadow_runs(
 
 
 def _band_runs(chunk, lod, eye, shadows: Receivers, by_column: bool) -> list[ShadowRun]:
-    """The chunk's surface in runs of bands (rows, or columns) that get the same variant."""
+    """The chunk's surface in runs of bands (rows, or columns) that get the same variant.
+
+    A band's distance from the eye is its distance along the axis that cuts the bands,
+    combined with the chunk's distance across the other two; so the bands within a distance
+    are an interval found by bisection, not by measuring each band (this runs every frame).
+    """
     bounds, per_band = surface_bands(chunk.cells[0], chunk.cells[1], lod, by_column)
-    axis = 0 if by_column else 2  # world x runs along a row, so columns cut it
+    bands = len(bounds) - 1
+    axis, along = (0, 0) if by_column else (2, 1)  # world axis, and its index in first/origin
     terrain = chunk.terrain
-    edges = terrain.origin[axis // 2] + (chunk.first[axis // 2] + bounds) * terrain.spacing
-    lo = np.tile(chunk.lo, (len(edges) - 1, 1))
-    hi = np.tile(chunk.hi, (len(edges) - 1, 1))
-    lo[:, axis], hi[:, axis] = edges[:-1], edges[1:]
-    gaps = np.linalg.norm(np.clip(eye, lo, hi) - eye, axis=1)
-    runs: list[ShadowRun] = []
-    for band, band_gap in enumerate(gaps.tolist()):
-        defines = shadows.defines(band_gap)
-        if runs and runs[-1].defines == defines:
-            runs[-1] = ShadowRun(runs[-1].first, runs[-1].count + per_band, defines, by_column)
+    eye_at = (float(eye[axis]) - terrain.origin[along]) / terrain.spacing - chunk.first[along]
+    across = sum(
+        max(float(chunk.lo[a]) - float(eye[a]), 0.0, float(eye[a]) - float(chunk.hi[a])) ** 2
+        for a in (0, 1, 2)
+        if a != axis
+    )
+
+    def within(distance: float, strict: bool) -> tuple[int, int]:
+        """First and last band nearer than ``distance`` (or at it, unless ``strict``)."""
+        if distance * distance < across or (strict and distance * distance == across):
+            return 0, -1
+        reach = math.sqrt(distance * distance - across) / terrain.spacing
+        if strict:
+            last = bisect.bisect_left(bounds, eye_at + reach, 0, bands) - 1
+            first = bisect.bisect_right(bounds, eye_at - reach, 1, bands + 1) - 1
         else:
-            runs.append(ShadowRun(band * per_band, per_band, defines, by_column))
+            last = bisect.bisect_right(bounds, eye_at + reach, 0, bands) - 1
+            first = bisect.bisect_left(bounds, eye_at - reach, 1, bands + 1) - 1
+        return first, last
+
+    shaded = within(shadows.reach, strict=True)
+    pixel = within(min(shadows.vertex_from, shadows.reach), strict=False)
+    pixel = (max(pixel[0], shaded[0]), min(pixel[1], shaded[1]))
+    if pixel[0] > pixel[1]:
+        pixel = (shaded[0], shaded[0] - 1)  # none: an empty interval inside the shaded one
+    pieces = [
+        (0, shaded[0], {}),
+        (shaded[0], pixel[0], shadows.per_vertex),
+        (pixel[0], pixel[1] + 1, shadows.per_pixel),
+        (pixel[1] + 1, shaded[1] + 1, shadows.per_vertex),
+        (max(shaded[1] + 1, 0), bands, {}),
+    ]
+    runs: list[ShadowRun] = []
+    for start, end, defines in pieces:
+        if end <= start:
+            continue
+        if runs and runs[-1].defines == defines:
+            last = runs[-1]
+            runs[-1] = ShadowRun(
+                last.first, last.count + (end - start) * per_band, defines, by_column
+            )
+        else:
+            runs.append(ShadowRun(start * per_band, (end - start) * per_band, defines, by_column))
     return runs
 
 
