@@ -82,7 +82,9 @@ def shadow_runs(
     return runs
 
 
-def _band_runs(chunk, lod, eye, shadows: Receivers, by_column: bool) -> list[ShadowRun]:
+def _band_runs(
+    chunk: TerrainChunk, lod: int, eye: np.ndarray, shadows: Receivers, by_column: bool
+) -> list[ShadowRun]:
     """The chunk's surface in runs of bands (rows, or columns) that get the same variant.
 
     A band's distance from the eye is its distance along the axis that cuts the bands,
@@ -215,7 +217,13 @@ class TerrainPass(RenderPass):
         self._evict(draws.live)
 
     def _draw_chunk(
-        self, renderer, program: moderngl.Program, chunk: TerrainChunk, lod: int, skirts, run
+        self,
+        renderer,
+        program: moderngl.Program,
+        chunk: TerrainChunk,
+        lod: int,
+        skirts: tuple[float, float, float, float],
+        run: ShadowRun,
     ) -> None:
         set_uniform(program, "u_chunk_first", (float(chunk.first[0]), float(chunk.first[1])))
         set_uniform(program, "u_chunk_cells", (float(chunk.cells[0]), float(chunk.cells[1])))
