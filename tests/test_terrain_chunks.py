@@ -267,3 +267,33 @@ def test_a_chunk_past_the_vertex_distance_is_drawn_in_bands_by_distance():
     assert [(r.first, r.count, r.defines) for r in near] == [(0, total, pixel)]
     far = shadow_runs(chunk, 0, 40.0, np.array([50.0, 2.0, -40.0]), shadows)
     assert [(r.first, r.count, r.defines) for r in far] == [(0, total, vertex)]
+
+
+def test_bands_get_the_variant_their_own_nearest_point_gets():
+    # The bands are found by bisection; each must still get what Receivers gives its box.
+    from engine.render.passes.shadow import Receivers
+    from engine.render.passes.terrain import _band_runs
+    from engine.terrain.mesh import surface_bands
+
+    pixel, vertex = {"SHADOW_CASCADES": 2}, {"SHADOW_CASCADES": 2, "SHADOW_VERTEX": 1}
+    rng = np.random.default_rng(7)
+    for _ in range(40):
+        heights = rng.normal(size=(33, 33))
+        terrain = Terrain(heights, size=float(rng.uniform(40, 160)), origin=(-20.0, 10.0))
+        (chunk,) = build_chunks(terrain)
+        shadows = Receivers(pixel, vertex, float(rng.uniform(20, 90)), float(rng.uniform(5, 60)))
+        eye = rng.uniform(chunk.lo - 40, chunk.hi + 40)
+        lod = int(rng.integers(0, 3))
+        for by_column in (False, True):
+            bounds, per_band = surface_bands(32, 32, lod, by_column)
+            axis = 0 if by_column else 2
+            edges = terrain.origin[axis // 2] + np.array(bounds) * terrain.spacing
+            expected = []
+            for lo_edge, hi_edge in itertools.pairwise(edges):
+                lo, hi = chunk.lo.copy(), chunk.hi.copy()
+                lo[axis], hi[axis] = lo_edge, hi_edge
+                expected.append(shadows.defines(float(np.linalg.norm(np.clip(eye, lo, hi) - eye))))
+            got = []
+            for run in _band_runs(chunk, lod, eye, shadows, by_column):
+                got += [run.defines] * (run.count // per_band)
+            assert got == expected
