@@ -243,3 +243,50 @@ def test_receivers_get_the_cascades_again_only_when_the_boxes_change(frames, mon
     world.component(cam, Transform).position = (3.0, 8, 0)  # past the near box's margin
     frame.render()
     assert "u_shadow_matrix" in writes
+
+
+def test_draws_wholly_past_a_split_sample_only_the_cascades_from_there(frames, monkeypatch):
+    import dataclasses
+
+    import engine.render.passes.entities as entity_pass
+
+    world, cam = _scene(settings=ShadowSettings(distance=40.0, vertex_distance=30.0))
+    world.component(cam, Transform).position = (0, 4, 0)
+    world.component(cam, Transform).rotation = quat_from_yaw_pitch(0, -15)  # along -z
+    world.create_entity(
+        Transform(position=(0, 0.01, -20)),
+        MeshRenderer(model(plane(60, 50, 30, 25), (0.8, 0.8, 0.8))),
+    )
+    for z, size in ((-4, 1), (-12, 2), (-22, 2)):
+        world.create_entity(
+            Transform(position=(-1, size / 2, z)),
+            MeshRenderer(model(box(size, size, size), (0.8, 0.3, 0.2))),
+        )
+    for z in (-12, -22):  # a plate under each far box, wholly past the split, to shadow
+        world.create_entity(
+            Transform(position=(0, 0.02, z)), MeshRenderer(model(plane(6, 6, 6, 6), (0.8,) * 3))
+        )
+    frame = frames(world)
+    shaders = frame.renderer.shaders
+    asked: list[dict] = []
+    real_get = shaders.get
+    shaders.get = lambda name, **defines: asked.append(defines) or real_get(name, **defines)
+    ranged = frame.render()
+    # The far boxes and plates (past the 7.4 m split) sample the far cascade alone.
+    far_only = [d for d in asked if d.get("SHADOW_FIRST") == 1 and d["SHADOW_CASCADES"] == 1]
+    assert len(far_only) == 4
+    # Drawn with every cascade instead, the frame is the same: the uniforms each variant gets
+    # are the slice of cascades it samples.
+    real_receivers = entity_pass.receivers
+    monkeypatch.setattr(
+        entity_pass,
+        "receivers",
+        lambda renderer, queue: dataclasses.replace(real_receivers(renderer, queue), splits=()),
+    )
+    whole = frame.render()
+    assert np.abs(ranged.astype(int) - whole.astype(int)).max() <= 2
+    world.resource(ShadowSettings).enabled = False
+    unshadowed = frame.render()
+    far_rows = slice(45, 80)  # where the far boxes' shadows fall
+    changed = np.abs(_luma(ranged)[far_rows] - _luma(unshadowed)[far_rows]) > 30
+    assert changed.sum() > 30, "no shadows beside the far boxes"

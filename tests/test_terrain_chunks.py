@@ -272,16 +272,18 @@ def test_a_chunk_past_the_vertex_distance_is_drawn_in_bands_by_distance():
 def test_bands_get_the_variant_their_own_nearest_point_gets():
     # The bands are found by bisection; each must still get what Receivers gives its box.
     from engine.render.passes.shadow import Receivers
-    from engine.render.passes.terrain import _band_runs
+    from engine.render.passes.terrain import _Bands
     from engine.terrain.mesh import surface_bands
 
-    pixel, vertex = {"SHADOW_CASCADES": 2}, {"SHADOW_CASCADES": 2, "SHADOW_VERTEX": 1}
     rng = np.random.default_rng(7)
     for _ in range(40):
         heights = rng.normal(size=(33, 33))
         terrain = Terrain(heights, size=float(rng.uniform(40, 160)), origin=(-20.0, 10.0))
         (chunk,) = build_chunks(terrain)
-        shadows = Receivers(pixel, vertex, float(rng.uniform(20, 90)), float(rng.uniform(5, 60)))
+        reach, vertex_from = float(rng.uniform(20, 90)), float(rng.uniform(5, 60))
+        splits = tuple(float(s) for s in sorted(rng.uniform(1, reach, int(rng.integers(0, 4)))))
+        pixel = {"SHADOW_CASCADES": len(splits) + 1}
+        shadows = Receivers(pixel, pixel | {"SHADOW_VERTEX": 1}, reach, vertex_from, splits)
         eye = rng.uniform(chunk.lo - 40, chunk.hi + 40)
         lod = int(rng.integers(0, 3))
         for by_column in (False, True):
@@ -294,6 +296,6 @@ def test_bands_get_the_variant_their_own_nearest_point_gets():
                 lo[axis], hi[axis] = lo_edge, hi_edge
                 expected.append(shadows.defines(float(np.linalg.norm(np.clip(eye, lo, hi) - eye))))
             got = []
-            for run in _band_runs(chunk, lod, eye, shadows, by_column):
+            for run in _Bands(chunk, lod, eye, by_column).runs(shadows):
                 got += [run.defines] * (run.count // per_band)
             assert got == expected

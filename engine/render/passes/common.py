@@ -48,8 +48,11 @@ def write_array(program: moderngl.Program, name: str, values: np.ndarray) -> Non
     """Write a uniform array of rows, sized to what the compiler kept (it drops unreachable
     trailing elements, or the whole array)."""
     member = program.get(name, None)
-    if member is None:
-        return
+    if member is not None:
+        _write_rows(member, values)
+
+
+def _write_rows(member, values: np.ndarray) -> None:
     rows = np.asarray(values, dtype=np.float32).reshape(-1, member.dimension)
     if len(rows) == member.array_length:  # the usual case: no padding to build
         member.write(rows.tobytes())
@@ -71,7 +74,9 @@ def write_point_lights(program: moderngl.Program, lights: Lights, chosen: np.nda
         ("u_point_color", lights.point_colors),
         ("u_point_attenuation", lights.point_attenuation),
     ):
-        write_array(program, name, values[chosen])
+        member = program.get(name, None)
+        if member is not None:
+            _write_rows(member, values[chosen])
 
 
 def nearest_lights(lights: Lights, point: np.ndarray) -> np.ndarray:
@@ -119,3 +124,28 @@ def write_frame_uniforms(program: moderngl.Program, frame: FrameUniforms) -> Non
         if member is not None:
             member.write(data)
     write_point_lights(program, frame.lights, frame.nearest)
+
+
+class PassUniforms:
+    """What a pass has given each program it drew with: the frame's uniforms on first use,
+    and point lights again only when a draw needs others than the program holds (most
+    draws in a row share a program and, lit by the same few lamps, their lights)."""
+
+    def __init__(self, queue: RenderQueue) -> None:
+        self.frame = frame_uniforms(queue)
+        self._lights: dict[int, bytes] = {}  # id(program) -> indices of the lights it holds
+
+    def first_use(self, program: moderngl.Program) -> bool:
+        """Give ``program`` the frame's uniforms unless it has them; whether it was new."""
+        if id(program) in self._lights:
+            return False
+        write_frame_uniforms(program, self.frame)
+        self._lights[id(program)] = self.frame.nearest.tobytes()
+        return True
+
+    def point_lights(self, program: moderngl.Program, chosen: np.ndarray) -> None:
+        """Give ``program`` the point lights ``chosen`` unless it holds them already."""
+        key = chosen.tobytes()
+        if self._lights.get(id(program)) != key:
+            write_point_lights(program, self.frame.lights, chosen)
+            self._lights[id(program)] = key

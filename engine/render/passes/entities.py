@@ -11,13 +11,7 @@ import numpy as np
 
 from engine.assets.mesh import Material, MeshData
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import (
-    frame_uniforms,
-    set_uniform,
-    srgb_to_linear,
-    write_frame_uniforms,
-    write_point_lights,
-)
+from engine.render.passes.common import PassUniforms, set_uniform, srgb_to_linear
 from engine.render.passes.shadow import receivers
 from engine.render.queue import Batch, RenderQueue
 
@@ -68,22 +62,19 @@ class EntityPass(RenderPass):
         ctx = renderer.ctx
         ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
-        ready: set[int] = set()
-        frame = frame_uniforms(queue)
+        uniforms = PassUniforms(queue)
         shadows = receivers(renderer, queue)
+        shadow_pass = renderer.pass_named("shadow")
         eye = queue.camera.position
         for batch in queue.batches:
             gap = gap_to(batch, eye)
-            receiving = shadows.defines(gap, batch.material.vertex_shadows)
-            receives = bool(receiving)
+            far = gap + 2.0 * batch.radius
+            receiving = shadows.defines(gap, batch.material.vertex_shadows, far)
             defines = variant(batch.material, len(batch.lights)) | receiving
             program = renderer.shaders.get(self.program_name, **defines)
-            if id(program) not in ready:
-                write_frame_uniforms(program, frame)
-                if receives:
-                    renderer.pass_named("shadow").bind(program, queue.shadows)
-                ready.add(id(program))
-            write_point_lights(program, queue.lights, batch.lights)
+            if uniforms.first_use(program) and receiving:
+                shadow_pass.bind(program, queue.shadows, receiving)
+            uniforms.point_lights(program, batch.lights)
             self._bind_material(renderer, program, batch.material)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)

@@ -9,6 +9,7 @@ TextureCache (with single-mip filtering), which frees them once idle.
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -18,13 +19,8 @@ import numpy as np
 from engine.assets.mesh import ImageData
 from engine.components.terrain import LAYER_NAMES, Terrain
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import (
-    frame_uniforms,
-    set_uniform,
-    write_frame_uniforms,
-    write_point_lights,
-)
-from engine.render.passes.shadow import SHADOW_UNIT, Receivers, receivers
+from engine.render.passes.common import PassUniforms, set_uniform
+from engine.render.passes.shadow import SHADOW_UNIT, Receivers, is_per_pixel, receivers
 from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
 from engine.terrain.mesh import chunk_grid, chunk_indices, surface_bands
@@ -64,81 +60,120 @@ class ShadowRun:
 def shadow_runs(
     chunk: TerrainChunk, lod: int, gap: float, eye: np.ndarray, shadows: Receivers
 ) -> list[ShadowRun]:
-    """How to draw a chunk's shadows: whole, with the variant its nearest point gets; or, when
-    that is per pixel and the chunk reaches past the vertex distance, in bands of rows or of
-    columns (whichever leaves fewer per pixel), each by its own nearest point: then per
-    vertex, or without shadows far off. A 50 m chunk round the camera otherwise pays per-pixel
-    lookups out to its far corner, and on a CPU rasteriser each costs its whole screen area.
-    Bands are contiguous in the index buffer and share their edge vertices, so they meet
-    exactly; the skirts go with the last band."""
+    """How to draw a chunk's shadows: whole, with the variant its distances get; or, when
+    that is per pixel or samples several cascades, in bands of rows or of columns (whichever
+    leaves fewer per pixel), each by its own nearest point: per pixel near, per vertex past
+    the vertex distance, without shadows far off, and skipping the cascades nearer than it. A
+    50 m chunk round the camera otherwise pays per-pixel lookups in every cascade out to its
+    far corner, and on a CPU rasteriser each costs its whole screen area. Bands are contiguous
+    in the index buffer and share their edge vertices, so they meet exactly; the skirts go with
+    the last band."""
     total = len(chunk_indices(chunk.cells[0], chunk.cells[1], lod))
-    whole = shadows.defines(gap)
-    if not whole or whole != shadows.per_pixel:
+    if not gap < shadows.reach:
+        return [ShadowRun(0, total, {})]
+    far = _farthest(chunk, eye)
+    whole = shadows.defines(gap, far=far)
+    several = any(gap < split < far for split in shadows.splits)  # cascades in it
+    if not (is_per_pixel(whole) or several):
         return [ShadowRun(0, total, whole)]
-    options = [_band_runs(chunk, lod, eye, shadows, by_column) for by_column in (False, True)]
-    runs = min(options, key=lambda o: sum(r.count for r in o if r.defines == shadows.per_pixel))
+    options = [_Bands(chunk, lod, eye, by_column) for by_column in (False, True)]
+    pixel_from = min(shadows.vertex_from, shadows.reach)
+    runs = min(options, key=lambda bands: bands.indices_within(pixel_from)).runs(shadows)
     last = runs[-1]
     runs[-1] = ShadowRun(last.first, total - last.first, last.defines, last.by_column)
     return runs
 
 
-def _band_runs(
-    chunk: TerrainChunk, lod: int, eye: np.ndarray, shadows: Receivers, by_column: bool
-) -> list[ShadowRun]:
-    """The chunk's surface in runs of bands (rows, or columns) that get the same variant.
+def _farthest(chunk: TerrainChunk, eye: np.ndarray) -> float:
+    """How far the chunk's box reaches from the eye."""
+    return math.sqrt(
+        sum(
+            max(abs(float(eye[a]) - float(chunk.lo[a])), abs(float(eye[a]) - float(chunk.hi[a])))
+            ** 2
+            for a in (0, 1, 2)
+        )
+    )
+
+
+class _Bands:
+    """A chunk's surface cut into bands (rows, or columns), and how far they are from the eye.
 
     A band's distance from the eye is its distance along the axis that cuts the bands,
     combined with the chunk's distance across the other two; so the bands within a distance
     are an interval found by bisection, not by measuring each band (this runs every frame).
     """
-    bounds, per_band = surface_bands(chunk.cells[0], chunk.cells[1], lod, by_column)
-    bands = len(bounds) - 1
-    axis, along = (0, 0) if by_column else (2, 1)  # world axis, and its index in first/origin
-    terrain = chunk.terrain
-    eye_at = (float(eye[axis]) - terrain.origin[along]) / terrain.spacing - chunk.first[along]
-    across = sum(
-        max(float(chunk.lo[a]) - float(eye[a]), 0.0, float(eye[a]) - float(chunk.hi[a])) ** 2
-        for a in (0, 1, 2)
-        if a != axis
-    )
 
-    def within(distance: float, strict: bool) -> tuple[int, int]:
+    def __init__(self, chunk: TerrainChunk, lod: int, eye: np.ndarray, by_column: bool) -> None:
+        self.by_column = by_column
+        self.bounds, self.per_band = surface_bands(chunk.cells[0], chunk.cells[1], lod, by_column)
+        self.count = len(self.bounds) - 1
+        axis, along = (0, 0) if by_column else (2, 1)  # world axis, its index in first/origin
+        terrain = chunk.terrain
+        self.spacing = terrain.spacing
+        self.eye_at = (float(eye[axis]) - terrain.origin[along]) / self.spacing - chunk.first[along]
+        self.across = sum(
+            max(float(chunk.lo[a]) - float(eye[a]), 0.0, float(eye[a]) - float(chunk.hi[a])) ** 2
+            for a in (0, 1, 2)
+            if a != axis
+        )
+
+    def within(self, distance: float, strict: bool) -> tuple[int, int]:
         """First and last band nearer than ``distance`` (or at it, unless ``strict``)."""
-        if distance * distance < across or (strict and distance * distance == across):
+        squared = distance * distance
+        if squared < self.across or (strict and squared == self.across):
             return 0, -1
-        reach = math.sqrt(distance * distance - across) / terrain.spacing
+        reach = math.sqrt(squared - self.across) / self.spacing
+        bounds, count = self.bounds, self.count
         if strict:
-            last = bisect.bisect_left(bounds, eye_at + reach, 0, bands) - 1
-            first = bisect.bisect_right(bounds, eye_at - reach, 1, bands + 1) - 1
+            last = bisect.bisect_left(bounds, self.eye_at + reach, 0, count) - 1
+            first = bisect.bisect_right(bounds, self.eye_at - reach, 1, count + 1) - 1
         else:
-            last = bisect.bisect_right(bounds, eye_at + reach, 0, bands) - 1
-            first = bisect.bisect_left(bounds, eye_at - reach, 1, bands + 1) - 1
+            last = bisect.bisect_right(bounds, self.eye_at + reach, 0, count) - 1
+            first = bisect.bisect_left(bounds, self.eye_at - reach, 1, count + 1) - 1
         return first, last
 
-    shaded = within(shadows.reach, strict=True)
-    pixel = within(min(shadows.vertex_from, shadows.reach), strict=False)
-    pixel = (max(pixel[0], shaded[0]), min(pixel[1], shaded[1]))
-    if pixel[0] > pixel[1]:
-        pixel = (shaded[0], shaded[0] - 1)  # none: an empty interval inside the shaded one
-    pieces = [
-        (0, shaded[0], {}),
-        (shaded[0], pixel[0], shadows.per_vertex),
-        (pixel[0], pixel[1] + 1, shadows.per_pixel),
-        (pixel[1] + 1, shaded[1] + 1, shadows.per_vertex),
-        (max(shaded[1] + 1, 0), bands, {}),
-    ]
-    runs: list[ShadowRun] = []
-    for start, end, defines in pieces:
-        if end <= start:
-            continue
-        if runs and runs[-1].defines == defines:
-            last = runs[-1]
-            runs[-1] = ShadowRun(
-                last.first, last.count + (end - start) * per_band, defines, by_column
-            )
-        else:
-            runs.append(ShadowRun(start * per_band, (end - start) * per_band, defines, by_column))
-    return runs
+    def indices_within(self, distance: float) -> int:
+        first, last = self.within(distance, strict=False)
+        return max(last - first + 1, 0) * self.per_band
+
+    def nearest(self, band: int) -> float:
+        gap = max(self.bounds[band] - self.eye_at, 0.0, self.eye_at - self.bounds[band + 1])
+        gap *= self.spacing
+        return math.sqrt(self.across + gap * gap)
+
+    def runs(self, shadows: Receivers) -> list[ShadowRun]:
+        """The bands in runs that get the same variant. The intervals within each distance
+        where the variant may change nest; the pieces between them get the variant of their
+        nearest band."""
+        # Shaded below the reach (strictly), per pixel up to the vertex distance, and a
+        # cascade fewer past each split.
+        edges = [(d, False) for d in shadows.splits if d < shadows.reach]
+        edges += [(min(shadows.vertex_from, shadows.reach), False), (shadows.reach, True)]
+        edges.sort(key=lambda edge: (edge[0], not edge[1]))
+        nested = [(0, self.count - 1)]
+        for distance, strict in reversed(edges):  # outermost first, each clipped to the last
+            outer = nested[-1]
+            first, last = self.within(distance, strict)
+            first, last = max(first, outer[0]), min(last, outer[1])
+            nested.append((first, last) if first <= last else (outer[0], outer[0] - 1))
+        nested.reverse()
+        pieces = [(nested[0][0], nested[0][1] + 1)]
+        for inner, outer in itertools.pairwise(nested):
+            pieces.insert(0, (outer[0], inner[0]))
+            pieces.append((inner[1] + 1, outer[1] + 1))
+        runs: list[ShadowRun] = []
+        per_band = self.per_band
+        for start, end in pieces:
+            if end <= start:
+                continue
+            defines = shadows.defines(self.nearest(start))
+            if runs and runs[-1].defines == defines:
+                first, count = runs[-1].first, runs[-1].count + (end - start) * per_band
+                runs[-1] = ShadowRun(first, count, defines, self.by_column)
+            else:
+                count = (end - start) * per_band
+                runs.append(ShadowRun(start * per_band, count, defines, self.by_column))
+        return runs
 
 
 def srgb_decode(values: np.ndarray) -> np.ndarray:
@@ -185,11 +220,11 @@ class TerrainPass(RenderPass):
             ctx = renderer.ctx
             ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
             ctx.disable(moderngl.BLEND)
-            ready: set[int] = set()
-            frame = frame_uniforms(queue)
+            uniforms = PassUniforms(queue)
             holds: dict[int, Terrain] = {}  # program -> the terrain whose uniforms it has
             textured: Terrain | None = None  # whose textures are on the units
             shadows = receivers(renderer, queue)
+            shadow_pass = renderer.pass_named("shadow")
             skirts = draws.edge_skirts()
             eye = np.asarray(queue.camera.position, dtype=np.float64)
             for index, chunk in enumerate(draws.chunks):
@@ -200,11 +235,8 @@ class TerrainPass(RenderPass):
                 for run in shadow_runs(chunk, lod, distance, eye, shadows):
                     defines = base | run.defines
                     program = renderer.shaders.get(self.program_name, **defines)
-                    if id(program) not in ready:
-                        write_frame_uniforms(program, frame)
-                        if "SHADOW_CASCADES" in defines:
-                            renderer.pass_named("shadow").bind(program, queue.shadows)
-                        ready.add(id(program))
+                    if uniforms.first_use(program) and run.defines:
+                        shadow_pass.bind(program, queue.shadows, run.defines)
                     if holds.get(id(program)) is not terrain:
                         self._terrain_uniforms(program, terrain)
                         holds[id(program)] = terrain
@@ -212,7 +244,7 @@ class TerrainPass(RenderPass):
                         self._bind_textures(renderer, terrain)
                         textured = terrain
                     if len(lights):
-                        write_point_lights(program, queue.lights, lights)
+                        uniforms.point_lights(program, lights)
                     self._draw_chunk(renderer, program, chunk, lod, skirts[index], run)
         self._evict(draws.live)
 
