@@ -24,19 +24,52 @@ def srgb_to_linear(color) -> tuple[float, ...]:
     return (*rgb, *values[3:])
 
 
+# Values compared with the last one written: plain numbers and tuples of them (arrays go as
+# bytes).
+_COMPARABLE = (int, float, bool, tuple)
+
+
+def held_values(program: moderngl.Program) -> dict[str, object]:
+    """What each uniform of ``program`` was last given through these helpers, which skip
+    writing what it already holds: most draws repeat most of their program's uniforms, and
+    on a CPU rasteriser each write costs the main thread Python, GL and a constants upload.
+    Every uniform write in the engine goes through here, so what it holds is what GL has."""
+    held = program.extra
+    if held is None:
+        held = program.extra = {}
+    return held
+
+
 def set_uniform(program: moderngl.Program, name: str, value: object) -> None:
     """Write a uniform if the program uses it (the compiler drops unused ones)."""
+    held = held_values(program)
+    comparable = type(value) in _COMPARABLE
+    if comparable and name in held and held[name] == value:
+        return
     member = program.get(name, None)
     if member is not None:
         member.value = value
+    if comparable:
+        held[name] = value
+    else:
+        held.pop(name, None)
+
+
+def write_bytes(program: moderngl.Program, name: str, data: bytes) -> None:
+    """Write a uniform's raw bytes (GL's layout) if the program uses it."""
+    held = held_values(program)
+    if held.get(name) == data:
+        return
+    member = program.get(name, None)
+    if member is not None:
+        member.write(data)
+    held[name] = data
 
 
 def set_matrix(program: moderngl.Program, name: str, matrix: np.ndarray) -> None:
     """Write a mat4 uniform (row-major numpy in, column-major GL out) if the program uses it;
     as bytes, which is several times cheaper than a tuple of 16 floats."""
-    member = program.get(name, None)
-    if member is not None:
-        member.write(matrix_bytes(matrix))
+    write_bytes(program, name, matrix_bytes(matrix))
 
 
 def matrix_bytes(matrix: np.ndarray) -> bytes:
@@ -49,18 +82,17 @@ def write_array(program: moderngl.Program, name: str, values: np.ndarray) -> Non
     trailing elements, or the whole array)."""
     member = program.get(name, None)
     if member is not None:
-        _write_rows(member, values)
+        write_bytes(program, name, _rows_bytes(member, values))
 
 
-def _write_rows(member, values: np.ndarray) -> None:
+def _rows_bytes(member, values: np.ndarray) -> bytes:
     rows = np.asarray(values, dtype=np.float32).reshape(-1, member.dimension)
     if len(rows) == member.array_length:  # the usual case: no padding to build
-        member.write(rows.tobytes())
-        return
+        return rows.tobytes()
     padded = np.zeros((member.array_length, member.dimension), dtype=np.float32)
     used = rows[: member.array_length]
     padded[: len(used)] = used
-    member.write(padded.tobytes())
+    return padded.tobytes()
 
 
 def write_point_lights(program: moderngl.Program, lights: Lights, chosen: np.ndarray) -> None:
@@ -76,7 +108,7 @@ def write_point_lights(program: moderngl.Program, lights: Lights, chosen: np.nda
     ):
         member = program.get(name, None)
         if member is not None:
-            _write_rows(member, values[chosen])
+            write_bytes(program, name, _rows_bytes(member, values[chosen]))
 
 
 def nearest_lights(lights: Lights, point: np.ndarray) -> np.ndarray:
@@ -120,9 +152,7 @@ def write_frame_uniforms(program: moderngl.Program, frame: FrameUniforms) -> Non
     """The same for every draw of the frame. Point lights nearest the camera are written
     too; passes that choose lights per draw overwrite them."""
     for name, data in frame.values:
-        member = program.get(name, None)
-        if member is not None:
-            member.write(data)
+        write_bytes(program, name, data)
     write_point_lights(program, frame.lights, frame.nearest)
 
 

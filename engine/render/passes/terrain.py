@@ -19,7 +19,7 @@ import numpy as np
 from engine.assets.mesh import ImageData
 from engine.components.terrain import LAYER_NAMES, Terrain
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import PassUniforms, set_uniform
+from engine.render.passes.common import PassUniforms, set_uniform, write_bytes
 from engine.render.passes.shadow import SHADOW_UNIT, Receivers, is_per_pixel, receivers
 from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
@@ -275,10 +275,9 @@ class TerrainPass(RenderPass):
         set_uniform(program, "u_shine_damper", terrain.shine_damper)
         set_uniform(program, "u_reflectivity", terrain.reflectivity)
         set_uniform(program, "u_tile_inverse", tuple(1.0 / layer.tile for layer in terrain.layers))
-        member = program.get("u_layer_mean", None)
-        if member is not None:
+        if "u_layer_mean" in program:
             means = [self._mean(layer.texture) for layer in terrain.layers[1:]]
-            member.write(np.array(means, dtype=np.float32).tobytes())
+            write_bytes(program, "u_layer_mean", np.array(means, dtype=np.float32).tobytes())
         set_uniform(program, "u_blend_map", BLEND_UNIT)
         for unit, name in zip(LAYER_UNITS, _LAYER_UNIFORMS, strict=True):
             set_uniform(program, name, unit)
