@@ -4,9 +4,6 @@
 // SHADOW_VERTEX: the pick and taps happen here too, and only the visibility is passed on:
 // for meshes of small triangles (a tree's crown), where a CPU rasteriser shades whole 4x4
 // blocks for each triangle and per-pixel taps cost several times their pixels.
-// SHADOW_CASCADES: how many cascades this variant samples. They need not start at the first:
-// a draw wholly past a split samples only the cascades from there on (SHADOW_FIRST, which
-// only tells variants apart; the uniform arrays hold just the cascades sampled).
 #ifndef SHADOW_CASCADES
 #define SHADOW_CASCADES 0
 #endif

@@ -221,19 +221,3 @@ def test_receivers_pick_a_variant_by_distance_or_material():
     assert shadows.defines(31.0) == vertex
     assert shadows.defines(60.0) == shadows.defines(60.0, vertex_shadows=True) == {}
     assert Receivers({}, {}).defines(-5.0) == {}  # no shadows: nothing receives
-
-
-def test_receivers_sample_only_the_cascades_a_draw_reaches():
-    from engine.render.passes.shadow import Receivers, cascade_range
-
-    pixel = {"SHADOW_CASCADES": 3, "SHADOW_TAPS": 1}
-    shadows = Receivers(pixel, pixel | {"SHADOW_VERTEX": 1}, 60.0, 30.0, splits=(8.0, 25.0))
-    assert shadows.defines(2.0, far=30.0) == pixel  # across both splits: every cascade
-    assert cascade_range(shadows.defines(-1.0, far=7.0)) == (0, 1)  # round the eye
-    assert cascade_range(shadows.defines(8.0, far=25.0)) == (0, 2)  # at a split: the nearer
-    assert cascade_range(shadows.defines(9.0, far=20.0)) == (1, 1)
-    assert cascade_range(shadows.defines(9.0)) == (1, 2)  # no far end: on to the last
-    far = shadows.defines(40.0, far=70.0)
-    assert far == pixel | {"SHADOW_CASCADES": 1, "SHADOW_FIRST": 2, "SHADOW_VERTEX": 1}
-    assert shadows.defines(40.0, far=70.0) is far  # made once, not every draw
-    assert shadows.defines(60.0, far=70.0) == {}

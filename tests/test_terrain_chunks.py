@@ -275,15 +275,13 @@ def test_bands_get_the_variant_their_own_nearest_point_gets():
     from engine.render.passes.terrain import _Bands
     from engine.terrain.mesh import surface_bands
 
+    pixel, vertex = {"SHADOW_CASCADES": 2}, {"SHADOW_CASCADES": 2, "SHADOW_VERTEX": 1}
     rng = np.random.default_rng(7)
     for _ in range(40):
         heights = rng.normal(size=(33, 33))
         terrain = Terrain(heights, size=float(rng.uniform(40, 160)), origin=(-20.0, 10.0))
         (chunk,) = build_chunks(terrain)
-        reach, vertex_from = float(rng.uniform(20, 90)), float(rng.uniform(5, 60))
-        splits = tuple(float(s) for s in sorted(rng.uniform(1, reach, int(rng.integers(0, 4)))))
-        pixel = {"SHADOW_CASCADES": len(splits) + 1}
-        shadows = Receivers(pixel, pixel | {"SHADOW_VERTEX": 1}, reach, vertex_from, splits)
+        shadows = Receivers(pixel, vertex, float(rng.uniform(20, 90)), float(rng.uniform(5, 60)))
         eye = rng.uniform(chunk.lo - 40, chunk.hi + 40)
         lod = int(rng.integers(0, 3))
         for by_column in (False, True):

@@ -87,9 +87,8 @@ def test_heightmap_terrain_golden(ctx, golden, tmp_path):
     world = _world(terrain, (0.0, 13.0, 15.0), pitch=-28.0)
     pixels, stats = render(ctx, world)
     _save("terrain_heightmap", pixels)
-    # One chunk, in three bands: its near rows sample both cascades, the next only the far
-    # one, and its far rows are past the shadows' vertex distance.
-    assert stats.draw_calls == 3 and stats.triangles >= 2 * 32 * 32
+    # One chunk, in two bands: its far rows are past the shadows' vertex distance.
+    assert stats.draw_calls == 2 and stats.triangles >= 2 * 32 * 32
     green = pixels[90:120].reshape(-1, 3).astype(int)
     assert (green[:, 1] > green[:, 0]).mean() > 0.8  # grass in front
     golden("terrain_heightmap", pixels)

@@ -53,3 +53,26 @@ def test_matrices_reach_gl_column_major(program):
     stored = np.frombuffer(program["u_matrix"].read(), dtype=np.float32).reshape(4, 4)
     assert np.array_equal(stored.T, matrix)
     set_matrix(program, "u_missing", matrix)
+
+
+def test_a_value_the_program_holds_is_not_written_again(program, monkeypatch):
+    import moderngl
+
+    from engine.render.passes.common import set_matrix, write_array
+
+    writes: list[str] = []
+    real_write = moderngl.Uniform.write
+    monkeypatch.setattr(
+        moderngl.Uniform,
+        "write",
+        lambda self, data: writes.append(self.name) or real_write(self, data),
+    )
+    matrix, rows = np.eye(4), np.ones((3, 3), np.float32)
+    for _ in range(2):  # the second round repeats what the program holds: nothing is written
+        set_matrix(program, "u_matrix", matrix)
+        write_array(program, "u_rows", rows)
+    assert writes == ["u_matrix", "u_rows"]
+    set_matrix(program, "u_matrix", matrix * 2.0)  # a change is written, and reaches GL
+    write_array(program, "u_rows", rows * 3.0)
+    assert writes[2:] == ["u_matrix", "u_rows"]
+    assert np.array_equal(_rows(program), rows * 3.0)

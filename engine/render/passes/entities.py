@@ -68,12 +68,11 @@ class EntityPass(RenderPass):
         eye = queue.camera.position
         for batch in queue.batches:
             gap = gap_to(batch, eye)
-            far = gap + 2.0 * batch.radius
-            receiving = shadows.defines(gap, batch.material.vertex_shadows, far)
+            receiving = shadows.defines(gap, batch.material.vertex_shadows)
             defines = variant(batch.material, len(batch.lights)) | receiving
             program = renderer.shaders.get(self.program_name, **defines)
             if uniforms.first_use(program) and receiving:
-                shadow_pass.bind(program, queue.shadows, receiving)
+                shadow_pass.bind(program, queue.shadows)
             uniforms.point_lights(program, batch.lights)
             self._bind_material(renderer, program, batch.material)
             if batch.material.double_sided:

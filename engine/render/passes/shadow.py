@@ -7,9 +7,8 @@ atlas is sampled with hardware depth comparison and linear filtering (2x2 PCF pe
 
 from __future__ import annotations
 
-import bisect
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import moderngl
 import numpy as np
@@ -120,19 +119,17 @@ class ShadowPass(RenderPass):
             self.triangles += mesh.triangle_count * batch.instance_count
         self._fbo.scissor = None
 
-    def bind(self, program: moderngl.Program, frame: ShadowFrame, defines: dict[str, int]) -> None:
-        """Give a receiving shader (of variant ``defines``) the atlas, and the matrix and
-        depth range of each cascade it samples. The values are written only when they differ
-        from what this program last got: most frames the boxes are held, so it has them."""
+    def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None:
+        """Give a receiving shader the atlas and each cascade's matrix and depth range. The
+        values are written only when they differ from what this program last got: most
+        frames the boxes are held, so the program already has them."""
         if self._map is None or "u_shadow_map" not in program:
             return
         key, uniforms = self._receiver_uniforms(frame)
-        first, count = cascade_range(defines)
-        key = (key, first, count)
         written = self._written.get(id(program))
         if written is None or written[0] is not program or written[1] != key:
             for name, rows in uniforms["arrays"].items():
-                write_array(program, name, rows[first : first + count])
+                write_array(program, name, rows)
             for name, value in uniforms["values"].items():
                 set_uniform(program, name, value)
             self._written[id(program)] = (program, key)
@@ -210,53 +207,19 @@ def _signature(cascade: ShadowCascade) -> tuple:
 
 @dataclass(frozen=True, slots=True)
 class Receivers:
-    """Which shadow variant a draw gets, from how far its nearest (and farthest) point is from
-    the eye: none past the shadow distance, where the fade has made every tap 1; per vertex
-    past ``vertex_distance`` (or when its material asks), per pixel nearer; and sampling only
-    the cascades its distances can pick. ``splits`` are where each cascade but the last ends:
-    a draw wholly past one skips the cascades before it, which on a CPU rasteriser saves a
-    matrix a vertex and three varyings and a select a pixel (most draws are wholly in one)."""
+    """Which shadow variant a draw gets, from how far its nearest point is from the eye:
+    none past the shadow distance, where the fade has made every tap 1; per vertex past
+    ``vertex_distance`` (or when its material asks), per pixel nearer."""
 
     per_pixel: dict[str, int]
     per_vertex: dict[str, int]
     reach: float = -math.inf
     vertex_from: float = math.inf
-    splits: tuple[float, ...] = ()
-    _ranged: dict[tuple[bool, int, int], dict[str, int]] = field(
-        default_factory=dict, compare=False, repr=False
-    )
 
-    def defines(
-        self, gap: float, vertex_shadows: bool = False, far: float = math.inf
-    ) -> dict[str, int]:
-        """The variant for a draw whose points are ``gap`` to ``far`` from the eye."""
+    def defines(self, gap: float, vertex_shadows: bool = False) -> dict[str, int]:
         if not gap < self.reach:
             return {}
-        per_vertex = vertex_shadows or gap > self.vertex_from
-        whole = self.per_vertex if per_vertex else self.per_pixel
-        # A point at distance d samples cascade (number of splits below d): see
-        # cascade_visibility in shadow_sampling.glsl.
-        first, last = bisect.bisect_left(self.splits, gap), bisect.bisect_left(self.splits, far)
-        if first == 0 and last == len(self.splits):
-            return whole
-        key = (per_vertex, first, last)
-        ranged = self._ranged.get(key)
-        if ranged is None:
-            ranged = whole | {"SHADOW_CASCADES": last - first + 1}
-            if first:
-                ranged["SHADOW_FIRST"] = first
-            self._ranged[key] = ranged
-        return ranged
-
-
-def is_per_pixel(defines: dict[str, int]) -> bool:
-    """Whether a variant from :class:`Receivers` looks shadows up per pixel."""
-    return "SHADOW_CASCADES" in defines and "SHADOW_VERTEX" not in defines
-
-
-def cascade_range(defines: dict[str, int]) -> tuple[int, int]:
-    """The first cascade a receiving variant samples, and how many."""
-    return defines.get("SHADOW_FIRST", 0), defines["SHADOW_CASCADES"]
+        return self.per_vertex if vertex_shadows or gap > self.vertex_from else self.per_pixel
 
 
 def receivers(renderer, queue: RenderQueue) -> Receivers:
@@ -268,7 +231,4 @@ def receivers(renderer, queue: RenderQueue) -> Receivers:
         return Receivers({}, {})
     taps = frame.filter_taps or (SOFTWARE_TAPS if is_software_renderer(renderer.ctx) else 4)
     pixel = {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": taps}
-    splits = tuple(c.far for c in frame.cascades[:-1])
-    return Receivers(
-        pixel, pixel | {"SHADOW_VERTEX": 1}, frame.distance, frame.vertex_distance, splits
-    )
+    return Receivers(pixel, pixel | {"SHADOW_VERTEX": 1}, frame.distance, frame.vertex_distance)

@@ -9,7 +9,6 @@ TextureCache (with single-mip filtering), which frees them once idle.
 from __future__ import annotations
 
 import bisect
-import itertools
 import math
 from dataclasses import dataclass
 
@@ -20,7 +19,7 @@ from engine.assets.mesh import ImageData
 from engine.components.terrain import LAYER_NAMES, Terrain
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import PassUniforms, set_uniform, write_bytes
-from engine.render.passes.shadow import SHADOW_UNIT, Receivers, is_per_pixel, receivers
+from engine.render.passes.shadow import SHADOW_UNIT, Receivers, receivers
 from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
 from engine.terrain.mesh import chunk_grid, chunk_indices, surface_bands
@@ -60,21 +59,16 @@ class ShadowRun:
 def shadow_runs(
     chunk: TerrainChunk, lod: int, gap: float, eye: np.ndarray, shadows: Receivers
 ) -> list[ShadowRun]:
-    """How to draw a chunk's shadows: whole, with the variant its distances get; or, when
-    that is per pixel or samples several cascades, in bands of rows or of columns (whichever
-    leaves fewer per pixel), each by its own nearest point: per pixel near, per vertex past
-    the vertex distance, without shadows far off, and skipping the cascades nearer than it. A
-    50 m chunk round the camera otherwise pays per-pixel lookups in every cascade out to its
-    far corner, and on a CPU rasteriser each costs its whole screen area. Bands are contiguous
-    in the index buffer and share their edge vertices, so they meet exactly; the skirts go with
-    the last band."""
+    """How to draw a chunk's shadows: whole, with the variant its nearest point gets; or, when
+    that is per pixel and the chunk reaches past the vertex distance, in bands of rows or of
+    columns (whichever leaves fewer per pixel), each by its own nearest point: then per
+    vertex, or without shadows far off. A 50 m chunk round the camera otherwise pays per-pixel
+    lookups out to its far corner, and on a CPU rasteriser each costs its whole screen area.
+    Bands are contiguous in the index buffer and share their edge vertices, so they meet
+    exactly; the skirts go with the last band."""
     total = len(chunk_indices(chunk.cells[0], chunk.cells[1], lod))
-    if not gap < shadows.reach:
-        return [ShadowRun(0, total, {})]
-    far = _farthest(chunk, eye)
-    whole = shadows.defines(gap, far=far)
-    several = any(gap < split < far for split in shadows.splits)  # cascades in it
-    if not (is_per_pixel(whole) or several):
+    whole = shadows.defines(gap)
+    if not whole or whole != shadows.per_pixel:
         return [ShadowRun(0, total, whole)]
     options = [_Bands(chunk, lod, eye, by_column) for by_column in (False, True)]
     pixel_from = min(shadows.vertex_from, shadows.reach)
@@ -82,17 +76,6 @@ def shadow_runs(
     last = runs[-1]
     runs[-1] = ShadowRun(last.first, total - last.first, last.defines, last.by_column)
     return runs
-
-
-def _farthest(chunk: TerrainChunk, eye: np.ndarray) -> float:
-    """How far the chunk's box reaches from the eye."""
-    return math.sqrt(
-        sum(
-            max(abs(float(eye[a]) - float(chunk.lo[a])), abs(float(eye[a]) - float(chunk.hi[a])))
-            ** 2
-            for a in (0, 1, 2)
-        )
-    )
 
 
 class _Bands:
@@ -142,25 +125,21 @@ class _Bands:
         return math.sqrt(self.across + gap * gap)
 
     def runs(self, shadows: Receivers) -> list[ShadowRun]:
-        """The bands in runs that get the same variant. The intervals within each distance
-        where the variant may change nest; the pieces between them get the variant of their
-        nearest band."""
-        # Shaded below the reach (strictly), per pixel up to the vertex distance, and a
-        # cascade fewer past each split.
-        edges = [(d, False) for d in shadows.splits if d < shadows.reach]
-        edges += [(min(shadows.vertex_from, shadows.reach), False), (shadows.reach, True)]
-        edges.sort(key=lambda edge: (edge[0], not edge[1]))
-        nested = [(0, self.count - 1)]
-        for distance, strict in reversed(edges):  # outermost first, each clipped to the last
-            outer = nested[-1]
-            first, last = self.within(distance, strict)
-            first, last = max(first, outer[0]), min(last, outer[1])
-            nested.append((first, last) if first <= last else (outer[0], outer[0] - 1))
-        nested.reverse()
-        pieces = [(nested[0][0], nested[0][1] + 1)]
-        for inner, outer in itertools.pairwise(nested):
-            pieces.insert(0, (outer[0], inner[0]))
-            pieces.append((inner[1] + 1, outer[1] + 1))
+        """The bands in runs that get the same variant: shaded within the reach (strictly),
+        per pixel within the vertex distance. Those two intervals nest; the pieces between
+        them get the variant of their nearest band."""
+        shaded = self.within(shadows.reach, strict=True)
+        pixel = self.within(min(shadows.vertex_from, shadows.reach), strict=False)
+        pixel = (max(pixel[0], shaded[0]), min(pixel[1], shaded[1]))
+        if pixel[0] > pixel[1]:
+            pixel = (shaded[0], shaded[0] - 1)  # none: an empty interval inside the shaded one
+        pieces = [
+            (0, shaded[0]),
+            (shaded[0], pixel[0]),
+            (pixel[0], pixel[1] + 1),
+            (pixel[1] + 1, shaded[1] + 1),
+            (max(shaded[1] + 1, 0), self.count),
+        ]
         runs: list[ShadowRun] = []
         per_band = self.per_band
         for start, end in pieces:
@@ -236,7 +215,7 @@ class TerrainPass(RenderPass):
                     defines = base | run.defines
                     program = renderer.shaders.get(self.program_name, **defines)
                     if uniforms.first_use(program) and run.defines:
-                        shadow_pass.bind(program, queue.shadows, run.defines)
+                        shadow_pass.bind(program, queue.shadows)
                     if holds.get(id(program)) is not terrain:
                         self._terrain_uniforms(program, terrain)
                         holds[id(program)] = terrain
