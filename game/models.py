@@ -139,13 +139,18 @@ def fern_material(seed: int = 0) -> Material:
             atlas_rows=2,
             alpha_cutoff=0.5,
             fake_lighting=True,
+            vertex_shadows=True,
         )
     return _MATERIALS[key]
 
 
 def fern(seed: int = 0) -> Model:
     """Three crossed cards showing one atlas cell; MeshRenderer.atlas_index picks the variant."""
-    card = plane(1.4, 1.0)  # in XZ facing +Y: stand it up to face +Z, base at y = 0
+    # In XZ facing +Y: stand it up to face +Z, base at y = 0. Its vertices about 0.35 m
+    # apart carry the shadows it receives (per vertex: on a CPU rasteriser a cutout's every
+    # texel is shaded, hidden or not, and its per-pixel shadow lookups cost more than the rest
+    # of it).
+    card = plane(1.4, 1.0, 4, 3)
     stand = np.array([[1, 0, 0, 0], [0, 0, -1, 0.5], [0, 1, 0, 0], [0, 0, 0, 1]], np.float32)
     cards = [(card, transform_matrix(rotate_y=k * np.pi / 3) @ stand) for k in range(3)]
     mesh = merge(cards, "fern")
