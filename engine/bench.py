@@ -29,13 +29,15 @@ from engine.assets import shapes
 from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.cli import CliParser, int_list, non_negative_int, parse_size, positive_int, run_cli
 from engine.components import Camera, DirectionalLight, MeshRenderer, PointLight, Transform
+from engine.components.terrain import Terrain
 from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch, quat_multiply
 from engine.render.passes import default_passes
+from engine.render.queue import Batch, CameraView, ShadowCascade, ShadowFrame
 from engine.resources import ActiveCamera
 from engine.simulation import DEFAULT_STEP, Scheduler
 from engine.stats import FrameStats
 from engine.systems.base import System
-from engine.systems.shadow import ShadowSettings
+from engine.systems.shadow import ShadowPlanner, ShadowSettings, fit_sphere, light_rotation
 from engine.systems.transform import TransformSystem
 from engine.testing import make_world
 from engine.world import World
@@ -168,13 +170,65 @@ def run_scene(
 
 
 # What the shadows benchmark compares, each against shadows off: the scene's own settings
-# (or the defaults), and a single cascade.
-SHADOW_VARIANTS = ("off", "default", "one_cascade")
+# (or the defaults), a single cascade, and the naive reference the budget is set against.
+SHADOW_VARIANTS = ("off", "default", "one_cascade", "naive")
+NAIVE_MAP_SIZE = 2048
 BLOCK_FRAMES = 3  # measured frames per variant per block, after one unmeasured
 # On a shared machine a frame's time swings by several ms, more than the differences
 # measured: runs of 60 blocks (180 frames a variant, about a minute for the demo) in one
 # period agreed within about a millisecond, where runs of 20 spread over 3 ms.
 DEFAULT_BLOCKS = 60
+
+
+class WholeScenePlanner(ShadowPlanner):
+    """The naive reference for shadows: one map whose box holds the whole scene (every batch,
+    and the ``terrains``), fitted to nothing the camera does, redrawn every frame (with
+    :meth:`ShadowPass.invalidate`), and sampled per pixel by everything that receives."""
+
+    def __init__(self, terrains: Sequence[Terrain] = ()) -> None:
+        super().__init__()
+        self._terrains = [_terrain_sphere(t) for t in terrains]
+
+    def plan(
+        self,
+        camera: CameraView,
+        sun_direction: np.ndarray,
+        casters: list[Batch],
+        settings: ShadowSettings,
+        culler: object = None,
+    ) -> ShadowFrame | None:
+        if not settings.enabled or sun_direction[1] >= -0.02:
+            return None
+        spheres = [(np.asarray(b.centre, np.float64), float(b.radius)) for b in casters]
+        spheres += self._terrains
+        if not spheres:
+            return None
+        centres = np.array([c for c, _ in spheres])
+        radii = np.array([r for _, r in spheres])
+        centre = (centres.min(axis=0) + centres.max(axis=0)) / 2.0
+        radius = float(np.max(np.linalg.norm(centres - centre, axis=1) + radii))
+        sun = np.asarray(sun_direction, dtype=np.float64)
+        rotation = light_rotation(sun / np.linalg.norm(sun))
+        matrix, texel = fit_sphere(centre, radius, rotation, settings.map_size, 1)
+        distance = min(settings.distance, camera.far)
+        shadow_casters = [b for b in casters if b.casts_shadows]
+        cascade = ShadowCascade(matrix, camera.near, distance, texel, shadow_casters)
+        return ShadowFrame(
+            cascades=[cascade],
+            map_size=settings.map_size,
+            distance=distance,
+            fade=settings.fade,
+            filter_taps=settings.filter_taps,
+        )
+
+
+def _terrain_sphere(terrain: Terrain) -> tuple[np.ndarray, float]:
+    """A sphere round a terrain's box."""
+    heights = np.asarray(terrain.heights)
+    ox, oz = terrain.origin
+    lo = np.array([ox, float(heights.min()), oz])
+    hi = np.array([ox + terrain.size, float(heights.max()), oz + terrain.size])
+    return (lo + hi) / 2.0, float(np.linalg.norm(hi - lo)) / 2.0
 
 
 def run_shadows(
@@ -195,17 +249,26 @@ def run_shadows(
             "off": dataclasses.replace(own, enabled=False),
             "default": own,
             "one_cascade": dataclasses.replace(own, cascades=1),
+            "naive": dataclasses.replace(own, cascades=1, map_size=NAIVE_MAP_SIZE),
         }
+        terrains = [t for _, t in app.world.get_component(Terrain)]
+        planners = {"naive": WholeScenePlanner(terrains)}
+        engine_planner = app.render_system.shadow_planner
+        shadow_pass = app.renderer.pass_named("shadow")
         times: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
         block_means: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
         block_cpu: dict[str, list[float]] = {name: [] for name in SHADOW_VARIANTS}
         for _ in range(blocks):
             for name in SHADOW_VARIANTS:
                 app.world.set_resource(settings[name])
+                app.render_system.shadow_planner = planners.get(name, engine_planner)
                 app.run(1)  # the switch's own frame: maps redrawn, variants compiled
                 app.stats = FrameStats()
                 cpu_start = time.process_time()
-                app.run(BLOCK_FRAMES)
+                for _ in range(BLOCK_FRAMES):
+                    if name == "naive":
+                        shadow_pass.invalidate()
+                    app.run(1)
                 block_cpu[name].append((time.process_time() - cpu_start) * 1000 / BLOCK_FRAMES)
                 times[name].extend(app.stats.frame_ms)
                 block_means[name].append(statistics.fmean(app.stats.frame_ms))
@@ -213,7 +276,7 @@ def run_shadows(
         app.close()
     medians = {name: statistics.median(values) for name, values in times.items()}
     cpu = {name: statistics.median(values) for name, values in block_cpu.items()}
-    return {
+    result = {
         "size": list(size),
         "frames_per_variant": blocks * BLOCK_FRAMES,
         "frame_ms": medians,
@@ -224,6 +287,18 @@ def run_shadows(
         },
         "cpu_ms": cpu,
         "cpu_cost_ms": {name: cpu[name] - cpu["off"] for name in SHADOW_VARIANTS[1:]},
+    }
+    result["share_of_naive"] = share_of_naive(result)
+    return result
+
+
+def share_of_naive(result: dict) -> dict[str, float]:
+    """Each setting's paired cost as a share of the naive reference's: the figure to hold
+    against a budget given beside a naive cost, since a shared host's speed moves both."""
+    naive = result["paired_cost_ms"]["naive"]
+    return {
+        name: cost / naive if naive > 0 else float("nan")
+        for name, cost in result["paired_cost_ms"].items()
     }
 
 
@@ -238,13 +313,15 @@ SHADOW_COLUMNS = (
     "paired cost_ms",
     "cpu_ms (all threads)",
     "cpu cost_ms",
+    "of naive",
 )
 
 
 def shadow_rows(result: dict) -> list[tuple[str, ...]]:
     """The shadows benchmark as table rows: off, then each setting with its costs."""
     ms, cpu = result["frame_ms"], result["cpu_ms"]
-    rows = [("off", f"{ms['off']:.2f}", "", "", f"{cpu['off']:.2f}", "")]
+    rows = [("off", f"{ms['off']:.2f}", "", "", f"{cpu['off']:.2f}", "", "")]
+    shares = result["share_of_naive"]
     for name in SHADOW_VARIANTS[1:]:
         costs = (result["cost_ms"][name], result["paired_cost_ms"][name])
         rows.append(
@@ -254,6 +331,7 @@ def shadow_rows(result: dict) -> list[tuple[str, ...]]:
                 *(f"{c:+.2f}" for c in costs),
                 f"{cpu[name]:.2f}",
                 f"{result['cpu_cost_ms'][name]:+.2f}",
+                f"{shares[name]:.0%}",
             )
         )
     return rows
@@ -594,7 +672,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     scene.add_argument("--passes", action="store_true", help="time each render pass (GL sync)")
     shadows = commands.add_parser(
-        "shadows", help="what shadows cost a frame: off, on and one cascade, A/B in one run"
+        "shadows",
+        help="what shadows cost a frame: off, on, one cascade and naive, A/B in one run",
     )
     _add_scene_flags(shadows)
     shadows.add_argument(

@@ -1,6 +1,7 @@
 """engine.bench: its JSON shapes, an honest naive baseline, and one-line errors."""
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -133,15 +134,20 @@ def test_shadows_compares_settings_in_one_run(tmp_path, gl_context):
     result = bench("shadows", "--size", "64x64", "--blocks", "1", "--json", str(out))
     assert result.returncode == 0, result.stderr
     summary = json.loads(out.read_text())
-    assert set(summary["frame_ms"]) == {"off", "default", "one_cascade"}
+    assert set(summary["frame_ms"]) == {"off", "default", "one_cascade", "naive"}
     assert summary["frames_per_variant"] == 3
     for name, cost in summary["cost_ms"].items():
         assert cost == pytest.approx(summary["frame_ms"][name] - summary["frame_ms"]["off"])
-    assert (
-        set(summary["paired_cost_ms"]) == set(summary["cpu_cost_ms"]) == {"default", "one_cascade"}
-    )
+    settings = {"default", "one_cascade", "naive"}
+    assert set(summary["paired_cost_ms"]) == set(summary["cpu_cost_ms"]) == settings
     assert all(ms > 0 for ms in summary["cpu_ms"].values())
-    assert "one_cascade" in result.stdout and "paired" in result.stdout
+    shares = summary["share_of_naive"]
+    naive = summary["paired_cost_ms"]["naive"]
+    for name, cost in summary["paired_cost_ms"].items():
+        assert (
+            shares[name] == pytest.approx(cost / naive) if naive > 0 else math.isnan(shares[name])
+        )
+    assert "one_cascade" in result.stdout and "of naive" in result.stdout
 
 
 @pytest.mark.gl
@@ -166,3 +172,37 @@ def test_pass_cost_alternates_frames_with_and_without_the_pass(tmp_path, gl_cont
     run = bench("pass", "sky", "--size", "64x64", "--pairs", "2", "--json", str(out))
     assert run.returncode == 0, run.stderr
     assert json.loads(out.read_text())["pass"] == "sky" and "pair differences" in run.stdout
+
+
+def test_the_naive_reference_maps_every_caster_in_one_box():
+    from engine.assets.shapes import box
+    from engine.bench import WholeScenePlanner
+    from engine.components.terrain import Terrain
+    from engine.render.queue import Batch, CameraView
+    from engine.systems.shadow import ShadowSettings
+
+    def caster(centre, radius):
+        made = Batch(box(1, 1, 1), None, np.zeros(1, np.int64), np.eye(4))
+        made.centre, made.radius = np.array(centre, np.float32), radius
+        return made
+
+    near, far_away = caster((0.0, 1.0, 0.0), 1.0), caster((150.0, 2.0, -90.0), 3.0)
+    ground = caster((5.0, 0.0, 5.0), 2.0)
+    ground.casts_shadows = False
+    land = Terrain(np.full((3, 3), 4.0), size=100.0, origin=(-200.0, 20.0))
+    camera = CameraView(np.eye(4), np.eye(4), np.zeros(3), 0.1, 500.0)
+    settings = ShadowSettings(map_size=512, distance=50.0)
+    planner = WholeScenePlanner([land])
+    frame = planner.plan(camera, np.array([0.3, -1.0, 0.2]), [near, far_away, ground], settings)
+    (cascade,) = frame.cascades
+    assert cascade.casters == [near, far_away] and frame.map_size == 512
+    assert frame.vertex_distance == math.inf  # everything receives per pixel
+    m = cascade.view_projection.astype(np.float64)
+    corners = [(-200.0, 4.0, 20.0), (-100.0, 4.0, 120.0)]
+    for centre, radius in [(b.centre, b.radius) for b in (near, far_away)] + [
+        (c, 0) for c in corners
+    ]:
+        clip = m[:3, :3] @ np.asarray(centre) + m[:3, 3]
+        reach = radius * np.linalg.norm(m[:3, :3], axis=1)
+        assert np.all(np.abs(clip) + reach <= 1.0 + 1e-6)  # the whole scene in the box
+    assert planner.plan(camera, np.array([0.0, 1.0, 0.0]), [near], settings) is None

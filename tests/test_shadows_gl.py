@@ -243,3 +243,15 @@ def test_receivers_get_the_cascades_again_only_when_the_boxes_change(frames, mon
     world.component(cam, Transform).position = (3.0, 8, 0)  # past the near box's margin
     frame.render()
     assert "u_shadow_matrix" in writes
+
+
+def test_invalidated_maps_are_drawn_again(frames):
+    world, _ = _scene()
+    _add_cube(world)
+    frame = frames(world)
+    shadow = frame.renderer.pass_named("shadow")
+    first = frame.render()
+    frame.render()
+    assert shadow.redrawn == 0  # a still scene: the map is kept
+    shadow.invalidate()
+    assert np.array_equal(frame.render(), first) and shadow.redrawn == 2  # both cascades

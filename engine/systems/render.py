@@ -40,7 +40,7 @@ class RenderSystem:
         self.cell_size = cell_size
         self._batches: dict[tuple, Batch] = {}
         self._generations: tuple[int, int] = (-1, -1)
-        self._shadows = ShadowPlanner()
+        self.shadow_planner = ShadowPlanner()  # the bench swaps in its naive reference
 
     def extract(self, world: World) -> RenderQueue:
         camera = camera_view(world)
@@ -64,7 +64,9 @@ class RenderSystem:
         shadow_settings = world.try_resource(ShadowSettings) or ShadowSettings()
         culler = instance_culler(world)
         culler.retain(batches)
-        shadows = self._shadows.plan(camera, lights.sun_direction, batches, shadow_settings, culler)
+        shadows = self.shadow_planner.plan(
+            camera, lights.sun_direction, batches, shadow_settings, culler
+        )
         queue = RenderQueue(
             camera=camera,
             lights=lights,

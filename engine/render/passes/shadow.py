@@ -83,6 +83,11 @@ class ShadowPass(RenderPass):
         ctx.enable(moderngl.CULL_FACE)
         target.use()
 
+    def invalidate(self) -> None:
+        """Forget what the maps hold, so every cascade is drawn again next frame (a caster
+        changed in a way its batch's version does not show; or a naive reference)."""
+        self._signatures = [None] * len(self._signatures)
+
     def _ensure_atlas(self, ctx: moderngl.Context, frame: ShadowFrame) -> None:
         layout = (frame.map_size, *atlas_layout(len(frame.cascades)))
         if self._layout == layout:
