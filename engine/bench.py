@@ -37,7 +37,13 @@ from engine.resources import ActiveCamera
 from engine.simulation import DEFAULT_STEP, Scheduler
 from engine.stats import FrameStats
 from engine.systems.base import System
-from engine.systems.shadow import ShadowPlanner, ShadowSettings, fit_sphere, light_rotation
+from engine.systems.shadow import (
+    ShadowPlanner,
+    ShadowSettings,
+    casts_shadows,
+    fit_sphere,
+    light_rotation,
+)
 from engine.systems.transform import TransformSystem
 from engine.testing import make_world
 from engine.world import World
@@ -197,7 +203,7 @@ class WholeScenePlanner(ShadowPlanner):
         settings: ShadowSettings,
         culler: object = None,
     ) -> ShadowFrame | None:
-        if not settings.enabled or sun_direction[1] >= -0.02:
+        if not casts_shadows(settings, sun_direction):
             return None
         spheres = [(np.asarray(b.centre, np.float64), float(b.radius)) for b in casters]
         spheres += self._terrains

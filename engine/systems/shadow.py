@@ -146,6 +146,12 @@ def sun_step(texel: float, sun: np.ndarray, map_size: int) -> float:
     return max(2.0 / map_size, texel * elevation_sin**2 / TALLEST_CASTER)
 
 
+def casts_shadows(settings: ShadowSettings, sun_direction: np.ndarray) -> bool:
+    """Whether the sun casts shadows this frame: they are on, and it is above the horizon
+    (by a little: at the horizon every shadow would stretch without end)."""
+    return settings.enabled and sun_direction[1] < -0.02
+
+
 @dataclass(slots=True)
 class _HeldBox:
     """A cascade's box as last fitted, and what it was fitted for."""
@@ -183,7 +189,7 @@ class ShadowPlanner:
         With a ``culler``, casters are picked instance by instance (sub-batches), so the near
         cascade draws the few trees around the camera, not every batch its box touches.
         """
-        if not settings.enabled or sun_direction[1] >= -0.02:
+        if not casts_shadows(settings, sun_direction):
             self._held = []
             return None
         sun = np.asarray(sun_direction, dtype=np.float64)
