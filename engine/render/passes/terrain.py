@@ -119,33 +119,27 @@ class _Bands:
         first, last = self.within(distance, strict=False)
         return max(last - first + 1, 0) * self.per_band
 
-    def nearest(self, band: int) -> float:
-        gap = max(self.bounds[band] - self.eye_at, 0.0, self.eye_at - self.bounds[band + 1])
-        gap *= self.spacing
-        return math.sqrt(self.across + gap * gap)
-
     def runs(self, shadows: Receivers) -> list[ShadowRun]:
         """The bands in runs that get the same variant: shaded within the reach (strictly),
-        per pixel within the vertex distance. Those two intervals nest; the pieces between
-        them get the variant of their nearest band."""
+        per pixel within the vertex distance (an interval inside the shaded one), per vertex
+        between them."""
         shaded = self.within(shadows.reach, strict=True)
         pixel = self.within(min(shadows.vertex_from, shadows.reach), strict=False)
         pixel = (max(pixel[0], shaded[0]), min(pixel[1], shaded[1]))
         if pixel[0] > pixel[1]:
             pixel = (shaded[0], shaded[0] - 1)  # none: an empty interval inside the shaded one
         pieces = [
-            (0, shaded[0]),
-            (shaded[0], pixel[0]),
-            (pixel[0], pixel[1] + 1),
-            (pixel[1] + 1, shaded[1] + 1),
-            (max(shaded[1] + 1, 0), self.count),
+            (0, shaded[0], {}),
+            (shaded[0], pixel[0], shadows.per_vertex),
+            (pixel[0], pixel[1] + 1, shadows.per_pixel),
+            (pixel[1] + 1, shaded[1] + 1, shadows.per_vertex),
+            (max(shaded[1] + 1, 0), self.count, {}),
         ]
         runs: list[ShadowRun] = []
         per_band = self.per_band
-        for start, end in pieces:
+        for start, end, defines in pieces:
             if end <= start:
                 continue
-            defines = shadows.defines(self.nearest(start))
             if runs and runs[-1].defines == defines:
                 first, count = runs[-1].first, runs[-1].count + (end - start) * per_band
                 runs[-1] = ShadowRun(first, count, defines, self.by_column)
