@@ -1,4 +1,5 @@
-"""The line DESIGN.md draws: components and systems never touch moderngl or pyglet."""
+"""The lines DESIGN.md draws (components and systems never touch moderngl or pyglet), and
+the one uniform writes keep to (only through passes/common)."""
 
 import ast
 import subprocess
@@ -35,3 +36,31 @@ def test_importing_systems_loads_no_gl_module():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""
+
+
+def _uniform_writes(path: Path) -> list[int]:
+    """Lines that write a uniform directly: ``x.value = ...``, or ``.write(...)`` on a
+    program member (``program[...]`` or a ``member`` variable)."""
+    lines = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Assign):
+            if any(isinstance(t, ast.Attribute) and t.attr == "value" for t in node.targets):
+                lines.append(node.lineno)
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            receiver = node.func.value
+            direct = isinstance(receiver, ast.Subscript) or (
+                isinstance(receiver, ast.Name) and receiver.id == "member"
+            )
+            if node.func.attr == "write" and direct:
+                lines.append(node.lineno)
+    return lines
+
+
+def test_uniforms_are_written_only_through_passes_common():
+    # passes/common skips writing what a program holds, which is only right while every
+    # uniform write goes through it.
+    common = ROOT / "engine" / "render" / "passes" / "common.py"
+    assert _uniform_writes(common), "the check no longer sees common.py's own writes"
+    for path in (ROOT / "engine").rglob("*.py"):
+        if path != common:
+            assert not _uniform_writes(path), f"{path} writes uniforms past passes/common"
