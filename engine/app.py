@@ -10,17 +10,20 @@ import os
 import time
 from pathlib import Path
 
+from engine.extraction import default_extraction
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
+from engine.schedule import Which
 from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Scheduler
 from engine.stats import FrameStats
-from engine.systems.base import System
+from engine.systems.base import ExtractionSystem, System
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
-from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
 from engine.world import World
+
+AnySystem = System | ExtractionSystem
 
 
 def display_available() -> bool:
@@ -55,7 +58,7 @@ class App:
         self.scheduler.add(CameraSystem())
         self.scheduler.add(DayNightSystem())
         self.scheduler.add(TransformSystem())
-        self.render_system = RenderSystem()
+        self.extraction = default_extraction()
         self.stats = FrameStats()
         self.frames_done = 0
         self._window = None
@@ -100,9 +103,29 @@ class App:
 
     # building the game
 
-    def add_system(self, system: System) -> System:
-        """Add a simulation system; it runs every fixed step in its stage's place."""
-        return self.scheduler.add(system)
+    def add_system(self, system: AnySystem) -> AnySystem:
+        """Add a system in its stage's place: a System runs every fixed step, an
+        ExtractionSystem once per rendered frame."""
+        return self._schedule_for(system).add(system)
+
+    def get_system(self, which: Which) -> AnySystem | None:
+        """The system of that type or name (simulation or frame), or None."""
+        return self.scheduler.get(which) or self.extraction.get(which)
+
+    def remove_system(self, which: Which) -> AnySystem:
+        """Take a system out (e.g. ``app.remove_system(ShadowSystem)``: no shadows)."""
+        found = self.get_system(which)
+        if found is None:
+            raise KeyError(f"no system {which!r} to remove")
+        return self._schedule_for(found).remove(found)
+
+    def replace_system(self, system: AnySystem, which: Which | None = None) -> AnySystem:
+        """Put ``system`` in the place of the one matching ``which`` (by default, the one of
+        its own type)."""
+        return self._schedule_for(system).replace(system, which)
+
+    def _schedule_for(self, system: AnySystem):
+        return self.extraction if isinstance(system, ExtractionSystem) else self.scheduler
 
     def set_camera(self, entity: int) -> None:
         self.world.resource(ActiveCamera).entity = entity
@@ -116,6 +139,7 @@ class App:
     def frame(self, frame_dt: float) -> None:
         """Simulate whole fixed steps for ``frame_dt`` seconds, then render once."""
         start, cpu_start = time.perf_counter(), time.thread_time()
+        self.extraction.run_input(self.world, self.stats, catch=True)
         for _ in range(self.fixed.advance(frame_dt)):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=True)
         self._render(self._target.fbo)
@@ -137,9 +161,7 @@ class App:
         self.ctx.copy_framebuffer(screen, self._target.color_only)
 
     def _render(self, target) -> None:
-        start = time.perf_counter()
-        queue = self.render_system.extract(self.world)
-        self.stats.systems_ms[self.render_system.name].append((time.perf_counter() - start) * 1000)
+        queue = self.extraction.run(self.world, self.stats, catch=True)
         draw = self.renderer.render(queue, target)
         self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
         self.stats.culled_batches = queue.culled_batches

@@ -6,16 +6,14 @@ tick systems the same way.
 
 from __future__ import annotations
 
-import logging
 import time
 from dataclasses import dataclass
 
 from engine.resources import Clock, Input
+from engine.schedule import SystemList
 from engine.stats import FrameStats
-from engine.systems.base import System, stage_index
+from engine.systems.base import SIMULATION_STAGES, System
 from engine.world import World
-
-log = logging.getLogger("engine")
 
 DEFAULT_STEP = 1.0 / 60.0
 DEFAULT_MAX_STEPS = 5
@@ -46,18 +44,11 @@ class FixedStep:
         return steps
 
 
-class Scheduler:
-    """Systems in their declared stage order (stable within a stage)."""
+class Scheduler(SystemList[System]):
+    """The simulation's systems, in SIMULATION_STAGES order, run every fixed step."""
 
-    def __init__(self) -> None:
-        self.systems: list[System] = []
-        self._failed: set[str] = set()
-
-    def add(self, system: System) -> System:
-        stage_index(system)
-        self.systems.append(system)
-        self.systems.sort(key=stage_index)
-        return system
+    kind = System
+    stages = SIMULATION_STAGES
 
     def step(
         self, world: World, dt: float, stats: FrameStats | None = None, catch: bool = False
@@ -73,7 +64,7 @@ class Scheduler:
             except Exception as exc:
                 if not catch:
                     raise
-                self._report(system, exc, stats)
+                self.report(system, exc, stats)
             if stats is not None:
                 stats.systems_ms[system.name].append((time.perf_counter() - start) * 1000)
         if clock is not None:
@@ -81,11 +72,3 @@ class Scheduler:
         inp = world.try_resource(Input)
         if inp is not None:
             inp.end_frame()
-
-    def _report(self, system: System, exc: Exception, stats: FrameStats | None) -> None:
-        message = f"{system.name}: {type(exc).__name__}: {exc}"
-        if system.name not in self._failed:
-            log.exception("system %s failed; the game goes on", system.name)
-            self._failed.add(system.name)
-            if stats is not None:
-                stats.errors.append(message)

@@ -1,18 +1,23 @@
-"""Helpers for users' own tests: a fake world with no window and no GPU, and ticking.
+"""Helpers for users' own tests: a fake world with no window and no GPU, ticking systems,
+and extracting a frame's queue.
 
 world = make_world()
 world.create_entity(Transform(), FreeFlyController())
 world.resource(Input).keys_down.add("w")
 tick(world, CameraSystem(), dt=0.1, steps=10)
+queue = extract(world)  # the engine's frame systems; queue.batches, .terrain, .shadows...
+queue = extract(world, [ViewSystem(), MySystem()])  # or only these, in stage order
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 
+from engine.extraction import ExtractionSchedule, default_extraction
+from engine.frame.queue import RenderQueue
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.simulation import DEFAULT_STEP, Scheduler
-from engine.systems.base import System
+from engine.systems.base import ExtractionSystem, System
 from engine.world import World
 
 
@@ -36,3 +41,19 @@ def tick(
         scheduler.add(system)
     for _ in range(steps):
         scheduler.step(world, dt)
+
+
+def extract(
+    world: World,
+    systems: ExtractionSchedule | Iterable[ExtractionSystem] | None = None,
+) -> RenderQueue:
+    """One frame's queue from ``systems`` (an ExtractionSchedule, kept across frames as the
+    App keeps its own, or a list run in stage order; by default the engine's frame systems,
+    fresh); errors propagate."""
+    if systems is None:
+        schedule = default_extraction()
+    elif isinstance(systems, ExtractionSchedule):
+        schedule = systems
+    else:
+        schedule = ExtractionSchedule(list(systems))
+    return schedule.run(world)

@@ -7,13 +7,13 @@ import numpy as np
 from engine.assets.mesh import Material, Model, ModelPart
 from engine.assets.shapes import box, plane, uv_sphere
 from engine.components import Camera, DirectionalLight, MeshRenderer, PointLight, Transform
+from engine.extraction import default_extraction
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.render.framebuffer import RenderTarget, read_pixels
 from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Environment
-from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 
 SIZE = (128, 128)
 
@@ -58,7 +58,7 @@ def add_lamp(world, position=(0, 0.6, 1), color=(1.0, 0.6, 0.2)):
 
 def render(ctx, world) -> tuple[np.ndarray, object]:
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     renderer = Renderer(ctx)
     target = RenderTarget(ctx, SIZE)
     try:
@@ -73,12 +73,12 @@ class Frames:
     """One renderer and target kept across frames, as the App keeps them."""
 
     def __init__(self, ctx, world, size=SIZE):
-        self.world, self.system = world, RenderSystem()
+        self.world, self.system = world, default_extraction()
         self.renderer, self.target = Renderer(ctx), RenderTarget(ctx, size)
 
     def render(self, dtype=np.uint8) -> np.ndarray:
         tick(self.world, TransformSystem())
-        self.renderer.render(self.system.extract(self.world), self.target.fbo)
+        self.renderer.render(extract(self.world, self.system), self.target.fbo)
         return read_pixels(self.target.fbo).astype(dtype)
 
     def close(self) -> None:

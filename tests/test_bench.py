@@ -1,4 +1,5 @@
-"""engine.bench: its JSON shapes, an honest naive baseline, and one-line errors."""
+"""engine.bench: its JSON shapes, an honest naive baseline, one-line errors, and a ``ticks``
+that loads no GL."""
 
 import json
 import math
@@ -10,12 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.bench import (
+from engine.bench.__main__ import main
+from engine.bench.ticks import (
     TICK_BENCHMARKS,
     NaiveTransformWorld,
     TransformData,
     engine_transform_world,
-    main,
     run_ticks,
 )
 from engine.cli import run_cli
@@ -109,6 +110,42 @@ def test_bad_subcommand_in_a_subprocess_is_one_line():
     assert_one_line_error(result.stderr)
 
 
+def test_an_unknown_pass_is_a_usage_error_naming_the_passes():
+    from engine.bench.passes import pass_names
+
+    result = bench("pass", "bogus")
+    assert result.returncode == 2
+    assert_one_line_error(result.stderr)
+    assert "'bogus'" in result.stderr
+    assert all(repr(name) in result.stderr for name in pass_names())
+
+
+GL_MODULES = ("moderngl", "pyglet", "glcontext", "engine.app", "engine.render")
+
+NO_GL_SCRIPT = f"""
+import sys
+GL = {GL_MODULES!r}
+
+def loaded():
+    return sorted(m for m in sys.modules if any(m == g or m.startswith(g + ".") for g in GL))
+
+import engine.bench.ticks
+assert not loaded(), ("import engine.bench.ticks", loaded())
+from engine.bench.__main__ import main
+assert main(["ticks", "--counts", "10", "--repeats", "1"]) == 0
+assert not loaded(), ("bench ticks", loaded())
+"""
+
+
+def test_ticks_loads_no_gl():
+    """``ticks`` must run where no OpenGL does: a fresh interpreter, so nothing is loaded yet."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    cmd = [sys.executable, "-c", NO_GL_SCRIPT]
+    result = subprocess.run(cmd, capture_output=True, text=True, timeout=60, cwd=ROOT, env=env)
+    assert result.returncode == 0, result.stderr
+    assert "transform" in result.stdout
+
+
 @pytest.mark.parametrize(
     "args",
     [
@@ -152,7 +189,8 @@ def test_shadows_compares_settings_in_one_run(tmp_path, gl_context):
 
 @pytest.mark.gl
 def test_pass_cost_alternates_frames_with_and_without_the_pass(tmp_path, gl_context):
-    from engine.bench import PASS_WARMUP, build_bench_scene, run_pass_cost
+    from engine.bench.passes import PASS_WARMUP, run_pass_cost
+    from engine.bench.scene import build_bench_scene
 
     drawn = []
 
@@ -176,9 +214,9 @@ def test_pass_cost_alternates_frames_with_and_without_the_pass(tmp_path, gl_cont
 
 def test_the_naive_reference_maps_every_caster_in_one_box():
     from engine.assets.shapes import box
-    from engine.bench import WholeScenePlanner
+    from engine.bench.shadows import WholeScenePlanner
     from engine.components.terrain import Terrain
-    from engine.render.queue import Batch, CameraView
+    from engine.frame.queue import Batch, CameraView
     from engine.systems.shadow import ShadowSettings
 
     def caster(centre, radius):

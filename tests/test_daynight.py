@@ -18,9 +18,8 @@ from engine.sky.cycle import (
 )
 from engine.sky.generate import generate_sky_maps
 from engine.systems.daynight import DayNightSystem, advance_hours, set_time
-from engine.systems.render import RenderSystem
 from engine.systems.sky import extract_sky, pick_maps
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 from game.controls import SPEEDS, TimeControls, next_speed
 
 # Every 36 seconds of the day, and the same again shifted across midnight.
@@ -162,10 +161,10 @@ def test_pick_maps_takes_the_two_heaviest():
 def test_queue_carries_the_sky_and_its_clear_colour_agrees(maps):
     world = make_world()
     assert extract_sky(world) is None
-    assert RenderSystem().extract(world).sky is None
+    assert extract(world).sky is None
     world.create_entity(Sky(maps, rotation=90.0))
     set_time(world, 6.75)
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     sky = queue.sky
     assert sky.cubemaps == tuple(maps)
     assert {sky.first, sky.second} == {DAWN, DAY} and sky.blend == pytest.approx(0.5)

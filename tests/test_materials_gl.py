@@ -10,9 +10,8 @@ from engine.assets.textures import checker_texture
 from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.resources import ActiveCamera, Environment
-from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 from game.models import fern
 from tests.gl_scene import SIZE, render
 
@@ -111,7 +110,7 @@ def test_atlas_index_picks_the_cell_and_instances_share_a_draw(ctx, golden):
             Transform(position=(x, 0, 0), scale=0.5), MeshRenderer(model, atlas_index=index)
         )
     pixels, stats = render(ctx, world)
-    assert stats.draw_calls == 1
+    assert stats.draw_calls == 1 + 2  # one instanced draw, and one in each shadow cascade
     golden("atlas", pixels)
     row = pixels[64].astype(int)
     saturated = row.max(axis=1) - row.min(axis=1) > 120  # atlas cells, not the grey sky
@@ -128,7 +127,7 @@ def test_atlas_entities_share_one_batch_in_the_queue():
             Transform(position=(index, 0, -2)), MeshRenderer(model, atlas_index=index)
         )
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     assert queue.draw_calls == 1
     assert sorted(queue.batches[0].atlas.tolist()) == [0, 1, 2, 3]
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from engine.resources import Environment
+from engine.systems.shadow import ShadowSettings
 from tests.gl_scene import add_ball, add_boxes, add_lamp, lit_world, render
 
 pytestmark = pytest.mark.gl
@@ -14,13 +15,15 @@ def test_lit_boxes_on_ground(ctx, golden):
     add_boxes(world)
     add_ball(world)
     pixels, stats = render(ctx, world)
-    assert stats.draw_calls == 3  # ground, one instanced batch of 3 boxes, the ball
+    # ground, one instanced batch of 3 boxes, the ball; and each again in both shadow cascades
+    assert stats.draw_calls == 3 + 2 * 3
     assert pixels.reshape(-1, 3).std(axis=0).mean() > 10  # a scene, not one colour
     golden("lit_boxes", pixels)
 
 
 def test_boxes_share_one_instanced_draw(ctx):
     world = lit_world()
+    world.set_resource(ShadowSettings(enabled=False))  # the main view's draws alone
     add_boxes(world, count=9)
     _, stats = render(ctx, world)
     assert stats.draw_calls == 2
@@ -55,12 +58,12 @@ def test_gpu_objects_are_released_when_nothing_uses_them(ctx):
     from engine.assets.shapes import box
     from engine.assets.textures import checker_texture
     from engine.components import MeshRenderer, Transform
+    from engine.extraction import default_extraction
     from engine.render.framebuffer import RenderTarget
     from engine.render.renderer import Renderer
     from engine.render.textures import IDLE_FRAMES
-    from engine.systems.render import RenderSystem
     from engine.systems.transform import TransformSystem
-    from engine.testing import tick
+    from engine.testing import extract, tick
 
     world = lit_world()
     textured = Model(
@@ -71,11 +74,11 @@ def test_gpu_objects_are_released_when_nothing_uses_them(ctx):
         ]
     )
     crate = world.create_entity(Transform(position=(0, 0.5, 0)), MeshRenderer(textured))
-    renderer, system, target = Renderer(ctx), RenderSystem(), RenderTarget(ctx, (32, 32))
+    renderer, system, target = Renderer(ctx), default_extraction(), RenderTarget(ctx, (32, 32))
 
     def frame():
         tick(world, TransformSystem())
-        renderer.render(system.extract(world), target.fbo)
+        renderer.render(extract(world, system), target.fbo)
 
     frame()
     assert renderer.textures.count == 1 and renderer.mesh_count == 2
@@ -94,14 +97,13 @@ def test_clip_plane_cuts_away_geometry_below_it(ctx):
 
     from engine.render.framebuffer import RenderTarget, read_pixels
     from engine.render.renderer import Renderer
-    from engine.systems.render import RenderSystem
     from engine.systems.transform import TransformSystem
-    from engine.testing import tick
+    from engine.testing import extract, tick
     from tests.gl_scene import SIZE
 
     world = lit_world()
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
     renderer.render(queue, target.fbo)
     with_ground = read_pixels(target.fbo)
@@ -126,6 +128,7 @@ def test_far_batches_draw_their_lod_stand_in(ctx):
 
     def drawn(distance: float) -> int:
         world = lit_world()
+        world.set_resource(ShadowSettings(enabled=False))  # the main view's draws alone
         world.create_entity(Transform(position=(0.0, 1.0, -distance)), MeshRenderer(ball))
         return render(ctx, world)[1].triangles
 

@@ -8,11 +8,13 @@ from engine.components import (
     PointLight,
     Transform,
 )
-from engine.render.queue import MAX_POINT_LIGHTS
+from engine.extraction import default_extraction
+from engine.frame.queue import MAX_POINT_LIGHTS
 from engine.resources import ActiveCamera
 from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
-from engine.testing import make_world, tick
+from engine.systems.view import ViewSystem
+from engine.testing import extract, make_world, tick
 
 
 def _triangle_model() -> Model:
@@ -40,7 +42,7 @@ def _scene(count=10, spacing=2.0):
 
 def test_shared_model_is_one_instanced_batch():
     world, _, _, _ = _scene(10)
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     assert queue.draw_calls == 1
     assert queue.batches[0].instance_count == 10
     assert queue.triangles == 10
@@ -48,36 +50,36 @@ def test_shared_model_is_one_instanced_batch():
 
 def test_static_batch_keeps_its_version_until_a_member_moves():
     world, _, entities, _ = _scene(10)
-    system = RenderSystem()
-    batch = system.extract(world).batches[0]
+    system = default_extraction()
+    batch = extract(world, system).batches[0]
     version = batch.version
     tick(world, TransformSystem())
-    again = system.extract(world).batches[0]
+    again = extract(world, system).batches[0]
     assert again is batch and again.version == version
     world.component(entities[4], Transform).position[1] = 3.0
     tick(world, TransformSystem())
-    moved = system.extract(world).batches[0]
+    moved = extract(world, system).batches[0]
     assert moved is batch and moved.version == version + 1
     assert moved.matrices[4, 1, 3] == 3.0
 
 
 def test_removing_a_member_rebuilds_the_batch():
     world, _, entities, _ = _scene(10)
-    system = RenderSystem()
-    first = system.extract(world).batches[0]
+    system = default_extraction()
+    first = extract(world, system).batches[0]
     world.delete_entity(entities[0])
     tick(world, TransformSystem())
-    second = system.extract(world).batches[0]
+    second = extract(world, system).batches[0]
     assert second is not first
     assert second.instance_count == 9
-    assert first.id not in system.extract(world).live_batch_ids
+    assert first.id not in extract(world, system).live_batch_ids
 
 
 def test_batches_behind_the_camera_are_culled():
     world, model, _, _ = _scene(3)
     world.create_entity(Transform(position=(0, 0, 50)), MeshRenderer(model))  # behind
     tick(world, TransformSystem())
-    queue = RenderSystem(cell_size=8).extract(world)
+    queue = extract(world, [ViewSystem(), RenderSystem(cell_size=8)])
     assert queue.culled_batches == 1
     assert all(b.centre[2] < 0 for b in queue.batches)
 
@@ -87,14 +89,14 @@ def test_different_models_make_different_batches_and_cells_split_far_groups():
     other = _triangle_model()
     world.create_entity(Transform(position=(0, 1, -10)), MeshRenderer(other))
     tick(world, TransformSystem())
-    assert RenderSystem().extract(world).draw_calls == 2
-    assert RenderSystem(cell_size=2.0).extract(world).draw_calls == 5
+    assert extract(world).draw_calls == 2
+    assert extract(world, [ViewSystem(), RenderSystem(cell_size=2.0)]).draw_calls == 5
 
 
 def test_invisible_renderers_are_skipped():
     world, model, entities, _ = _scene(2)
     world.add_component(entities[0], MeshRenderer(model, visible=False))
-    assert RenderSystem().extract(world).batches[0].instance_count == 1
+    assert extract(world).batches[0].instance_count == 1
 
 
 def test_each_batch_gets_the_nearest_point_lights_that_reach_it():
@@ -104,7 +106,7 @@ def test_each_batch_gets_the_nearest_point_lights_that_reach_it():
     for i in range(6):
         world.create_entity(Transform(position=(i * 3.0, 0, -10)), PointLight(intensity=1))
     tick(world, TransformSystem())
-    queue = RenderSystem(cell_size=50).extract(world)
+    queue = extract(world, [ViewSystem(), RenderSystem(cell_size=50)])
     np.testing.assert_allclose(queue.lights.sun_direction, [0, -1, 0])
     assert len(queue.lights.point_positions) == 6
     near, far = sorted(queue.batches, key=lambda b: -b.centre[2])
@@ -115,6 +117,6 @@ def test_each_batch_gets_the_nearest_point_lights_that_reach_it():
 
 def test_camera_view_matrix_looks_down_negative_z():
     world, _, _, _cam = _scene(1)
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     point = queue.camera.view_projection @ np.array([0, 0, -10, 1.0])
     assert abs(point[0] / point[3]) < 1e-6 and -1 < point[2] / point[3] < 1

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
+from engine.frame.queue import CameraView
 from engine.math.matrices import look_at, perspective
-from engine.render.queue import CameraView
 from engine.systems.shadow import (
     ShadowSettings,
     cascade_splits,
@@ -149,7 +149,7 @@ def test_boxes_are_held_while_the_slice_stays_inside():
 
 def test_near_cascade_draws_only_the_instances_near_the_camera():
     from engine.assets.shapes import box
-    from engine.render.queue import Batch
+    from engine.frame.queue import Batch
     from engine.systems.instance_culling import InstanceCuller
     from engine.systems.shadow import ShadowPlanner
 
@@ -163,7 +163,12 @@ def test_near_cascade_draws_only_the_instances_near_the_camera():
     )
     batch.centre, batch.radius, batch.version = np.array([100, 0, -3], np.float32), 101.0, 1
     cam = _camera((0, 2, 0), (0, 1, -10))
-    frame = ShadowPlanner().plan(cam, SUN, [batch], ShadowSettings(cascades=2), InstanceCuller())
+    culler = InstanceCuller()
+
+    def cull(index, planes, batches):
+        return culler.cull(index, planes, batches, np.zeros(3), 0.0, 0.0)
+
+    frame = ShadowPlanner().plan(cam, SUN, [batch], ShadowSettings(cascades=2), cull)
     near, far = (sum(b.instance_count for b in c.casters) for c in frame.cascades)
     assert 0 < near < far < len(xs)  # each cascade draws what its box holds, not the batch
 

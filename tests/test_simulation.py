@@ -44,10 +44,10 @@ def test_fixed_step_accumulates_and_caps():
 def test_systems_run_in_declared_stage_order():
     log = []
     scheduler = Scheduler()
-    for stage in ("transform", "camera", "game", "gui"):
+    for stage in ("transform", "camera", "game", "particle"):
         scheduler.add(Recorder(log, stage))
     scheduler.step(make_world(), 0.5)
-    assert [name for name, _ in log] == ["game", "camera", "gui", "transform"]
+    assert [name for name, _ in log] == ["game", "camera", "particle", "transform"]
     assert all(dt == 0.5 for _, dt in log)
     with pytest.raises(ValueError, match="unknown stage"):
         scheduler.add(Recorder(log, "nowhere"))

@@ -12,9 +12,8 @@ from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Environment
 from engine.sky.generate import encode_srgb8, face_directions, generate_sky_maps
 from engine.systems.daynight import set_time
-from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 from tests.gl_scene import SIZE, model, render
 
 pytestmark = pytest.mark.gl
@@ -136,7 +135,7 @@ def test_reflections_keep_the_whole_sky(ctx, maps):
     world = sky_world(Sky(maps, rotation_speed=0.0), 0.0, 30.0)
     set_time(world, 12.0)
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
     try:
         renderer.render(queue, target.fbo)
@@ -181,7 +180,7 @@ def test_renderer_release_frees_the_sky_textures(ctx, maps):
     world = sky_world(Sky(maps), 0.0, 10.0)
     set_time(world, 6.5)  # dawn and day blended: two maps on the GPU
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
     try:
         renderer.render(queue, target.fbo)
@@ -212,9 +211,9 @@ def test_sky_is_baked_once_while_it_looks_the_same(ctx, maps):
 
 
 def test_sun_and_moon_discs_are_skipped_when_out_of_view():
+    from engine.frame.queue import CameraView
     from engine.math.matrices import look_at, perspective
     from engine.render.passes.sky import SUN_SIZE, in_view
-    from engine.render.queue import CameraView
 
     eye = np.zeros(3, np.float32)
     camera = CameraView(

@@ -12,16 +12,16 @@ import pytest
 
 from engine.components import Camera, OnTerrain, PointLight, Transform
 from engine.components.terrain import Terrain
+from engine.extraction import default_extraction
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.resources import ActiveCamera
-from engine.systems.render import RenderSystem
-from engine.systems.terrain import TerrainChunkCache, TerrainFollowSystem, choose_lods
+from engine.systems.terrain import TerrainFollowSystem, TerrainSystem, choose_lods
 from engine.systems.transform import TransformSystem
 from engine.terrain import height_at, stitch
 from engine.terrain.chunks import TerrainDraws, build_chunks
 from engine.terrain.grid import compute_normals
 from engine.terrain.mesh import chunk_grid, chunk_indices, chunk_ranges, chunk_surface, samples
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 
 
 def _terrain(n=257, size=400.0, origin=(-200.0, -200.0), **kw) -> Terrain:
@@ -130,7 +130,7 @@ def test_skirts_hang_only_where_the_neighbour_differs_in_detail():
 
 def test_chunks_outside_the_frustum_are_culled():
     world, _ = _world(_terrain(), position=(0.0, 20.0, 0.0), yaw=0.0, pitch=-20.0)
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     draws = queue.terrain
     assert 0 < len(draws.chunks) < 16
     assert draws.culled == 16 - len(draws.chunks)
@@ -142,7 +142,7 @@ def test_chunks_outside_the_frustum_are_culled():
 
 def test_visible_chunks_come_nearest_first_and_far_ones_coarser():
     world, _ = _world(_terrain(), position=(-150.0, 8.0, 150.0), yaw=-45.0, pitch=-5.0)
-    draws = RenderSystem().extract(world).terrain
+    draws = extract(world).terrain
     eye = np.array([-150.0, 8.0, 150.0])
     dist = [np.linalg.norm(np.clip(eye, c.lo, c.hi) - eye) for c in draws.chunks]
     assert dist == sorted(dist)
@@ -160,26 +160,26 @@ def test_choose_lods_doubles_the_distance_per_level():
 def test_chunks_are_built_once_and_rebuilt_when_the_heights_change():
     terrain = _terrain()
     world, _ = _world(terrain)
-    system = RenderSystem()
-    first = system.extract(world).terrain
-    again = system.extract(world).terrain
+    system = default_extraction()
+    first = extract(world, system).terrain
+    again = extract(world, system).terrain
     assert [c.id for c in first.chunks] == [c.id for c in again.chunks]
-    cache = world.resource(TerrainChunkCache)
+    cache = system.get(TerrainSystem).cache
     built = list(cache.chunks)
     terrain.heights[:] += 1.0
     terrain.revision += 1
-    rebuilt = system.extract(world).terrain
+    rebuilt = extract(world, system).terrain
     assert not {c.id for c in built} & rebuilt.live
     assert rebuilt.chunks[0].hi[1] == pytest.approx(first.chunks[0].hi[1] + 1.0)
 
 
 def test_removing_the_terrain_empties_the_queue():
     world, _ = _world(_terrain())
-    system = RenderSystem()
-    assert system.extract(world).terrain.chunks
+    system = default_extraction()
+    assert extract(world, system).terrain.chunks
     entity = next(e for e, _ in world.get_component(Terrain))
     world.delete_entity(entity)
-    draws = system.extract(world).terrain
+    draws = extract(world, system).terrain
     assert not draws.chunks and not draws.live
 
 
@@ -187,7 +187,7 @@ def test_point_lights_are_given_to_the_chunks_they_reach():
     world, _ = _world(_terrain(), position=(0.0, 30.0, 60.0), pitch=-30.0)
     world.create_entity(Transform(position=(10.0, 1.0, -10.0)), PointLight(intensity=1.0))
     tick(world, TransformSystem())
-    draws = RenderSystem().extract(world).terrain
+    draws = extract(world).terrain
     lit = [c for c, lights in zip(draws.chunks, draws.lights, strict=True) if len(lights)]
     assert lit and len(lit) < len(draws.chunks)
     for chunk in lit:

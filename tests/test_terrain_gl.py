@@ -15,11 +15,11 @@ from engine.assets.image import load_image
 from engine.assets.textures import dirt_texture, grass_texture, path_texture, rock_texture
 from engine.components import Camera, DirectionalLight, PointLight, Transform
 from engine.components.terrain import Terrain, TerrainLayer
+from engine.extraction import default_extraction
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.render.framebuffer import RenderTarget, read_pixels
 from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Environment
-from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
 from engine.terrain import (
     HeightGenerator,
@@ -31,7 +31,7 @@ from engine.terrain import (
     terrain_from_function,
     terrain_from_heightmap,
 )
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 from tests.conftest import require_testdata
 from tests.gl_scene import SIZE, render
 
@@ -154,7 +154,7 @@ def _top_down(ctx, terrains, height=70.0, size=(128, 128)):
     env.fog_color, env.fog_density = MAGENTA, 0.0
     world.create_entity(DirectionalLight(direction=(0.0, -1.0, 0.0)))
     tick(world, TransformSystem())
-    lods = set(RenderSystem().extract(world).terrain.lods)
+    lods = set(extract(world).terrain.lods)
     return (*render(ctx, world), lods)
 
 
@@ -186,7 +186,7 @@ def test_clip_plane_cuts_the_terrain(ctx):
     terrain = _procedural()
     world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
     try:
         renderer.render(queue, target.fbo)
@@ -226,17 +226,17 @@ def test_terrain_gpu_objects_are_released_with_the_terrain(ctx):
 
     terrain = _procedural()
     world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
-    renderer, system, target = Renderer(ctx), RenderSystem(), RenderTarget(ctx, (32, 32))
+    renderer, system, target = Renderer(ctx), default_extraction(), RenderTarget(ctx, (32, 32))
     terrain_pass = renderer.pass_named("terrain")
     try:
         tick(world, TransformSystem())
-        renderer.render(system.extract(world), target.fbo)
+        renderer.render(extract(world, system), target.fbo)
         assert terrain_pass._chunks and terrain_pass._shared and renderer.textures.count
         world.delete_entity(next(e for e, _ in world.get_component(Terrain)))
-        renderer.render(system.extract(world), target.fbo)
+        renderer.render(extract(world, system), target.fbo)
         assert not terrain_pass._chunks and not terrain_pass._shared
         for _ in range(IDLE_FRAMES + 1):  # its textures go once the cache sees them idle
-            renderer.render(system.extract(world), target.fbo)
+            renderer.render(extract(world, system), target.fbo)
         assert renderer.textures.count == 0
     finally:
         target.release()
@@ -270,7 +270,7 @@ def test_terrain_past_the_vertex_distance_receives_per_vertex(ctx):
     world = _world(flat, (0.0, 5.0, 0.0), pitch=-10.0, fog=0.0)
     world.set_resource(ShadowSettings(distance=100.0, vertex_distance=40.0))
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
     asked: list[dict] = []
     real_get = renderer.shaders.get
@@ -304,7 +304,7 @@ def test_terrain_drawn_in_pieces_by_shadow_variant_has_no_cracks(ctx):
     # The vertex distance's sphere crosses the view: the camera's chunks are drawn in bands.
     world.set_resource(ShadowSettings(distance=40.0, vertex_distance=12.0))
     tick(world, TransformSystem())
-    chunks = len(RenderSystem().extract(world).terrain.chunks)
+    chunks = len(extract(world).terrain.chunks)
     pixels, stats = render(ctx, world)
     _save("terrain_pieces", pixels)
     assert stats.draw_calls > chunks

@@ -13,10 +13,10 @@ from engine.assets.water_maps import load_water_maps, slopes, water_maps, wave_h
 from engine.components import Camera, MeshRenderer, Transform
 from engine.components.water import WaterSurface
 from engine.errors import AssetError
+from engine.extraction import default_extraction
+from engine.frame.queue import CameraView
 from engine.math.matrices import perspective, quat_from_yaw_pitch, view_from_world
-from engine.render.queue import CameraView
 from engine.resources import ActiveCamera, Clock
-from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.water import (
     CLIP_OFFSET,
@@ -33,7 +33,7 @@ from engine.systems.water import (
     tile_corners,
     wave_offset,
 )
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 from engine.transform_store import compose_matrices
 
 
@@ -261,7 +261,7 @@ def test_extraction_gives_each_height_a_mirrored_reflection_queue():
     for position in ((0, 2, -30), (60, 2, -30), (0, -3, -15)):
         world.create_entity(Transform(position=position), MeshRenderer(crate))
     tick(world, TransformSystem())
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     assert queue.water is not None and len(queue.water.levels) == 1
     level = queue.water.levels[0]
     reflection = level.reflection
@@ -275,36 +275,36 @@ def test_extraction_gives_each_height_a_mirrored_reflection_queue():
 
 def test_tiles_at_one_height_share_a_reflection():
     world, _ = _lake_world(tiles=((-5.0, -15.0), (5.0, -15.0)))
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     assert len(queue.water.levels) == 1 and len(queue.water.levels[0].tiles) == 2
 
 
 def test_no_water_in_view_means_no_water_work():
     world, _ = _lake_world(tiles=((0.0, 40.0),))  # behind the camera
-    assert RenderSystem().extract(world).water is None
+    assert extract(world).water is None
     world, _ = _lake_world()
     world.set_resource(WaterSettings(enabled=False))
-    assert RenderSystem().extract(world).water is None
-    assert RenderSystem().extract(make_world()).water is None
+    assert extract(world).water is None
+    assert extract(make_world()).water is None
 
 
 def test_under_the_surface_there_is_no_reflection():
     world, _ = _lake_world(camera_y=-1.0, pitch=10.0, height=0.0)
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     assert queue.water.levels[0].reflection is None
 
 
 def test_waves_drift_with_the_clock():
     world, _ = _lake_world()
     world.resource(Clock).time = 10.0
-    level = RenderSystem().extract(world).water.levels[0]
+    level = extract(world).water.levels[0]
     assert level.wave_offset[0] == pytest.approx(wave_offset(0.03, 10.0))
 
 
 def test_refraction_pass_mode_adds_a_clipped_main_view():
     world, _ = _lake_world()
     world.set_resource(WaterSettings(refraction="pass", refraction_scale=0.5))
-    queue = RenderSystem().extract(world)
+    queue = extract(world)
     assert (queue.water.refraction, queue.water.refraction_scale) == ("pass", 0.5)
     refraction = queue.water.levels[0].refraction
     np.testing.assert_allclose(refraction.clip_plane, refraction_clip_plane(0.0))
@@ -318,12 +318,12 @@ def test_reflection_draws_only_the_instances_it_can_see_and_keeps_them_batched()
     for x in range(-30, 31, 3):
         world.create_entity(Transform(position=(x, 1, -25)), MeshRenderer(crate))
     tick(world, TransformSystem())
-    system = RenderSystem()
-    first = system.extract(world)
+    system = default_extraction()
+    first = extract(world, system)
     [batch] = first.water.levels[0].reflection.batches
     assert 0 < batch.instance_count < 21
     assert batch.id in first.live_batch_ids  # the renderer keeps its instance buffer
-    again = system.extract(world).water.levels[0].reflection.batches[0]
+    again = extract(world, system).water.levels[0].reflection.batches[0]
     assert again is batch  # nothing moved: the same sub-batch, no new upload
 
 
@@ -333,7 +333,7 @@ def test_instances_too_small_to_see_are_left_out_of_the_reflection():
     world.create_entity(Transform(position=(0, 1, -28)), MeshRenderer(pebble))
     world.create_entity(Transform(position=(0, 1, -28)), MeshRenderer(_crate()))
     tick(world, TransformSystem())
-    batches = RenderSystem().extract(world).water.levels[0].reflection.batches
+    batches = extract(world).water.levels[0].reflection.batches
     assert len(batches) == 1 and batches[0].mesh.triangle_count == 12
     world.set_resource(WaterSettings(reflection_min_pixels=0.0))
-    assert len(RenderSystem().extract(world).water.levels[0].reflection.batches) == 2
+    assert len(extract(world).water.levels[0].reflection.batches) == 2

@@ -10,10 +10,9 @@ from engine.components.water import WaterSurface
 from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch
 from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Environment
-from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.water import WaterSettings
-from engine.testing import make_world, tick
+from engine.testing import extract, make_world, tick
 from tests.gl_scene import SIZE, model
 
 pytestmark = pytest.mark.gl
@@ -132,16 +131,16 @@ def test_hidden_water_skips_its_reflection(frames):
         Transform(position=(0, 1, 6.5)), MeshRenderer(model(box(20, 6, 0.2), (0.3, 0.3, 0.3)))
     )
     frame = frames(world)
-    reflection = frame.renderer.pass_named("water_reflection")
+    outputs = lambda: frame.renderer.outputs  # noqa: E731  (a fresh one every frame)
     frame.render(np.int16)
-    assert reflection.results[0] is not None  # no history yet: drawn
+    assert 0 in outputs().reflections  # no history yet: drawn
     frame.render(np.int16)
-    assert reflection.results == [None]  # the depth test hid every water pixel
+    assert outputs().reflections == {}  # the depth test hid every water pixel
     world.delete_entity(wall)
     first = frame.render(np.int16)  # visible again: shown without a reflection for one frame
-    assert reflection.results == [None]
+    assert outputs().reflections == {}
     second = frame.render(np.int16)
-    assert reflection.results[0] is not None
+    assert 0 in outputs().reflections
     assert np.abs(first - second).mean() > 1.0
 
 
@@ -166,10 +165,10 @@ def test_a_target_without_a_readable_depth_draws_the_refraction_instead(ctx):
     without = ctx.framebuffer(color_attachments=[color])
     try:
         refraction = renderer.pass_named("water_refraction")
-        renderer.render(RenderSystem().extract(world), with_depth)
-        assert refraction.results[0][0] is refraction._copy.color
-        renderer.render(RenderSystem().extract(world), without)
-        assert refraction.results[0][0] is refraction._drawn[0].color
+        renderer.render(extract(world), with_depth)
+        assert renderer.outputs.refractions[0][0] is refraction._copy.color
+        renderer.render(extract(world), without)
+        assert renderer.outputs.refractions[0][0] is refraction._drawn[0].color
     finally:
         ctx.detect_framebuffer(0).use()
         without.release()

@@ -1,2 +1,2 @@
-"""The GPU side. Import submodules explicitly: ``engine.render.queue`` is plain data and is what
-systems use; everything else here talks to moderngl."""
+"""The GPU side: everything here talks to moderngl. It reads the frame's queue
+(``engine.frame``, plain data the extraction systems write) and never imports a system."""

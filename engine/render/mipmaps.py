@@ -15,6 +15,8 @@ import functools
 import moderngl
 import numpy as np
 
+from engine.color import srgb_decode, srgb_encode
+
 _GL_TEXTURE_2D = 0x0DE1
 _GL_RGBA = 0x1908
 _GL_UNSIGNED_BYTE = 0x1401
@@ -23,21 +25,12 @@ _GL_UNPACK_ALIGNMENT = 0x0CF5
 _GL_RGBA8 = 0x8058
 _LIBRARIES = ("libOpenGL.so.0", "libGL.so.1")
 SCRATCH_UNIT = 15  # the last unit GL 3.3 guarantees (16 combined); no pass uses it
-_GAMMA = 2.4  # the sRGB curve's exponent, near enough for averaging texels
 # Linear light as 16-bit integers: fine enough that every sRGB step survives the round trip
 # (the darkest one is about 20 units), so levels are averaged in integers and encoded by table.
 _LINEAR_ONE = 65535
 
 
-def _srgb_to_linear(srgb: np.ndarray) -> np.ndarray:
-    return np.where(srgb <= 0.04045, srgb / 12.92, ((srgb + 0.055) / 1.055) ** _GAMMA)
-
-
-def _linear_to_srgb(linear: np.ndarray) -> np.ndarray:
-    return np.where(linear <= 0.0031308, linear * 12.92, 1.055 * linear ** (1.0 / _GAMMA) - 0.055)
-
-
-_DECODE = np.round(_srgb_to_linear(np.arange(256) / 255.0) * _LINEAR_ONE).astype(np.uint16)
+_DECODE = np.round(srgb_decode(np.arange(256) / 255.0) * _LINEAR_ONE).astype(np.uint16)
 _ALPHA_SCALE = _LINEAR_ONE // 255  # alpha rides along in the same 16-bit scale, exactly
 
 
@@ -45,7 +38,7 @@ _ALPHA_SCALE = _LINEAR_ONE // 255  # alpha rides along in the same 16-bit scale,
 def _encode_table() -> np.ndarray:
     """16-bit linear light -> sRGB bytes; built on first use, not at import."""
     linear = np.arange(_LINEAR_ONE + 1) / _LINEAR_ONE
-    return np.round(_linear_to_srgb(linear) * 255.0).astype(np.uint8)
+    return np.round(srgb_encode(linear) * 255.0).astype(np.uint8)
 
 
 def _lookup(table: np.ndarray, values: np.ndarray) -> np.ndarray:

@@ -8,11 +8,12 @@ from dataclasses import dataclass, field
 import moderngl
 
 from engine.assets.mesh import MeshData
+from engine.frame.queue import Batch, RenderQueue
 from engine.render.gpu_mesh import GpuMesh, instance_data
+from engine.render.outputs import FrameOutputs
 from engine.render.passes import default_passes
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import GL_CLIP_DISTANCE0
-from engine.render.queue import Batch, RenderQueue
 from engine.render.shaders import ShaderLibrary
 from engine.render.textures import TextureCache
 
@@ -44,6 +45,7 @@ class Renderer:
         self._instances: dict[int, _InstanceBuffer] = {}
         self.profile = False
         self.stats = DrawStats()
+        self.outputs = FrameOutputs()
 
     def gpu_mesh(self, mesh: MeshData) -> GpuMesh:
         entry = self._meshes.get(id(mesh))
@@ -80,11 +82,14 @@ class Renderer:
             entry.vaos[(program.glo, id(mesh))] = vao
         return vao
 
-    def stats_draw(self, batch: Batch, mesh: MeshData | None = None) -> None:
+    def count_draw(self, triangles: int) -> None:
+        """Every pass counts each draw call here, with the triangles it drew."""
         self.stats.draw_calls += 1
-        self.stats.triangles += (mesh or batch.mesh).triangle_count * batch.instance_count
+        self.stats.triangles += triangles
 
     def pass_named(self, name: str) -> RenderPass | None:
+        """A pass by name, for tools and tests that switch one off; passes never look each
+        other up (what one hands another goes through ``outputs``)."""
         return next((p for ps in self.passes.values() for p in ps if p.name == name), None)
 
     def draw_scene(
@@ -108,14 +113,18 @@ class Renderer:
         self.ctx.disable_direct(GL_CLIP_DISTANCE0)
 
     def render(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
-        """Pre passes, the scene, post passes; with ``profile`` on, each is timed by finishing
-        the GL queue around it (timer queries return nothing useful on llvmpipe)."""
+        """Pre passes, the scene, post passes, overlay passes; with ``profile`` on, each is
+        timed by finishing the GL queue around it (timer queries return nothing useful on
+        llvmpipe). ``outputs`` starts empty: what a pass hands another is this frame's."""
         self.stats = DrawStats()
+        self.outputs = FrameOutputs()
+        for render_pass in (p for ps in self.passes.values() for p in ps if p.enabled):
+            render_pass.begin_frame(self)
         for render_pass in self.passes["pre"]:
             if render_pass.enabled:
                 self._timed(render_pass.name, render_pass.draw, queue, target)
         self._timed("main", lambda _r, q, t: self.draw_scene(q, t, "main"), queue, target)
-        for render_pass in self.passes["post"]:
+        for render_pass in (*self.passes["post"], *self.passes["overlay"]):
             if not render_pass.enabled:
                 continue
             target.use()

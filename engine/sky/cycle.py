@@ -7,8 +7,8 @@ the fog colour is the blend of their horizon colours with the same weights the s
 uses, so distant terrain and the bottom of the sky are the same colour.
 
 Conventions: +Y is up, +X east, -Z north. Palette colours are sRGB like every colour a scene
-sets (decoded with ``srgb_to_linear``, a 2.2 power, as ``shaders/color.glsl`` does); light,
-disc and glow colours are linear, as the lighting shader uses them.
+sets (decoded with ``engine.color.gamma_decode``, a 2.2 power, as ``shaders/color.glsl``);
+light, disc and glow colours are linear, as the lighting shader uses them.
 """
 
 from __future__ import annotations
@@ -18,10 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.color import gamma_decode, gamma_encode
+
 NIGHT, DAWN, DAY, DUSK = range(4)
 MAP_NAMES: tuple[str, ...] = ("night", "dawn", "day", "dusk")
 HOURS_PER_DAY = 24.0
-GAMMA = 2.2
 
 # (hour, map): the sky shows one map at each key and blends the two around it in between.
 MAP_KEYS: tuple[tuple[float, int], ...] = (
@@ -162,15 +163,6 @@ def moon_direction(hours: np.ndarray | float) -> np.ndarray:
     return -sun_direction(hours)
 
 
-def srgb_to_linear(color: np.ndarray) -> np.ndarray:
-    """The shaders' decode (``srgb_to_linear`` in color.glsl): a 2.2 power."""
-    return np.power(np.clip(np.asarray(color, dtype=np.float64), 0.0, None), GAMMA)
-
-
-def linear_to_srgb(color: np.ndarray) -> np.ndarray:
-    return np.power(np.clip(np.asarray(color, dtype=np.float64), 0.0, None), 1.0 / GAMMA)
-
-
 def _table(name: str) -> np.ndarray:
     return np.array([getattr(p, name) for p in PALETTES], dtype=np.float64)
 
@@ -210,7 +202,7 @@ def sky_state(hours: float) -> SkyState:
     from_sun = sun[1] >= 0.0
     source = sun if from_sun else moon
     fade = float(light_fade(source[1]))
-    horizon = weights @ srgb_to_linear(_table("horizon"))
+    horizon = weights @ gamma_decode(_table("horizon"))
     return SkyState(
         hours=h,
         weights=weights,
@@ -219,7 +211,7 @@ def sky_state(hours: float) -> SkyState:
         light_direction=-source,
         light_color=(weights @ _table("light")) * fade,
         ambient=float(weights @ _table("ambient")),
-        fog_color=tuple(float(c) for c in linear_to_srgb(horizon)),
+        fog_color=tuple(float(c) for c in gamma_encode(horizon)),
         sun_disc=(weights @ _table("sun_disc")) * float(smoothstep(-0.03, 0.02, sun[1])),
         moon_disc=np.array(MOON_DISC) * float(smoothstep(-0.03, 0.02, moon[1])),
         glow=(weights @ _table("glow")) * float(smoothstep(-0.1, 0.05, sun[1])),

@@ -22,8 +22,9 @@ from engine.assets import noise
 from engine.assets.cache import cached_arrays
 from engine.assets.cubemap import CubeMapData
 from engine.assets.noise import fbm2, hash_floats
+from engine.color import gamma_decode, srgb_encode
 from engine.sky import cycle
-from engine.sky.cycle import MAP_NAMES, PALETTES, Palette, smoothstep, srgb_to_linear
+from engine.sky.cycle import MAP_NAMES, PALETTES, Palette, smoothstep
 
 log = logging.getLogger("engine")
 
@@ -133,7 +134,7 @@ def star_field(dirs: np.ndarray, seed: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _linear(color: tuple[float, float, float]) -> np.ndarray:
-    return srgb_to_linear(np.array(color))
+    return gamma_decode(np.array(color))
 
 
 def shade(
@@ -162,8 +163,7 @@ def shade(
 
 def encode_srgb8(linear: np.ndarray, dither: np.ndarray) -> np.ndarray:
     """Exact sRGB encoding (what the GPU's sRGB sampler decodes) to uint8, dithered."""
-    c = np.clip(linear, 0.0, 1.0)
-    srgb = np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
+    srgb = srgb_encode(np.clip(linear, 0.0, 1.0))
     return np.clip(srgb * 255.0 + dither, 0.0, 255.0).astype(np.uint8)
 
 

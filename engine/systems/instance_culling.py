@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.assets.mesh import MeshData
+from engine.frame.queue import Batch
 from engine.math.frustum import spheres_visible
-from engine.render.queue import Batch
 
 
 @dataclass(slots=True)
@@ -29,8 +29,9 @@ class _Spheres:
 
 @dataclass(slots=True)
 class InstanceCuller:
-    """World resource: per-instance spheres of batches, and each view's sub-batches (a view
-    is named by ``level``: an int the caller keeps distinct per view)."""
+    """Per-instance spheres of batches, and each view's sub-batches (a view is named by
+    ``level``: an id from the frame builder's ViewIds, distinct per view). Owned by the
+    RenderSystem; secondary views cull through the frame builder."""
 
     spheres: dict[int, _Spheres] = field(default_factory=dict)
     subsets: dict[tuple[int, int], tuple[int, bytes, Batch]] = field(default_factory=dict)
@@ -140,12 +141,3 @@ class InstanceCuller:
         )
         self.subsets[key] = (batch.version, signature, sub)
         return sub
-
-
-def instance_culler(world) -> InstanceCuller:
-    """The world's culler, made on first use; shared by every secondary view."""
-    culler = world.try_resource(InstanceCuller)
-    if culler is None:
-        culler = InstanceCuller()
-        world.set_resource(culler)
-    return culler

@@ -6,7 +6,7 @@ import numpy as np
 
 from engine.components.light import DirectionalLight, PointLight
 from engine.components.transform import Transform
-from engine.render.queue import MAX_POINT_LIGHTS, Batch, Lights
+from engine.frame.queue import MAX_POINT_LIGHTS, Batch, Lights
 from engine.world import World
 
 # A light stops counting where it adds less than this to a white surface (about 1/256).

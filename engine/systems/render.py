@@ -1,4 +1,4 @@
-"""Render system: the extraction step, world -> RenderQueue, as plain math.
+"""Render system: the frame's entity batches, world -> the queue's batches section.
 
 Batches are cached between frames: membership is rebuilt only when MeshRenderers or
 Transforms are added or removed, and a batch's instance matrices only when one of its rows
@@ -13,77 +13,64 @@ from collections import defaultdict
 
 import numpy as np
 
-from engine.components.camera import Camera
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
+from engine.frame.builder import FrameBuilder, Instances, ViewRequest
+from engine.frame.queue import Batch, CameraView, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
-from engine.math.matrices import perspective, view_from_world
-from engine.render.queue import Batch, CameraView, RenderQueue
-from engine.resources import ActiveCamera, Environment, Viewport
-from engine.systems.instance_culling import instance_culler
-from engine.systems.lights import assign_lights, gather_lights
-from engine.systems.shadow import ShadowPlanner, ShadowSettings
-from engine.systems.sky import extract_sky
-from engine.systems.terrain import extract_terrain
-from engine.systems.water import extract_water
+from engine.systems.base import ExtractionSystem
+from engine.systems.instance_culling import InstanceCuller
+from engine.systems.lights import assign_lights
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
 
 
-class RenderSystem:
-    """Builds the frame's RenderQueue; runs once per rendered frame, after the simulation."""
+class RenderSystem(ExtractionSystem):
+    """The batches section: the world's MeshRenderers grouped into instanced batches (kept
+    between frames), those in the camera's frustum nearest first, each with the point
+    lights that reach it. It owns the instance culler that secondary views cull with, and
+    shares every batch with the systems after it (shadow casters are not all in view)."""
 
-    name = "RenderSystem"
+    stage = "batches"
 
     def __init__(self, cell_size: float = DEFAULT_CELL_SIZE) -> None:
         self.cell_size = cell_size
+        self.culler = InstanceCuller()
         self._batches: dict[tuple, Batch] = {}
         self._generations: tuple[int, int] = (-1, -1)
-        self.shadow_planner = ShadowPlanner()  # the bench swaps in its naive reference
 
-    def extract(self, world: World) -> RenderQueue:
-        camera = camera_view(world)
+    def extract(self, world: World, frame: FrameBuilder) -> None:
+        camera = frame.queue.camera
         self._refresh_membership(world)
         store = world.transforms
-        planes = frustum_planes(camera.view_projection)
         batches = list(self._batches.values())
         for batch in batches:
             if batch.built_tick < 0 or store.changed_tick[batch.rows].max() > batch.built_tick:
                 _rebuild_instances(batch, store.world, store.tick)
-        visible: list[Batch] = []
-        if batches:
-            centres = np.array([b.centre for b in batches])
-            radii = np.array([b.radius for b in batches])
-            mask = spheres_visible(planes, centres, radii)
-            visible = [b for b, v in zip(batches, mask, strict=True) if v]
-            visible.sort(key=lambda b: float(np.sum((b.centre - camera.position) ** 2)))
-        env = world.try_resource(Environment) or Environment()
-        lights = gather_lights(world, env.ambient)
-        assign_lights(visible, lights)
-        shadow_settings = world.try_resource(ShadowSettings) or ShadowSettings()
-        culler = instance_culler(world)
-        culler.retain(batches)
-        shadows = self.shadow_planner.plan(
-            camera, lights.sun_direction, batches, shadow_settings, culler
+        visible = _in_view(camera, batches)
+        assign_lights(visible, frame.queue.lights)
+        self.culler.retain(batches)
+        frame.write(batches=visible, culled_batches=len(batches) - len(visible))
+        frame.keep(batches)
+        frame.share_instances(Instances(batches, self.culler.cull))
+        frame.provide_view("batches", self._view_batches)
+
+    def _view_batches(self, view: ViewRequest, main: RenderQueue) -> dict[str, object]:
+        """What a secondary view sees: its instances one by one (a reflection's narrow
+        frustum would take whole forests through a batch's wide sphere)."""
+        batches = list(self._batches.values())
+        seen = self.culler.cull(
+            view.id,
+            view.planes,
+            batches,
+            view.camera.position,
+            view.pixels_per_radian,
+            view.min_pixels,
         )
-        queue = RenderQueue(
-            camera=camera,
-            lights=lights,
-            fog_color=env.fog_color,
-            fog_density=env.fog_density,
-            fog_gradient=env.fog_gradient,
-            batches=visible,
-            live_batch_ids={b.id for b in batches},
-            culled_batches=len(batches) - len(visible),
-            shadows=shadows,
-            terrain=extract_terrain(world, camera, lights),
-            sky=extract_sky(world),
-        )
-        if shadows is not None:  # sub-batches drawn only into shadow maps
-            queue.live_batch_ids.update(b.id for c in shadows.cascades for b in c.casters)
-        queue.water = extract_water(world, queue, batches)
-        return queue
+        lit = {b.id for b in main.batches}
+        assign_lights([b for b in seen if b.id not in lit], main.lights)
+        return {"batches": seen, "culled_batches": len(batches) - len(seen)}
 
     def _refresh_membership(self, world: World) -> None:
         generations = (world.generation(MeshRenderer), world.generation(Transform))
@@ -126,6 +113,18 @@ class RenderSystem:
         self._batches = fresh
 
 
+def _in_view(camera: CameraView, batches: list[Batch]) -> list[Batch]:
+    """The batches whose sphere meets the camera's frustum, nearest first."""
+    if not batches:
+        return []
+    centres = np.array([b.centre for b in batches])
+    radii = np.array([b.radius for b in batches])
+    mask = spheres_visible(frustum_planes(camera.view_projection), centres, radii)
+    visible = [b for b, v in zip(batches, mask, strict=True) if v]
+    visible.sort(key=lambda b: float(np.sum((b.centre - camera.position) ** 2)))
+    return visible
+
+
 def _cell(position: np.ndarray, size: float) -> tuple[int, int]:
     """Grid cell of a position; cells are centred on the origin so small scenes share one."""
     return (math.floor(position[0] / size + 0.5), math.floor(position[2] / size + 0.5))
@@ -152,25 +151,3 @@ def _rebuild_instances(batch: Batch, world_matrices: np.ndarray, tick: int) -> N
     batch.radius = float((np.linalg.norm(centres - batch.centre, axis=1) + radius * scales).max())
     batch.built_tick = tick
     batch.version += 1
-
-
-def camera_view(world: World) -> CameraView:
-    """The active camera's matrices; a default camera at the origin when there is none."""
-    viewport = world.try_resource(Viewport) or Viewport()
-    active = world.try_resource(ActiveCamera)
-    entity = active.entity if active else None
-    if entity is None:
-        found = world.get_components(Transform, Camera)
-        entity = found[0][0] if found else None
-    if entity is None:
-        cam, matrix = Camera(), np.eye(4, dtype=np.float32)
-    else:
-        t = world.component(entity, Transform)
-        cam, matrix = world.component(entity, Camera), t.world_matrix
-    return CameraView(
-        view=view_from_world(matrix),
-        projection=perspective(cam.fov_y, viewport.aspect, cam.near, cam.far),
-        position=matrix[:3, 3].astype(np.float32).copy(),
-        near=cam.near,
-        far=cam.far,
-    )

@@ -9,17 +9,19 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from engine.frame.builder import FrameBuilder
+from engine.frame.queue import Batch, CameraView, ShadowCascade, ShadowFrame
 from engine.math.frustum import frustum_planes
 from engine.math.matrices import orthographic
-from engine.render.queue import Batch, CameraView, ShadowCascade, ShadowFrame
-from engine.systems.instance_culling import InstanceCuller
+from engine.systems.base import ExtractionSystem
+from engine.world import World
 
 MAX_CASCADES = 4
-CULL_LEVEL = 1000  # InstanceCuller views 1000.. are the shadow cascades
 # Slack (texels) between a box and its slice: the box moves in steps of this many texels,
 # and only once its slice drifts out, so a walking or turning camera redraws a map every so
 # often. Far cascades, costly to redraw (every tree in a wide box), get more slack.
@@ -32,6 +34,8 @@ CASTER_REACH = 80.0
 # sample past the map's edge (filter taps and normal offset reach 3 texels).
 HELD_MARGIN_TEXELS = 4
 TALLEST_CASTER = 15.0  # metres: trees; whose shadow moving by a texel means a redraw
+# Picks a cascade's casters instance by instance: (cascade index, its box's planes, batches).
+CascadeCull = Callable[[int, np.ndarray, list[Batch]], list[Batch]]
 
 
 @dataclass(slots=True)
@@ -182,11 +186,11 @@ class ShadowPlanner:
         sun_direction: np.ndarray,
         casters: list[Batch],
         settings: ShadowSettings,
-        culler: InstanceCuller | None = None,
+        cull: CascadeCull | None = None,
     ) -> ShadowFrame | None:
         """Cascades for this frame, or None when shadows are off or the sun is down.
 
-        With a ``culler``, casters are picked instance by instance (sub-batches), so the near
+        With ``cull``, casters are picked instance by instance (sub-batches), so the near
         cascade draws the few trees around the camera, not every batch its box touches.
         """
         if not casts_shadows(settings, sun_direction):
@@ -203,7 +207,7 @@ class ShadowPlanner:
         cascades = []
         for index, (near, far) in enumerate(itertools.pairwise(splits)):
             box = self._box(index, camera, float(far), sun, settings)
-            touching = self._casters(index, box.matrix, shadow_casters, world_state, culler)
+            touching = self._casters(index, box.matrix, shadow_casters, world_state, cull)
             cascades.append(ShadowCascade(box.matrix, float(near), float(far), box.texel, touching))
         return ShadowFrame(
             cascades=cascades,
@@ -220,7 +224,7 @@ class ShadowPlanner:
         view_projection: np.ndarray,
         casters: list[Batch],
         world_state: tuple,
-        culler: InstanceCuller | None,
+        cull: CascadeCull | None,
     ) -> list[Batch]:
         """What cascade ``index`` draws; the last answer while its box and the batches stay
         the same (most frames, boxes being snapped), since culling costs Python per batch."""
@@ -228,11 +232,10 @@ class ShadowPlanner:
         held = self._picked.get(index)
         if held is not None and held[0] == key:
             return held[1]
-        if culler is None:
+        if cull is None:
             picked = _box_touches(view_projection, casters)
         else:
-            planes = frustum_planes(view_projection)
-            picked = culler.cull(CULL_LEVEL + index, planes, casters, np.zeros(3), 0.0, 0.0)
+            picked = cull(index, frustum_planes(view_projection), casters)
         self._picked[index] = (key, picked)
         return picked
 
@@ -261,6 +264,39 @@ class ShadowPlanner:
         else:
             self._held.append(box)
         return box
+
+
+class ShadowSystem(ExtractionSystem):
+    """The shadows section: the sun's cascades and what each draws, planned by ``planner``
+    (which holds boxes between frames; swap it for another planner, or remove the system
+    to render without shadows). Reads ShadowSettings, the view's sun, and every batch."""
+
+    stage = "shadow"
+
+    def __init__(self, planner: ShadowPlanner | None = None) -> None:
+        self.planner = planner or ShadowPlanner()
+
+    def extract(self, world: World, frame: FrameBuilder) -> None:
+        settings = world.try_resource(ShadowSettings) or ShadowSettings()
+        instances = frame.instances
+        casters = instances.batches if instances is not None else []
+        eye = np.zeros(3)
+
+        def cull(index: int, planes: np.ndarray, batches: list[Batch]) -> list[Batch]:
+            return instances.cull(frame.view_id(("shadow", index)), planes, batches, eye, 0, 0)
+
+        queue = frame.queue
+        shadows = self.planner.plan(
+            queue.camera,
+            queue.lights.sun_direction,
+            casters,
+            settings,
+            cull if instances is not None else None,
+        )
+        frame.write(shadows=shadows)
+        if shadows is not None:  # sub-batches drawn only into shadow maps
+            for cascade in shadows.cascades:
+                frame.keep(cascade.casters)
 
 
 def plan_shadows(

@@ -7,7 +7,9 @@ import math
 import numpy as np
 
 from engine.components.sky import Sky
-from engine.render.queue import SkyDraw
+from engine.frame.builder import FrameBuilder
+from engine.frame.queue import SkyDraw
+from engine.systems.base import ExtractionSystem
 from engine.world import World
 
 # A blend this small is drawn as the first map alone (one cube-map tap instead of two).
@@ -59,3 +61,12 @@ def extract_sky(world: World) -> SkyDraw | None:
         moon_disc=np.asarray(sky.moon_disc, dtype=np.float32),
         glow=np.asarray(sky.glow, dtype=np.float32),
     )
+
+
+class SkySystem(ExtractionSystem):
+    """The sky section: what the dome shows this frame (None without a Sky)."""
+
+    stage = "sky"
+
+    def extract(self, world: World, frame: FrameBuilder) -> None:
+        frame.write(sky=extract_sky(world))

@@ -1,6 +1,6 @@
 """Terrain systems: which chunks the camera sees (extraction), and keeping entities on the ground.
 
-Extraction is plain numpy. Chunks are built once per terrain and cached in a world resource
+Extraction is plain numpy. Chunks are built once per terrain and cached by the TerrainSystem
 (:class:`TerrainChunkCache`), rebuilt only when a Terrain is added or removed, or its heights,
 normals, revision or layout change; each frame then costs one frustum test over all chunk
 boxes and a sort of the visible ones, nearest first.
@@ -14,9 +14,10 @@ import numpy as np
 
 from engine.components.terrain import OnTerrain, Terrain
 from engine.components.transform import Transform
+from engine.frame.builder import FrameBuilder, ViewRequest
+from engine.frame.queue import MAX_POINT_LIGHTS, CameraView, Lights, RenderQueue
 from engine.math.frustum import boxes_visible, frustum_planes
-from engine.render.queue import MAX_POINT_LIGHTS, CameraView, Lights
-from engine.systems.base import System
+from engine.systems.base import ExtractionSystem, System
 from engine.terrain.chunks import TerrainChunk, TerrainDraws, build_chunks
 from engine.terrain.queries import contains, height_at
 from engine.world import World
@@ -40,7 +41,7 @@ def _terrain_key(terrain: Terrain) -> tuple:
 
 @dataclass(slots=True)
 class TerrainChunkCache:
-    """A world resource: the chunks of every terrain, and their boxes as arrays for culling."""
+    """The chunks of every terrain, and their boxes as arrays for culling."""
 
     generation: int = -1
     entries: dict[int, tuple[Terrain, tuple, list[TerrainChunk]]] = field(default_factory=dict)
@@ -88,33 +89,59 @@ def choose_lods(distance: np.ndarray, start: np.ndarray, max_lod: np.ndarray) ->
     return np.minimum(lods, max_lod)
 
 
-def extract_terrain(world: World, camera: CameraView, lights: Lights | None = None) -> TerrainDraws:
-    """The terrain chunks inside the camera's frustum, nearest first, with the point lights
-    (at most MAX_POINT_LIGHTS, nearest first) whose range reaches each."""
-    cache = world.try_resource(TerrainChunkCache)
-    if cache is None:
-        if not world.get_component(Terrain):
+class TerrainSystem(ExtractionSystem):
+    """The terrain section: the chunks in the camera's frustum, nearest first, with their
+    levels of detail and point lights; and the same for a secondary view that asks."""
+
+    stage = "terrain"
+
+    def __init__(self) -> None:
+        self.cache = TerrainChunkCache()
+
+    def extract(self, world: World, frame: FrameBuilder) -> None:
+        self.cache.refresh(world)
+        frame.write(terrain=self.draws(frame.queue.camera, frame.queue.lights))
+        frame.provide_view("terrain", self._view_terrain)
+
+    def _view_terrain(self, view: ViewRequest, main: RenderQueue) -> dict[str, object]:
+        return {"terrain": above(self.draws(view.culling, main.lights), view.clip_plane)}
+
+    def draws(self, camera: CameraView, lights: Lights | None = None) -> TerrainDraws:
+        """The chunks inside ``camera``'s frustum, nearest first, with the point lights (at
+        most MAX_POINT_LIGHTS, nearest first) whose range reaches each."""
+        cache = self.cache
+        if not cache.chunks:
             return TerrainDraws()
-        cache = TerrainChunkCache()
-        world.set_resource(cache)
-    cache.refresh(world)
-    if not cache.chunks:
-        return TerrainDraws()
-    mask = boxes_visible(frustum_planes(camera.view_projection), cache.lo, cache.hi)
-    index = np.flatnonzero(mask)
-    eye = np.asarray(camera.position, dtype=np.float64)
-    nearest = np.clip(eye, cache.lo[index], cache.hi[index])
-    distance = np.sqrt(np.sum((nearest - eye) ** 2, axis=1))
-    sort = np.argsort(distance, kind="stable")
-    order = index[sort]
-    lods = choose_lods(distance[sort], cache.lod_distance[order], cache.max_lod[order])
+        mask = boxes_visible(frustum_planes(camera.view_projection), cache.lo, cache.hi)
+        index = np.flatnonzero(mask)
+        eye = np.asarray(camera.position, dtype=np.float64)
+        nearest = np.clip(eye, cache.lo[index], cache.hi[index])
+        distance = np.sqrt(np.sum((nearest - eye) ** 2, axis=1))
+        sort = np.argsort(distance, kind="stable")
+        order = index[sort]
+        lods = choose_lods(distance[sort], cache.lod_distance[order], cache.max_lod[order])
+        return TerrainDraws(
+            chunks=[cache.chunks[k] for k in order],
+            lods=lods.tolist(),
+            distances=distance[sort].tolist(),
+            lights=_chunk_lights(cache.lo[order], cache.hi[order], lights),
+            live={c.id for c in cache.chunks},
+            culled=len(cache.chunks) - len(order),
+        )
+
+
+def above(draws: TerrainDraws, plane: np.ndarray) -> TerrainDraws:
+    """Drop chunks wholly on the clipped side of a horizontal ``plane`` (a, b, c, d)."""
+    keep = [i for i, chunk in enumerate(draws.chunks) if chunk.hi[1] * plane[1] + plane[3] >= 0]
+    if len(keep) == len(draws.chunks):
+        return draws
     return TerrainDraws(
-        chunks=[cache.chunks[k] for k in order],
-        lods=lods.tolist(),
-        distances=distance[sort].tolist(),
-        lights=_chunk_lights(cache.lo[order], cache.hi[order], lights),
-        live={c.id for c in cache.chunks},
-        culled=len(cache.chunks) - len(order),
+        chunks=[draws.chunks[i] for i in keep],
+        lods=[draws.lods[i] for i in keep] if draws.lods else draws.lods,
+        distances=[draws.distances[i] for i in keep] if draws.distances else draws.distances,
+        lights=[draws.lights[i] for i in keep],
+        live=draws.live,
+        culled=draws.culled + len(draws.chunks) - len(keep),
     )
 
 

@@ -16,14 +16,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from engine.components.water import WaterSurface
+from engine.frame.builder import FrameBuilder
+from engine.frame.queue import CameraView, RenderQueue
+from engine.frame.water import WaterFrame, WaterLevel, height_key
 from engine.math.frustum import boxes_visible, frustum_planes
-from engine.render.queue import Batch, CameraView, RenderQueue
-from engine.render.water_queue import WaterFrame, WaterLevel
 from engine.resources import Clock, Viewport
-from engine.systems.instance_culling import instance_culler
-from engine.systems.lights import assign_lights
-from engine.systems.terrain import extract_terrain
-from engine.terrain.chunks import TerrainDraws
+from engine.systems.base import ExtractionSystem
 from engine.world import World
 
 # The clip planes keep a little beyond the surface, so the waves' distortion at the shore
@@ -31,8 +29,6 @@ from engine.world import World
 CLIP_OFFSET = 0.08
 WATER_F0 = 0.02  # Fresnel reflectance of water looking straight down (Schlick's R0)
 SCREEN_MARGIN = 0.02  # extra NDC around the water's rectangle beyond its waves' distortion
-# Tiles at heights closer than this share one reflection.
-HEIGHT_QUANTUM = 1e-3
 REFRACTION_MODES = ("copy", "pass")
 
 
@@ -129,7 +125,7 @@ def group_by_height(tiles: list[WaterSurface]) -> list[tuple[float, list[WaterSu
     """Tiles grouped by height (to HEIGHT_QUANTUM), lowest first: one reflection per group."""
     groups: dict[int, list[WaterSurface]] = {}
     for tile in tiles:
-        groups.setdefault(round(tile.height / HEIGHT_QUANTUM), []).append(tile)
+        groups.setdefault(height_key(tile.height), []).append(tile)
     return [(members[0].height, members) for _, members in sorted(groups.items())]
 
 
@@ -191,51 +187,56 @@ def _union(rects: list[tuple[float, ...]], pad: float) -> tuple[float, float, fl
 # extraction
 
 
-def extract_water(world: World, queue: RenderQueue, batches: list[Batch]) -> WaterFrame | None:
-    """The frame's water: visible tiles by height, each height's reflection queue.
+class WaterSystem(ExtractionSystem):
+    """The water section: visible tiles by height, and each height's reflection, a
+    secondary view asked of the frame builder (the batches and terrain that the mirrored
+    camera sees above the surface); None when no water is in view, so no water pass works."""
 
-    ``queue`` is the main view's queue (its batches already culled and lit); ``batches`` is
-    every batch in the world, since the reflection sees things the camera does not.
-    None when no water tile is in view, so no water pass does any work.
-    """
-    tiles = [tile for _, tile in world.get_component(WaterSurface)]
-    settings = world.try_resource(WaterSettings) or WaterSettings()
-    if not tiles or not settings.enabled:
-        return None
-    view_projection = queue.camera.view_projection
-    planes = frustum_planes(view_projection)
-    clock = world.try_resource(Clock)
-    time = clock.time if clock is not None else 0.0
-    levels = []
-    for height, members in group_by_height(tiles):
-        seen, rects = [], []
-        for tile in members:
-            rect = _tile_rect(planes, view_projection, tile)
-            if rect is not None:
-                seen.append(tile)
-                rects.append(rect)
-        if not seen:
-            continue
-        pad = SCREEN_MARGIN + 2.0 * max(t.wave_strength for t in seen)
-        level = WaterLevel(
-            height=height,
-            tiles=seen,
-            screen_rect=_union(rects, pad),
-            wave_offset=np.array([wave_offset(t.wave_speed, time) for t in seen], np.float32),
+    stage = "water"
+
+    def extract(self, world: World, frame: FrameBuilder) -> None:
+        frame.write(water=self._water(world, frame))
+
+    def _water(self, world: World, frame: FrameBuilder) -> WaterFrame | None:
+        tiles = [tile for _, tile in world.get_component(WaterSurface)]
+        settings = world.try_resource(WaterSettings) or WaterSettings()
+        if not tiles or not settings.enabled:
+            return None
+        queue = frame.queue
+        view_projection = queue.camera.view_projection
+        planes = frustum_planes(view_projection)
+        clock = world.try_resource(Clock)
+        time = clock.time if clock is not None else 0.0
+        levels = []
+        for height, members in group_by_height(tiles):
+            seen, rects = [], []
+            for tile in members:
+                rect = _tile_rect(planes, view_projection, tile)
+                if rect is not None:
+                    seen.append(tile)
+                    rects.append(rect)
+            if not seen:
+                continue
+            pad = SCREEN_MARGIN + 2.0 * max(t.wave_strength for t in seen)
+            level = WaterLevel(
+                height=height,
+                tiles=seen,
+                screen_rect=_union(rects, pad),
+                wave_offset=np.array([wave_offset(t.wave_speed, time) for t in seen], np.float32),
+            )
+            if queue.camera.position[1] > height:
+                level.reflection = reflection_queue(world, frame, level, settings)
+            # Drawn in "pass" mode, or where the main target's depth cannot be copied.
+            level.refraction = replace(queue, clip_plane=refraction_clip_plane(height))
+            levels.append(level)
+        if not levels:
+            return None
+        return WaterFrame(
+            levels=levels,
+            reflection_scale=settings.reflection_scale,
+            refraction=settings.refraction,
+            refraction_scale=settings.refraction_scale,
         )
-        if queue.camera.position[1] > height:
-            level.reflection = reflection_queue(world, queue, batches, level, settings)
-        # Drawn in "pass" mode, or where the main target's depth cannot be copied.
-        level.refraction = replace(queue, clip_plane=refraction_clip_plane(height))
-        levels.append(level)
-    if not levels:
-        return None
-    return WaterFrame(
-        levels=levels,
-        reflection_scale=settings.reflection_scale,
-        refraction=settings.refraction,
-        refraction_scale=settings.refraction_scale,
-    )
 
 
 def _tile_rect(planes: np.ndarray, view_projection: np.ndarray, tile: WaterSurface):
@@ -247,59 +248,23 @@ def _tile_rect(planes: np.ndarray, view_projection: np.ndarray, tile: WaterSurfa
 
 
 def reflection_queue(
-    world: World,
-    queue: RenderQueue,
-    batches: list[Batch],
-    level: WaterLevel,
-    settings: WaterSettings,
+    world: World, frame: FrameBuilder, level: WaterLevel, settings: WaterSettings
 ) -> RenderQueue:
-    """What the mirrored camera draws for ``level``: the instances and terrain chunks inside
-    the frustum of the water's part of the screen and above the surface, big enough to
-    see at the reflection's size; no shadows, no water."""
-    camera = mirrored_camera(queue.camera, level.height)
+    """What the mirrored camera draws for ``level``: what lies inside the frustum of the
+    water's part of the screen and above the surface, big enough to see at the
+    reflection's size; no shadows, no water."""
+    camera = mirrored_camera(frame.queue.camera, level.height)
     x0, y0, x1, y1 = level.screen_rect
     narrow = rect_projection((x0, -y1, x1, -y0)) @ np.asarray(camera.projection, np.float64)
     clip = reflection_clip_plane(level.height)
-    planes = np.vstack([frustum_planes(narrow @ camera.view), clip.astype(np.float64)])
     viewport = world.try_resource(Viewport) or Viewport()
     pixels_per_radian = float(camera.projection[1, 1]) * viewport.height * settings.reflection_scale
-    reflected = instance_culler(world).cull(
-        _height_key(level.height),
-        planes,
-        batches,
-        camera.position,
-        0.5 * pixels_per_radian,
-        settings.reflection_min_pixels,
-    )
-    shown = {b.id for b in queue.batches}
-    fresh = [b for b in reflected if b.id not in shown]
-    assign_lights(fresh, queue.lights)
-    queue.live_batch_ids.update(b.id for b in fresh)
-    culling_view = replace(camera, projection=narrow.astype(np.float32))
-    terrain = _above(extract_terrain(world, culling_view, queue.lights), clip)
-    return replace(
-        queue,
+    return frame.secondary_view(
+        ("water", height_key(level.height)),
         camera=camera,
+        culling=replace(camera, projection=narrow.astype(np.float32)),
+        planes=np.vstack([frustum_planes(narrow @ camera.view), clip.astype(np.float64)]),
         clip_plane=clip,
-        batches=reflected,
-        culled_batches=len(batches) - len(reflected),
-        terrain=terrain,
-        shadows=None,
-    )
-
-
-def _height_key(height: float) -> int:
-    return round(height / HEIGHT_QUANTUM)
-
-
-def _above(draws: TerrainDraws, plane: np.ndarray) -> TerrainDraws:
-    """Drop chunks wholly on the clipped side of a horizontal ``plane``."""
-    keep = [i for i, chunk in enumerate(draws.chunks) if chunk.hi[1] * plane[1] + plane[3] >= 0]
-    if len(keep) == len(draws.chunks):
-        return draws
-    return TerrainDraws(
-        chunks=[draws.chunks[i] for i in keep],
-        lights=[draws.lights[i] for i in keep],
-        live=draws.live,
-        culled=draws.culled + len(draws.chunks) - len(keep),
+        pixels_per_radian=0.5 * pixels_per_radian,
+        min_pixels=settings.reflection_min_pixels,
     )

@@ -3,7 +3,9 @@
 ``pre`` passes draw what the main view needs first (shadow maps, water reflection and
 refraction) and may call ``Renderer.draw_scene`` with their own camera and clip plane;
 ``scene`` passes draw the lit world into the main target front to back, sky last (reflections
-reuse them); ``post`` passes draw over it (water surface, particles, GUI).
+reuse them); ``post`` passes draw over it (water surface, particles); ``overlay`` passes
+draw the interface on top (GUI, text last), after everything else and never inside
+``draw_scene``, so no reflection holds them.
 """
 
 from __future__ import annotations
@@ -13,9 +15,11 @@ from engine.render.passes.entities import EntityPass
 from engine.render.passes.shadow import ShadowPass
 from engine.render.passes.sky import SkyPass
 from engine.render.passes.terrain import TerrainPass
-from engine.render.passes.water import WaterPass, WaterReflectionPass, WaterRefractionPass
+from engine.render.passes.water import WaterPass
+from engine.render.passes.water_reflection import WaterReflectionPass
+from engine.render.passes.water_refraction import WaterRefractionPass
 
-STAGES = ("pre", "scene", "post")
+STAGES = ("pre", "scene", "post", "overlay")
 
 
 def default_passes() -> dict[str, list[RenderPass]]:
@@ -24,4 +28,5 @@ def default_passes() -> dict[str, list[RenderPass]]:
         "pre": [ShadowPass(), WaterReflectionPass()],
         "scene": [EntityPass(), TerrainPass(), SkyPass()],
         "post": [WaterRefractionPass(), WaterPass()],
+        "overlay": [],
     }

@@ -7,23 +7,10 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from engine.render.queue import MAX_POINT_LIGHTS, Lights, RenderQueue
+from engine.color import srgb_to_linear
+from engine.frame.queue import MAX_POINT_LIGHTS, Lights, RenderQueue
 
 GL_CLIP_DISTANCE0 = 0x3000
-GAMMA = 2.2  # as color.glsl's srgb_to_linear and encode_output
-
-
-def srgb_to_linear(color) -> tuple[float, ...]:
-    """An sRGB colour the scene sets, in linear light; alpha (a 4th value) stays as it is.
-
-    Done once per draw here rather than per pixel in the shader: a pow per channel per pixel
-    is a measurable share of a pass on a CPU rasteriser.
-    """
-    values = [float(c) for c in color]
-    rgb = [max(c, 0.0) ** GAMMA for c in values[:3]]
-    return (*rgb, *values[3:])
-
-
 # Values compared with the last one written: plain numbers and tuples of them (arrays go as
 # bytes).
 _COMPARABLE = (int, float, bool, tuple)

@@ -10,10 +10,11 @@ import moderngl
 import numpy as np
 
 from engine.assets.mesh import Material, MeshData
+from engine.color import srgb_to_linear
+from engine.frame.queue import Batch, RenderQueue
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import PassUniforms, set_uniform, srgb_to_linear
+from engine.render.passes.common import PassUniforms, set_uniform
 from engine.render.passes.shadow import receivers
-from engine.render.queue import Batch, RenderQueue
 
 _CHANNEL_MASKS = {
     "r": (1.0, 0.0, 0.0, 0.0),
@@ -64,7 +65,6 @@ class EntityPass(RenderPass):
         ctx.disable(moderngl.BLEND)
         uniforms = PassUniforms(queue)
         shadows = receivers(renderer, queue)
-        shadow_pass = renderer.pass_named("shadow")
         eye = queue.camera.position
         for batch in queue.batches:
             gap = gap_to(batch, eye)
@@ -72,7 +72,7 @@ class EntityPass(RenderPass):
             defines = variant(batch.material, len(batch.lights)) | receiving
             program = renderer.shaders.get(self.program_name, **defines)
             if uniforms.first_use(program) and receiving:
-                shadow_pass.bind(program, queue.shadows)
+                renderer.outputs.shadows.bind(program, queue.shadows)
             uniforms.point_lights(program, batch.lights)
             self._bind_material(renderer, program, batch.material)
             if batch.material.double_sided:
@@ -80,7 +80,7 @@ class EntityPass(RenderPass):
             mesh = lod_mesh_for(batch, gap)
             vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
-            renderer.stats_draw(batch, mesh)
+            renderer.count_draw(mesh.triangle_count * batch.instance_count)
             if batch.material.double_sided:
                 ctx.enable(moderngl.CULL_FACE)
 

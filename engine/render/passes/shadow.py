@@ -14,10 +14,10 @@ import moderngl
 import numpy as np
 
 from engine.assets.mesh import MeshData
+from engine.frame.queue import Batch, RenderQueue, ShadowCascade, ShadowFrame
 from engine.render.context import is_software_renderer
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_matrix, set_uniform, write_array
-from engine.render.queue import Batch, RenderQueue, ShadowCascade, ShadowFrame
 
 SHADOW_UNIT = 3
 # Taps when the settings leave it to the renderer: one hardware-filtered tap (a bilinear
@@ -81,6 +81,7 @@ class ShadowPass(RenderPass):
             self.redrawn += 1
         ctx.polygon_offset = (0.0, 0.0)
         ctx.enable(moderngl.CULL_FACE)
+        renderer.outputs.shadows = self
         target.use()
 
     def invalidate(self) -> None:
@@ -122,6 +123,7 @@ class ShadowPass(RenderPass):
             vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
             self.triangles += mesh.triangle_count * batch.instance_count
+            renderer.count_draw(mesh.triangle_count * batch.instance_count)
         self._fbo.scissor = None
 
     def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None:
@@ -229,10 +231,9 @@ class Receivers:
 
 def receivers(renderer, queue: RenderQueue) -> Receivers:
     """The frame's receiving variants: how many cascades to sample and how many taps; none
-    when there are no maps to sample (no shadows this frame, or the pass switched off)."""
+    when there are no maps to sample (no shadows this frame, or the pass did not run)."""
     frame = queue.shadows
-    shadow = renderer.pass_named("shadow")
-    if frame is None or shadow is None or not shadow.enabled:
+    if frame is None or renderer.outputs.shadows is None:
         return Receivers({}, {})
     taps = frame.filter_taps or (SOFTWARE_TAPS if is_software_renderer(renderer.ctx) else 4)
     pixel = {"SHADOW_CASCADES": len(frame.cascades), "SHADOW_TAPS": taps}

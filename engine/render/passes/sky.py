@@ -16,10 +16,11 @@ import math
 import moderngl
 import numpy as np
 
+from engine.color import GAMMA, srgb_to_linear
+from engine.frame.queue import CameraView, RenderQueue, SkyDraw
 from engine.render.cubemap import GL_TEXTURE_CUBE_MAP_SEAMLESS, CubeMapCache
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import GAMMA, set_matrix, set_uniform, srgb_to_linear
-from engine.render.queue import CameraView, RenderQueue, SkyDraw
+from engine.render.passes.common import set_matrix, set_uniform
 
 # Elevations (degrees) of the dome's rings, and its segments round. The baked map is drawn
 # from these same triangles, so any tessellation shows the sky exactly: few triangles, as
@@ -151,8 +152,7 @@ class SkyPass(RenderPass):
         target.depth_mask = False
         try:
             self._vertex_array(ctx, program).render(moderngl.TRIANGLES)
-            renderer.stats.draw_calls += 1
-            renderer.stats.triangles += self._triangles
+            renderer.count_draw(self._triangles)
             self._draw_discs(renderer, queue, sky, matrix)
         finally:
             ctx.disable(moderngl.BLEND)
@@ -188,8 +188,7 @@ class SkyPass(RenderPass):
             set_uniform(program, "u_disc_color", tuple(disc))
             set_uniform(program, "u_core_color", tuple(core))
             self._disc_vao.render(moderngl.TRIANGLE_STRIP)
-            renderer.stats.draw_calls += 1
-            renderer.stats.triangles += 2
+            renderer.count_draw(2)
         ctx.blend_func = moderngl.DEFAULT_BLENDING
 
     def _bake(self, renderer, queue: RenderQueue, sky: SkyDraw, target) -> None:

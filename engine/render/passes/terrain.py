@@ -16,11 +16,12 @@ import moderngl
 import numpy as np
 
 from engine.assets.mesh import ImageData
+from engine.color import srgb_decode
 from engine.components.terrain import LAYER_NAMES, Terrain
+from engine.frame.queue import RenderQueue
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import PassUniforms, set_uniform, write_bytes
 from engine.render.passes.shadow import SHADOW_UNIT, Receivers, receivers
-from engine.render.queue import RenderQueue
 from engine.terrain.chunks import TerrainChunk
 from engine.terrain.mesh import chunk_grid, chunk_indices, surface_bands
 
@@ -149,11 +150,6 @@ class _Bands:
         return runs
 
 
-def srgb_decode(values: np.ndarray) -> np.ndarray:
-    """sRGB-encoded [0, 1] values to linear light (the exact curve the sampler uses)."""
-    return np.where(values <= 0.04045, values / 12.92, ((values + 0.055) / 1.055) ** 2.4)
-
-
 def mean_linear_colour(image: ImageData | None) -> tuple[float, float, float]:
     """The average colour of a colour texture in linear light: what its last mip level holds."""
     if image is None:
@@ -197,7 +193,6 @@ class TerrainPass(RenderPass):
             holds: dict[int, Terrain] = {}  # program -> the terrain whose uniforms it has
             textured: Terrain | None = None  # whose textures are on the units
             shadows = receivers(renderer, queue)
-            shadow_pass = renderer.pass_named("shadow")
             skirts = draws.edge_skirts()
             eye = np.asarray(queue.camera.position, dtype=np.float64)
             for index, chunk in enumerate(draws.chunks):
@@ -209,7 +204,7 @@ class TerrainPass(RenderPass):
                     defines = base | run.defines
                     program = renderer.shaders.get(self.program_name, **defines)
                     if uniforms.first_use(program) and run.defines:
-                        shadow_pass.bind(program, queue.shadows)
+                        renderer.outputs.shadows.bind(program, queue.shadows)
                     if holds.get(id(program)) is not terrain:
                         self._terrain_uniforms(program, terrain)
                         holds[id(program)] = terrain
@@ -235,8 +230,7 @@ class TerrainPass(RenderPass):
         set_uniform(program, "u_skirt_depth", skirts)
         vao = self._vertex_array(renderer.ctx, chunk, lod, program, run.by_column)
         vao.render(moderngl.TRIANGLES, vertices=run.count, first=run.first)
-        renderer.stats.draw_calls += 1
-        renderer.stats.triangles += run.count // 3
+        renderer.count_draw(run.count // 3)
 
     def _terrain_uniforms(self, program: moderngl.Program, terrain: Terrain) -> None:
         last = terrain.resolution - 1

@@ -1,14 +1,8 @@
-"""Water passes: the reflection before the main pass, the refraction and the surface after it.
-
-``water_reflection`` (pre) draws each water height's reflection queue (the mirrored camera,
-clipped at the surface) through ``Renderer.draw_scene`` into a framebuffer a fraction of
-the target's size, scissored to the part the water covers. It is skipped for a height
-whose surface the depth test hid completely in the previous frame (an occlusion query
-around the surface's draw), so a lake behind a hill costs nothing but that query.
-``water_refraction`` (post) copies the main target's colour and depth once the opaque scene
-is drawn ("copy", the default: no second scene render), or draws the scene under the
-surface itself ("pass"). ``water`` (post) draws the tiles with depth test and depth writes,
-so hidden water is rejected before shading and later passes are hidden behind it.
+"""The water surface (a post pass): the tiles, shaded from the reflection and refraction
+that ``water_reflection`` and ``water_refraction`` left in ``renderer.outputs`` this frame,
+drawn with depth test and depth writes, so hidden water is rejected before shading and later
+passes are hidden behind it. Each height's draw sits in an occlusion query; the next frame
+starts by telling the reflection and refraction which heights were wholly hidden.
 """
 
 from __future__ import annotations
@@ -18,229 +12,29 @@ import numpy as np
 
 from engine.assets.mesh import ImageData
 from engine.assets.water_maps import water_maps
+from engine.color import gamma_encode
 from engine.components.water import WaterSurface
+from engine.frame.queue import RenderQueue
+from engine.frame.water import WaterFrame, WaterLevel, height_key
+from engine.render.framebuffer import target_size
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_matrix, set_uniform
-from engine.render.queue import RenderQueue
 from engine.render.textures import upload_image
-from engine.render.water_queue import WaterFrame, WaterLevel
-from engine.systems.water import HEIGHT_QUANTUM
 
 GRID_CELLS = 16  # per tile side: enough vertices for per-vertex fog over a large tile
-# A scissored blit leaves llvmpipe's memcpy path for a drawn one: measured at 1280x720,
-# ~1.2 ms for the whole frame unscissored, ~11 ms a frame's worth scissored. So only water
-# covering at most this share of the screen copies its rectangle alone.
-COPY_SCISSOR_MAX = 0.08
 MAX_QUERIES = 16  # occlusion queries kept, one per water height
 WAVES_UNIT, REFRACTION_UNIT, DEPTH_UNIT, REFLECTION_UNIT = 0, 1, 2, 3
-
-
-def target_size(target: moderngl.Framebuffer) -> tuple[int, int]:
-    """Pixels the frame covers: the viewport (a window's default framebuffer keeps its
-    creation size in ``size``, while the viewport follows resizes)."""
-    _, _, width, height = target.viewport
-    return max(int(width), 1), max(int(height), 1)
-
-
-def scaled(size: tuple[int, int], scale: float) -> tuple[int, int]:
-    return max(round(size[0] * scale), 1), max(round(size[1] * scale), 1)
-
-
-def scissor_box(rect: tuple[float, float, float, float], size: tuple[int, int]):
-    """Whole pixels (x, y, width, height) covering an NDC rectangle on a ``size`` target."""
-    x0, y0, x1, y1 = rect
-    left, bottom = int(np.floor((x0 + 1) * 0.5 * size[0])), int(np.floor((y0 + 1) * 0.5 * size[1]))
-    right, top = int(np.ceil((x1 + 1) * 0.5 * size[0])), int(np.ceil((y1 + 1) * 0.5 * size[1]))
-    left, bottom = max(left, 0), max(bottom, 0)
-    right, top = min(right, size[0]), min(top, size[1])
-    return left, bottom, max(right - left, 1), max(top - bottom, 1)
 
 
 def linear_to_working(color) -> np.ndarray:
     """A linear colour in the water shader's working space, whose sqrt() is the encoded
     output colour (encode_output's pow(c, 1/2.2)): c^(2/2.2)."""
-    return np.power(np.maximum(np.asarray(color, np.float64), 0.0), 2.0 / 2.2)
+    return gamma_encode(color) ** 2
 
 
 def srgb_to_working(color) -> np.ndarray:
     """An sRGB colour (as the scene gives fog and tints) in the working space: c*c."""
     return np.asarray(color, np.float64) ** 2
-
-
-def can_copy_depth(target: moderngl.Framebuffer) -> bool:
-    """Whether a blit can copy ``target``'s depth into a depth texture of our own.
-
-    A blit needs matching depth formats. Framebuffers made here have 24-bit depth like
-    ours; a window's default framebuffer has whatever the driver chose (32 bits under
-    Xvfb), and core profile offers no way to ask, so a window draws the refraction instead.
-    """
-    return target.depth_attachment is not None
-
-
-def _height_key(height: float) -> int:
-    return round(height / HEIGHT_QUANTUM)
-
-
-class _Target:
-    """A colour texture (linear filtered, clamped) and a depth attachment."""
-
-    def __init__(
-        self, ctx: moderngl.Context, size: tuple[int, int], depth_texture: bool, nearest=False
-    ):
-        self.size = size
-        self.color = ctx.texture(size, 4)
-        self.color.filter = (moderngl.NEAREST,) * 2 if nearest else (moderngl.LINEAR,) * 2
-        self.color.repeat_x = self.color.repeat_y = False
-        if depth_texture:
-            self.depth = ctx.depth_texture(size)
-            self.depth.compare_func = ""
-            self.depth.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self.depth.repeat_x = self.depth.repeat_y = False
-        else:
-            self.depth = ctx.depth_renderbuffer(size)
-        self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
-
-    def release(self) -> None:
-        self.fbo.release()
-        self.color.release()
-        self.depth.release()
-
-
-def _resized(ctx, current: _Target | None, size, depth_texture: bool, nearest=False) -> _Target:
-    if current is not None and current.size == size:
-        return current
-    if current is not None:
-        current.release()
-    return _Target(ctx, size, depth_texture, nearest)
-
-
-class WaterReflectionPass(RenderPass):
-    """Pre pass: each water height's reflection, into framebuffers shared by its tiles."""
-
-    name = "water_reflection"
-
-    def __init__(self) -> None:
-        self._targets: list[_Target | None] = []
-        # Per level index of this frame: (colour texture, uv rectangle drawn), or None.
-        self.results: list[tuple[moderngl.Texture, tuple[float, ...]] | None] = []
-
-    def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
-        self.results = []
-        frame = queue.water
-        if frame is None:
-            return
-        surface = renderer.pass_named("water")
-        size = scaled(target_size(target), frame.reflection_scale)
-        for index, level in enumerate(frame.levels):
-            hidden = surface is not None and surface.hidden_last_frame(level.height)
-            if level.reflection is None or hidden:
-                self.results.append(None)
-                continue
-            self.results.append(self._reflect(renderer, index, level, size))
-        target.use()
-
-    def _reflect(self, renderer, index: int, level: WaterLevel, size: tuple[int, int]):
-        while len(self._targets) <= index:
-            self._targets.append(None)
-        reflection = _resized(renderer.ctx, self._targets[index], size, depth_texture=False)
-        self._targets[index] = reflection
-        x0, y0, x1, y1 = level.screen_rect
-        box = scissor_box((x0, -y1, x1, -y0), size)  # the mirrored view sees it upside down
-        reflection.fbo.scissor = box
-        label = self.name if renderer.profile else None
-        try:
-            renderer.draw_scene(level.reflection, reflection.fbo, label)
-        finally:
-            reflection.fbo.scissor = None
-        half = 0.5 / np.array(size, dtype=np.float64)
-        uv = (
-            box[0] / size[0] + half[0],
-            box[1] / size[1] + half[1],
-            (box[0] + box[2]) / size[0] - half[0],
-            (box[1] + box[3]) / size[1] - half[1],
-        )
-        return reflection.color, uv
-
-    def release(self) -> None:
-        for reflection in self._targets:
-            if reflection is not None:
-                reflection.release()
-        self._targets.clear()
-        self.results = []
-
-
-class WaterRefractionPass(RenderPass):
-    """Post pass, before the surface: what lies under the water, colour and depth."""
-
-    name = "water_refraction"
-
-    def __init__(self) -> None:
-        self._copy: _Target | None = None
-        self._drawn: list[_Target | None] = []
-        self.results: list[tuple[moderngl.Texture, moderngl.Texture] | None] = []
-
-    def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
-        self.results = []
-        frame = queue.water
-        if frame is None:
-            return
-        surface = renderer.pass_named("water")
-        shown = [
-            surface is None or not surface.hidden_last_frame(level.height) for level in frame.levels
-        ]
-        if not any(shown):
-            self.results = [None] * len(frame.levels)
-            return
-        if frame.refraction == "copy" and can_copy_depth(target):
-            rects = [level.screen_rect for level, s in zip(frame.levels, shown, strict=True) if s]
-            self._copy_main(renderer.ctx, target, rects)
-            pair = (self._copy.color, self._copy.depth)
-            self.results = [pair if s else None for s in shown]
-        else:
-            self.results = [
-                self._render(renderer, i, level, frame, target) if s else None
-                for i, (level, s) in enumerate(zip(frame.levels, shown, strict=True))
-            ]
-        target.use()
-
-    def _copy_main(self, ctx: moderngl.Context, target: moderngl.Framebuffer, rects) -> None:
-        """Copy the target's colour and depth; a blit obeys the scissor, so a little water
-        copies only its rectangle (padded for the waves)."""
-        size = target_size(target)
-        # Same size as the target, so nearest texels: a quarter of a bilinear tap's work.
-        self._copy = _resized(ctx, self._copy, size, True, nearest=True)
-        r = np.array(rects)
-        union = (*r[:, :2].min(axis=0), *r[:, 2:].max(axis=0))
-        box = scissor_box(union, size)
-        if box[2] * box[3] <= COPY_SCISSOR_MAX * size[0] * size[1]:
-            self._copy.fbo.scissor = box
-        self._copy.fbo.use()
-        try:
-            ctx.copy_framebuffer(self._copy.fbo, target)
-        finally:
-            self._copy.fbo.scissor = None
-
-    def _render(self, renderer, index: int, level: WaterLevel, frame: WaterFrame, target):
-        while len(self._drawn) <= index:
-            self._drawn.append(None)
-        size = scaled(target_size(target), frame.refraction_scale)
-        drawn = _resized(renderer.ctx, self._drawn[index], size, depth_texture=True)
-        self._drawn[index] = drawn
-        drawn.fbo.scissor = scissor_box(level.screen_rect, size)
-        try:
-            label = self.name if renderer.profile else None
-            renderer.draw_scene(level.refraction, drawn.fbo, label)
-        finally:
-            drawn.fbo.scissor = None
-        return drawn.color, drawn.depth
-
-    def release(self) -> None:
-        for drawn in [self._copy, *self._drawn]:
-            if drawn is not None:
-                drawn.release()
-        self._copy = None
-        self._drawn.clear()
-        self.results = []
 
 
 class WaterPass(RenderPass):
@@ -257,11 +51,10 @@ class WaterPass(RenderPass):
         self._visible: dict[int, bool] = {}
         self._pending: set[int] = set()
 
-    def hidden_last_frame(self, height: float) -> bool:
-        """True when the previous frame drew water at ``height`` and no pixel of it passed
-        the depth test."""
+    def begin_frame(self, renderer) -> None:
+        """The heights the previous frame drew whose every pixel failed the depth test."""
         self._collect_queries()
-        return self._visible.get(_height_key(height)) is False
+        renderer.outputs.water_hidden = {k for k, seen in self._visible.items() if not seen}
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         frame = queue.water
@@ -270,14 +63,13 @@ class WaterPass(RenderPass):
             self._visible.clear()
             return
         ctx = renderer.ctx
-        reflection = renderer.pass_named("water_reflection")
-        refraction = renderer.pass_named("water_refraction")
+        outputs = renderer.outputs
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         size = target_size(target)
         for index, level in enumerate(frame.levels):
-            reflected = reflection.results[index] if reflection and reflection.results else None
-            refracted = refraction.results[index] if refraction and refraction.results else None
+            reflected = outputs.reflections.get(index)
+            refracted = outputs.refractions.get(index)
             query = self._query(ctx, level.height)
             if refracted is None:  # hidden last frame: only ask whether it still is
                 self._draw_hidden(renderer, queue, level, target, query)
@@ -338,8 +130,7 @@ class WaterPass(RenderPass):
             if queue is not None:
                 self._bind_tile(renderer, program, queue, tile, float(offset))
             vao.render(moderngl.TRIANGLES)
-            renderer.stats.draw_calls += 1
-            renderer.stats.triangles += triangles
+            renderer.count_draw(triangles)
 
     def _bind_tile(self, renderer, program, queue, tile: WaterSurface, offset: float) -> None:
         lights = queue.lights
@@ -407,7 +198,7 @@ class WaterPass(RenderPass):
         return vao, self._grid[2]
 
     def _query(self, ctx: moderngl.Context, height: float) -> moderngl.Query:
-        key = _height_key(height)
+        key = height_key(height)
         query = self._queries.get(key)
         if query is None:
             if len(self._queries) >= MAX_QUERIES:  # heights that come and go: forget old ones

@@ -17,7 +17,16 @@ import numpy as np
 from engine.components.water import WaterSurface
 
 if TYPE_CHECKING:
-    from engine.render.queue import RenderQueue
+    from engine.frame.queue import RenderQueue
+
+# Tiles at heights closer than this share one reflection.
+HEIGHT_QUANTUM = 1e-3
+
+
+def height_key(height: float) -> int:
+    """The key of a water height: tiles, reflections and occlusion queries at heights within
+    HEIGHT_QUANTUM of each other share it."""
+    return round(height / HEIGHT_QUANTUM)
 
 
 @dataclass(slots=True)

@@ -1,6 +1,8 @@
-"""The render queue: plain data the extraction step writes and the passes read.
+"""The render queue: plain data the extraction systems write and the passes read.
 
-No GL here, so systems can build it and tests can assert on it without a context.
+Each section has one writer (see ``engine.systems.base.EXTRACTION_STAGES``): the view
+(camera, lights, fog), ``batches``, ``terrain``, ``sky``, ``shadows``, ``water``. No GL
+here, so systems can build it and tests can assert on it without a context.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import numpy as np
 
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
-from engine.render.water_queue import WaterFrame
+from engine.frame.water import WaterFrame
 from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
@@ -31,6 +33,13 @@ class CameraView:
     @property
     def view_projection(self) -> np.ndarray:
         return self.projection @ self.view
+
+    @classmethod
+    def identity(cls) -> CameraView:
+        """At the origin looking down -Z through identity matrices: the view of a frame
+        whose view system did not run (or failed)."""
+        eye = np.eye(4, dtype=np.float32)
+        return cls(eye, eye.copy(), np.zeros(3, np.float32), 0.1, 1000.0)
 
 
 @dataclass(slots=True)
@@ -125,13 +134,19 @@ class SkyDraw:
 
 @dataclass(slots=True)
 class RenderQueue:
-    camera: CameraView
-    lights: Lights
-    fog_color: tuple[float, float, float]
-    fog_density: float
-    fog_gradient: float
-    batches: list[Batch]
-    live_batch_ids: set[int]
+    """One frame's snapshot; every section has a default, so a frame whose system failed
+    (or was removed) draws without that section."""
+
+    camera: CameraView = field(default_factory=CameraView.identity)
+    lights: Lights = field(default_factory=Lights)
+    fog_color: tuple[float, float, float] = (0.62, 0.72, 0.80)
+    fog_density: float = 0.0
+    fog_gradient: float = 1.5
+    # Entity batches in the camera's frustum, nearest first (see engine.systems.render).
+    batches: list[Batch] = field(default_factory=list)
+    # Every batch whose GPU buffers must stay: all of the world's, and the sub-batches that
+    # secondary views (shadow cascades, reflections) draw this frame.
+    live_batch_ids: set[int] = field(default_factory=set)
     culled_batches: int = 0
     # Plane (a, b, c, d): geometry where a*x + b*y + c*z + d < 0 is clipped away. The default
     # keeps everything; water reflections and refractions set it to cut at the surface.

@@ -1,0 +1,121 @@
+"""``python -m engine.bench``: the command line. Each subcommand's module is imported only when
+that subcommand runs, so ``ticks`` (and a bad flag) loads no GL."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from engine.bench.core import (
+    BLOCK_FRAMES,
+    DEFAULT_BLOCKS,
+    DEFAULT_COUNTS,
+    DEFAULT_PAIRS,
+    DEFAULT_REPEATS,
+    add_scene_flags,
+    print_table,
+    write_json,
+)
+from engine.cli import CliParser, int_list, non_negative_int, positive_int, run_cli
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``scene``, ``shadows``, ``pass`` and ``ticks`` subcommands; bad flags become
+    one-line usage errors. A pass's name is checked in :func:`main`, since listing the
+    passes loads GL."""
+    parser = CliParser(
+        prog="python -m engine.bench",
+        description="Benchmark the engine: render a fixed scene, or time systems per tick.",
+    )
+    commands = parser.add_subparsers(
+        dest="command", required=True, metavar="{scene,shadows,pass,ticks}"
+    )
+    scene = commands.add_parser("scene", help="render the benchmark scene headless")
+    add_scene_flags(scene)
+    scene.add_argument(
+        "--frames", type=positive_int, default=120, metavar="N", help="frames measured (120)"
+    )
+    scene.add_argument(
+        "--warmup", type=non_negative_int, default=10, metavar="K", help="frames before (10)"
+    )
+    scene.add_argument("--passes", action="store_true", help="time each render pass (GL sync)")
+    shadows = commands.add_parser(
+        "shadows",
+        help="what shadows cost a frame: off, on, one cascade and naive, A/B in one run",
+    )
+    add_scene_flags(shadows)
+    shadows.add_argument(
+        "--blocks",
+        type=positive_int,
+        default=DEFAULT_BLOCKS,
+        metavar="N",
+        help=f"interleaved blocks, {BLOCK_FRAMES} measured frames per variant each"
+        f" ({DEFAULT_BLOCKS})",
+    )
+    cost = commands.add_parser(
+        "pass", help="what one render pass costs a frame: frames with and without it, A/B"
+    )
+    cost.add_argument("name", metavar="NAME", help="the render pass (a wrong name lists them)")
+    add_scene_flags(cost)
+    cost.add_argument(
+        "--pairs",
+        type=positive_int,
+        default=DEFAULT_PAIRS,
+        metavar="N",
+        help=f"frame pairs, one with the pass and one without ({DEFAULT_PAIRS})",
+    )
+    ticks = commands.add_parser("ticks", help="time systems per tick vs naive esper")
+    ticks.add_argument(
+        "--counts",
+        type=int_list,
+        default=list(DEFAULT_COUNTS),
+        metavar="N,N,...",
+        help="entity counts, comma-separated (1000,10000,100000)",
+    )
+    ticks.add_argument(
+        "--repeats", type=positive_int, default=DEFAULT_REPEATS, metavar="R", help="timed ticks (7)"
+    )
+    ticks.add_argument("--json", type=Path, metavar="PATH", help="also write the rows here")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one subcommand: print its table, and write its JSON when ``--json`` is given."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command == "scene":
+        from engine.bench.scene import run_scene, scene_rows
+
+        result: object = run_scene(
+            args.size, args.frames, args.warmup, args.passes, args.scene, args.moving
+        )
+        print_table(("metric", "value"), scene_rows(result))
+    elif args.command == "shadows":
+        from engine.bench.shadows import SHADOW_COLUMNS, run_shadows, shadow_rows
+
+        result = run_shadows(args.size, args.blocks, args.scene, args.moving)
+        print_table(SHADOW_COLUMNS, shadow_rows(result))
+    elif args.command == "pass":
+        from engine.bench.passes import pass_names, pass_rows, run_pass_cost
+
+        names = pass_names()
+        if args.name not in names:
+            choices = ", ".join(map(repr, names))
+            parser.error(f"argument name: invalid choice: {args.name!r} (choose from {choices})")
+        result = run_pass_cost(args.size, args.name, args.pairs, args.scene, args.moving)
+        print_table(("metric", "value"), pass_rows(result))
+    else:
+        from engine.bench.ticks import TICK_COLUMNS, run_ticks, tick_footer, tick_table
+
+        result = run_ticks(args.counts, args.repeats)
+        print_table(TICK_COLUMNS, tick_table(result))
+        print(tick_footer())
+    if args.json:
+        write_json(args.json, result)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(run_cli(main, "bench"))

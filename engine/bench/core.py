@@ -1,0 +1,85 @@
+"""What the benchmark subcommands share: the seed, the table and JSON output, the scene flags,
+and the command line's defaults. No GL at import, so ``ticks`` and the parser load none."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import statistics
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from engine.cli import parse_size
+
+if TYPE_CHECKING:
+    from engine.app import App
+
+SEED = 1234
+# Defaults the parser shows, here so that building it loads no subcommand's module.
+BLOCK_FRAMES = 3  # shadows: measured frames per variant per block, after one unmeasured
+# On a shared machine a frame's time swings by several ms, more than the differences
+# measured: runs of 60 blocks (180 frames a variant, about a minute for the demo) in one
+# period agreed within about a millisecond, where runs of 20 spread over 3 ms.
+DEFAULT_BLOCKS = 60
+DEFAULT_PAIRS = 150  # pass: frame pairs, one with the pass and one without
+DEFAULT_COUNTS = (1000, 10000, 100000)  # ticks: entity counts
+DEFAULT_REPEATS = 7  # ticks: timed ticks
+
+
+def print_table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> None:
+    """Aligned columns: names left, numbers right, so runs are easy to compare by eye."""
+    widths = [max(len(row[i]) for row in [header, *rows]) for i in range(len(header))]
+    for row in [header, *rows]:
+        cells = [
+            cell.ljust(w) if i == 0 else cell.rjust(w)
+            for i, (cell, w) in enumerate(zip(row, widths, strict=True))
+        ]
+        print("  ".join(cells))
+
+
+def write_json(path: Path, value: object) -> None:
+    """Write results for scripts and CI to compare; creates the folder if needed."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(value, indent=2) + "\n")
+
+
+def median_difference(a: list[float], b: list[float]) -> float:
+    """Median of pairwise differences: a drift of the host's speed moves it less than it
+    moves a difference of medians, since each pair was measured close together."""
+    return statistics.median(x - y for x, y in zip(a, b, strict=True))
+
+
+def scene_builder(spec: str) -> Callable[[App], object]:
+    """``"package.module:function"`` -> that function; how other scenes (the demo) are benched."""
+    module_name, sep, attr = spec.partition(":")
+    if not sep or not module_name or not attr:
+        raise argparse.ArgumentTypeError(f"bad scene {spec!r}: expected module:function")
+    try:
+        builder = getattr(importlib.import_module(module_name), attr)
+    except (ImportError, AttributeError) as exc:
+        raise argparse.ArgumentTypeError(f"cannot load scene {spec!r}: {exc}") from None
+    if not callable(builder):
+        raise argparse.ArgumentTypeError(f"scene {spec!r} is not callable")
+    return builder
+
+
+def add_scene_flags(command: argparse.ArgumentParser) -> None:
+    """The flags every subcommand that renders a scene takes. ``--scene`` defaults to None,
+    the built-in scene, which :func:`engine.bench.scene.scene_app` resolves, so that parsing
+    loads no GL."""
+    command.add_argument(
+        "--size", type=parse_size, default=(1280, 720), metavar="WxH", help="(1280x720)"
+    )
+    command.add_argument(
+        "--moving", action="store_true", help="walk and turn the camera while measuring"
+    )
+    command.add_argument(
+        "--scene",
+        type=scene_builder,
+        default=None,
+        metavar="MODULE:FUNC",
+        help="a function(app) that builds the scene, e.g. game.scene:build_scene (built-in)",
+    )
+    command.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")

@@ -1,0 +1,140 @@
+"""``scene``: the built-in bench scene, the headless App every rendering benchmark measures
+in, and the frame stats of a plain run."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from engine.app import App
+from engine.assets import shapes
+from engine.assets.mesh import Material, MeshData, Model, ModelPart
+from engine.bench.core import SEED
+from engine.components import Camera, DirectionalLight, MeshRenderer, PointLight, Transform
+from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch, quat_multiply
+from engine.resources import ActiveCamera
+from engine.stats import FrameStats
+from engine.systems.base import System
+from engine.world import World
+
+SCENE_OBJECTS = 320
+SCENE_EXTENT = 60.0  # objects are spread over a square of this side, centred on the origin
+
+
+def _model(mesh: MeshData, color: tuple[float, float, float], **material: float) -> Model:
+    return Model([ModelPart(mesh, Material(base_color=(*color, 1.0), **material))], "bench")
+
+
+def _tree() -> Model:
+    """Two parts (trunk, crown) so the scene also has multi-part models."""
+    trunk = ModelPart(shapes.cylinder(0.25, 0.18, 2.0), Material(base_color=(0.4, 0.28, 0.16, 1)))
+    crown = ModelPart(
+        shapes.cylinder(1.2, 0.0, 2.6, segments=12),
+        Material(base_color=(0.18, 0.45, 0.2, 1)),
+        shapes.transform_matrix(translate=(0.0, 1.5, 0.0)),
+    )
+    return Model([trunk, crown], "bench-tree")
+
+
+def build_bench_scene(app: App) -> int:
+    """Ground, SCENE_OBJECTS instanced objects of four models, a sun, two lamps and a camera.
+
+    Returns the camera entity (already active). Placement is seeded, so every run is the same.
+    """
+    world = app.world
+    rng = np.random.default_rng(SEED)
+    ground = _model(shapes.plane(SCENE_EXTENT * 2, SCENE_EXTENT * 2), (0.35, 0.5, 0.25))
+    world.create_entity(Transform(), MeshRenderer(ground, cast_shadows=False))
+    models = [  # (model, height of its origin above the ground at scale 1)
+        (_tree(), 0.0),
+        (_model(shapes.icosphere(0.6, 1), (0.5, 0.5, 0.52)), 0.2),
+        (_model(shapes.box(1.0, 1.0, 1.0), (0.7, 0.5, 0.3), reflectivity=0.3), 0.5),
+        (_model(shapes.uv_sphere(0.5), (0.8, 0.2, 0.2), reflectivity=0.6, shine_damper=20.0), 0.5),
+    ]
+    xz = rng.uniform(-SCENE_EXTENT / 2, SCENE_EXTENT / 2, (SCENE_OBJECTS, 2))
+    for index, (x, z) in enumerate(xz):
+        model, lift = models[index % len(models)]
+        turn = quat_from_axis_angle((0.0, 1.0, 0.0), float(rng.uniform(0.0, 360.0)))
+        scale = float(rng.uniform(0.7, 1.4))
+        transform = Transform(position=(x, lift * scale, z), rotation=turn, scale=scale)
+        world.create_entity(transform, MeshRenderer(model))
+    world.create_entity(DirectionalLight())
+    world.create_entity(Transform(position=(-8.0, 2.0, 5.0)), PointLight(intensity=3.0))
+    world.create_entity(
+        Transform(position=(10.0, 2.0, -6.0)), PointLight(color=(0.5, 0.7, 1.0), intensity=3.0)
+    )
+    camera = world.create_entity(
+        Transform(position=(0.0, 14.0, 38.0), rotation=quat_from_yaw_pitch(0.0, -22.0)),
+        Camera(far=300.0),
+    )
+    app.set_camera(camera)
+    return camera
+
+
+class Dolly(System):
+    """Walks the active camera forward and turns it, so view-dependent work (shadow boxes,
+    culling, reflections) is measured as a player sees it, not only for a still camera."""
+
+    stage = "camera"
+    SPEED = 2.0  # metres per second
+    TURN = 12.0  # degrees per second
+
+    def update(self, world: World, dt: float) -> None:
+        camera = world.resource(ActiveCamera).entity
+        if camera is None:
+            return
+        t = world.component(camera, Transform)
+        turn = quat_from_axis_angle((0.0, 1.0, 0.0), self.TURN * dt)
+        t.rotation = quat_multiply(turn, t.rotation)
+        forward = -t.world_matrix[:3, 2]
+        t.position = t.position + forward * self.SPEED * dt
+
+
+def scene_app(size: tuple[int, int], build: Callable[[App], object] | None, moving: bool) -> App:
+    """A headless App with the scene built (``build``, or the built-in scene when None, the
+    ``--scene`` default), and the camera walking when ``moving``."""
+    app = App(size=size, headless=True)
+    try:
+        (build or build_bench_scene)(app)
+    except BaseException:
+        app.close()
+        raise
+    if moving:
+        app.add_system(Dolly())
+    return app
+
+
+def run_scene(
+    size: tuple[int, int],
+    frames: int,
+    warmup: int,
+    passes: bool,
+    build: Callable[[App], object] | None = None,
+    moving: bool = False,
+) -> dict:
+    """Warm up (shader compiles, uploads), then measure ``frames`` frames; the stats summary."""
+    app = scene_app(size, build, moving)
+    try:
+        app.renderer.profile = passes
+        app.run(warmup)
+        app.stats = FrameStats()
+        app.run(frames)
+        return app.stats.summary(app.size)
+    finally:
+        app.close()
+
+
+def scene_rows(summary: dict) -> list[tuple[str, str]]:
+    """The summary as (metric, value) rows for the printed table."""
+    rows = [
+        ("frame_ms median", f"{summary['frame_ms']['median']:.2f}"),
+        ("frame_ms p95", f"{summary['frame_ms']['p95']:.2f}"),
+        ("fps", f"{summary['fps']:.1f}"),
+        ("cpu_ms median", f"{summary['cpu_ms']['median']:.2f}"),
+        ("draw_calls", str(summary["draw_calls"])),
+        ("triangles", str(summary["triangles"])),
+    ]
+    rows += [(f"system {name} ms", f"{ms:.3f}") for name, ms in summary["systems_ms"].items()]
+    rows += [(f"pass {name} ms", f"{ms:.3f}") for name, ms in summary.get("passes_ms", {}).items()]
+    return rows

@@ -1,0 +1,150 @@
+"""The frame builder: how extraction systems write the frame's queue, and ask for views.
+
+Each system writes its own sections (:meth:`FrameBuilder.write`); what it wrote reaches the
+queue only when it finishes (:meth:`commit`), so a system that fails half-way leaves the
+frame without its sections rather than with half of them. Secondary views (a water
+reflection) are asked of the builder, which hands the request to every section that can
+answer one (batches, terrain, and later particles): the asking system imports none of
+their code. Culler view ids come from one namespace, kept across frames, so two views never
+share an id.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from engine.frame.queue import Batch, CameraView, RenderQueue
+
+if TYPE_CHECKING:
+    from engine.world import World
+
+_SECTIONS = frozenset(f.name for f in dataclasses.fields(RenderQueue)) - {"live_batch_ids"}
+
+
+@dataclass(frozen=True, slots=True)
+class ViewRequest:
+    """A secondary view: the camera it draws from, what bounds it (``planes``, (N, 4), the
+    frustum and the clip plane; ``culling`` the same frustum as a camera, for sections that
+    cull by camera), and how small a thing it may leave out (an instance whose sphere spans
+    under ``min_pixels`` at ``pixels_per_radian``)."""
+
+    id: int
+    camera: CameraView
+    culling: CameraView
+    planes: np.ndarray
+    clip_plane: np.ndarray
+    pixels_per_radian: float = 0.0
+    min_pixels: float = 0.0
+
+
+# Answers a view request with the sections it fills for that view, e.g. {"terrain": ...};
+# it is given the main view's queue (for its lights).
+ViewProvider = Callable[[ViewRequest, RenderQueue], dict[str, object]]
+# Culls instances for a secondary view: (view id, planes, eye, pixels per radian, min pixels).
+InstanceCull = Callable[[int, np.ndarray, np.ndarray, float, float], list[Batch]]
+
+
+@dataclass(frozen=True, slots=True)
+class Instances:
+    """Every entity batch in the world (not only those in view) and a culler for secondary
+    views: what the batches section shares with the systems after it (shadow casters)."""
+
+    batches: list[Batch]
+    cull: InstanceCull
+
+
+class ViewIds:
+    """Culler view ids by key (``("shadow", 0)``, ``("water", height_key)``): stable across
+    frames, so a view's cached sub-batches survive, and distinct, so views never evict each
+    other's."""
+
+    def __init__(self) -> None:
+        self._ids: dict[Hashable, int] = {}
+
+    def __call__(self, key: Hashable) -> int:
+        return self._ids.setdefault(key, len(self._ids))
+
+
+class FrameBuilder:
+    """One frame's queue under construction; made by the extraction schedule each frame."""
+
+    def __init__(self, world: World, view_ids: ViewIds | None = None) -> None:
+        self.world = world
+        self.queue = RenderQueue()
+        self.view_id = view_ids or ViewIds()
+        self.instances: Instances | None = None
+        self._providers: dict[str, ViewProvider] = {}
+        self._owners: dict[str, str] = {}
+        self._writer = ""
+        self._pending: dict[str, object] = {}
+        self._pending_live: set[int] = set()
+        self._pending_providers: dict[str, ViewProvider] = {}
+        self._pending_instances: Instances | None = None
+
+    def begin(self, writer: str) -> None:
+        """Start taking writes from the system named ``writer``."""
+        self._writer = writer
+        self.discard()
+
+    def write(self, **sections: object) -> None:
+        """Set sections of the queue (``terrain=draws``); each has one writer a frame."""
+        for name, value in sections.items():
+            if name not in _SECTIONS:
+                raise ValueError(f"{self._writer}: the frame has no section {name!r}")
+            owner = self._owners.get(name)
+            if owner is not None and owner != self._writer:
+                raise ValueError(f"{self._writer}: section {name!r} is written by {owner}")
+            self._pending[name] = value
+
+    def keep(self, batches: list[Batch]) -> None:
+        """Keep these batches' GPU buffers this frame (drawn by a secondary view, or not in
+        view but still in the world)."""
+        self._pending_live.update(b.id for b in batches)
+
+    def provide_view(self, section: str, provider: ViewProvider) -> None:
+        """Answer secondary views' requests with ``section`` (see :meth:`secondary_view`)."""
+        self._pending_providers[section] = provider
+
+    def share_instances(self, instances: Instances) -> None:
+        self._pending_instances = instances
+
+    def secondary_view(self, key: Hashable, **request: object) -> RenderQueue:
+        """The queue a secondary view draws: the main view's, seen from ``camera`` and
+        clipped by ``clip_plane``, each section that answers views filled for it, and no
+        shadow maps or water of its own. ``request`` holds ViewRequest's fields but ``id``."""
+        view = ViewRequest(id=self.view_id(key), **request)
+        sections: dict[str, object] = {"batches": [], "terrain": type(self.queue.terrain)()}
+        for provider in self._providers.values():
+            sections.update(provider(view, self.queue))
+        self.keep(sections["batches"])
+        return dataclasses.replace(
+            self.queue,
+            camera=view.camera,
+            clip_plane=view.clip_plane,
+            shadows=None,
+            water=None,
+            **sections,
+        )
+
+    def commit(self) -> None:
+        """What the current system wrote goes into the queue."""
+        for name, value in self._pending.items():
+            setattr(self.queue, name, value)
+            self._owners[name] = self._writer
+        self.queue.live_batch_ids |= self._pending_live
+        self._providers.update(self._pending_providers)
+        if self._pending_instances is not None:
+            self.instances = self._pending_instances
+        self.discard()
+
+    def discard(self) -> None:
+        """Forget what the current system wrote (it failed): the frame goes on without it."""
+        self._pending = {}
+        self._pending_live = set()
+        self._pending_providers = {}
+        self._pending_instances = None

@@ -1,0 +1,36 @@
+"""What passes hand later passes within one frame.
+
+The Renderer makes a fresh FrameOutputs at the start of every frame, so a pass that did not
+run this frame (switched off, or nothing to draw) leaves nothing behind for the next: a
+later pass finds no entry, never last frame's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Protocol
+
+if TYPE_CHECKING:
+    import moderngl
+
+    from engine.frame.queue import ShadowFrame
+
+
+class ShadowMaps(Protocol):
+    """The shadow maps drawn this frame, bound into a receiving program."""
+
+    def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None: ...
+
+
+@dataclass(slots=True)
+class FrameOutputs:
+    """``reflections`` and ``refractions`` are by water level index (this frame's
+    ``queue.water.levels``); a level missing from them was not drawn. ``water_hidden`` holds
+    the height keys whose surface the depth test hid completely in the previous frame."""
+
+    shadows: ShadowMaps | None = None
+    water_hidden: set[int] = field(default_factory=set)
+    reflections: dict[int, tuple[moderngl.Texture, tuple[float, float, float, float]]] = field(
+        default_factory=dict
+    )
+    refractions: dict[int, tuple[moderngl.Texture, moderngl.Texture]] = field(default_factory=dict)
