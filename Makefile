@@ -2,7 +2,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: setup demo test lint format clean
+.PHONY: setup demo test golden lint format clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -32,6 +32,10 @@ format: $(STAMP)
 
 test: lint $(BYTECODE)
 	$(PY) -m pytest -q $(ARGS)
+
+# Rewrite the golden images from this checkout's renders (then look at them before committing).
+golden: $(STAMP) $(BYTECODE)
+	$(PY) -m pytest -q -m gl --regen-golden
 
 clean:
 	rm -rf $(VENV) build dist .pytest_cache .ruff_cache

@@ -85,30 +85,30 @@ def ctx(gl_context):
 
 
 @pytest.fixture
-def golden(request: pytest.FixtureRequest):
+def golden(request: pytest.FixtureRequest, tmp_path: Path):
     """compare(name, pixels, tolerance): mean absolute difference per channel, 0-255 scale.
 
     Also fails when more than ``max_bad`` of pixels differ by over 48 (a moved object),
-    so a small, sharp regression cannot hide inside a low mean.
+    so a small, sharp regression cannot hide inside a low mean. A missing golden fails:
+    goldens are written only by ``make golden`` (pytest's ``--regen-golden``).
     """
     regen = request.config.getoption("--regen-golden")
 
     def compare(name: str, pixels: np.ndarray, tolerance: float = 2.0, max_bad: float = 0.01):
         path = GOLDEN_DIR / f"{name}.png"
-        if regen or not path.exists():
-            if not regen and ON_CI:
-                pytest.fail(f"golden image {path.name} is missing (run with --regen-golden)")
+        if regen:
             GOLDEN_DIR.mkdir(exist_ok=True)
             Image.fromarray(pixels).save(path)
             return
+        if not path.exists():
+            pytest.fail(f"golden image {path.name} is missing (make golden writes it)")
         expected = np.asarray(Image.open(path).convert("RGB"), dtype=np.int16)
         assert expected.shape == pixels.shape, f"{name}: size {pixels.shape} != {expected.shape}"
         diff = np.abs(expected - pixels.astype(np.int16))
         mean = float(diff.mean())
         bad = float((diff.max(axis=2) > 48).mean())
         if mean > tolerance or bad > max_bad:
-            out = Path(request.config.rootpath) / "out" / f"{name}.actual.png"
-            out.parent.mkdir(exist_ok=True)
+            out = tmp_path / f"{name}.actual.png"
             Image.fromarray(pixels).save(out)
             pytest.fail(
                 f"{name}: mean diff {mean:.2f} (max {tolerance}), {bad:.2%} pixels off; see {out}"

@@ -36,7 +36,6 @@ from tests.conftest import require_testdata
 from tests.gl_scene import SIZE, render
 
 pytestmark = pytest.mark.gl
-OUT = Path(__file__).resolve().parents[1] / "out"
 MAGENTA = (1.0, 0.0, 1.0)
 
 
@@ -64,9 +63,9 @@ def _world(terrain: Terrain, position, yaw=0.0, pitch=-20.0, fog=0.004, sun=True
     return world
 
 
-def _save(name: str, pixels: np.ndarray) -> None:
-    OUT.mkdir(exist_ok=True)
-    Image.fromarray(pixels).save(OUT / f"{name}.png")
+def _save(folder: Path, name: str, pixels: np.ndarray) -> None:
+    """Keep the render beside the test's other output, to look at when it fails."""
+    Image.fromarray(pixels).save(folder / f"{name}.png")
 
 
 def _hill_png(path: Path) -> None:
@@ -86,7 +85,7 @@ def test_heightmap_terrain_golden(ctx, golden, tmp_path):
     terrain.layers = (TerrainLayer(grass_texture(64, 1), 4.0), *_layers()[1:])
     world = _world(terrain, (0.0, 13.0, 15.0), pitch=-28.0)
     pixels, stats = render(ctx, world)
-    _save("terrain_heightmap", pixels)
+    _save(tmp_path, "terrain_heightmap", pixels)
     # One chunk, in two bands: its far rows are past the shadows' vertex distance.
     assert stats.draw_calls == 2 and stats.triangles >= 2 * 32 * 32
     green = pixels[90:120].reshape(-1, 3).astype(int)
@@ -107,12 +106,12 @@ def _procedural(n=65, size=64.0, origin=(-32.0, -32.0)) -> Terrain:
     return terrain
 
 
-def test_procedural_terrain_with_blend_map_golden(ctx, golden):
+def test_procedural_terrain_with_blend_map_golden(ctx, golden, tmp_path):
     terrain = _procedural()
     y = height_at(terrain, 0.0, 28.0)
     world = _world(terrain, (0.0, y + 14.0, 28.0), pitch=-30.0)
     pixels, stats = render(ctx, world)
-    _save("terrain_blend", pixels)
+    _save(tmp_path, "terrain_blend", pixels)
     assert stats.draw_calls >= 4
     colours = pixels.reshape(-1, 3).astype(int)
     brown = (colours[:, 0] > colours[:, 1] + 10).mean()  # dirt strip and path
@@ -121,7 +120,7 @@ def test_procedural_terrain_with_blend_map_golden(ctx, golden):
     golden("terrain_blend", pixels)
 
 
-def test_tutorial_heightmap_and_blend_map_render(ctx, golden):
+def test_tutorial_heightmap_and_blend_map_render(ctx, golden, tmp_path):
     folder = require_testdata() / "terrain" / "thinmatrix"
     layers = _layers()
     terrain = terrain_from_heightmap(
@@ -136,7 +135,7 @@ def test_tutorial_heightmap_and_blend_map_render(ctx, golden):
     # Over the south-west corner of the map, looking north-east across the paths.
     world = _world(terrain, (-330.0, 70.0, -70.0), yaw=-35.0, pitch=-22.0, fog=0.002)
     pixels, stats = render(ctx, world)
-    _save("terrain_thinmatrix", pixels)
+    _save(tmp_path, "terrain_thinmatrix", pixels)
     assert stats.draw_calls > 4
     golden("terrain_thinmatrix", pixels, tolerance=3.0)
 
@@ -163,7 +162,7 @@ def _magenta(pixels: np.ndarray) -> np.ndarray:
     return (p[..., 0] > 200) & (p[..., 2] > 200) & (p[..., 1] < 60)
 
 
-def test_no_cracks_between_chunks_at_different_detail_or_between_terrains(ctx):
+def test_no_cracks_between_chunks_at_different_detail_or_between_terrains(ctx, tmp_path):
     gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=60.0)
     terrains = [
         terrain_from_function(gen.grid, 65, 64.0, (x, z), chunk_cells=8, lod_distance=70.0)
@@ -171,7 +170,7 @@ def test_no_cracks_between_chunks_at_different_detail_or_between_terrains(ctx):
         for z in (-64.0, 0.0)
     ]
     pixels, stats, lods = _top_down(ctx, terrains)
-    _save("terrain_cracks", pixels)
+    _save(tmp_path, "terrain_cracks", pixels)
     assert stats.draw_calls > 100 and len(lods) > 1  # neighbours at different detail
     # The camera sees only terrain: any background showing through is a crack.
     assert _magenta(pixels).sum() == 0
@@ -202,7 +201,7 @@ def test_clip_plane_cuts_the_terrain(ctx):
     assert np.abs(cut[100].astype(float) - fog).mean() < 2
 
 
-def test_a_lamp_lights_the_chunks_it_reaches(ctx):
+def test_a_lamp_lights_the_chunks_it_reaches(ctx, tmp_path):
     flat = Terrain(np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=8)
     world = _world(flat, (0.0, 10.0, 14.0), pitch=-40.0, sun=False)
     world.create_entity(DirectionalLight(color=(0.0, 0.0, 0.0)))  # night: only the lamp
@@ -213,7 +212,7 @@ def test_a_lamp_lights_the_chunks_it_reaches(ctx):
         PointLight(color=(1.0, 0.6, 0.2), intensity=3.0, attenuation=(1.0, 0.3, 0.6)),
     )
     lit, _ = render(ctx, world)
-    _save("terrain_lamp", np.hstack([dark, lit]))
+    _save(tmp_path, "terrain_lamp", np.hstack([dark, lit]))
     centre = lit[58:70, 56:70].astype(float).mean(axis=(0, 1))
     assert centre.sum() > dark[58:70, 56:70].astype(float).mean(axis=(0, 1)).sum() + 150
     assert centre[0] > centre[2]  # warm light
@@ -243,7 +242,7 @@ def test_terrain_gpu_objects_are_released_with_the_terrain(ctx):
         renderer.release()
 
 
-def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx):
+def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx, tmp_path):
     from engine.assets.mesh import Material, Model
     from engine.assets.shapes import box
     from engine.components import MeshRenderer
@@ -255,7 +254,7 @@ def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx):
     slab = Model.single(box(4.0, 0.2, 4.0), Material(base_color=(1.0, 0.0, 0.0, 1.0)))
     world.create_entity(Transform(position=(0.0, 3.0, -4.0)), MeshRenderer(slab))
     shaded, _ = render(ctx, world)
-    _save("terrain_shadow", np.hstack([plain, shaded]))
+    _save(tmp_path, "terrain_shadow", np.hstack([plain, shaded]))
     reds = shaded.astype(int)
     ground = (reds[..., 0] - reds[..., 1] < 30) & (np.abs(shaded.astype(int) - plain).sum(-1) > 60)
     assert ground.sum() > 50  # a patch of terrain went dark, and it is not the red slab
@@ -294,7 +293,7 @@ def test_terrain_past_the_vertex_distance_receives_per_vertex(ctx):
     assert "pixel" in kinds and len(kinds) > len(draws.chunks)
 
 
-def test_terrain_drawn_in_pieces_by_shadow_variant_has_no_cracks(ctx):
+def test_terrain_drawn_in_pieces_by_shadow_variant_has_no_cracks(ctx, tmp_path):
     from engine.systems.shadow import ShadowSettings
 
     gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=6.0)
@@ -306,7 +305,7 @@ def test_terrain_drawn_in_pieces_by_shadow_variant_has_no_cracks(ctx):
     tick(world, TransformSystem())
     chunks = len(extract(world).terrain.chunks)
     pixels, stats = render(ctx, world)
-    _save("terrain_pieces", pixels)
+    _save(tmp_path, "terrain_pieces", pixels)
     assert stats.draw_calls > chunks
     lower = pixels[int(pixels.shape[0] * 0.4) :]  # ground within about 20 m
     assert _magenta(lower).sum() == 0

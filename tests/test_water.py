@@ -10,7 +10,7 @@ from engine.assets.mesh import ImageData, Material, Model, ModelPart
 from engine.assets.normal_maps import decode_normal_map
 from engine.assets.shapes import box
 from engine.assets.water_maps import load_water_maps, slopes, water_maps, wave_heights
-from engine.components import Camera, MeshRenderer, Transform
+from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
 from engine.components.water import WaterSurface
 from engine.errors import AssetError
 from engine.extraction import default_extraction
@@ -337,3 +337,26 @@ def test_instances_too_small_to_see_are_left_out_of_the_reflection():
     assert len(batches) == 1 and batches[0].mesh.triangle_count == 12
     world.set_resource(WaterSettings(reflection_min_pixels=0.0))
     assert len(extract(world).water.levels[0].reflection.batches) == 2
+
+
+def test_reflection_and_shadow_cascades_never_share_a_culler_view():
+    # A lake at y = 1.0 m and the near cascade once collided (keys 1000 and 1000 + 0): each
+    # evicted the other's sub-batches, and a walking camera rebuilt the reflection's on
+    # frames where nothing it holds had changed.
+    world, cam = _lake_world(height=1.0, camera_y=4.0)
+    world.create_entity(DirectionalLight(direction=(-0.4, -1.0, -0.3)))
+    crate = _crate()
+    for x in range(-30, 31, 3):
+        world.create_entity(Transform(position=(x, 2, -25)), MeshRenderer(crate))
+    transform = world.component(cam, Transform)
+    system = default_extraction()
+    rebuilt_unchanged, last = 0, None
+    for _ in range(60):
+        transform.position = transform.position + np.array([0.0, 0.0, -0.05])
+        tick(world, TransformSystem())
+        [batch] = extract(world, system).water.levels[0].reflection.batches
+        if last is not None and batch is not last and np.array_equal(batch.rows, last.rows):
+            rebuilt_unchanged += 1
+        last = batch
+    assert 0 < last.instance_count < 21  # a sub-batch: some crates are out of the mirror
+    assert rebuilt_unchanged == 0

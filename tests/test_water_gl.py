@@ -176,3 +176,18 @@ def test_a_target_without_a_readable_depth_draws_the_refraction_instead(ctx):
         depth.release()
         color.release()
         renderer.release()
+
+
+def test_a_switched_off_reflection_leaves_the_surface_nothing_stale(frames):
+    # Passes once handed results on through their own attributes, kept from the last frame
+    # they ran: with the reflection off, the surface read old ones, and a second water
+    # height coming into view raised IndexError.
+    world, _ = _pool((0, 2.5, 7.0), 0, -20)
+    frame = frames(world)
+    frame.render()
+    assert 0 in frame.renderer.outputs.reflections
+    frame.renderer.pass_named("water_reflection").enabled = False
+    world.create_entity(WaterSurface(size=3.0, height=0.3, centre=(2.0, 3.0)))
+    frame.render()
+    assert frame.renderer.outputs.reflections == {}
+    assert len(frame.renderer.outputs.refractions) == 2  # both heights drawn, unreflected
