@@ -25,7 +25,7 @@ from engine.components import (
 )
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
-from engine.systems.base import System
+from engine.systems.base import ExtractionSystem, System
 from engine.systems.shadow import ShadowSettings
 from engine.world import World
 
@@ -42,6 +42,7 @@ __all__ = [
     "DirectionalLight",
     "EngineError",
     "Environment",
+    "ExtractionSystem",
     "FreeFlyController",
     "ImageData",
     "Input",

@@ -14,6 +14,12 @@ from engine.frame.queue import RenderQueue
 from engine.schedule import SystemList
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem
+from engine.systems.render import RenderSystem
+from engine.systems.shadow import ShadowSystem
+from engine.systems.sky import SkySystem
+from engine.systems.terrain import TerrainSystem
+from engine.systems.view import ViewSystem
+from engine.systems.water import WaterSystem
 from engine.world import World
 
 
@@ -65,13 +71,6 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
 
 def default_extraction() -> ExtractionSchedule:
     """The engine's own frame systems: view, batches, terrain, sky, shadows, water."""
-    from engine.systems.render import RenderSystem
-    from engine.systems.shadow import ShadowSystem
-    from engine.systems.sky import SkySystem
-    from engine.systems.terrain import TerrainSystem
-    from engine.systems.view import ViewSystem
-    from engine.systems.water import WaterSystem
-
     return ExtractionSchedule(
         [ViewSystem(), RenderSystem(), TerrainSystem(), SkySystem(), ShadowSystem(), WaterSystem()]
     )

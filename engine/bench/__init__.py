@@ -11,8 +11,3 @@ One module per subcommand (:mod:`.scene`, :mod:`.shadows`, :mod:`.passes`, :mod:
 :mod:`.core` for what they share. Nothing here loads GL: the command line imports a
 subcommand's module only when it runs, so ``ticks`` works where no OpenGL does.
 """
-
-# GL-free, and re-exported for engine.terrain.bench, which prints its table the same way.
-from engine.bench.core import print_table, write_json
-
-__all__ = ["print_table", "write_json"]

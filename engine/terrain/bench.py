@@ -75,7 +75,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if n < 2:
             parser.error(f"sizes must be at least 2, got {n}")
     rows = run(args.sizes, args.repeats)
-    from engine.bench import print_table, write_json
+    from engine.bench.core import print_table, write_json
 
     header = ("size", "heights ms", "terrain ms", "chunks ms", "chunks")
     cells = [
