@@ -45,7 +45,14 @@ FRAME_STAGES: tuple[str, ...] = (
 )
 
 
-class System:
+class _Named:
+    @property
+    def name(self) -> str:
+        """What stats, errors and ``App.get_system`` call it: its class's name."""
+        return type(self).__name__
+
+
+class System(_Named):
     """A system does one thing to the world each fixed step (``dt`` seconds).
 
     ``stage`` (a class attribute) is one of SIMULATION_STAGES: "game" (the default) for game
@@ -54,15 +61,11 @@ class System:
 
     stage: ClassVar[str] = "game"
 
-    @property
-    def name(self) -> str:
-        return type(self).__name__
-
     def update(self, world: World, dt: float) -> None:
         raise NotImplementedError
 
 
-class ExtractionSystem:
+class ExtractionSystem(_Named):
     """A system run once per rendered frame: it reads the world and writes its section of
     the frame's queue through ``frame`` (a FrameBuilder), never touching the GPU.
 
@@ -70,10 +73,6 @@ class ExtractionSystem:
     """
 
     stage: ClassVar[str] = "batches"
-
-    @property
-    def name(self) -> str:
-        return type(self).__name__
 
     def extract(self, world: World, frame: FrameBuilder) -> None:
         raise NotImplementedError
