@@ -116,7 +116,7 @@ class App:
         """Take a system out (e.g. ``app.remove_system(ShadowSystem)``: no shadows)."""
         found = self.get_system(which)
         if found is None:
-            raise KeyError(f"no system {which!r} to remove")
+            return self.scheduler.remove(which)  # a KeyError naming what was missing
         return self._schedule_for(found).remove(found)
 
     def replace_system(self, system: AnySystem, which: Which | None = None) -> AnySystem:

@@ -38,8 +38,10 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
 
     def run_input(self, world: World, stats: FrameStats | None = None, catch: bool = False) -> None:
         """The "input" stage: before the frame's fixed steps."""
-        self._frame = FrameBuilder(world, self.view_ids)
-        self._run(world, self._frame, stats, catch, only_input=True)
+        self._frame = None  # a failed input stage leaves no half-built frame behind
+        frame = FrameBuilder(world, self.view_ids)
+        self._run(world, frame, stats, catch, only_input=True)
+        self._frame = frame
 
     def run(
         self, world: World, stats: FrameStats | None = None, catch: bool = False
