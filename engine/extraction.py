@@ -39,7 +39,7 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
     def run_input(self, world: World, stats: FrameStats | None = None, catch: bool = False) -> None:
         """The "input" stage: before the frame's fixed steps."""
         self._frame = None  # a failed input stage leaves no half-built frame behind
-        frame = FrameBuilder(world, self.view_ids)
+        frame = FrameBuilder(self.view_ids)
         self._run(world, frame, stats, catch, only_input=True)
         self._frame = frame
 
@@ -48,7 +48,7 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
     ) -> RenderQueue:
         """Every stage after "input": the frame's queue. Without ``catch`` errors propagate
         (tests); with it, a failing system is reported once and skipped."""
-        frame = self._frame if self._frame is not None else FrameBuilder(world, self.view_ids)
+        frame = self._frame if self._frame is not None else FrameBuilder(self.view_ids)
         self._frame = None
         self._run(world, frame, stats, catch, only_input=False)
         return frame.queue

@@ -334,7 +334,7 @@ def test_a_section_has_one_writer_a_frame_and_unknown_sections_are_refused():
     again = _system("SkyAgain", "water", lambda frame: frame.write(sky=None))
     with pytest.raises(ValueError, match="SkyAgain: section 'sky' is written by SkySystem"):
         ExtractionSchedule([SkySystem(), again]).run(make_world())
-    frame = FrameBuilder(make_world())
+    frame = FrameBuilder()
     frame.begin("Mine")
     frame.write(fog_density=0.1)
     frame.write(fog_density=0.2)  # its own writer may change its mind

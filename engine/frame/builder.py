@@ -14,14 +14,11 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from engine.frame.queue import Batch, CameraView, RenderQueue
-
-if TYPE_CHECKING:
-    from engine.world import World
+from engine.terrain.chunks import TerrainDraws
 
 _SECTIONS = frozenset(f.name for f in dataclasses.fields(RenderQueue)) - {"live_batch_ids"}
 
@@ -45,8 +42,9 @@ class ViewRequest:
 # Answers a view request with the sections it fills for that view, e.g. {"terrain": ...};
 # it is given the main view's queue (for its lights).
 ViewProvider = Callable[[ViewRequest, RenderQueue], dict[str, object]]
-# Culls instances for a secondary view: (view id, planes, eye, pixels per radian, min pixels).
-InstanceCull = Callable[[int, np.ndarray, np.ndarray, float, float], list[Batch]]
+# Culls instances for a secondary view, as InstanceCuller.cull: (view id, planes, batches, eye,
+# pixels per radian, min pixels) -> the batches or sub-batches it sees, nearest first.
+InstanceCull = Callable[[int, np.ndarray, list[Batch], np.ndarray, float, float], list[Batch]]
 
 
 @dataclass(frozen=True, slots=True)
@@ -73,8 +71,7 @@ class ViewIds:
 class FrameBuilder:
     """One frame's queue under construction; made by the extraction schedule each frame."""
 
-    def __init__(self, world: World, view_ids: ViewIds | None = None) -> None:
-        self.world = world
+    def __init__(self, view_ids: ViewIds | None = None) -> None:
         self.queue = RenderQueue()
         self.view_id = view_ids or ViewIds()
         self.instances: Instances | None = None
@@ -118,7 +115,7 @@ class FrameBuilder:
         clipped by ``clip_plane``, each section that answers views filled for it, and no
         shadow maps or water of its own. ``request`` holds ViewRequest's fields but ``id``."""
         view = ViewRequest(id=self.view_id(key), **request)
-        sections: dict[str, object] = {"batches": [], "terrain": type(self.queue.terrain)()}
+        sections: dict[str, object] = {"batches": [], "terrain": TerrainDraws()}
         for provider in self._providers.values():
             sections.update(provider(view, self.queue))
         self.keep(sections["batches"])

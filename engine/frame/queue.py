@@ -16,9 +16,11 @@ import numpy as np
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
 from engine.frame.water import WaterFrame
+from engine.resources import Environment
 from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
+_ENVIRONMENT = Environment()  # a frame whose view system did not run keeps the default fog
 _batch_ids = itertools.count(1)
 
 
@@ -139,9 +141,9 @@ class RenderQueue:
 
     camera: CameraView = field(default_factory=CameraView.identity)
     lights: Lights = field(default_factory=Lights)
-    fog_color: tuple[float, float, float] = (0.62, 0.72, 0.80)
-    fog_density: float = 0.0
-    fog_gradient: float = 1.5
+    fog_color: tuple[float, float, float] = _ENVIRONMENT.fog_color
+    fog_density: float = _ENVIRONMENT.fog_density
+    fog_gradient: float = _ENVIRONMENT.fog_gradient
     # Entity batches in the camera's frustum, nearest first (see engine.systems.render).
     batches: list[Batch] = field(default_factory=list)
     # Every batch whose GPU buffers must stay: all of the world's, and the sub-batches that

@@ -57,8 +57,7 @@ class WaterPass(RenderPass):
         renderer.outputs.water_hidden = {k for k, seen in self._visible.items() if not seen}
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
-        frame = queue.water
-        self._collect_queries()
+        frame = queue.water  # last frame's queries were read in begin_frame
         if frame is None:
             self._visible.clear()
             return
