@@ -7,10 +7,15 @@ context and the renderer can cache GPU copies by identity (``eq=False`` keeps th
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from engine.errors import AssetError
+
+if TYPE_CHECKING:
+    from engine.animation.clip import AnimationClip
+    from engine.animation.skeleton import SkeletonData
 
 
 @dataclass(eq=False, slots=True)
@@ -79,8 +84,9 @@ class Material:
 class MeshData:
     """Indexed triangles. Normals and UVs are always present (generated when a file lacks them).
 
-    Skinned meshes also carry ``joints`` (N, 4) uint16 and ``weights`` (N, 4) float32; until
-    animation exists they are drawn in their bind pose. ``tangents`` (N, 4: xyz and the
+    Skinned meshes also carry ``joints`` (N, 4) uint16 and ``weights`` (N, 4) float32: palette
+    slots of the model's skeleton and their weights (an entity with a Skeleton component is
+    skinned on the GPU; one without draws the rest pose). ``tangents`` (N, 4: xyz and the
     bitangent's handedness) come from the file or are computed when a normal map needs them;
     ``has_uvs`` is False when the source had no texture coordinates (the UVs are zeros).
     """
@@ -159,10 +165,18 @@ class ModelPart:
 
 @dataclass(eq=False, slots=True)
 class Model:
-    """What a MeshRenderer draws: one or more parts. Entities sharing a Model share batches."""
+    """What a MeshRenderer draws: one or more parts. Entities sharing a Model share batches.
+
+    An animated model also has a ``skeleton`` (``engine.animation.skeleton.SkeletonData``) and
+    its ``animations`` (``AnimationClip`` list): every part's mesh then carries ``joints`` and
+    ``weights`` indexing the skeleton's palette (a rigid part names one slot with weight 1),
+    and ``matrix`` is where the part sits in the rest pose, for entities drawn unanimated.
+    """
 
     parts: list[ModelPart]
     source: str = "<generated>"
+    skeleton: SkeletonData | None = None
+    animations: list[AnimationClip] = field(default_factory=list)
 
     @classmethod
     def single(cls, mesh: MeshData, material: Material | None = None) -> Model:
