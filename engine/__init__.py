@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
 from engine.components import (
+    Animator,
     Camera,
     DirectionalLight,
     FreeFlyController,
@@ -17,6 +18,7 @@ from engine.components import (
     OnTerrain,
     OrbitController,
     PointLight,
+    Skeleton,
     Sky,
     Terrain,
     TerrainLayer,
@@ -34,6 +36,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ActiveCamera",
+    "Animator",
     "App",
     "AssetError",
     "Camera",
@@ -56,6 +59,7 @@ __all__ = [
     "PointLight",
     "ShaderError",
     "ShadowSettings",
+    "Skeleton",
     "Sky",
     "System",
     "Terrain",

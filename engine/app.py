@@ -17,6 +17,7 @@ from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.schedule import Which
 from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Scheduler
 from engine.stats import FrameStats
+from engine.systems.animation import AnimationSystem
 from engine.systems.base import ExtractionSystem, System
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
@@ -57,6 +58,7 @@ class App:
         self.scheduler = Scheduler()
         self.scheduler.add(CameraSystem())
         self.scheduler.add(DayNightSystem())
+        self.scheduler.add(AnimationSystem())
         self.scheduler.add(TransformSystem())
         self.extraction = default_extraction()
         self.stats = FrameStats()

@@ -16,6 +16,7 @@ from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem
 from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowSystem
+from engine.systems.skinned import SkinnedSystem
 from engine.systems.sky import SkySystem
 from engine.systems.terrain import TerrainSystem
 from engine.systems.view import ViewSystem
@@ -72,7 +73,16 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
 
 
 def default_extraction() -> ExtractionSchedule:
-    """The engine's own frame systems: view, batches, terrain, sky, shadows, water."""
+    """The engine's own frame systems: view, batches, skinned, terrain, sky, shadows,
+    water."""
     return ExtractionSchedule(
-        [ViewSystem(), RenderSystem(), TerrainSystem(), SkySystem(), ShadowSystem(), WaterSystem()]
+        [
+            ViewSystem(),
+            RenderSystem(),
+            SkinnedSystem(),
+            TerrainSystem(),
+            SkySystem(),
+            ShadowSystem(),
+            WaterSystem(),
+        ]
     )

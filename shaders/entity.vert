@@ -2,7 +2,11 @@
 #include "fog.glsl"
 #include "shadow_coords.glsl"
 // Instanced static meshes: one model matrix and atlas cell offset per instance.
-// Variants: NORMAL_MAP (tangent frame passed on), FAKE_LIGHTING is a uniform.
+// Variants: NORMAL_MAP (tangent frame passed on), SKINNED (the model matrix times the
+// vertex's blended joint matrices), FAKE_LIGHTING is a uniform.
+#ifdef SKINNED
+#include "skinning.glsl"
+#endif
 in vec3 in_position;
 in vec3 in_normal;
 in vec2 in_uv;
@@ -26,10 +30,15 @@ out vec2 v_uv;
 out float v_visibility;
 
 void main() {
-    vec4 world = in_model * vec4(in_position, 1.0);
+#ifdef SKINNED
+    mat4 model = in_model * skin_matrix();
+#else
+    mat4 model = in_model;
+#endif
+    vec4 world = model * vec4(in_position, 1.0);
     v_world_pos = world.xyz;
     gl_ClipDistance[0] = dot(world, u_clip_plane);
-    mat3 normal_matrix = mat3(in_model);
+    mat3 normal_matrix = mat3(model);
     v_normal = u_fake_lighting ? vec3(0.0, 1.0, 0.0) : normal_matrix * in_normal;
 #ifdef NORMAL_MAP
     v_tangent = normal_matrix * in_tangent.xyz;

@@ -1,5 +1,8 @@
 #version 330 core
 // Depth from the sun for one shadow cascade: instanced casters, like entity.vert.
+#ifdef SKINNED
+#include "skinning.glsl"
+#endif
 in vec3 in_position;
 in vec2 in_uv;
 in mat4 in_model;
@@ -12,5 +15,10 @@ out vec2 v_uv;
 
 void main() {
     v_uv = (in_uv + in_atlas_offset) / float(max(u_atlas_rows, 1));
-    gl_Position = u_light_view_projection * (in_model * vec4(in_position, 1.0));
+#ifdef SKINNED
+    mat4 model = in_model * skin_matrix();
+#else
+    mat4 model = in_model;
+#endif
+    gl_Position = u_light_view_projection * (model * vec4(in_position, 1.0));
 }

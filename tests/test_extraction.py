@@ -34,6 +34,7 @@ from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem, System
 from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowPlanner, ShadowSettings, ShadowSystem
+from engine.systems.skinned import SkinnedSystem
 from engine.systems.sky import SkySystem
 from engine.systems.terrain import TerrainChunkCache, TerrainSystem
 from engine.systems.transform import TransformSystem
@@ -44,7 +45,8 @@ from engine.testing import extract, make_world, tick
 from tests.conftest import require_gl
 
 DEFAULT = [
-    "ViewSystem", "RenderSystem", "TerrainSystem", "SkySystem", "ShadowSystem", "WaterSystem"
+    "ViewSystem", "RenderSystem", "SkinnedSystem", "TerrainSystem", "SkySystem", "ShadowSystem",
+    "WaterSystem",
 ]  # fmt: skip
 CRATE = Model.single(box(1.0, 1.0, 1.0))
 
@@ -256,7 +258,9 @@ def test_systems_run_in_frame_stage_order_whatever_the_add_order():
     log.clear()
     schedule.run_input(world)
     assert log == ["At_input"]
-    shuffled = [WaterSystem(), ShadowSystem(), SkySystem(), TerrainSystem(), RenderSystem()]
+    shuffled = [
+        WaterSystem(), ShadowSystem(), SkySystem(), TerrainSystem(), SkinnedSystem(), RenderSystem()
+    ]  # fmt: skip
     assert _names(ExtractionSchedule([*shuffled, ViewSystem()])) == DEFAULT
     assert _names(default_extraction()) == DEFAULT
 
@@ -289,7 +293,9 @@ def test_systems_are_removed_and_replaced_by_type_or_name():
     assert schedule.replace(sky) is sky and schedule.get(SkySystem) is sky
     other = schedule.replace(type("OtherTerrain", (TerrainSystem,), {})(), "TerrainSystem")
     assert schedule.get("OtherTerrain") is other and schedule.get("TerrainSystem") is None
-    assert _names(schedule) == ["ViewSystem", "RenderSystem", "OtherTerrain", "SkySystem"]
+    assert _names(schedule) == [
+        "ViewSystem", "RenderSystem", "SkinnedSystem", "OtherTerrain", "SkySystem"
+    ]  # fmt: skip
     with pytest.raises(KeyError, match="WaterSystem"):
         schedule.replace(WaterSystem())
     with pytest.raises(KeyError, match="Nothing"):

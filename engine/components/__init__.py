@@ -1,5 +1,6 @@
 """Components: plain data, no GL, no logic."""
 
+from engine.components.animation import Animator, Skeleton
 from engine.components.camera import Camera, FreeFlyController, OrbitController
 from engine.components.light import DirectionalLight, PointLight
 from engine.components.mesh_renderer import MeshRenderer
@@ -9,6 +10,7 @@ from engine.components.transform import Transform
 from engine.components.water import WaterSurface
 
 __all__ = [
+    "Animator",
     "Camera",
     "DirectionalLight",
     "FreeFlyController",
@@ -16,6 +18,7 @@ __all__ = [
     "OnTerrain",
     "OrbitController",
     "PointLight",
+    "Skeleton",
     "Sky",
     "Terrain",
     "TerrainLayer",

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.animation.clip import AnimationClip, find_clip
+from engine.animation.posing import GroupPose, pose_matrices
 from engine.animation.skeleton import SkeletonData
 
 
@@ -41,8 +42,9 @@ class Skeleton:
                 f"Skeleton takes a model's SkeletonData (model.skeleton), not {self.data!r}"
             )
         self.translations, self.rotations, self.scales = self.data.rest_pose()
-        self.world = np.tile(np.eye(4), (self.data.node_count, 1, 1))
-        self.palette = np.tile(np.eye(4), (self.data.palette_size, 1, 1))
+        rest = GroupPose(self.translations[None], self.rotations[None], self.scales[None])
+        world, palette = pose_matrices(self.data, rest)
+        self.world, self.palette = world[0], palette[0]
 
     def node_position(self, name: str) -> np.ndarray:
         """Where node ``name`` is in model space, as last posed."""

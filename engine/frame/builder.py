@@ -55,6 +55,22 @@ class Instances:
     batches: list[Batch]
     cull: InstanceCull
 
+    def joined(self, batches: list[Batch], cull: InstanceCull) -> Instances:
+        """These instances and ``batches`` (culled by their owner's ``cull``) as one set:
+        how a later system (skinned characters) adds its casters to the frame's."""
+        mine = {b.id for b in batches}
+
+        def both(level, planes, wanted, eye, pixels_per_radian, min_pixels) -> list[Batch]:
+            ours = [b for b in wanted if b.id in mine]
+            theirs = [b for b in wanted if b.id not in mine]
+            seen = self.cull(level, planes, theirs, eye, pixels_per_radian, min_pixels)
+            if ours:
+                seen = seen + cull(level, planes, ours, eye, pixels_per_radian, min_pixels)
+                seen.sort(key=lambda b: float(np.sum((b.centre - eye) ** 2)))
+            return seen
+
+        return Instances([*self.batches, *batches], both)
+
 
 class ViewIds:
     """Culler view ids by key (``("shadow", 0)``, ``("water", height_key)``): stable across

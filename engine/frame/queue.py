@@ -1,7 +1,7 @@
 """The render queue: plain data the extraction systems write and the passes read.
 
 Each section has one writer (see ``engine.systems.base.EXTRACTION_STAGES``): the view
-(camera, lights, fog), ``batches``, ``terrain``, ``sky``, ``shadows``, ``water``. No GL
+(camera, lights, fog), ``batches``, ``skinned``, ``terrain``, ``sky``, ``shadows``, ``water``. No GL
 here, so systems can build it and tests can assert on it without a context.
 """
 
@@ -76,6 +76,9 @@ class Batch:
     lights: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     casts_shadows: bool = True
     lod_mesh: MeshData | None = None  # the part's far stand-in, if it has one
+    # Skinned batches: each instance's skin palette (N, P, 3, 4), the top three rows of its
+    # joint matrices in model space; the mesh's joints index P. None for static batches.
+    palettes: np.ndarray | None = None
     version: int = 0
     built_tick: int = -1
     id: int = field(default_factory=lambda: next(_batch_ids))
@@ -150,6 +153,8 @@ class RenderQueue:
     # secondary views (shadow cascades, reflections) draw this frame.
     live_batch_ids: set[int] = field(default_factory=set)
     culled_batches: int = 0
+    # Skinned (animated) batches in view, nearest first (see engine.systems.skinned).
+    skinned: list[Batch] = field(default_factory=list)
     # Plane (a, b, c, d): geometry where a*x + b*y + c*z + d < 0 is clipped away. The default
     # keeps everything; water reflections and refractions set it to cut at the surface.
     clip_plane: np.ndarray = field(default_factory=lambda: np.array([0, 0, 0, 1], np.float32))

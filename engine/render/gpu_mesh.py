@@ -9,6 +9,8 @@ from engine.assets.mesh import MeshData
 
 VERTEX_FORMAT = (("in_position", 3), ("in_normal", 3), ("in_uv", 2), ("in_tangent", 4))
 INSTANCE_FORMAT = (("in_model", 16), ("in_atlas_offset", 2))
+# Skinned meshes: four palette slots (as floats: exact up to 2^24) and their weights.
+SKIN_FORMAT = (("in_joints", 4), ("in_weights", 4))
 
 
 def buffer_layout(program: moderngl.Program, fields: tuple[tuple[str, int], ...]) -> tuple:
@@ -35,12 +37,19 @@ class GpuMesh:
         self.vbo = ctx.buffer(np.ascontiguousarray(data).tobytes())
         self.ibo = ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
         self.index_count = len(mesh.indices)
+        self.skin = None
+        if mesh.joints is not None and mesh.weights is not None:
+            skin = np.hstack([mesh.joints, skin_weights(mesh.weights)]).astype(np.float32)
+            self.skin = ctx.buffer(np.ascontiguousarray(skin).tobytes())
 
     def vertex_array(
         self, program: moderngl.Program, instances: moderngl.Buffer | None = None
     ) -> moderngl.VertexArray:
         vertex_fmt, vertex_names = buffer_layout(program, VERTEX_FORMAT)
         content = [(self.vbo, vertex_fmt, *vertex_names)]
+        if self.skin is not None and "in_joints" in program:
+            skin_fmt, skin_names = buffer_layout(program, SKIN_FORMAT)
+            content.append((self.skin, skin_fmt, *skin_names))
         if instances is not None:
             instance_fmt, instance_names = buffer_layout(program, INSTANCE_FORMAT)
             content.append((instances, instance_fmt + "/i", *instance_names))
@@ -49,6 +58,16 @@ class GpuMesh:
     def release(self) -> None:
         self.vbo.release()
         self.ibo.release()
+        if self.skin is not None:
+            self.skin.release()
+
+
+def skin_weights(weights: np.ndarray) -> np.ndarray:
+    """Weights renormalised to sum to 1 per vertex (files round them; the shader sums the
+    four matrices as given). Loaders refuse all-zero rows; one left here keeps its zeros."""
+    weights = np.asarray(weights, dtype=np.float64)
+    total = weights.sum(axis=1, keepdims=True)
+    return np.where(total > 0.0, weights / np.where(total > 0.0, total, 1.0), 0.0)
 
 
 def atlas_offsets(indices: np.ndarray, rows: int) -> np.ndarray:

@@ -6,6 +6,7 @@ import time
 from dataclasses import dataclass, field
 
 import moderngl
+import numpy as np
 
 from engine.assets.mesh import MeshData
 from engine.frame.queue import Batch, RenderQueue
@@ -31,6 +32,15 @@ class _InstanceBuffer:
     version: int
     batch: Batch
     vaos: dict[tuple[int, int], moderngl.VertexArray] = field(default_factory=dict)
+    palette: moderngl.Texture | None = None  # skinned batches: see Renderer.batch_palette
+    palette_version: int = -1
+
+    def release(self) -> None:
+        for vao in self.vaos.values():
+            vao.release()
+        self.buffer.release()
+        if self.palette is not None:
+            self.palette.release()
 
 
 class Renderer:
@@ -64,6 +74,32 @@ class Renderer:
         """The batch's VAO for ``program``, drawing ``mesh`` (the batch's own by default, or
         its LOD stand-in) over its instances; the instance buffer is rewritten only when the
         batch changed, and one VAO is kept per program and mesh."""
+        entry = self._instance_entry(batch)
+        mesh = mesh or batch.mesh
+        vao = entry.vaos.get((program.glo, id(mesh)))
+        if vao is None:
+            vao = self.gpu_mesh(mesh).vertex_array(program, entry.buffer)
+            entry.vaos[(program.glo, id(mesh))] = vao
+        return vao
+
+    def batch_palette(self, batch: Batch) -> moderngl.Texture:
+        """A skinned batch's palettes as a float texture, uploaded once per batch version
+        however many passes draw it: row i is instance i, three texels (matrix rows) a
+        palette slot, which the vertex shader fetches by ``gl_InstanceID``."""
+        entry = self._instance_entry(batch)
+        if entry.palette_version != batch.version or entry.palette is None:
+            count, slots = batch.palettes.shape[:2]
+            size = (slots * 3, count)
+            if entry.palette is None or entry.palette.size != size:
+                if entry.palette is not None:
+                    entry.palette.release()
+                entry.palette = self.ctx.texture(size, 4, dtype="f4")
+                entry.palette.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            entry.palette.write(np.ascontiguousarray(batch.palettes, dtype=np.float32))
+            entry.palette_version = batch.version
+        return entry.palette
+
+    def _instance_entry(self, batch: Batch) -> _InstanceBuffer:
         entry = self._instances.get(batch.id)
         if entry is None or entry.version != batch.version:
             data = instance_data(batch.matrices, batch.atlas, batch.material.atlas_rows)
@@ -75,12 +111,7 @@ class Renderer:
                     entry.buffer.orphan(len(data))
                 entry.buffer.write(data)
                 entry.version = batch.version
-        mesh = mesh or batch.mesh
-        vao = entry.vaos.get((program.glo, id(mesh)))
-        if vao is None:
-            vao = self.gpu_mesh(mesh).vertex_array(program, entry.buffer)
-            entry.vaos[(program.glo, id(mesh))] = vao
-        return vao
+        return entry
 
     def count_draw(self, triangles: int) -> None:
         """Every pass counts each draw call here, with the triangles it drew."""
@@ -148,10 +179,7 @@ class Renderer:
         go by themselves once idle (TextureCache.end_frame)."""
         gone = [b for b in self._instances if b not in live]
         for batch_id in gone:
-            entry = self._instances.pop(batch_id)
-            for vao in entry.vaos.values():
-                vao.release()
-            entry.buffer.release()
+            self._instances.pop(batch_id).release()
         if not gone:
             return
         batches = [entry.batch for entry in self._instances.values()]

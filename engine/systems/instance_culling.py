@@ -19,6 +19,9 @@ from engine.assets.mesh import MeshData
 from engine.frame.queue import Batch
 from engine.math.frustum import spheres_visible
 
+# How much further than its bind pose a skinned instance may reach (arms out, a stride).
+SKINNED_BOUNDS_SCALE = 1.5
+
 
 @dataclass(slots=True)
 class _Spheres:
@@ -107,6 +110,8 @@ class InstanceCuller:
         m = batch.matrices.astype(np.float64)
         centres = m[:, :3, :3] @ centre + m[:, :3, 3]
         scales = np.linalg.norm(m[:, :3, :3], axis=1).max(axis=1)
+        if batch.palettes is not None:  # a posed limb reaches past the bind pose's sphere
+            radius *= SKINNED_BOUNDS_SCALE
         cached = _Spheres(batch.version, centres, radius * scales)
         self.spheres[batch.id] = cached
         return cached
@@ -120,24 +125,37 @@ class InstanceCuller:
         return entry[1], entry[2]
 
     def _subset(self, key, batch: Batch, mask: np.ndarray, spheres: _Spheres) -> Batch:
+        """The sub-batch of ``batch``'s instances under ``mask``; when the same instances are
+        picked again after the batch changed (a character moved), the same sub-batch is
+        refreshed in place, so its GPU buffers are rewritten rather than made anew."""
         signature = np.packbits(mask).tobytes()
         cached = self.subsets.get(key)
         if cached is not None and cached[0] == batch.version and cached[1] == signature:
             return cached[2]
         centres, radii = spheres.centres[mask], spheres.radii[mask]
         centre = centres.mean(axis=0)
-        sub = Batch(
-            batch.mesh,
-            batch.material,
-            batch.rows[mask],
-            batch.part_matrix,
+        fields = dict(
             matrices=np.ascontiguousarray(batch.matrices[mask]),
             atlas=batch.atlas[mask],
+            palettes=None if batch.palettes is None else batch.palettes[mask],
             centre=centre.astype(np.float32),
             radius=float((np.linalg.norm(centres - centre, axis=1) + radii).max()),
-            casts_shadows=False,
-            lod_mesh=batch.lod_mesh,
             built_tick=batch.built_tick,
         )
+        if cached is not None and cached[1] == signature:
+            sub = cached[2]
+            for name, value in fields.items():
+                setattr(sub, name, value)
+            sub.version += 1
+        else:
+            sub = Batch(
+                batch.mesh,
+                batch.material,
+                batch.rows[mask],
+                batch.part_matrix,
+                casts_shadows=False,
+                lod_mesh=batch.lod_mesh,
+                **fields,
+            )
         self.subsets[key] = (batch.version, signature, sub)
         return sub

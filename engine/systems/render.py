@@ -13,6 +13,7 @@ from collections import defaultdict
 
 import numpy as np
 
+from engine.components.animation import Skeleton
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
 from engine.frame.builder import FrameBuilder, Instances, ViewRequest
@@ -21,6 +22,7 @@ from engine.math.frustum import frustum_planes, spheres_visible
 from engine.systems.base import ExtractionSystem
 from engine.systems.instance_culling import InstanceCuller
 from engine.systems.lights import assign_lights
+from engine.systems.skinned import skinned_parts
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
@@ -73,7 +75,11 @@ class RenderSystem(ExtractionSystem):
         return {"batches": seen, "culled_batches": len(batches) - len(seen)}
 
     def _refresh_membership(self, world: World) -> None:
-        generations = (world.generation(MeshRenderer), world.generation(Transform))
+        generations = (
+            world.generation(MeshRenderer),
+            world.generation(Transform),
+            world.generation(Skeleton),
+        )
         if generations == self._generations:
             return
         self._generations = generations
@@ -87,7 +93,10 @@ class RenderSystem(ExtractionSystem):
             row = store.row_of(entity)
             pos = store.position[row]
             cell = _cell(pos, self.cell_size)
+            posed = set(skinned_parts(renderer)) if world.has_component(entity, Skeleton) else ()
             for index, part in enumerate(renderer.model.parts):
+                if index in posed:  # the SkinnedSystem draws it
+                    continue
                 key = (id(renderer.model), index, cell, renderer.cast_shadows)
                 groups[key].append((row, renderer.atlas_index))
                 parts[key] = part

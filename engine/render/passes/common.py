@@ -8,9 +8,10 @@ import moderngl
 import numpy as np
 
 from engine.color import srgb_to_linear
-from engine.frame.queue import MAX_POINT_LIGHTS, Lights, RenderQueue
+from engine.frame.queue import MAX_POINT_LIGHTS, Batch, Lights, RenderQueue
 
 GL_CLIP_DISTANCE0 = 0x3000
+PALETTE_UNIT = 7  # skin palettes; past every material, shadow and terrain unit
 # Values compared with the last one written: plain numbers and tuples of them (arrays go as
 # bytes).
 _COMPARABLE = (int, float, bool, tuple)
@@ -166,3 +167,16 @@ class PassUniforms:
         if self._lights.get(id(program)) != key:
             write_point_lights(program, self.frame.lights, chosen)
             self._lights[id(program)] = key
+
+
+def skinning_defines(batch: Batch) -> dict[str, int]:
+    """The SKINNED variant for a batch that carries palettes."""
+    return {"SKINNED": 1} if batch.palettes is not None else {}
+
+
+def bind_palette(renderer, program: moderngl.Program, batch: Batch) -> None:
+    """Give a SKINNED program the batch's palette texture (uploaded once a version)."""
+    if batch.palettes is None:
+        return
+    renderer.batch_palette(batch).use(PALETTE_UNIT)
+    set_uniform(program, "u_palette", PALETTE_UNIT)

@@ -13,7 +13,12 @@ from engine.assets.mesh import Material, MeshData
 from engine.color import srgb_to_linear
 from engine.frame.queue import Batch, RenderQueue
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import PassUniforms, set_uniform
+from engine.render.passes.common import (
+    PassUniforms,
+    bind_palette,
+    set_uniform,
+    skinning_defines,
+)
 from engine.render.passes.shadow import receivers
 
 _CHANNEL_MASKS = {
@@ -66,15 +71,16 @@ class EntityPass(RenderPass):
         uniforms = PassUniforms(queue)
         shadows = receivers(renderer, queue)
         eye = queue.camera.position
-        for batch in queue.batches:
+        for batch in (*queue.batches, *queue.skinned):
             gap = gap_to(batch, eye)
             receiving = shadows.defines(gap, batch.material.vertex_shadows)
             defines = variant(batch.material, len(batch.lights)) | receiving
-            program = renderer.shaders.get(self.program_name, **defines)
+            program = renderer.shaders.get(self.program_name, **defines, **skinning_defines(batch))
             if uniforms.first_use(program) and receiving:
                 renderer.outputs.shadows.bind(program, queue.shadows)
             uniforms.point_lights(program, batch.lights)
             self._bind_material(renderer, program, batch.material)
+            bind_palette(renderer, program, batch)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
             mesh = lod_mesh_for(batch, gap)

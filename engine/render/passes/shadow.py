@@ -17,7 +17,13 @@ from engine.assets.mesh import MeshData
 from engine.frame.queue import Batch, RenderQueue, ShadowCascade, ShadowFrame
 from engine.render.context import is_software_renderer
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import set_matrix, set_uniform, write_array
+from engine.render.passes.common import (
+    bind_palette,
+    set_matrix,
+    set_uniform,
+    skinning_defines,
+    write_array,
+)
 
 SHADOW_UNIT = 3
 # Taps when the settings leave it to the renderer: one hardware-filtered tap (a bilinear
@@ -112,8 +118,10 @@ class ShadowPass(RenderPass):
         self._fbo.clear(depth=1.0)
         for batch in cascade.casters:
             cutout = batch.material.alpha_cutoff > 0.0
-            program = renderer.shaders.get("shadow_depth", **({"ALPHA_TEST": 1} if cutout else {}))
+            defines = {"ALPHA_TEST": 1} if cutout else {}
+            program = renderer.shaders.get("shadow_depth", **defines, **skinning_defines(batch))
             set_matrix(program, "u_light_view_projection", cascade.view_projection)
+            bind_palette(renderer, program, batch)
             set_uniform(program, "u_atlas_rows", batch.material.atlas_rows)
             if cutout:
                 set_uniform(program, "u_alpha_cutoff", batch.material.alpha_cutoff)

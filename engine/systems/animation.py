@@ -1,0 +1,105 @@
+"""AnimationSystem: every Skeleton posed each fixed step, a group per shared skeleton.
+
+Characters of one model share their SkeletonData, so the system gathers them and poses the
+group in numpy (``engine.animation.posing``): each clip is sampled once for all who play it,
+cross-fades blend two samples, and the local, global and palette matrices are batched
+products. A Skeleton without an Animator is posed from the local arrays a script wrote.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.animation.posing import GroupPose, blend, pose_matrices, sample_clips
+from engine.animation.skeleton import SkeletonData
+from engine.components.animation import Animator, Skeleton
+from engine.systems.base import System
+from engine.world import World
+
+
+@dataclass(slots=True)
+class _Group:
+    skeleton: SkeletonData
+    members: list[Skeleton] = field(default_factory=list)
+    animators: list[Animator | None] = field(default_factory=list)
+
+
+class AnimationSystem(System):
+    stage = "animation"
+
+    def update(self, world: World, dt: float) -> None:
+        groups: dict[int, _Group] = {}
+        animators = dict(world.get_component(Animator))
+        for entity, skeleton in world.get_component(Skeleton):
+            group = groups.get(id(skeleton.data))
+            if group is None:
+                group = groups[id(skeleton.data)] = _Group(skeleton.data)
+            group.members.append(skeleton)
+            group.animators.append(animators.get(entity))
+        for group in groups.values():
+            pose_group(group.skeleton, group.members, group.animators, dt)
+
+
+def pose_group(
+    skeleton: SkeletonData,
+    members: list[Skeleton],
+    animators: list[Animator | None],
+    dt: float,
+) -> None:
+    """Advance the animators by ``dt`` and pose every member of one skeleton's group."""
+    pose = GroupPose(
+        np.stack([m.translations for m in members]),
+        np.stack([m.rotations for m in members]),
+        np.stack([m.scales for m in members]),
+    )
+    animated = [i for i, a in enumerate(animators) if a is not None]
+    if animated:
+        _animate(skeleton, pose, np.array(animated), [animators[i] for i in animated], dt)
+    world, palette = pose_matrices(skeleton, pose)
+    for i, member in enumerate(members):
+        member.translations = pose.translations[i]
+        member.rotations = pose.rotations[i]
+        member.scales = pose.scales[i]
+        member.world = world[i]
+        member.palette = palette[i]
+        member.version += 1
+
+
+def _animate(
+    skeleton: SkeletonData,
+    pose: GroupPose,
+    rows: np.ndarray,
+    animators: list[Animator],
+    dt: float,
+) -> None:
+    """Write the animated members' poses (``rows`` of ``pose``): each from the rest pose,
+    the playing clip sampled, and blended from the fading clip where a fade is on."""
+    for animator in animators:
+        animator.advance(dt)
+    clips = animators[0].clips
+    if any(a.clips != clips for a in animators):  # members with clip lists of their own
+        for row, animator in zip(rows.tolist(), animators, strict=True):
+            _animate(skeleton, pose, np.array([row]), [animator], 0.0)
+        return
+    clip_of = np.array([a.index for a in animators])
+    times = np.array([a.local_time(a.index, a.time) for a in animators])
+    current = sample_clips(skeleton, clips, clip_of, times)
+    fading = [i for i, a in enumerate(animators) if a.fade_from is not None]
+    if fading:
+        index = np.array(fading)
+        old = sample_clips(
+            skeleton,
+            clips,
+            np.array([animators[i].fade_from for i in fading]),
+            np.array(
+                [
+                    animators[i].local_time(animators[i].fade_from, animators[i].fade_time)
+                    for i in fading
+                ]
+            ),
+        )
+        weights = np.array([animators[i].weight for i in fading])
+        current.put(index, blend(old, current.rows(index), weights))
+    pose.put(rows, current)
