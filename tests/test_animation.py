@@ -1,0 +1,281 @@
+"""Posing without GL: the skeleton's matrices, clips, the Animator's clock and cross-fades,
+the AnimationSystem's group posing, and the skinned extraction on a fake world."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from engine.animation.clip import AnimationClip, Channel, find_clip
+from engine.animation.posing import pose_at
+from engine.animation.sampling import Track
+from engine.animation.skeleton import SkeletonData, global_matrices, parents_first_order
+from engine.assets.mesh import Material, MeshData, Model, ModelPart
+from engine.assets.shapes import box
+from engine.components import DirectionalLight, MeshRenderer, Transform
+from engine.components.animation import Animator, Skeleton
+from engine.errors import AssetError
+from engine.systems.animation import AnimationSystem
+from engine.testing import extract, make_world, tick
+
+
+def _quat_z(degrees: float) -> list[float]:
+    half = math.radians(degrees) / 2
+    return [0.0, 0.0, math.sin(half), math.cos(half)]
+
+
+def chain(joints: int = 3, length: float = 1.0) -> SkeletonData:
+    """A straight chain up +Y, ``length`` between joints, bind pose = rest pose."""
+    binds = []
+    for j in range(joints):
+        bind = np.eye(4)
+        bind[1, 3] = -j * length
+        binds.append(bind)
+    return SkeletonData(
+        tuple(f"j{j}" for j in range(joints)),
+        [j - 1 for j in range(joints)],
+        [[0.0, 0.0 if j == 0 else length, 0.0] for j in range(joints)],
+        [[0, 0, 0, 1]] * joints,
+        [[1, 1, 1]] * joints,
+        list(range(joints)),
+        binds,
+    )
+
+
+def bend_clip(name: str = "bend", degrees: float = 90.0, duration: float = 1.0) -> AnimationClip:
+    """Every joint but the root turns from 0 to ``degrees`` about Z over ``duration``."""
+    return AnimationClip(
+        name,
+        [
+            Channel(j, "rotation", Track([0.0, duration], [_quat_z(0), _quat_z(degrees)]))
+            for j in (1, 2)
+        ],
+    )
+
+
+def lift_clip(name: str = "lift") -> AnimationClip:
+    """The root rises 0 -> 2 m over 2 s."""
+    return AnimationClip(
+        name, [Channel(0, "translation", Track([0.0, 2.0], [[0, 0, 0], [0, 2.0, 0]]))]
+    )
+
+
+def test_a_three_joint_chain_poses_as_computed_by_hand():
+    skeleton = chain()
+    world, palette = pose_at(skeleton, [bend_clip()], "bend", 1.0)
+    # j1 turns 90 degrees at (0, 1, 0): j2 lands at (-1, 1, 0); j2's own turn adds to j1's.
+    np.testing.assert_allclose(world[:, :3, 3], [[0, 0, 0], [0, 1, 0], [-1, 1, 0]], atol=1e-9)
+    expected = np.array([[-1.0, 0, 0], [0, -1.0, 0], [0, 0, 1.0]])  # 180 degrees about Z
+    np.testing.assert_allclose(world[2, :3, :3], expected, atol=1e-9)
+    # A vertex bound to j2 at its bind position (0, 2, 0) follows j2 there.
+    vertex = palette[2] @ np.array([0.0, 2.0, 0.0, 1.0])
+    np.testing.assert_allclose(vertex[:3], [-1, 1, 0], atol=1e-9)
+    # Halfway through, the slerp is 45 degrees per joint.
+    world, _ = pose_at(skeleton, [bend_clip()], "bend", 0.5)
+    s = math.sqrt(0.5)
+    np.testing.assert_allclose(world[2, :3, 3], [-s, 1 + s, 0], atol=1e-9)
+
+
+def test_global_matrices_are_parent_times_local_for_each_level():
+    rng = np.random.default_rng(3)
+    skeleton = chain(5)
+    local = rng.normal(size=(2, 5, 4, 4))
+    out = global_matrices(skeleton, local)
+    for n in range(2):
+        expected = local[n, 0]
+        for j in range(1, 5):
+            expected = expected @ local[n, j]
+            np.testing.assert_allclose(out[n, j], expected, rtol=1e-9, atol=1e-9)
+
+
+def test_parents_first_order_and_bad_skeletons():
+    order = parents_first_order([2, -1, 1, 1])
+    assert order.tolist() == [1, 2, 3, 0]
+    with pytest.raises(ValueError, match="cycle"):
+        parents_first_order([1, 0])
+    with pytest.raises(AssetError, match="not after its parent"):
+        SkeletonData(("a", "b"), [1, -1], [[0] * 3] * 2, [[0, 0, 0, 1]] * 2, [[1] * 3] * 2, [], [])
+    with pytest.raises(AssetError, match="unique"):
+        SkeletonData(("a", "a"), [-1, 0], [[0] * 3] * 2, [[0, 0, 0, 1]] * 2, [[1] * 3] * 2, [], [])
+    with pytest.raises(AssetError, match="skin joint"):
+        SkeletonData(("a",), [-1], [[0] * 3], [[0, 0, 0, 1]], [[1] * 3], [4], [np.eye(4)])
+
+
+def test_clips_refuse_a_node_animated_twice_and_are_found_by_name_or_index():
+    track = Track([0.0, 1.0], [[0, 0, 0], [1, 0, 0]])
+    with pytest.raises(ValueError, match="twice"):
+        AnimationClip("x", [Channel(0, "translation", track), Channel(0, "translation", track)])
+    with pytest.raises(ValueError, match="path"):
+        Channel(0, "weights", track)
+    clips = [bend_clip(), lift_clip()]
+    assert (
+        find_clip(clips, "lift") == 1 and find_clip(clips, -1) == 1 and find_clip(clips, "0") == 0
+    )
+    with pytest.raises(KeyError, match="bend"):
+        find_clip(clips, "walk")
+    with pytest.raises(KeyError, match="there are 2"):
+        find_clip(clips, 5)
+
+
+def test_non_unit_key_quaternions_are_normalised():
+    channel = Channel(1, "rotation", Track([0.0, 1.0], [[0, 0, 0, 2.0], [0, 0, 3.0, 3.0]]))
+    np.testing.assert_allclose(np.linalg.norm(channel.track.values, axis=-1), 1.0)
+
+
+@pytest.mark.parametrize(
+    ("loop", "time", "expected"),
+    [
+        (True, 0.5, 0.5),  # between keys
+        (True, 2.0, 0.0),  # at the end: wraps to the start
+        (True, 2.5, 0.5),  # past the end
+        (False, 2.5, 2.0),  # clamped at the last key
+        (False, -1.0, 0.0),  # clamped at the first
+    ],
+)
+def test_the_animator_folds_time_into_the_clip(loop, time, expected):
+    animator = Animator([lift_clip()], loop=loop)
+    assert animator.local_time(0, time) == pytest.approx(expected)
+
+
+def test_looping_and_clamping_through_the_system():
+    skeleton = chain()
+    for loop, rise in ((True, 0.5), (False, 2.0)):
+        world = make_world()
+        character = Skeleton(skeleton)
+        world.create_entity(character, Animator([lift_clip()], loop=loop))
+        tick(world, AnimationSystem(), dt=0.25, steps=10)  # 2.5 s into a 2 s clip
+        assert character.node_position("j0")[1] == pytest.approx(rise)
+
+
+def test_paused_animators_hold_and_speed_scales_time():
+    world = make_world()
+    paused, fast = Skeleton(chain()), Skeleton(chain())
+    world.create_entity(paused, Animator([lift_clip()], playing=False))
+    world.create_entity(fast, Animator([lift_clip()], speed=2.0))
+    tick(world, AnimationSystem(), dt=0.25, steps=2)
+    assert paused.node_position("j0")[1] == pytest.approx(0.0)
+    assert fast.node_position("j0")[1] == pytest.approx(1.0)
+
+
+def test_cross_fade_weights_rise_linearly_and_the_pose_blends():
+    animator = Animator([lift_clip(), bend_clip()])
+    animator.play("bend", fade=0.5)
+    assert animator.fade_from == 0 and animator.weight == 0.0
+    weights = []
+    for _ in range(4):
+        animator.advance(0.125)
+        weights.append(animator.weight)
+    assert weights == pytest.approx([0.25, 0.5, 0.75, 1.0])
+    assert animator.fade_from is None  # the fade is over
+    # Mid-fade, the root's height is the faded-out clip's, scaled by its share.
+    world = make_world()
+    character = Skeleton(chain())
+    fading = Animator([lift_clip(), bend_clip()], time=1.0)
+    fading.play("bend", fade=1.0)
+    world.create_entity(character, fading)
+    tick(world, AnimationSystem(), dt=0.25, steps=1)
+    # lift is at t = 1.25 (height 1.25), bend leaves the root at 0; weight 0.25 on bend.
+    assert character.node_position("j0")[1] == pytest.approx(1.25 * 0.75)
+    assert fading.play("bend") is None and fading.index == 1  # already playing: no restart
+
+
+def test_group_posing_equals_posing_each_character_alone():
+    skeleton = chain(4)
+    clips = [bend_clip(), lift_clip(), bend_clip("slow", 30.0, 3.0)]
+    rng = np.random.default_rng(7)
+    specs = [(i % 3, float(rng.uniform(0, 3)), 0.5 + i / 10, i % 4 == 0) for i in range(12)]
+
+    def animator(spec) -> Animator:
+        clip, time, speed, fades = spec
+        made = Animator(clips, clip=clip, time=time, speed=speed)
+        if fades:
+            made.play((clip + 1) % 3, fade=0.6)
+        return made
+
+    together = make_world()
+    members = [Skeleton(skeleton) for _ in specs]
+    for member, spec in zip(members, specs, strict=True):
+        together.create_entity(member, animator(spec))
+    loose = Skeleton(skeleton)  # no Animator: posed from its own local arrays
+    loose.rotations[1] = _quat_z(45)
+    together.create_entity(loose)
+    tick(together, AnimationSystem(), dt=0.1, steps=3)
+    for member, spec in zip(members, specs, strict=True):
+        alone, single = make_world(), Skeleton(skeleton)
+        alone.create_entity(single, animator(spec))
+        tick(alone, AnimationSystem(), dt=0.1, steps=3)
+        np.testing.assert_allclose(single.palette, member.palette, atol=1e-12)
+    assert not np.allclose(members[0].palette, members[1].palette)  # they differ at all
+    np.testing.assert_allclose(loose.world[2, :3, 3], [-math.sqrt(0.5), 1 + math.sqrt(0.5), 0])
+
+
+def _bar_model() -> Model:
+    """A 2-joint bar: the lower half follows j0, the upper half j1."""
+    shape = box(0.2, 2.0, 0.2)
+    positions = shape.positions + np.array([0.0, 1.0, 0.0], np.float32)
+    joints = np.zeros((len(positions), 4), np.uint16)
+    joints[:, 0] = positions[:, 1] > 1.0
+    weights = np.zeros((len(positions), 4), np.float32)
+    weights[:, 0] = 1.0
+    mesh = MeshData(positions, shape.normals, shape.uvs, shape.indices, "bar", joints, weights)
+    skeleton = chain(3)
+    return Model([ModelPart(mesh, Material())], "bar", skeleton, [bend_clip()])
+
+
+def test_the_skinned_section_holds_posed_characters_in_one_batch():
+    world = make_world()
+    model = _bar_model()
+    for i in range(3):
+        world.create_entity(
+            Transform(position=(i * 2.0, 0, -10)),
+            MeshRenderer(model),
+            Skeleton(model.skeleton),
+            Animator(model.animations, time=0.25 * i),
+        )
+    world.create_entity(Transform(position=(0, 0, -12)), MeshRenderer(model))  # unposed
+    world.create_entity(DirectionalLight(direction=(-0.3, -1.0, -0.2)))
+    tick(world, AnimationSystem(), steps=1)
+    queue = extract(world)
+    (batch,) = queue.skinned
+    assert batch.instance_count == 3 and batch.palettes.shape == (3, 3, 3, 4)
+    assert [b.instance_count for b in queue.batches] == [1]  # only the unposed one
+    skeletons = [s for _, s in world.get_component(Skeleton)]
+    np.testing.assert_allclose(batch.palettes[1], skeletons[1].palette[:, :3], atol=1e-6)
+    casters = [c for cascade in queue.shadows.cascades for c in cascade.casters]
+    assert any(c.palettes is not None for c in casters)
+    assert batch.id in queue.live_batch_ids
+
+
+def test_skinned_batches_keep_their_id_and_bump_their_version_when_posed():
+    from engine.extraction import default_extraction
+
+    world, schedule, model = make_world(), default_extraction(), _bar_model()
+    world.create_entity(
+        Transform(position=(0, 0, -8)),
+        MeshRenderer(model),
+        Skeleton(model.skeleton),
+        Animator(model.animations),
+    )
+    first = extract(world, schedule).skinned[0]
+    version = first.version
+    assert extract(world, schedule).skinned[0].version == version  # nothing moved
+    tick(world, AnimationSystem(), steps=1)
+    again = extract(world, schedule).skinned[0]
+    assert again.id == first.id and again.version == version + 1
+
+
+def test_a_skeleton_of_another_model_is_refused_by_name():
+    world = make_world()
+    model, other = _bar_model(), _bar_model()
+    world.create_entity(Transform(), MeshRenderer(model), Skeleton(other.skeleton))
+    from engine.extraction import ExtractionSchedule
+    from engine.systems.skinned import SkinnedSystem
+
+    with pytest.raises(ValueError, match="Skeleton is not its model's"):
+        extract(world, ExtractionSchedule([SkinnedSystem()]))
+    with pytest.raises(TypeError, match="SkeletonData"):
+        Skeleton(model)
+    with pytest.raises(ValueError, match="at least one clip"):
+        Animator([])
