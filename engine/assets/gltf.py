@@ -9,7 +9,8 @@ whose matrix is the node's world transform (column vectors: world = M @ [x, y, z
 node's own transform is ignored, as the spec says; its part is placed where skinning with the
 file's rest pose puts it, ``world(first joint) @ inverseBind(first joint)``, which is the bind
 pose for ordinary files. Texture coordinates are flipped to OpenGL convention (v' = 1 - v) to
-match the OBJ loader; images stay top to bottom.
+match the OBJ loader; images stay top to bottom. A file with skins or animations also gets a
+skeleton and clips, and every part is then skinned to its palette (see gltf_animation).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import numpy as np
 from pygltflib import GLTF2
 
 from engine.assets import gltf_accessors as acc
+from engine.assets.gltf_animation import Rig, normalised_weights
 from engine.assets.image import image_from_bytes
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.errors import AssetError
@@ -100,10 +102,10 @@ class _Builder:
     def model(self) -> Model:
         self._check_skins()
         world = self._world_matrices()
-        parts: list[ModelPart] = []
-        for index in self._drawn_nodes():
-            parts += self._node_parts(index, world)
-        return Model(parts, str(self.path))
+        placed = [(index, self._node_parts(index, world)) for index in self._drawn_nodes()]
+        parts = [part for _, node_parts in placed for part in node_parts]
+        skeleton, clips = Rig(self, self._parents()).apply(placed)  # re-skins parts in place
+        return Model(parts, str(self.path), skeleton, clips)
 
     def _check_skins(self) -> None:
         """Every skin needs joints that exist, even one no node uses (the validator agrees)."""
@@ -299,7 +301,10 @@ class _Builder:
         joints = self.data.integers(joints_index, ("VEC4",), _JOINT_TYPES, what)
         if len(joints) != n:
             raise AssetError(self.path, f"{what} has {len(joints)} elements, POSITION has {n}")
-        weights = self._attribute(weights_index, "VEC4", n, f"{where} WEIGHTS_0")
+        what = f"{where} WEIGHTS_0"
+        weights = normalised_weights(
+            self._attribute(weights_index, "VEC4", n, what), self.path, what
+        )
         return joints.astype(np.uint16), weights
 
     def _uv_set(self, material_index: Any) -> int:

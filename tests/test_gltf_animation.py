@@ -1,0 +1,667 @@
+"""glTF skeletons and clips: the node set, rest pose and palette, re-skinned parts, every
+sampler kind, refusal of broken animation data, and real files posed against an independent
+computation (pygltflib and plain numpy, nothing of the engine's animation code).
+
+Synthetic files are built with test_gltf's ``_Doc`` so each test states the feature it covers.
+"""
+
+from __future__ import annotations
+
+import base64
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from pygltflib import GLTF2
+
+from engine.animation.posing import GroupPose, pose_at, pose_matrices
+from engine.assets.gltf import load_gltf
+from engine.assets.gltf_animation import decompose
+from engine.assets.mesh import Model
+from tests.conftest import require_testdata
+from tests.test_gltf import F32, I8, TRIANGLE, U8, U16, _Doc, _refused
+
+I16 = 5122
+SKINNED = "gltf/skinned"
+
+
+# --- helpers -------------------------------------------------------------------------------
+
+
+def _f32(values: Any) -> np.ndarray:
+    return np.asarray(values, np.float32)
+
+
+def _translation(x: float, y: float, z: float) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def _rotation_z(degrees: float) -> np.ndarray:
+    a = np.radians(degrees)
+    m = np.eye(4)
+    m[:2, :2] = [[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]]
+    return m
+
+
+def _quat_z(degrees: float) -> list[float]:
+    half = np.radians(degrees) / 2
+    return [0.0, 0.0, float(np.sin(half)), float(np.cos(half))]
+
+
+def _column_major(matrix: np.ndarray) -> list[float]:
+    return [float(v) for v in np.asarray(matrix).T.reshape(-1)]
+
+
+def _animate(doc: _Doc, name: str | None, channels: list[tuple[int, str, Any, Any, str]]) -> None:
+    """Append an animation: one sampler per (node, path, times, values, interpolation)."""
+    samplers, entries = [], []
+    for node, path, times, values, interpolation in channels:
+        kind = "VEC4" if path == "rotation" else "VEC3"
+        sampler = {
+            "input": doc.add(_f32(times), F32, "SCALAR"),
+            "output": doc.add(_f32(values), F32, kind),
+            "interpolation": interpolation,
+        }
+        samplers.append(sampler)
+        entries.append({"sampler": len(samplers) - 1, "target": {"node": node, "path": path}})
+    animation: dict[str, Any] = {"samplers": samplers, "channels": entries}
+    if name is not None:
+        animation["name"] = name
+    doc.json.setdefault("animations", []).append(animation)
+
+
+def _skinned_mesh(doc: _Doc, joints: np.ndarray, weights: np.ndarray, ctype: int = U16) -> int:
+    return doc.mesh(
+        {
+            "POSITION": doc.add(TRIANGLE, F32, "VEC3"),
+            "JOINTS_0": doc.add(joints, ctype, "VEC4"),
+            "WEIGHTS_0": doc.add(_f32(weights), F32, "VEC4"),
+        }
+    )
+
+
+def _two_bone_doc(joint_ctype: int = U16) -> tuple[_Doc, int, int]:
+    """A mesh skinned to a two-joint chain (root at y=1, child 1 above it) whose inverse
+    binds are the joints' rest worlds inverted, so the rest pose is the bind pose."""
+    doc = _Doc()
+    dtype = np.uint8 if joint_ctype == U8 else np.uint16
+    joints = np.array([[0, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0]], dtype)
+    weights = [[0.5, 0.5, 0, 0], [1, 0, 0, 0], [1, 0, 0, 0]]
+    mesh = _skinned_mesh(doc, joints, weights, joint_ctype)
+    tip = doc.node(root=False, name="tip", translation=[0, 1, 0])
+    base = doc.node(name="base", translation=[0, 1, 0], children=[tip])
+    binds = np.stack([np.linalg.inv(_translation(0, 1, 0)), np.linalg.inv(_translation(0, 2, 0))])
+    ibm = doc.add(_f32([m.T for m in binds]), F32, "MAT4")  # column-major in the file
+    doc.json["skins"] = [{"joints": [base, tip], "inverseBindMatrices": ibm}]
+    doc.node(name="body", mesh=mesh, skin=0)
+    return doc, base, tip
+
+
+def _skin_vertices(model: Model, palette: np.ndarray, part: int = 0) -> np.ndarray:
+    """Linear blend skinning on the CPU with our palette, as the vertex shader does it."""
+    mesh = model.parts[part].mesh
+    homogeneous = np.c_[mesh.positions.astype(np.float64), np.ones(len(mesh.positions))]
+    blended = np.einsum("vk,vkij->vij", mesh.weights, palette[mesh.joints.astype(np.int64)])
+    return np.einsum("vij,vj->vi", blended, homogeneous)[:, :3]
+
+
+def _rest(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    world, palette = pose_matrices(model.skeleton, GroupPose.rest(model.skeleton, 1))
+    return world[0], palette[0]
+
+
+# --- skeleton, palette and parts ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("ctype", [U8, U16])
+def test_skin_becomes_a_skeleton_and_palette(tmp_path: Path, ctype: int) -> None:
+    doc, _, tip = _two_bone_doc(ctype)
+    _animate(doc, "bend", [(tip, "rotation", [0, 1], [_quat_z(0), _quat_z(90)], "LINEAR")])
+    model = load_gltf(doc.write(tmp_path))
+    skeleton = model.skeleton
+    assert skeleton is not None and skeleton.names == ("base", "tip")
+    assert skeleton.parents.tolist() == [-1, 0]
+    assert skeleton.joint_nodes.tolist() == [0, 1]
+    assert np.allclose(skeleton.translations, [[0, 1, 0], [0, 1, 0]])
+    (part,) = model.parts
+    assert part.mesh.joints.dtype == np.uint16
+    assert part.mesh.joints.tolist() == [[0, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0]]
+    assert np.allclose(part.matrix, np.eye(4))  # bind pose, as before
+    world, palette = _rest(model)
+    assert np.allclose(world[:, :3, 3], [[0, 1, 0], [0, 2, 0]])
+    assert np.allclose(palette, np.eye(4), atol=1e-6)  # rest pose == bind pose
+    # Half way through the clip the tip joint has turned 45 degrees about z at (0, 2, 0):
+    # the vertex fully on the tip, (1, 0, 0) in model space, swings round it.
+    _, palette = pose_at(skeleton, model.animations, "bend", 0.5)
+    skinned = _skin_vertices(model, palette)
+    offset = _rotation_z(45)[:3, :3] @ np.array([1.0, -2.0, 0.0])
+    assert np.allclose(skinned[1], np.array([0.0, 2.0, 0.0]) + offset, atol=1e-5)
+    assert np.allclose(skinned[2], TRIANGLE[2], atol=1e-6)  # on the unmoved base joint
+
+
+def test_weights_are_renormalised(tmp_path: Path) -> None:
+    doc = _Doc()
+    joint = doc.node(name="j")
+    weights = [[2, 2, 0, 0], [0.3, 0, 0, 0], [1, 1, 1, 1]]
+    mesh = _skinned_mesh(doc, np.zeros((3, 4), np.uint16), weights)
+    doc.json["skins"] = [{"joints": [joint]}]
+    doc.node(mesh=mesh, skin=0)
+    weights = load_gltf(doc.write(tmp_path)).parts[0].mesh.weights
+    assert np.allclose(weights, [[0.5, 0.5, 0, 0], [1, 0, 0, 0], [0.25] * 4])
+
+
+def test_joints_that_are_children_of_the_mesh_node(tmp_path: Path) -> None:
+    """The skinned node's own transform is ignored for its mesh but still places its
+    children, the joints (SimpleSkin is built like this)."""
+    doc = _Doc()
+    mesh = _skinned_mesh(doc, np.zeros((3, 4), np.uint16), [[1, 0, 0, 0]] * 3)
+    doc.node(root=False, name="bone", translation=[0, 1, 0])
+    doc.json["skins"] = [{"joints": [0]}]  # no inverseBindMatrices: identity
+    doc.node(name="skinned", mesh=mesh, skin=0, translation=[5, 0, 0], children=[0])
+    model = load_gltf(doc.write(tmp_path))
+    skeleton = model.skeleton
+    assert skeleton.names == ("skinned", "bone") and skeleton.parents.tolist() == [-1, 0]
+    assert skeleton.joint_nodes.tolist() == [1]
+    assert np.allclose(skeleton.inverse_binds, np.eye(4))
+    world, palette = _rest(model)
+    assert np.allclose(world[1][:3, 3], [5, 1, 0])
+    # Skinning puts the vertices where the joint is, whatever the mesh node's transform.
+    assert np.allclose(_skin_vertices(model, palette), TRIANGLE + np.array([5, 1, 0]), atol=1e-6)
+    assert np.allclose(model.parts[0].matrix, _translation(5, 1, 0), atol=1e-6)
+
+
+@pytest.mark.parametrize("mirror", [False, True])
+def test_root_given_as_a_matrix_is_decomposed(tmp_path: Path, mirror: bool) -> None:
+    matrix = _translation(1, 2, 3) @ _rotation_z(90) @ np.diag([2.0, -3.0 if mirror else 3.0, 1, 1])
+    doc = _Doc()
+    mesh = _skinned_mesh(doc, np.zeros((3, 4), np.uint16), [[1, 0, 0, 0]] * 3)
+    bone = doc.node(root=False, name="bone", translation=[1, 0, 0])
+    doc.node(name="root", matrix=_column_major(matrix), children=[bone])
+    doc.json["skins"] = [{"joints": [bone]}]
+    doc.node(mesh=mesh, skin=0)
+    _animate(doc, None, [(bone, "translation", [0, 1], [[1, 0, 0], [2, 0, 0]], "LINEAR")])
+    model = load_gltf(doc.write(tmp_path))
+    skeleton = model.skeleton
+    assert skeleton.names == ("root", "bone")
+    assert np.allclose(np.abs(skeleton.scales[0]), [2, 3, 1])
+    assert (np.prod(skeleton.scales[0]) < 0) == mirror
+    world, _ = _rest(model)
+    assert np.allclose(world[0], matrix, atol=1e-6)
+    assert np.allclose(world[1], matrix @ _translation(1, 0, 0), atol=1e-6)
+    world, _ = pose_at(skeleton, model.animations, "animation0", 1.0)
+    assert np.allclose(world[1], matrix @ _translation(2, 0, 0), atol=1e-5)
+
+
+def test_decompose_survives_a_zero_scale_axis() -> None:
+    matrix = _translation(4, 5, 6) @ _rotation_z(30) @ np.diag([0.0, 2.0, 1.0, 1.0])
+    t, q, s = decompose(matrix)
+    assert np.allclose(t, [4, 5, 6]) and np.allclose(s, [0, 2, 1])
+    assert np.isclose(np.linalg.norm(q), 1.0)
+    assert np.allclose(q, _quat_z(30)) or np.allclose(q, -np.array(_quat_z(30)))
+
+
+def test_sheared_matrix_on_a_skeleton_node_is_refused(tmp_path: Path) -> None:
+    doc, base, _ = _two_bone_doc()
+    shear = np.eye(4)
+    shear[0, 1] = 0.5
+    doc.json["nodes"][base] = {"name": "base", "matrix": _column_major(shear), "children": [0]}
+    _refused(doc.write(tmp_path), "node 1 matrix is not a translation, rotation and scale")
+
+
+def test_rigid_part_under_an_animated_node_gets_its_own_slot(tmp_path: Path) -> None:
+    """A door on a hinge (no skin) and a static crate beside it: both parts are skinned
+    rigidly; the hinge's clip turns the door; the crate never moves."""
+    doc = _Doc()
+    box = doc.mesh({"POSITION": doc.add(TRIANGLE, F32, "VEC3")})
+    door = doc.node(root=False, name="door", mesh=box, translation=[1, 0, 0])
+    hinge = doc.node(name="hinge", translation=[0, 0, 2], children=[door])
+    doc.node(name="crate", mesh=box, translation=[10, 0, 0])  # the same mesh, instanced
+    _animate(doc, "open", [(hinge, "rotation", [0, 2], [_quat_z(0), _quat_z(90)], "LINEAR")])
+    model = load_gltf(doc.write(tmp_path))
+    skeleton = model.skeleton
+    assert skeleton.names == ("hinge", "crate", "door")
+    door_part, crate_part = model.parts
+    assert door_part.mesh is not crate_part.mesh  # one copy per slot
+    assert skeleton.joint_nodes[door_part.mesh.joints[:, 0]].tolist() == [2, 2, 2]
+    assert skeleton.joint_nodes[crate_part.mesh.joints[:, 0]].tolist() == [1, 1, 1]
+    for part in model.parts:
+        assert np.all(part.mesh.joints[:, 1:] == 0)
+        assert part.mesh.weights.tolist() == [[1, 0, 0, 0]] * 3
+        assert np.allclose(part.mesh.positions, TRIANGLE)
+    assert np.allclose(skeleton.inverse_binds, np.eye(4))
+    _, palette = _rest(model)
+    for part in model.parts:  # drawing through the palette at rest == drawing with matrix
+        assert np.allclose(palette[part.mesh.joints[0, 0]], part.matrix, atol=1e-6)
+    _, palette = pose_at(skeleton, model.animations, "open", 2.0)
+    door_matrix = _translation(0, 0, 2) @ _rotation_z(90) @ _translation(1, 0, 0)
+    assert np.allclose(palette[door_part.mesh.joints[0, 0]], door_matrix, atol=1e-6)
+    assert np.allclose(palette[crate_part.mesh.joints[0, 0]], crate_part.matrix, atol=1e-6)
+    expected = (door_matrix @ np.c_[TRIANGLE, np.ones(3)].T).T[:, :3]
+    assert np.allclose(_skin_vertices(model, palette, part=0), expected, atol=1e-6)
+
+
+def test_second_skin_joints_are_moved_to_its_palette_slots(tmp_path: Path) -> None:
+    doc = _Doc()
+    a0, a1 = doc.node(name="a0"), doc.node(name="a1")
+    b0, b1, b2 = (
+        doc.node(name="b0"),
+        doc.node(name="b1"),
+        doc.node(name="b2", translation=[3, 0, 0]),
+    )
+    joints = np.array([[0, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0]], np.uint8)
+    first = _skinned_mesh(doc, joints, [[1, 0, 0, 0]] * 3, U8)
+    second_joints = np.array([[2, 0, 0, 0], [1, 0, 0, 0], [2, 0, 0, 0]], np.uint8)
+    second = _skinned_mesh(doc, second_joints, [[1, 0, 0, 0]] * 3, U8)
+    doc.json["skins"] = [{"joints": [a0, a1]}, {"joints": [b0, b1, b2]}]
+    doc.node(mesh=first, skin=0)
+    doc.node(mesh=second, skin=1)
+    model = load_gltf(doc.write(tmp_path))
+    skeleton = model.skeleton
+    names = [skeleton.names[n] for n in skeleton.joint_nodes]
+    assert names == ["a0", "a1", "b0", "b1", "b2"]
+    assert model.parts[0].mesh.joints.tolist() == joints.tolist()
+    assert model.parts[1].mesh.joints[:, 0].tolist() == [4, 3, 4]  # 2 + (2, 1, 2)
+    _, palette = _rest(model)
+    assert np.allclose(_skin_vertices(model, palette, part=1)[0], TRIANGLE[0] + [3, 0, 0])
+
+
+def test_a_file_without_skins_or_animations_has_no_skeleton(tmp_path: Path) -> None:
+    doc = _Doc()
+    doc.triangle()
+    model = load_gltf(doc.write(tmp_path))
+    assert model.skeleton is None and model.animations == []
+    assert model.parts[0].mesh.joints is None
+
+
+def test_duplicate_and_missing_node_names_are_made_unique(tmp_path: Path) -> None:
+    doc = _Doc()
+    box = doc.mesh({"POSITION": doc.add(TRIANGLE, F32, "VEC3")})
+    doc.node(name="node2", mesh=box)
+    doc.node(name="node2", mesh=box)
+    doc.node(mesh=box)
+    _animate(doc, None, [(0, "scale", [0, 1], [[1, 1, 1], [2, 2, 2]], "LINEAR")])
+    names = load_gltf(doc.write(tmp_path)).skeleton.names
+    assert len(set(names)) == 3 and names[0] == "node2" and names[1] != "node2"
+
+
+# --- clips ---------------------------------------------------------------------------------
+
+
+def _clips_doc() -> tuple[_Doc, int, int]:
+    doc = _Doc()
+    box = doc.mesh({"POSITION": doc.add(TRIANGLE, F32, "VEC3")})
+    arm = doc.node(root=False, name="arm", mesh=box)
+    body = doc.node(name="body", children=[arm])
+    return doc, body, arm
+
+
+def test_two_named_clips_step_and_cubic_spline(tmp_path: Path) -> None:
+    doc, body, arm = _clips_doc()
+    _animate(
+        doc, "hop", [(body, "translation", [0, 1, 2], [[0, 0, 0], [0, 5, 0], [0, 7, 0]], "STEP")]
+    )
+    # CUBICSPLINE output per key: in-tangent, value, out-tangent. From 0 to 0 over one
+    # second with out-tangent 2 at the first key: p(s) = (s^3 - 2s^2 + s) * 2.
+    cubic = [[0, 0, 0], [0, 0, 0], [2, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 0]]
+    _animate(doc, "wiggle", [(arm, "translation", [0.5, 1.5], cubic, "CUBICSPLINE")])
+    model = load_gltf(doc.write(tmp_path))
+    assert [c.name for c in model.animations] == ["hop", "wiggle"]
+    hop, wiggle = model.animations
+    assert hop.duration == pytest.approx(2.0) and wiggle.duration == pytest.approx(1.5)
+    skeleton = model.skeleton
+    assert skeleton.names == ("body", "arm")
+    world, _ = pose_at(skeleton, model.animations, "hop", 0.99)
+    assert np.allclose(world[0][:3, 3], [0, 0, 0])  # STEP holds the earlier key
+    world, _ = pose_at(skeleton, model.animations, "hop", 1.5)
+    assert np.allclose(world[1][:3, 3], [0, 5, 0])  # the arm rides on the body
+    world, _ = pose_at(skeleton, model.animations, 1, 1.0)  # s = 0.5: 0.125 * 2 ... = 0.25
+    assert np.allclose(world[1][:3, 3], [0.25, 0, 0], atol=1e-6)
+    world, _ = pose_at(skeleton, model.animations, "wiggle", 0.0)  # before the first key
+    assert np.allclose(world[1][:3, 3], [0, 0, 0])
+
+
+def test_clip_starting_after_zero_keeps_its_times(tmp_path: Path) -> None:
+    doc, body, _ = _clips_doc()
+    _animate(doc, "late", [(body, "translation", [1, 3], [[0, 0, 0], [4, 0, 0]], "LINEAR")])
+    model = load_gltf(doc.write(tmp_path))
+    (clip,) = model.animations
+    assert clip.duration == pytest.approx(3.0)
+    assert clip.channels[0].track.times.tolist() == [1.0, 3.0]
+    world, _ = pose_at(model.skeleton, model.animations, "late", 2.0)
+    assert np.allclose(world[0][:3, 3], [2, 0, 0])
+
+
+@pytest.mark.parametrize(("ctype", "scale"), [(I16, 32767), (I8, 127), (U16, 65535)])
+def test_normalised_integer_rotation_keys(tmp_path: Path, ctype: int, scale: int) -> None:
+    doc, body, _ = _clips_doc()
+    keys = np.array([_quat_z(0), _quat_z(90)])  # all components >= 0, so unsigned fits too
+    dtype = {I16: np.int16, I8: np.int8, U16: np.uint16}[ctype]
+    output = doc.add(np.round(keys * scale).astype(dtype), ctype, "VEC4", normalized=True)
+    doc.json["animations"] = [
+        {
+            "samplers": [{"input": doc.add(_f32([0, 1]), F32, "SCALAR"), "output": output}],
+            "channels": [{"sampler": 0, "target": {"node": body, "path": "rotation"}}],
+        }
+    ]
+    model = load_gltf(doc.write(tmp_path))
+    world, _ = pose_at(model.skeleton, model.animations, 0, 1.0)
+    assert np.allclose(
+        world[0][:3, :3], _rotation_z(90)[:3, :3], atol=2e-2 if scale < 200 else 1e-4
+    )
+
+
+def test_non_unit_quaternion_keys_are_normalised(tmp_path: Path) -> None:
+    doc, body, _ = _clips_doc()
+    keys = [np.array(_quat_z(0)) * 3, np.array(_quat_z(60)) * 0.5]
+    _animate(doc, "turn", [(body, "rotation", [0, 1], keys, "LINEAR")])
+    model = load_gltf(doc.write(tmp_path))
+    values = model.animations[0].channels[0].track.values
+    assert np.allclose(np.linalg.norm(values, axis=1), 1.0)
+    world, _ = pose_at(model.skeleton, model.animations, 0, 0.5)
+    assert np.allclose(world[0], _rotation_z(30), atol=1e-6)
+
+
+def test_morph_weight_channels_are_skipped(tmp_path: Path) -> None:
+    doc, body, arm = _clips_doc()
+    _animate(doc, "mix", [(body, "translation", [0, 1], [[0, 0, 0], [1, 0, 0]], "LINEAR")])
+    weights = doc.add(_f32([[0.0], [1.0]]), F32, "SCALAR")
+    animation = doc.json["animations"][0]
+    animation["samplers"].append({"input": animation["samplers"][0]["input"], "output": weights})
+    animation["channels"].append({"sampler": 1, "target": {"node": arm, "path": "weights"}})
+    (clip,) = load_gltf(doc.write(tmp_path)).animations
+    assert [(c.node, c.path) for c in clip.channels] == [(0, "translation")]
+
+
+# --- refusals ------------------------------------------------------------------------------
+
+
+def _broken(tmp_path: Path, mutate: Any, *phrases: str) -> None:
+    doc, body, arm = _clips_doc()
+    _animate(doc, "walk", [(body, "translation", [0, 1, 2], [[0, 0, 0]] * 3, "LINEAR")])
+    mutate(doc, body, arm)
+    _refused(doc.write(tmp_path), *phrases)
+
+
+def _set(doc: _Doc, where: str, value: Any) -> None:
+    """Set doc.json at a dotted path of animation 0 (e.g. 'channels.0.target.node')."""
+    *keys, last = where.split(".")
+    target: Any = doc.json["animations"][0]
+    for key in keys:
+        target = target[int(key)] if key.isdigit() else target[key]
+    target[last] = value
+
+
+@pytest.mark.parametrize(
+    ("where", "value", "phrases"),
+    [
+        ("channels.0.target.node", 9, ("'walk'", "channel 0 target node refers to 9")),
+        ("channels.0.sampler", 3, ("channel 0 sampler refers to 3",)),
+        ("channels.0.sampler", None, ("channel 0 has no sampler",)),
+        ("channels.0.target.path", "colour", ("path 'colour'",)),
+        ("samplers.0.interpolation", "BEZIER", ("interpolation 'BEZIER'",)),
+        ("samplers.0.interpolation", "CUBICSPLINE", ("3 values", "needs 3 x 3")),
+        ("samplers.0.input", 40, ("input refers to 40",)),
+    ],
+)
+def test_broken_channels_and_samplers_are_refused(
+    tmp_path: Path, where: str, value: Any, phrases: tuple[str, ...]
+) -> None:
+    _broken(tmp_path, lambda doc, *_: _set(doc, where, value), *phrases)
+
+
+def test_output_count_must_match_input(tmp_path: Path) -> None:
+    def mutate(doc: _Doc, body: int, arm: int) -> None:
+        _set(doc, "samplers.0.output", doc.add(_f32([[0, 0, 0]] * 2), F32, "VEC3"))
+
+    _broken(tmp_path, mutate, "output has 2 values", "LINEAR with 3 key times needs 3")
+
+
+def test_key_times_must_increase(tmp_path: Path) -> None:
+    def mutate(doc: _Doc, body: int, arm: int) -> None:
+        _set(doc, "samplers.0.input", doc.add(_f32([0, 2, 1]), F32, "SCALAR"))
+
+    _broken(tmp_path, mutate, "channel 0", "strictly increasing")
+
+
+def test_key_times_must_be_floats(tmp_path: Path) -> None:
+    def mutate(doc: _Doc, body: int, arm: int) -> None:
+        _set(doc, "samplers.0.input", doc.add(np.array([0, 1, 2], np.uint8), U8, "SCALAR"))
+
+    _broken(tmp_path, mutate, "input", "componentType 5121")
+
+
+def test_integer_rotation_keys_must_be_normalised(tmp_path: Path) -> None:
+    def mutate(doc: _Doc, body: int, arm: int) -> None:
+        doc.json["animations"][0]["channels"][0]["target"]["path"] = "rotation"
+        keys = np.array([[0, 0, 0, 127]] * 3, np.int8)
+        _set(doc, "samplers.0.output", doc.add(keys, I8, "VEC4"))
+
+    _broken(tmp_path, mutate, "must be normalized")
+
+
+def test_a_node_path_animated_twice_in_one_clip_is_refused(tmp_path: Path) -> None:
+    def mutate(doc: _Doc, body: int, arm: int) -> None:
+        channels = doc.json["animations"][0]["channels"]
+        channels.append(dict(channels[0]))
+
+    _broken(tmp_path, mutate, "animation 'walk'", "twice")
+
+
+def test_all_zero_weights_are_refused(tmp_path: Path) -> None:
+    doc, _, _ = _two_bone_doc()
+    weights = doc.add(_f32([[1, 0, 0, 0], [0, 0, 0, 0], [1, 0, 0, 0]]), F32, "VEC4")
+    doc.json["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = weights
+    _refused(doc.write(tmp_path), "WEIGHTS_0", "vertex 1 has all-zero weights")
+
+
+def test_negative_weights_are_refused(tmp_path: Path) -> None:
+    doc, _, _ = _two_bone_doc()
+    weights = doc.add(_f32([[1, 0, 0, 0], [1, 0, 0, 0], [2, -1, 0, 0]]), F32, "VEC4")
+    doc.json["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = weights
+    _refused(doc.write(tmp_path), "vertex 2 has a negative weight")
+
+
+def test_joint_index_beyond_its_own_skin_is_refused_with_two_skins(tmp_path: Path) -> None:
+    """Joint 2 exists in the palette (skin 0 has 2 joints, skin 1 one) but not in skin 1."""
+    doc, _, _ = _two_bone_doc()
+    extra = doc.node(name="extra")
+    doc.json["skins"].append({"joints": [extra]})
+    mesh = _skinned_mesh(doc, np.full((3, 4), 2, np.uint16), [[1, 0, 0, 0]] * 3)
+    doc.node(mesh=mesh, skin=1)
+    _refused(doc.write(tmp_path), f"mesh {mesh} uses a joint beyond skin 1")
+
+
+def test_skin_on_a_mesh_without_joints_is_refused(tmp_path: Path) -> None:
+    doc, _, _ = _two_bone_doc()
+    attributes = doc.json["meshes"][0]["primitives"][0]["attributes"]
+    del attributes["JOINTS_0"], attributes["WEIGHTS_0"]
+    _refused(doc.write(tmp_path), "has skin 0", "no JOINTS_0/WEIGHTS_0")
+
+
+def test_too_few_inverse_bind_matrices_are_refused(tmp_path: Path) -> None:
+    doc, _, _ = _two_bone_doc()
+    doc.json["skins"][0]["inverseBindMatrices"] = doc.add(_f32([np.eye(4)]), F32, "MAT4")
+    _refused(doc.write(tmp_path), "skin 0 inverseBindMatrices has fewer matrices than joints")
+
+
+# --- real files, against an independent computation ----------------------------------------
+
+
+class _Reference:
+    """A glTF file read with pygltflib alone, posed with plain numpy: key lookup, lerp and
+    slerp per channel, local matrices from TRS, parents multiplied down the hierarchy."""
+
+    def __init__(self, path: Path) -> None:
+        self.gltf = GLTF2.load(str(path))
+        self.blob = self.gltf.binary_blob()
+
+    def buffer(self, index: int) -> bytes:
+        uri = self.gltf.buffers[index].uri
+        if uri is None:
+            return self.blob
+        return base64.b64decode(uri.split(",", 1)[1])
+
+    def read(self, index: int) -> np.ndarray:
+        accessor = self.gltf.accessors[index]
+        view = self.gltf.bufferViews[accessor.bufferView]
+        dtype = {5126: "<f4", 5123: "<u2", 5121: "<u1"}[accessor.componentType]
+        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4, "MAT4": 16}[accessor.type]
+        size = np.dtype(dtype).itemsize * width
+        stride = view.byteStride or size
+        data = self.buffer(view.buffer)
+        start = (view.byteOffset or 0) + (accessor.byteOffset or 0)
+        rows = [
+            np.frombuffer(data, dtype, width, start + i * stride) for i in range(accessor.count)
+        ]
+        return np.array(rows, np.float64)
+
+    @staticmethod
+    def _slerp(a: np.ndarray, b: np.ndarray, u: float) -> np.ndarray:
+        a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+        dot = float(a @ b)
+        if dot < 0:
+            b, dot = -b, -dot
+        if dot > 1 - 1e-12:
+            return a
+        theta = np.arccos(min(dot, 1.0))
+        out = (np.sin((1 - u) * theta) * a + np.sin(u * theta) * b) / np.sin(theta)
+        return out / np.linalg.norm(out)
+
+    def _sample(self, sampler: Any, path: str, t: float) -> np.ndarray:
+        assert sampler.interpolation in (None, "LINEAR")  # what these files use
+        times, values = self.read(sampler.input)[:, 0], self.read(sampler.output)
+        if t <= times[0]:
+            return values[0]
+        if t >= times[-1]:
+            return values[-1]
+        k = int(np.nonzero(times <= t)[0][-1])
+        u = (t - times[k]) / (times[k + 1] - times[k])
+        if path == "rotation":
+            return self._slerp(values[k], values[k + 1], u)
+        return values[k] * (1 - u) + values[k + 1] * u
+
+    @staticmethod
+    def _matrix(t: Any, r: Any, s: Any) -> np.ndarray:
+        x, y, z, w = np.asarray(r, np.float64) / np.linalg.norm(r)
+        rotation = np.array(
+            [
+                [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+            ]
+        )
+        m = np.eye(4)
+        m[:3, :3] = rotation @ np.diag(s)
+        m[:3, 3] = t
+        return m
+
+    def world(self, animation: int, t: float) -> dict[int, np.ndarray]:
+        """Every node's world matrix at time ``t`` of an animation."""
+        pose: dict[tuple[int, str], np.ndarray] = {}
+        anim = self.gltf.animations[animation]
+        for channel in anim.channels:
+            target = channel.target
+            sampler = anim.samplers[channel.sampler]
+            pose[target.node, target.path] = self._sample(sampler, target.path, t)
+        local = {}
+        for i, node in enumerate(self.gltf.nodes):
+            if node.matrix is not None:
+                assert not any(n == i for n, _ in pose)  # an animated node has no matrix
+                local[i] = np.array(node.matrix, np.float64).reshape(4, 4).T
+                continue
+            t_ = pose.get((i, "translation"), node.translation or [0, 0, 0])
+            r_ = pose.get((i, "rotation"), node.rotation or [0, 0, 0, 1])
+            s_ = pose.get((i, "scale"), node.scale or [1, 1, 1])
+            local[i] = self._matrix(t_, r_, s_)
+        parent = {c: i for i, node in enumerate(self.gltf.nodes) for c in node.children or []}
+        world: dict[int, np.ndarray] = {}
+
+        def resolve(i: int) -> np.ndarray:
+            if i not in world:
+                world[i] = local[i] if i not in parent else resolve(parent[i]) @ local[i]
+            return world[i]
+
+        for i in range(len(self.gltf.nodes)):
+            resolve(i)
+        return world
+
+    def name(self, index: int) -> str:
+        return self.gltf.nodes[index].name or f"node{index}"
+
+    def skinned(self, world: dict[int, np.ndarray], vertices: list[int]) -> np.ndarray:
+        """Skin some vertices of the first skinned node's first primitive."""
+        node = next(n for n in self.gltf.nodes if n.skin is not None)
+        skin = self.gltf.skins[node.skin]
+        attrs = self.gltf.meshes[node.mesh].primitives[0].attributes
+        positions, joints = self.read(attrs.POSITION), self.read(attrs.JOINTS_0).astype(int)
+        weights = self.read(attrs.WEIGHTS_0)
+        binds = self.read(skin.inverseBindMatrices).reshape(-1, 4, 4).transpose(0, 2, 1)
+        out = []
+        for v in vertices:
+            total = np.zeros(4)
+            for j, w in zip(joints[v], weights[v] / weights[v].sum(), strict=True):
+                total += w * (world[skin.joints[j]] @ binds[j] @ np.append(positions[v], 1.0))
+            out.append(total[:3])
+        return np.array(out)
+
+
+@pytest.mark.parametrize(("name", "time"), [("RiggedSimple.glb", 1.0), ("SimpleSkin.gltf", 2.3)])
+def test_real_skin_poses_like_an_independent_computation(name: str, time: float) -> None:
+    path = require_testdata() / SKINNED / name
+    model = load_gltf(path)
+    reference = _Reference(path)
+    skeleton = model.skeleton
+    assert skeleton is not None and len(model.animations) == 1
+    node_world, palette = pose_at(skeleton, model.animations, 0, time)
+    expected = reference.world(0, time)
+    by_name = {reference.name(i): m for i, m in expected.items()}
+    assert set(skeleton.names) <= set(by_name)
+    for j, node in enumerate(skeleton.names):
+        assert np.allclose(node_world[j][:3, 3], by_name[node][:3, 3], atol=1e-5), node
+        assert np.allclose(node_world[j], by_name[node], atol=1e-5), node
+    # The clip really moves something: the posed joints are not all at rest.
+    rest, _ = _rest(model)
+    assert np.abs(rest - node_world).max() > 1e-2
+    mesh = model.parts[0].mesh
+    vertices = np.linspace(0, len(mesh.positions) - 1, 7).astype(int).tolist()
+    ours = _skin_vertices(model, palette)[vertices]
+    assert np.allclose(ours, reference.skinned(expected, vertices), atol=1e-5)
+
+
+def test_rigged_simple_structure() -> None:
+    model = load_gltf(require_testdata() / SKINNED / "RiggedSimple.glb")
+    skeleton = model.skeleton
+    # Z_UP and Armature, given as matrices, sit above the two bones; Bone is a matrix too.
+    assert skeleton.names == ("Z_UP", "Armature", "Bone", "Bone.001")
+    assert skeleton.parents.tolist() == [-1, 0, 1, 2]
+    assert [skeleton.names[n] for n in skeleton.joint_nodes] == ["Bone", "Bone.001"]
+    (clip,) = model.animations
+    assert clip.name == "animation0"
+    assert clip.channels[0].track.times[0] == pytest.approx(0.0416666, abs=1e-6)  # not 0
+    (part,) = model.parts
+    _, palette = _rest(model)  # the rest pose is the bind pose: palette == part matrix
+    assert np.allclose(palette, part.matrix, atol=1e-5)
+
+
+def test_fox_loads_its_three_clips_and_poses() -> None:
+    model = load_gltf(require_testdata() / SKINNED / "Fox.glb")
+    skeleton = model.skeleton
+    assert [c.name for c in model.animations] == ["Survey", "Walk", "Run"]
+    assert skeleton.names[:2] == ("root", "_rootJoint")  # a plain node above the joints
+    assert skeleton.node_count == 25 and skeleton.palette_size == 24
+    (part,) = model.parts
+    assert part.mesh.joints.max() < 24
+    _, rest_palette = _rest(model)
+    rest = _skin_vertices(model, rest_palette)
+    bind = (part.matrix @ np.c_[part.mesh.positions, np.ones(len(rest))].T).T[:, :3]
+    assert np.allclose(rest, bind, atol=1e-3)  # the rest pose is the bind pose
+    moved = []
+    for clip in model.animations:
+        node_world, palette = pose_at(skeleton, model.animations, clip.name, clip.duration / 2)
+        assert np.isfinite(node_world).all() and palette.shape == (24, 4, 4)
+        skinned = _skin_vertices(model, palette)
+        moved.append(float(np.abs(skinned - rest).max()))
+    assert min(moved) > 1.0  # every clip moves some vertex by more than a unit
