@@ -244,3 +244,21 @@ def test_the_naive_reference_maps_every_caster_in_one_box():
         reach = radius * np.linalg.norm(m[:3, :3], axis=1)
         assert np.all(np.abs(clip) + reach <= 1.0 + 1e-6)  # the whole scene in the box
     assert planner.plan(camera, np.array([0.0, 1.0, 0.0]), [near], settings) is None
+
+
+def test_naive_animation_baseline_computes_the_same_palettes():
+    from engine.bench.animation_ticks import JOINTS, NaiveCrowd, engine_crowd
+
+    world, scheduler, members = engine_crowd(12)
+    naive = NaiveCrowd(12)
+    try:
+        for _ in range(3):
+            scheduler.step(world, 0.05)
+            naive.tick(0.05)
+    finally:
+        world.close()
+    fast = np.array([m.palette for m in members])
+    slow = np.array(naive.palettes)
+    assert fast.shape == (12, JOINTS, 4, 4)
+    np.testing.assert_allclose(fast, slow, atol=1e-9)
+    assert not np.allclose(fast[0], fast[1])  # the crowd is not in step

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine.animation.quaternions import quat_normalize
+from engine.animation.quaternions import NLERP_DOT, quat_normalize
 from engine.animation.sampling import Track, _sample
 
 PATHS = {"translation": 3, "rotation": 4, "scale": 3}
@@ -48,6 +48,53 @@ class _Group:
     times: np.ndarray  # (K,)
     values: np.ndarray  # (G, K, C) or (G, K, 3, C)
     interpolation: str
+    slerp: _SlerpTable | None = None  # LINEAR rotations: the key pairs' angles, once
+
+    def __post_init__(self) -> None:
+        if self.path == "rotation" and self.interpolation == "LINEAR" and len(self.times) > 1:
+            self.slerp = _SlerpTable.of(self.values)
+
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """Values (N, G, C) at times ``t`` (N,)."""
+        if self.slerp is not None:
+            return self.slerp.sample(self.times, t)
+        return _sample(self.times, self.values, t, self.interpolation, self.path == "rotation")
+
+
+@dataclass(eq=False, slots=True)
+class _SlerpTable:
+    """LINEAR rotation keys made ready for slerp: each key flipped into the hemisphere of the
+    key before (q and -q are one rotation; then every pair turns the short way), and each
+    pair's angle and 1/sin(angle) worked out once, so a sample is two gathers and two sines
+    rather than a dot product, an arccos and a division per joint per character."""
+
+    keys: np.ndarray  # (K, G, 4)
+    theta: np.ndarray  # (K - 1, G)
+    inv_sin: np.ndarray  # (K - 1, G); 0 where the pair is so close that nlerp is used
+    near: np.ndarray  # (K - 1, G) bool
+
+    @classmethod
+    def of(cls, values: np.ndarray) -> _SlerpTable:
+        keys = np.moveaxis(values, 1, 0).copy()
+        for k in range(1, len(keys)):
+            flip = np.sum(keys[k - 1] * keys[k], axis=-1) < 0.0
+            keys[k][flip] *= -1.0
+        dot = np.minimum(np.sum(keys[:-1] * keys[1:], axis=-1), 1.0)
+        near = dot > NLERP_DOT
+        theta = np.arccos(dot)
+        inv_sin = np.where(near, 0.0, 1.0 / np.where(near, 1.0, np.sin(theta)))
+        return cls(keys, theta, inv_sin, near)
+
+    def sample(self, times: np.ndarray, t: np.ndarray) -> np.ndarray:
+        t = np.clip(t, times[0], times[-1])
+        k = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+        u = ((t - times[k]) / (times[k + 1] - times[k]))[:, None]  # (N, 1)
+        theta, inv_sin = self.theta[k], self.inv_sin[k]  # (N, G)
+        near = self.near[k]
+        w0 = np.where(near, 1.0 - u, np.sin((1.0 - u) * theta) * inv_sin)
+        w1 = np.where(near, u, np.sin(u * theta) * inv_sin)
+        q = w0[..., None] * self.keys[k] + w1[..., None] * self.keys[k + 1]
+        return q / np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
 
 
 @dataclass(eq=False, slots=True)
@@ -86,9 +133,7 @@ class AnimationClip:
         targets = {"translation": translations, "rotation": rotations, "scale": scales}
         t = np.asarray(t, dtype=np.float64)
         for group in self.groups:
-            rotation = group.path == "rotation"
-            sampled = _sample(group.times, group.values, t, group.interpolation, rotation)
-            targets[group.path][:, group.nodes] = sampled
+            targets[group.path][:, group.nodes] = group.sample(t)
 
 
 def _group(channels: list[Channel]) -> list[_Group]:

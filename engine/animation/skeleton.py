@@ -132,9 +132,9 @@ def local_matrices(
     """T @ R @ S for poses (..., J, 3/4/3): (..., J, 4, 4), float64."""
     lead = translations.shape[:-1]
     flat = compose_matrices(
-        translations.reshape(-1, 3), rotations.reshape(-1, 4), scales.reshape(-1, 3)
+        translations.reshape(-1, 3), rotations.reshape(-1, 4), scales.reshape(-1, 3), np.float64
     )
-    return flat.astype(np.float64).reshape(*lead, 4, 4)
+    return flat.reshape(*lead, 4, 4)
 
 
 def global_matrices(skeleton: SkeletonData, local: np.ndarray) -> np.ndarray:

@@ -70,9 +70,10 @@ def build_parser() -> argparse.ArgumentParser:
     ticks.add_argument(
         "--counts",
         type=int_list,
-        default=list(DEFAULT_COUNTS),
+        default=None,
         metavar="N,N,...",
-        help="entity counts, comma-separated (1000,10000,100000)",
+        help="entity counts, comma-separated (each system's own: transforms "
+        f"{','.join(map(str, DEFAULT_COUNTS))}, characters 1,100,1000)",
     )
     ticks.add_argument(
         "--repeats", type=positive_int, default=DEFAULT_REPEATS, metavar="R", help="timed ticks (7)"

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import esper
 import numpy as np
 
-from engine.bench.core import SEED
+from engine.bench.core import DEFAULT_COUNTS, SEED
 from engine.components import Transform
 from engine.simulation import DEFAULT_STEP, Scheduler
 from engine.systems.base import System
@@ -29,13 +29,20 @@ NAIVE_BUDGET = 500_000
 
 TickBenchmark = Callable[[int, int], tuple[float, float]]
 TICK_BENCHMARKS: dict[str, TickBenchmark] = {}
+# Each benchmark's own entity counts when ``--counts`` is not given (a character costs what
+# thousands of plain transforms do).
+TICK_COUNTS: dict[str, tuple[int, ...]] = {}
 
 
-def register_tick_benchmark(name: str) -> Callable[[TickBenchmark], TickBenchmark]:
-    """Decorator: add ``fn(count, repeats) -> (ms, naive_ms)`` as a row of ``ticks``."""
+def register_tick_benchmark(
+    name: str, counts: Sequence[int] = DEFAULT_COUNTS
+) -> Callable[[TickBenchmark], TickBenchmark]:
+    """Decorator: add ``fn(count, repeats) -> (ms, naive_ms)`` as a row of ``ticks``, run
+    for ``counts`` unless the caller names its own."""
 
     def register(fn: TickBenchmark) -> TickBenchmark:
         TICK_BENCHMARKS[name] = fn
+        TICK_COUNTS[name] = tuple(counts)
         return fn
 
     return register
@@ -208,11 +215,12 @@ def bench_transform(count: int, repeats: int) -> tuple[float, float]:
     return ms, naive_ms
 
 
-def run_ticks(counts: Sequence[int], repeats: int) -> list[dict]:
-    """One row per registered benchmark and entity count."""
+def run_ticks(counts: Sequence[int] | None, repeats: int) -> list[dict]:
+    """One row per registered benchmark and entity count (``counts``, or each benchmark's
+    own when None)."""
     rows = []
     for name, bench in TICK_BENCHMARKS.items():
-        for count in counts:
+        for count in TICK_COUNTS[name] if counts is None else counts:
             ms, naive_ms = bench(count, repeats)
             rows.append(
                 {
@@ -251,3 +259,7 @@ def tick_footer() -> str:
         "median ms per tick over the repeats; naive runs fewer repeats where entities x"
         f" repeats would pass {NAIVE_BUDGET:,} (the repeats/naive column)"
     )
+
+
+# Rows defined elsewhere register themselves on import (they import the helpers above).
+from engine.bench import animation_ticks  # noqa: E402, F401

@@ -49,11 +49,13 @@ def pose_group(
     dt: float,
 ) -> None:
     """Advance the animators by ``dt`` and pose every member of one skeleton's group."""
-    pose = GroupPose(
-        np.stack([m.translations for m in members]),
-        np.stack([m.rotations for m in members]),
-        np.stack([m.scales for m in members]),
-    )
+    pose = GroupPose.rest(skeleton, len(members))
+    for i, animator in enumerate(animators):
+        if animator is None:  # posed by a script: its own local arrays
+            member = members[i]
+            pose.translations[i] = member.translations
+            pose.rotations[i] = member.rotations
+            pose.scales[i] = member.scales
     animated = [i for i, a in enumerate(animators) if a is not None]
     if animated:
         _animate(skeleton, pose, np.array(animated), [animators[i] for i in animated], dt)
