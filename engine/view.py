@@ -4,23 +4,39 @@ In a window, drag with the left mouse button to orbit and scroll to zoom; it run
 window closes (or for --frames N). Headless (--headless, or no display at all) it renders
 --frames frames (1) and writes --screenshot (view.png). The camera frames the model's
 bounding sphere over a plain grey background, with no ground, so any size of model fits.
+
+Animated models: --list-animations prints each clip's index, name and length;
+--animation CLIP plays a clip (by name or index) from --time T, and headless shows the pose
+at T; --dump-joints PATH writes every joint's world-space position at T as JSON
+({name: [x, y, z]}), so another tool's answer can be compared with ours.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
+from engine.animation.clip import find_clip
+from engine.animation.posing import pose_at
 from engine.app import App
 from engine.assets.image import load_image
 from engine.assets.loader import load_model
 from engine.assets.mesh import ImageData, Model
-from engine.cli import CliParser, parse_size, positive_int, run_cli
-from engine.components import Camera, DirectionalLight, MeshRenderer, OrbitController, Transform
+from engine.cli import CliParser, float_between, parse_size, positive_int, run_cli
+from engine.components import (
+    Animator,
+    Camera,
+    DirectionalLight,
+    MeshRenderer,
+    OrbitController,
+    Skeleton,
+    Transform,
+)
 from engine.resources import Environment, Viewport
 
 BACKGROUND = (0.42, 0.43, 0.45)
@@ -35,14 +51,18 @@ def framing_distance(radius: float, fov_y: float, aspect: float) -> float:
     return radius / math.sin(min(half_y, half_x)) * FIT_MARGIN
 
 
-def build_view_scene(app: App, model: Model) -> int:
-    """The model at the origin, a sun, and an orbit camera around its bounds; the camera."""
+def build_view_scene(app: App, model: Model, animator: Animator | None = None) -> int:
+    """The model at the origin (posed by ``animator`` if given), a sun, and an orbit camera
+    around its bounds; the camera."""
     world = app.world
     env = world.resource(Environment)
     env.fog_color, env.fog_density = BACKGROUND, 0.0
     centre, radius = model.bounds()
     radius = max(radius, 1e-3)
-    world.create_entity(Transform(), MeshRenderer(model))
+    shown = world.create_entity(Transform(), MeshRenderer(model))
+    if animator is not None:
+        world.add_component(shown, Skeleton(model.skeleton))
+        world.add_component(shown, animator)
     world.create_entity(DirectionalLight())
     target = world.create_entity(Transform(position=centre))
     camera = Camera(near=radius * 0.01, far=radius * 40.0)
@@ -60,6 +80,35 @@ def build_view_scene(app: App, model: Model) -> int:
     return entity
 
 
+def clip_index(model: Model, clip: str) -> int:
+    """The clip ``clip`` names (a name or an index); a ValueError lists the clips."""
+    if not model.animations:
+        raise ValueError(f"{model.source}: the model has no animations")
+    try:
+        return find_clip(model.animations, clip)
+    except KeyError as exc:
+        raise ValueError(f"{model.source}: {exc.args[0]}") from None
+
+
+def animation_lines(model: Model) -> list[str]:
+    """``index: name (length s)`` for each clip, for --list-animations."""
+    return [f"{i}: {clip.name} ({clip.duration:.3f} s)" for i, clip in enumerate(model.animations)]
+
+
+def joint_positions(model: Model, clip: int | None, time: float) -> dict[str, list[float]]:
+    """Every skin joint's position at ``time`` of ``clip`` (the rest pose when None), the
+    model standing at the origin: world space is model space."""
+    skeleton = model.skeleton
+    if skeleton is None:
+        raise ValueError(f"{model.source}: the model has no skeleton")
+    if clip is None:
+        world = Skeleton(skeleton).world
+    else:
+        world, _ = pose_at(skeleton, model.animations, clip, time)
+    nodes = dict.fromkeys(skeleton.joint_nodes.tolist())
+    return {skeleton.names[n]: world[n, :3, 3].round(6).tolist() for n in nodes}
+
+
 def apply_texture(model: Model, image: ImageData) -> None:
     """Give every untextured part ``image``, keeping its other material settings."""
     for part in model.parts:
@@ -73,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("model", type=Path, help="a .obj, .gltf or .glb file")
+    parser.add_argument("model", type=Path, help="a .obj, .gltf, .glb or .dae file")
     parser.add_argument("--headless", action="store_true", help="render off-screen, no window")
     parser.add_argument(
         "--size", type=parse_size, default=(1024, 768), metavar="WxH", help="(1024x768)"
@@ -90,6 +139,23 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="PATH",
         help="image for parts that have no texture (OBJs shipped without an MTL)",
     )
+    parser.add_argument("--animation", metavar="CLIP", help="play a clip, by name or index")
+    parser.add_argument(
+        "--time",
+        type=float_between(0.0, 1e6),
+        default=0.0,
+        metavar="T",
+        help="seconds into the clip: headless shows that pose, a window starts there (0)",
+    )
+    parser.add_argument(
+        "--list-animations", action="store_true", help="print the clips and their lengths"
+    )
+    parser.add_argument(
+        "--dump-joints",
+        type=Path,
+        metavar="PATH",
+        help="write each joint's world position at --time as JSON {name: [x, y, z]}",
+    )
     parser.add_argument(
         "--screenshot",
         type=Path,
@@ -102,12 +168,23 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     model = load_model(args.model)
+    if args.list_animations:
+        print("\n".join(animation_lines(model)) or f"{args.model}: no animations")
+        return 0
+    clip = None if args.animation is None else clip_index(model, args.animation)
+    if args.dump_joints is not None:
+        joints = joint_positions(model, clip, args.time)
+        args.dump_joints.write_text(json.dumps(joints, indent=1))
+        print(f"wrote {args.dump_joints} ({len(joints)} joints)")
     if args.texture is not None:
         apply_texture(model, load_image(args.texture))
     app = App(size=args.size, title=f"view {args.model.name}", headless=args.headless or None)
     try:
-        build_view_scene(app, model)
         headless = app.window is None
+        animator = None
+        if clip is not None:  # headless: held at --time; a window plays on from there
+            animator = Animator(model.animations, clip, time=args.time, playing=not headless)
+        build_view_scene(app, model, animator)
         app.run(args.frames if args.frames is not None else (1 if headless else None))
         screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)
         if screenshot is not None:

@@ -114,3 +114,39 @@ def test_texture_flag_paints_untextured_parts(tmp_path, cube, gl_context, capsys
     assert all(p.material.texture is not None for p in model.parts)
     assert run_cli(main, "view", [str(cube), "--texture", str(tmp_path / "no.png")]) == 1
     assert "no.png" in capsys.readouterr().err
+
+
+def test_list_animations_and_dump_joints_of_a_skinned_file(tmp_path, capsys, gl_context):
+    import json
+
+    from engine.animation.posing import pose_at
+    from engine.assets.loader import load_model
+    from tests.conftest import require_testdata
+
+    fox = require_testdata() / "gltf" / "skinned" / "Fox.glb"
+    assert run_cli(main, "view", [str(fox), "--list-animations"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(" (")[0] for line in lines] == ["0: Survey", "1: Walk", "2: Run"]
+    dump, shot = tmp_path / "joints.json", tmp_path / "walk.png"
+    args = [str(fox), "--animation", "Walk", "--time", "0.3", "--headless", "--size", "64x48"]
+    assert (
+        run_cli(main, "view", [*args, "--dump-joints", str(dump), "--screenshot", str(shot)]) == 0
+    )
+    joints = json.loads(dump.read_text())
+    model = load_model(fox)
+    world, _ = pose_at(model.skeleton, model.animations, "Walk", 0.3)
+    assert len(joints) == 24
+    hip = model.skeleton.index("b_Hip_01")
+    np.testing.assert_allclose(joints["b_Hip_01"], world[hip, :3, 3], atol=1e-5)
+    rest = model.skeleton.translations[hip]
+    assert not np.allclose(joints["b_Hip_01"], rest)  # posed, not the rest pose
+    assert shot.is_file()
+
+
+def test_animation_flags_refuse_what_the_model_lacks(tmp_path, cube, capsys):
+    assert run_cli(main, "view", [str(cube), "--animation", "walk", "--headless"]) == 1
+    assert "no animations" in capsys.readouterr().err
+    dump = tmp_path / "j.json"
+    assert run_cli(main, "view", [str(cube), "--dump-joints", str(dump), "--headless"]) == 1
+    assert "no skeleton" in capsys.readouterr().err
+    assert not dump.exists()
