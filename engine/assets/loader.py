@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
+from engine.assets.collada import load_collada
 from engine.assets.gltf import load_gltf
 from engine.assets.mesh import Model
 from engine.assets.obj import load_obj
@@ -14,11 +15,12 @@ _LOADERS: dict[str, Callable[[Path], Model]] = {
     ".obj": load_obj,
     ".gltf": load_gltf,
     ".glb": load_gltf,
+    ".dae": load_collada,
 }
 
 
 def load_model(path: str | Path) -> Model:
-    """Load a model by its extension (.obj, .gltf, .glb; case does not matter)."""
+    """Load a model by its extension (.obj, .gltf, .glb, .dae; case does not matter)."""
     path = Path(path)
     loader = _LOADERS.get(path.suffix.lower())
     if loader is None:

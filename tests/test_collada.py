@@ -1,0 +1,588 @@
+"""COLLADA loading: ThinMatrix's animated character, small documents written here for each
+feature (a posed joint chain, influence reduction, up-axis conversion, materials, rigid parts
+of a rig), and refusal of broken files by name.
+"""
+
+from __future__ import annotations
+
+import shutil
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from engine.animation.posing import pose_at
+from engine.animation.skeleton import global_matrices, local_matrices, palette_matrices
+from engine.assets.collada import load_collada
+from engine.assets.loader import load_model
+from engine.errors import AssetError
+from tests.conftest import require_testdata
+
+NS = {"c": "http://www.collada.org/2005/11/COLLADASchema"}
+Z_TO_Y = np.array([[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]], np.float64)
+
+
+# --- writing documents ---------------------------------------------------------------------
+
+
+def _numbers(values) -> str:
+    return " ".join(repr(float(v)) for v in np.asarray(values, np.float64).reshape(-1))
+
+
+def _source(sid: str, values, params: str, kind: str = "float") -> str:
+    """A <source> of floats (params one letter a component, or TRANSFORM for matrices),
+    or of names (kind="name")."""
+    if kind == "name":
+        count = len(values)
+        array = f'<Name_array id="{sid}-a" count="{count}">{" ".join(values)}</Name_array>'
+        param = f'<param name="{params}" type="name"/>'
+        stride = 1
+    else:
+        flat = np.asarray(values, np.float64).reshape(-1)
+        array = f'<float_array id="{sid}-a" count="{len(flat)}">{_numbers(flat)}</float_array>'
+        if params == "TRANSFORM":
+            stride, param = 16, '<param name="TRANSFORM" type="float4x4"/>'
+        else:
+            stride = len(params)
+            param = "".join(f'<param name="{p}" type="float"/>' for p in params)
+        count = len(flat) // stride
+    accessor = f'<accessor source="#{sid}-a" count="{count}" stride="{stride}">{param}</accessor>'
+    return f'<source id="{sid}">{array}<technique_common>{accessor}</technique_common></source>'
+
+
+def _geometry(gid: str, positions, p, uvs=None, normals=None, material=None, poly=None) -> str:
+    """A mesh whose <p> interleaves VERTEX (offset 0), then NORMAL, then TEXCOORD if given;
+    ``poly`` holds vcounts to write a <polylist> instead of <triangles>."""
+    inputs = [f'<input semantic="VERTEX" source="#{gid}-v" offset="0"/>']
+    sources = _source(f"{gid}-p", positions, "XYZ")
+    if normals is not None:
+        sources += _source(f"{gid}-n", normals, "XYZ")
+        inputs.append(f'<input semantic="NORMAL" source="#{gid}-n" offset="{len(inputs)}"/>')
+    if uvs is not None:
+        sources += _source(f"{gid}-t", uvs, "ST")
+        offset = len(inputs)
+        inputs.append(f'<input semantic="TEXCOORD" source="#{gid}-t" offset="{offset}" set="0"/>')
+    corners = len(np.asarray(p).reshape(-1)) // len(inputs)
+    mat = f' material="{material}"' if material else ""
+    indices = f"<p>{' '.join(str(int(i)) for i in np.reshape(p, -1))}</p>"
+    if poly is None:
+        prim = f'<triangles count="{corners // 3}"{mat}>{"".join(inputs)}{indices}</triangles>'
+    else:
+        vcount = f"<vcount>{' '.join(map(str, poly))}</vcount>"
+        prim = f'<polylist count="{len(poly)}"{mat}>{"".join(inputs)}{vcount}{indices}</polylist>'
+    vertices = f'<vertices id="{gid}-v"><input semantic="POSITION" source="#{gid}-p"/></vertices>'
+    return f'<geometry id="{gid}"><mesh>{sources}{vertices}{prim}</mesh></geometry>'
+
+
+def _skin(cid: str, geometry: str, joints: list[str], binds, weights, vcount, v) -> str:
+    """A skin controller: ``weights`` the weight values, ``v`` (joint, weight index) pairs."""
+    return (
+        f'<controller id="{cid}"><skin source="#{geometry}">'
+        f"<bind_shape_matrix>{_numbers(np.eye(4))}</bind_shape_matrix>"
+        + _source(f"{cid}-j", joints, "JOINT", kind="name")
+        + _source(f"{cid}-b", binds, "TRANSFORM")
+        + _source(f"{cid}-w", weights, "W")
+        + f'<joints><input semantic="JOINT" source="#{cid}-j"/>'
+        f'<input semantic="INV_BIND_MATRIX" source="#{cid}-b"/></joints>'
+        f'<vertex_weights count="{len(vcount)}">'
+        f'<input semantic="JOINT" source="#{cid}-j" offset="0"/>'
+        f'<input semantic="WEIGHT" source="#{cid}-w" offset="1"/>'
+        f"<vcount>{' '.join(map(str, vcount))}</vcount>"
+        f"<v>{' '.join(str(int(i)) for i in np.reshape(v, -1))}</v>"
+        "</vertex_weights></skin></controller>"
+    )
+
+
+def _animation(aid: str, target: str, times, matrices, interpolation: str = "LINEAR") -> str:
+    n = len(times)
+    return (
+        f'<animation id="{aid}">'
+        + _source(f"{aid}-in", times, "T")
+        + _source(f"{aid}-out", matrices, "TRANSFORM")
+        + _source(f"{aid}-int", [interpolation] * n, "INTERPOLATION", kind="name")
+        + f'<sampler id="{aid}-s"><input semantic="INPUT" source="#{aid}-in"/>'
+        f'<input semantic="OUTPUT" source="#{aid}-out"/>'
+        f'<input semantic="INTERPOLATION" source="#{aid}-int"/></sampler>'
+        f'<channel source="#{aid}-s" target="{target}"/></animation>'
+    )
+
+
+def _document(nodes: str, *, up: str = "Y_UP", **libraries: str) -> str:
+    body = "".join(
+        f"<library_{name}>{content}</library_{name}>" for name, content in libraries.items()
+    )
+    return (
+        '<?xml version="1.0" encoding="utf-8"?>'
+        '<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">'
+        f"<asset><up_axis>{up}</up_axis></asset>{body}"
+        f'<library_visual_scenes><visual_scene id="Scene">{nodes}</visual_scene>'
+        '</library_visual_scenes><scene><instance_visual_scene url="#Scene"/></scene></COLLADA>'
+    )
+
+
+def _write(tmp_path: Path, text: str, name: str = "model.dae") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def _translate(x: float, y: float, z: float) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def _rotate_z(degrees: float) -> np.ndarray:
+    c, s = np.cos(np.radians(degrees)), np.sin(np.radians(degrees))
+    m = np.eye(4)
+    m[:2, :2] = [[c, -s], [s, c]]
+    return m
+
+
+def _matrix(m: np.ndarray, sid: str = "transform") -> str:
+    return f'<matrix sid="{sid}">{_numbers(m)}</matrix>'
+
+
+def _skinned(mesh, palette: np.ndarray) -> np.ndarray:
+    """Linear blend skinning of a mesh's positions by a palette (P, 4, 4)."""
+    points = np.c_[mesh.positions, np.ones(len(mesh.positions))]
+    moved = np.einsum("vkij,vj->vki", palette[mesh.joints.astype(np.int64)], points)
+    return (moved[..., :3] * mesh.weights[..., None]).sum(axis=1)
+
+
+# --- a three-joint chain with known motion --------------------------------------------------
+
+CHAIN_POSITIONS = np.array([[-0.1, 0, 0], [0.1, 0, 0], [0, 1, 0], [0, 2, 0]], np.float64)
+
+
+def _chain(tmp_path: Path, interpolation: str = "LINEAR") -> Path:
+    """Root at the origin, Mid 1 up, Tip 1 further; over one second Root slides 1 along +x
+    and Mid turns 90 degrees about z. Vertex i is bound wholly to joint (0, 0, 1, 2)[i]."""
+    joints = (
+        '<node id="Rig" type="NODE">'
+        f'<node id="Root" sid="Root" type="JOINT">{_matrix(np.eye(4))}'
+        f'<node id="Mid" sid="Mid" type="JOINT">{_matrix(_translate(0, 1, 0))}'
+        f'<node id="Tip" sid="Tip" type="JOINT">{_matrix(_translate(0, 1, 0))}</node>'
+        "</node></node></node>"
+        '<node id="Body" type="NODE"><instance_controller url="#skin">'
+        "<skeleton>#Root</skeleton></instance_controller></node>"
+    )
+    binds = [np.eye(4), _translate(0, -1, 0), _translate(0, -2, 0)]
+    skin = _skin(
+        "skin", "chain", ["Root", "Mid", "Tip"], binds, [1.0], [1, 1, 1, 1],
+        [0, 0, 0, 0, 1, 0, 2, 0],
+    )  # fmt: skip
+    animations = _animation(
+        "root", "Root/transform", [0, 1], [np.eye(4), _translate(1, 0, 0)], interpolation
+    ) + _animation(
+        "mid",
+        "Mid/transform",
+        [0, 1],
+        [_translate(0, 1, 0), _translate(0, 1, 0) @ _rotate_z(90)],
+        interpolation,
+    )
+    return _write(
+        tmp_path,
+        _document(
+            joints,
+            geometries=_geometry("chain", CHAIN_POSITIONS, [0, 1, 2, 0, 2, 3]),
+            controllers=skin,
+            animations=animations,
+        ),
+    )
+
+
+def test_chain_joints_follow_the_hand_computed_motion(tmp_path):
+    model = load_collada(_chain(tmp_path))
+    skeleton = model.skeleton
+    assert skeleton.names == ("Rig", "Root", "Mid", "Tip")
+    assert list(skeleton.parents) == [-1, 0, 1, 2]
+    assert [c.name for c in model.animations] == ["model"]
+    assert model.animations[0].duration == pytest.approx(1.0)
+    half = np.sqrt(0.5)
+    expected = {
+        0.0: {"Root": (0, 0, 0), "Mid": (0, 1, 0), "Tip": (0, 2, 0)},
+        0.5: {"Root": (0.5, 0, 0), "Mid": (0.5, 1, 0), "Tip": (0.5 - half, 1 + half, 0)},
+        1.0: {"Root": (1, 0, 0), "Mid": (1, 1, 0), "Tip": (0, 1, 0)},
+    }
+    for time, joints in expected.items():
+        world, _ = pose_at(skeleton, model.animations, 0, time)
+        for name, position in joints.items():
+            np.testing.assert_allclose(world[skeleton.index(name), :3, 3], position, atol=1e-6)
+
+
+def test_chain_skin_moves_each_vertex_with_its_joint(tmp_path):
+    model = load_collada(_chain(tmp_path))
+    (part,) = model.parts
+    mesh = part.mesh
+    np.testing.assert_allclose(part.matrix, np.eye(4), atol=1e-6)  # rest pose = bind pose
+    _, palette = pose_at(model.skeleton, model.animations, 0, 1.0)
+    moved = _skinned(mesh, palette)
+    # Root's vertices slide by +x; the tip vertex turns with Mid to Tip's place (0, 1, 0).
+    for source, target in [(0, (0.9, 0, 0)), (1, (1.1, 0, 0)), (2, (1, 1, 0)), (3, (0, 1, 0))]:
+        row = np.flatnonzero(np.all(np.isclose(mesh.positions, CHAIN_POSITIONS[source]), 1))
+        assert len(row) == 1
+        np.testing.assert_allclose(moved[row[0]], target, atol=1e-6)
+
+
+def test_step_interpolation_holds_each_key(tmp_path):
+    model = load_collada(_chain(tmp_path, "STEP"))
+    assert {c.track.interpolation for c in model.animations[0].channels} == {"STEP"}
+    world, _ = pose_at(model.skeleton, model.animations, 0, 0.9)
+    np.testing.assert_allclose(world[model.skeleton.index("Tip"), :3, 3], (0, 2, 0), atol=1e-6)
+
+
+def test_a_named_animation_clip_names_the_clip_and_shifts_its_start(tmp_path):
+    text = (
+        _chain(tmp_path)
+        .read_text()
+        .replace(
+            "<library_visual_scenes>",
+            '<library_animation_clips><animation_clip id="walk" name="Walk" start="0.5">'
+            '<instance_animation url="#root"/></animation_clip></library_animation_clips>'
+            "<library_visual_scenes>",
+        )
+    )
+    model = load_collada(_write(tmp_path, text, "clip.dae"))
+    (clip,) = model.animations
+    assert clip.name == "Walk" and clip.duration == pytest.approx(0.5)
+    assert clip.nodes == {model.skeleton.index("Root")}  # only the instanced animation
+
+
+# --- influences ------------------------------------------------------------------------------
+
+
+def test_more_than_four_influences_keep_the_strongest_four_renormalised(tmp_path):
+    names = [f"J{i}" for i in range(6)]
+    joints = "".join(
+        f'<node id="{n}" sid="{n}" type="JOINT">{_matrix(np.eye(4))}</node>' for n in names
+    )
+    nodes = joints + '<node id="Body"><instance_controller url="#skin"/></node>'
+    # Position 0 has six influences; positions 1 and 2 one each. Position 0 is used by two
+    # corners with different UVs, so it becomes two vertices that both need its weights.
+    weights = [0.05, 0.3, 0.12, 0.25, 0.2, 0.08, 1.0]
+    v = [0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 1, 6, 2, 6]
+    positions = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    uvs = [[0, 0], [1, 0], [0, 1], [0.5, 0.5]]
+    p = [0, 0, 1, 1, 2, 2, 0, 3, 2, 2, 1, 1]  # (vertex, uv) corners
+    geometry = _geometry("tri", positions, p, uvs=uvs)
+    skin = _skin("skin", "tri", names, [np.eye(4)] * 6, weights, [6, 1, 1], v)
+    model = load_collada(_write(tmp_path, _document(nodes, geometries=geometry, controllers=skin)))
+    mesh = model.parts[0].mesh
+    slot_names = [model.skeleton.names[n] for n in model.skeleton.joint_nodes]
+    corner = np.flatnonzero(np.all(mesh.positions == 0.0, axis=1))
+    assert len(corner) == 2
+    kept = np.array([0.3, 0.25, 0.2, 0.12])
+    for row in corner:
+        assert [slot_names[j] for j in mesh.joints[row]] == ["J1", "J3", "J4", "J2"]
+        np.testing.assert_allclose(mesh.weights[row], kept / kept.sum(), rtol=1e-6)
+    others = np.flatnonzero(~np.all(mesh.positions == 0.0, axis=1))
+    np.testing.assert_allclose(mesh.weights[others], [[1, 0, 0, 0]] * len(others))
+    assert {slot_names[mesh.joints[r, 0]] for r in others} == {"J1", "J2"}
+
+
+# --- axes, geometry and materials ----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("up", "points", "normal"),
+    [
+        ("Z_UP", [[0, 5, 0], [1, 5, 0], [0, 7, 0]], [0, 0, 1]),
+        ("Y_UP", [[0, 0, 5], [1, 0, 5], [0, 0, 7]], [0, -1, 0]),
+    ],
+)
+def test_z_up_files_are_turned_y_up_and_y_up_files_are_kept(tmp_path, up, points, normal):
+    geometry = _geometry(
+        "tri", [[0, 0, 0], [1, 0, 0], [0, 0, 2]], [0, 0, 1, 0, 2, 0], normals=[[0, -1, 0]]
+    )
+    node = (
+        '<node id="Thing"><translate sid="location">0 0 5</translate>'
+        '<instance_geometry url="#tri"/></node>'
+    )
+    model = load_collada(_write(tmp_path, _document(node, up=up, geometries=geometry)))
+    (part,) = model.parts
+    assert model.skeleton is None and model.animations == []
+    world = part.mesh.positions @ part.matrix[:3, :3].T + part.matrix[:3, 3]
+    np.testing.assert_allclose(world, points, atol=1e-6)
+    np.testing.assert_allclose(part.mesh.normals, [normal] * 3, atol=1e-6)
+
+
+def test_polylists_are_triangulated_and_missing_normals_computed(tmp_path):
+    quad = [[0, 0, 0], [1, 0, 0], [1, 0, -1], [0, 0, -1]]  # in the y = 0 plane, facing +y
+    geometry = _geometry("quad", quad, [0, 1, 2, 3], poly=[4])
+    node = '<node id="Floor"><instance_geometry url="#quad"/></node>'
+    model = load_collada(_write(tmp_path, _document(node, geometries=geometry)))
+    mesh = model.parts[0].mesh
+    assert mesh.triangle_count == 2
+    np.testing.assert_allclose(mesh.normals, [[0, 1, 0]] * 4, atol=1e-6)
+
+
+def _textured(tmp_path: Path, image_ref: str) -> Path:
+    images = f'<image id="img"><init_from>{image_ref}</init_from></image>'
+    effects = (
+        '<effect id="fx"><profile_COMMON>'
+        '<newparam sid="surf"><surface type="2D"><init_from>img</init_from></surface></newparam>'
+        '<newparam sid="samp"><sampler2D><source>surf</source></sampler2D></newparam>'
+        '<technique sid="common"><phong><diffuse><texture texture="samp" texcoord="UVMap"/>'
+        "</diffuse></phong></technique></profile_COMMON></effect>"
+        '<effect id="red"><profile_COMMON><technique sid="common"><lambert><diffuse>'
+        '<color sid="diffuse">0.8 0.1 0.2 1</color></diffuse></lambert></technique>'
+        "</profile_COMMON></effect>"
+    )
+    materials = (
+        '<material id="skin-mat" name="Skin"><instance_effect url="#fx"/></material>'
+        '<material id="red-mat" name="Red"><instance_effect url="#red"/></material>'
+    )
+    tri = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    uvs = [[0.25, 0.1], [1, 0], [0, 1]]
+    geometry = _geometry("a", tri, [0, 0, 1, 1, 2, 2], uvs=uvs, material="m")
+    geometry += _geometry("b", tri, [0, 1, 2], material="m")
+    node = (
+        '<node id="A"><instance_geometry url="#a"><bind_material><technique_common>'
+        '<instance_material symbol="m" target="#skin-mat">'
+        '<bind_vertex_input semantic="UVMap" input_semantic="TEXCOORD" input_set="0"/>'
+        "</instance_material></technique_common></bind_material></instance_geometry></node>"
+        '<node id="B"><instance_geometry url="#b"><bind_material><technique_common>'
+        '<instance_material symbol="m" target="#red-mat"/>'
+        "</technique_common></bind_material></instance_geometry></node>"
+    )
+    text = _document(node, images=images, effects=effects, materials=materials, geometries=geometry)
+    return _write(tmp_path, text)
+
+
+def test_textures_are_url_decoded_and_uvs_flipped_colours_kept(tmp_path):
+    Image.new("RGBA", (2, 3), (10, 20, 30, 255)).save(tmp_path / "my tex.png")
+    model = load_collada(_textured(tmp_path, "my%20tex.png"))
+    textured, red = model.parts
+    assert textured.material.name == "Skin"
+    assert textured.material.texture.pixels.shape == (3, 2, 4)
+    assert textured.material.texture.pixels[0, 0].tolist() == [10, 20, 30, 255]
+    row = np.flatnonzero(np.all(textured.mesh.positions == 0.0, axis=1))[0]
+    np.testing.assert_allclose(textured.mesh.uvs[row], (0.25, 0.9), atol=1e-6)
+    assert red.material.texture is None and not red.mesh.has_uvs
+    assert red.material.base_color == pytest.approx((0.8, 0.1, 0.2, 1.0))
+
+
+def test_a_missing_texture_is_an_error_naming_the_image_and_the_model(tmp_path):
+    path = _textured(tmp_path, "gone%20away.png")
+    with pytest.raises(AssetError, match="texture not found") as info:
+        load_collada(path)
+    assert "gone away.png" in str(info.value) and str(path) in str(info.value)
+
+
+def test_rigid_parts_of_an_animated_model_get_their_node_as_a_palette_slot(tmp_path):
+    # A blade hangs off a spinning hub; the model has no skin at all.
+    geometry = _geometry("blade", [[0, 0, 0], [1, 0, 0], [1, 0.1, 0]], [0, 1, 2])
+    nodes = (
+        f'<node id="Hub">{_matrix(_translate(0, 3, 0))}'
+        f'<node id="Blade">{_matrix(_translate(0.5, 0, 0))}'
+        '<instance_geometry url="#blade"/></node></node>'
+    )
+    spin = _animation(
+        "spin", "Hub/transform", [0, 1], [_translate(0, 3, 0), _translate(0, 3, 0) @ _rotate_z(90)]
+    )
+    path = _write(tmp_path, _document(nodes, geometries=geometry, animations=spin))
+    model = load_collada(path)
+    (part,) = model.parts
+    skeleton = model.skeleton
+    assert skeleton.names == ("Hub", "Blade")
+    (slot,) = set(part.mesh.joints[:, 0].tolist())
+    assert skeleton.joint_nodes[slot] == skeleton.index("Blade")
+    np.testing.assert_array_equal(part.mesh.weights, [[1, 0, 0, 0]] * 3)
+    rest = local_matrices(
+        skeleton.translations[None], skeleton.rotations[None], skeleton.scales[None]
+    )
+    rest_palette = palette_matrices(skeleton, global_matrices(skeleton, rest))[0]
+    np.testing.assert_allclose(rest_palette[slot], part.matrix, atol=1e-6)
+    np.testing.assert_allclose(part.matrix[:3, 3], (0.5, 3, 0), atol=1e-6)
+    _, palette = pose_at(skeleton, model.animations, 0, 1.0)
+    np.testing.assert_allclose(_skinned(part.mesh, palette)[1], (0, 4.5, 0), atol=1e-6)
+
+
+# --- broken files ------------------------------------------------------------------------------
+
+
+def test_a_missing_file_is_an_error_naming_it(tmp_path):
+    for load in (load_collada, load_model):
+        with pytest.raises(AssetError, match="not found") as info:
+            load(tmp_path / "absent.dae")
+        assert "absent.dae" in str(info.value)
+
+
+def _chain_with(tmp_path: Path, old: str, new: str) -> Path:
+    text = _chain(tmp_path).read_text()
+    assert old in text
+    return _write(tmp_path, text.replace(old, new, 1), "broken.dae")
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "problem"),
+    [
+        ("</COLLADA>", "</COLLAD>", "malformed COLLADA"),
+        ('target="Mid/transform"', 'target="Elbow/transform"', "missing node 'Elbow'"),
+        ('target="Mid/transform"', 'target="Mid/location"', "no transform 'location'"),
+        (">0.0 1.0</float_array>", ">1.0 1.0</float_array>", "key times are not increasing"),
+        ("<vcount>1 1 1 1</vcount>", "<vcount>1 1 1 0</vcount>", "does not match"),
+        ("Root Mid Tip</Name_array>", "Root Mid Toe</Name_array>", "joint 'Toe' is not a node"),
+        ("<skeleton>#Root</skeleton>", "<skeleton>#Nowhere</skeleton>", "'Nowhere' not found"),
+    ],
+)
+def test_broken_documents_are_errors_naming_the_file(tmp_path, old, new, problem):
+    path = _chain_with(tmp_path, old, new)
+    with pytest.raises(AssetError, match=problem) as info:
+        load_collada(path)
+    assert str(path) in str(info.value)
+
+
+def test_a_used_vertex_without_weight_is_an_error(tmp_path):
+    # The tip vertex's only influence weighs 0.
+    path = _chain_with(tmp_path, "<v>0 0 0 0 1 0 2 0</v>", "<v>0 0 0 0 1 0 2 1</v>")
+    text = path.read_text().replace(
+        'count="1">1.0</float_array>', 'count="2">1.0 0.0</float_array>'
+    )
+    text = text.replace(
+        '<accessor source="#skin-w-a" count="1"', '<accessor source="#skin-w-a" count="2"'
+    )
+    path.write_text(text)
+    with pytest.raises(AssetError, match="vertex 3 has no joint weight") as info:
+        load_collada(path)
+    assert str(path) in str(info.value)
+
+
+# --- ThinMatrix's character ------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def character(tmp_path_factory):
+    """The shared model.dae beside its texture under the name the file uses
+    ("character%20Texture.png"; the shared folder holds it as diffuse.png)."""
+    source = require_testdata() / "collada"
+    folder = tmp_path_factory.mktemp("character")
+    shutil.copy(source / "model.dae", folder / "model.dae")
+    shutil.copy(source / "diffuse.png", folder / "character Texture.png")
+    return folder / "model.dae", load_model(folder / "model.dae")
+
+
+def test_the_shared_character_names_its_missing_texture():
+    path = require_testdata() / "collada" / "model.dae"
+    with pytest.raises(AssetError, match=r"character Texture\.png"):
+        load_model(path)
+
+
+def test_character_has_sixteen_joints_a_clip_and_a_texture(character):
+    _, model = character
+    (part,) = model.parts
+    assert model.skeleton.palette_size == 16
+    joint_names = {model.skeleton.names[n] for n in model.skeleton.joint_nodes}
+    assert {"Torso", "Head", "Hand_L", "Foot_R"} <= joint_names
+    (clip,) = model.animations
+    assert clip.name == "model" and clip.duration == pytest.approx(0.8333333)
+    assert part.material.texture is not None and part.material.texture.width == 1024
+    mesh = part.mesh
+    assert mesh.joints.shape == (len(mesh.positions), 4) and mesh.joints.dtype == np.uint16
+    np.testing.assert_allclose(mesh.weights.sum(axis=1), 1.0, atol=1e-5)
+
+
+def test_character_keeps_the_strongest_four_of_up_to_six_influences(character):
+    path, model = character
+    root = ET.parse(path).getroot()
+    weights_node = root.find(".//c:vertex_weights", NS)
+    counts = np.array(weights_node.find("c:vcount", NS).text.split(), int)
+    pairs = np.array(weights_node.find("c:v", NS).text.split(), int).reshape(-1, 2)
+    values = np.array(
+        root.find(".//c:source[@id='Armature_Cube-skin-weights']/c:float_array", NS).text.split(),
+        float,
+    )
+    names = root.find(".//c:Name_array[@id='Armature_Cube-skin-joints-array']", NS).text.split()
+    positions = np.array(
+        root.find(".//c:float_array[@id='Cube-mesh-positions-array']", NS).text.split(), float
+    ).reshape(-1, 3)
+    assert counts.max() == 6
+    mesh = model.parts[0].mesh
+    skeleton = model.skeleton
+    slot_names = [skeleton.names[n] for n in skeleton.joint_nodes]
+    starts = np.cumsum(counts) - counts
+    converted = positions @ Z_TO_Y[:3, :3].T
+    for vertex in np.flatnonzero(counts > 4):
+        mine = pairs[starts[vertex] : starts[vertex] + counts[vertex]]
+        order = np.argsort(-values[mine[:, 1]], kind="stable")[:4]
+        strongest = values[mine[order, 1]]
+        rows = np.flatnonzero(np.all(np.abs(mesh.positions - converted[vertex]) < 1e-5, axis=1))
+        assert len(rows) >= 1
+        for row in rows:
+            got = sorted(
+                zip(mesh.weights[row], [slot_names[j] for j in mesh.joints[row]], strict=True),
+                reverse=True,
+            )
+            np.testing.assert_allclose(
+                [w for w, _ in got], np.sort(strongest)[::-1] / strongest.sum(), rtol=1e-5
+            )
+            assert {n for _, n in got} == {names[j] for j in mine[order, 0]}
+
+
+def test_character_stands_up_along_y_and_its_bind_pose_reproduces_the_mesh(character):
+    _, model = character
+    (part,) = model.parts
+    positions = part.mesh.positions
+    lo, hi = positions.min(axis=0), positions.max(axis=0)
+    width, height, depth = hi - lo
+    assert height > 8.0 and height > 1.5 * width and height > 2 * depth
+    assert abs(lo[1]) < 0.1  # feet on the ground
+    skeleton = model.skeleton
+    rest = local_matrices(
+        skeleton.translations[None], skeleton.rotations[None], skeleton.scales[None]
+    )
+    palette = palette_matrices(skeleton, global_matrices(skeleton, rest))[0]
+    np.testing.assert_allclose(_skinned(part.mesh, palette), positions, atol=1e-4)
+    world = global_matrices(skeleton, rest)[0]
+    head, torso, foot = (world[skeleton.index(n), 1, 3] for n in ("Head", "Torso", "Foot_L"))
+    assert head > torso > foot
+
+
+def _raw_key_matrices(path: Path) -> dict[str, np.ndarray]:
+    """Each animated joint's key matrices (K, 4, 4) straight from the XML."""
+    root = ET.parse(path).getroot()
+    keys = {}
+    for animation in root.iter(f"{{{NS['c']}}}animation"):
+        channel = animation.find("c:channel", NS)
+        if channel is None:
+            continue
+        output = animation.find("c:source[2]/c:float_array", NS)
+        matrices = np.array(output.text.split(), float).reshape(-1, 4, 4)
+        keys[channel.get("target").split("/")[0]] = matrices
+    return keys
+
+
+def test_character_key_poses_match_the_file_and_joints_stay_connected(character):
+    path, model = character
+    skeleton, (clip,) = model.skeleton, model.animations
+    raw = _raw_key_matrices(path)
+    assert len(raw) == 16
+    times = clip.groups[0].times
+    assert len(times) == 5
+    for k, time in enumerate(times):
+        world, _ = pose_at(skeleton, model.animations, 0, time)
+        for j, name in enumerate(skeleton.names):
+            if name not in raw:
+                continue
+            chain, node = np.eye(4), j
+            while skeleton.names[node] in raw:
+                chain = raw[skeleton.names[node]][k] @ chain
+                node = int(skeleton.parents[node])
+            expected = world[node] @ Z_TO_Y @ chain @ Z_TO_Y.T
+            np.testing.assert_allclose(world[j], expected, atol=1e-4)
+    rest_world, _ = pose_at(skeleton, model.animations, 0, times[0])
+    # Bones between joints keep their length; the Torso bobs on the Armature (root motion).
+    joints = set(skeleton.joint_nodes.tolist())
+    bones = [j for j in joints if skeleton.parents[j] in joints]
+    parent = skeleton.parents[bones]
+    length = np.linalg.norm(rest_world[bones, :3, 3] - rest_world[parent, :3, 3], axis=1)
+    for time in np.linspace(0.0, clip.duration, 11):
+        world, palette = pose_at(skeleton, model.animations, 0, time)
+        now = np.linalg.norm(world[bones, :3, 3] - world[parent, :3, 3], axis=1)
+        np.testing.assert_allclose(now, length, atol=1e-4)
+        posed = _skinned(model.parts[0].mesh, palette)
+        width, height, depth = posed.max(axis=0) - posed.min(axis=0)
+        assert height > 7.0 and height > width and height > depth  # still upright mid-stride
