@@ -22,7 +22,7 @@ from engine.cli import CliParser, int_list, non_negative_int, positive_int, run_
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``scene``, ``shadows``, ``pass`` and ``ticks`` subcommands; bad flags become
+    """The ``scene``, ``shadows``, ``pass``, ``crowd`` and ``ticks`` subcommands; bad flags become
     one-line usage errors. A pass's name is checked in :func:`main`, since listing the
     passes loads GL."""
     parser = CliParser(
@@ -30,7 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Benchmark the engine: render a fixed scene, or time systems per tick.",
     )
     commands = parser.add_subparsers(
-        dest="command", required=True, metavar="{scene,shadows,pass,ticks}"
+        dest="command", required=True, metavar="{scene,shadows,pass,crowd,ticks}"
     )
     scene = commands.add_parser("scene", help="render the benchmark scene headless")
     add_scene_flags(scene)
@@ -65,6 +65,22 @@ def build_parser() -> argparse.ArgumentParser:
         default=DEFAULT_PAIRS,
         metavar="N",
         help=f"frame pairs, one with the pass and one without ({DEFAULT_PAIRS})",
+    )
+    crowd = commands.add_parser(
+        "crowd", help="what walking characters cost a frame: walking and still, A/B"
+    )
+    add_scene_flags(crowd)
+    crowd.add_argument(
+        "--characters", type=positive_int, default=100, metavar="N", help="crowd size (100)"
+    )
+    crowd.add_argument(
+        "--model",
+        default="game.character:build_character",
+        metavar="PATH|MODULE:FUNC",
+        help="the characters' model, with clips (the demo's hiker)",
+    )
+    crowd.add_argument(
+        "--pairs", type=positive_int, default=DEFAULT_PAIRS, metavar="N", help="frame pairs"
     )
     ticks = commands.add_parser("ticks", help="time systems per tick vs naive esper")
     ticks.add_argument(
@@ -107,6 +123,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.error(f"argument name: invalid choice: {args.name!r} (choose from {choices})")
         result = run_pass_cost(args.size, args.name, args.pairs, args.scene, args.moving)
         print_table(("metric", "value"), pass_rows(result))
+    elif args.command == "crowd":
+        from engine.bench.crowd import crowd_rows, run_crowd_cost
+
+        result = run_crowd_cost(args.size, args.characters, args.pairs, args.model, args.scene)
+        print_table(("metric", "value"), crowd_rows(result))
     else:
         from engine.bench.ticks import TICK_COLUMNS, run_ticks, tick_footer, tick_table
 
