@@ -137,7 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--texture",
         type=Path,
         metavar="PATH",
-        help="image for parts that have no texture (OBJs shipped without an MTL)",
+        help="image for parts that have no texture (OBJs shipped without an MTL) or whose "
+        "texture file is missing",
     )
     parser.add_argument("--animation", metavar="CLIP", help="play a clip, by name or index")
     parser.add_argument(
@@ -167,7 +168,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    model = load_model(args.model)
+    texture = load_image(args.texture) if args.texture is not None else None
+    model = load_model(args.model, missing_texture=texture)
     if args.list_animations:
         print("\n".join(animation_lines(model)) or f"{args.model}: no animations")
         return 0
@@ -176,8 +178,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         joints = joint_positions(model, clip, args.time)
         args.dump_joints.write_text(json.dumps(joints, indent=1))
         print(f"wrote {args.dump_joints} ({len(joints)} joints)")
-    if args.texture is not None:
-        apply_texture(model, load_image(args.texture))
+    if texture is not None:
+        apply_texture(model, texture)
     app = App(size=args.size, title=f"view {args.model.name}", headless=args.headless or None)
     try:
         headless = app.window is None

@@ -586,3 +586,14 @@ def test_character_key_poses_match_the_file_and_joints_stay_connected(character)
         posed = _skinned(model.parts[0].mesh, palette)
         width, height, depth = posed.max(axis=0) - posed.min(axis=0)
         assert height > 7.0 and height > width and height > depth  # still upright mid-stride
+
+
+def test_the_shared_model_loads_with_a_stand_in_for_its_missing_texture():
+    from engine.assets.image import load_image
+    from engine.assets.loader import load_model
+
+    folder = require_testdata() / "collada"
+    stand_in = load_image(folder / "diffuse.png")
+    model = load_model(folder / "model.dae", missing_texture=stand_in)
+    assert model.parts[0].material.texture is stand_in
+    assert model.skeleton is not None and model.animations

@@ -44,7 +44,7 @@ from collada import scene as dae_scene
 
 from engine.animation.skeleton import SkeletonData
 from engine.assets.collada_animation import AnimationReader, build_clip, decompose
-from engine.assets.image import load_image, resolve_inside
+from engine.assets.image import TextureFiles, resolve_inside
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.errors import AssetError
 
@@ -69,8 +69,9 @@ _ERRORS = (
 )
 
 
-def load_collada(path: str | Path) -> Model:
-    """Load the default visual scene's meshes, skins, skeleton and animation clips."""
+def load_collada(path: str | Path, missing_texture: ImageData | None = None) -> Model:
+    """Load the default visual scene's meshes, skins, skeleton and animation clips; a
+    texture file that is missing is an error, or ``missing_texture`` when given."""
     path = Path(path)
     if not path.is_file():
         raise AssetError(path, "COLLADA file not found")
@@ -81,7 +82,7 @@ def load_collada(path: str | Path) -> Model:
     except _ERRORS as exc:
         raise AssetError(path, f"malformed COLLADA ({type(exc).__name__}: {exc})") from exc
     try:
-        return _Builder(doc, path).model()
+        return _Builder(doc, path, TextureFiles(missing_texture)).model()
     except _ERRORS as exc:
         raise AssetError(path, f"malformed COLLADA ({type(exc).__name__}: {exc})") from exc
 
@@ -102,8 +103,8 @@ class _Node:
 class _Builder:
     """State of one load: the flattened scene, the skin palette and the caches."""
 
-    def __init__(self, doc: Any, path: Path) -> None:
-        self.doc, self.path = doc, path
+    def __init__(self, doc: Any, path: Path, textures: TextureFiles) -> None:
+        self.doc, self.path, self.textures = doc, path, textures
         axis = getattr(doc.assetInfo, "upaxis", None) or "Y_UP"
         if axis not in _TO_Y_UP:
             raise AssetError(path, f"unknown up_axis {axis!r}")
@@ -116,7 +117,6 @@ class _Builder:
         self.palette_binds: list[np.ndarray] = []
         self.meshes: dict[tuple, MeshData] = {}
         self.materials: dict[str, Material] = {}
-        self.images: dict[Path, ImageData] = {}
 
     def convert(self, matrices: np.ndarray) -> np.ndarray:
         """Matrices (..., 4, 4) from the file's axes to Y-up: C M C^-1."""
@@ -406,12 +406,7 @@ class _Builder:
         reference = getattr(getattr(surface, "image", None), "path", None)
         if not reference:
             raise AssetError(self.path, f"material {owner!r}: its texture names no image file")
-        target = self._image_file(reference)
-        if target not in self.images:
-            if not target.is_file():
-                raise AssetError(target, f"texture not found (referenced by {self.path})")
-            self.images[target] = load_image(target)
-        return self.images[target]
+        return self.textures.get(self._image_file(reference), str(self.path))
 
     def _image_file(self, reference: str) -> Path:
         ref = unquote(reference.strip())

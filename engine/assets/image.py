@@ -62,3 +62,23 @@ def resolve_inside(folder: Path, reference: str, owner: str | Path) -> Path:
     if not target.is_relative_to(base):
         raise AssetError(owner, f"refuses file reference {reference!r}: it leads out of {folder}")
     return target
+
+
+class TextureFiles:
+    """The texture images of one model load, each file read once. A file that is not there
+    is an AssetError naming it and who referenced it, unless a ``fallback`` image was given
+    (the viewer's ``--texture``, for models whose images went missing)."""
+
+    def __init__(self, fallback: ImageData | None = None) -> None:
+        self.fallback = fallback
+        self._images: dict[Path, ImageData] = {}
+
+    def get(self, target: Path, referrer: str) -> ImageData:
+        image = self._images.get(target)
+        if image is None:
+            if not target.is_file():
+                if self.fallback is None:
+                    raise AssetError(target, f"texture not found (referenced by {referrer})")
+                return self.fallback
+            image = self._images[target] = load_image(target)
+        return image

@@ -17,17 +17,18 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.assets.image import load_image, resolve_inside
+from engine.assets.image import TextureFiles, resolve_inside
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.errors import AssetError
 
 _DEFAULT = "default"
 
 
-def load_obj(path: str | Path) -> Model:
-    """Load an OBJ (and its MTL files and textures) into one part per material used."""
+def load_obj(path: str | Path, missing_texture: ImageData | None = None) -> Model:
+    """Load an OBJ (and its MTL files and textures) into one part per material used; a
+    texture file that is missing is an error, or ``missing_texture`` when given."""
     path = Path(path)
-    parser = _ObjParser(path)
+    parser = _ObjParser(path, TextureFiles(missing_texture))
     for lineno, line in enumerate(_read_lines(path, "OBJ file", None), 1):
         parser.feed(lineno, line)
     return parser.finish()
@@ -66,13 +67,13 @@ def _floats(path: Path, lineno: int, fields: list[str], need: int, keep: int) ->
 class _ObjParser:
     """Line-by-line OBJ state: vertex pools, materials and the triangle corners per material."""
 
-    def __init__(self, path: Path) -> None:
+    def __init__(self, path: Path, textures: TextureFiles) -> None:
         self.path = path
         self.positions: list[list[float]] = []
         self.uvs: list[list[float]] = []
         self.normals: list[list[float]] = []
         self.materials: dict[str, Material] = {}
-        self.textures: dict[Path, ImageData] = {}
+        self.textures = textures
         self.corners: dict[str, list[tuple[int, int, int]]] = {}
         self.current = _DEFAULT
 
@@ -190,9 +191,7 @@ class _ObjParser:
         )
 
 
-def _parse_mtl(
-    path: Path, lines: list[str], textures: dict[Path, ImageData]
-) -> dict[str, Material]:
+def _parse_mtl(path: Path, lines: list[str], textures: TextureFiles) -> dict[str, Material]:
     """Read the Phong subset of MTL that the renderer uses; other statements are ignored."""
     materials: dict[str, Material] = {}
     current: Material | None = None
@@ -219,7 +218,7 @@ def _apply_mtl(
     key: str,
     fields: list[str],
     mat: Material,
-    textures: dict[Path, ImageData],
+    textures: TextureFiles,
 ) -> None:
     if key == "map_Kd":
         mat.texture = _texture(path, lineno, fields, textures)
@@ -237,9 +236,7 @@ def _apply_mtl(
         mat.reflectivity = float(np.mean(values * 3 if len(values) == 1 else values))
 
 
-def _texture(
-    path: Path, lineno: int, fields: list[str], textures: dict[Path, ImageData]
-) -> ImageData:
+def _texture(path: Path, lineno: int, fields: list[str], textures: TextureFiles) -> ImageData:
     """Resolve ``map_Kd [-options] file`` next to the MTL, loading each image only once."""
     rest = list(fields)
     while rest and rest[0].startswith("-"):  # options such as -s 1 1 1 or -clamp on
@@ -249,11 +246,7 @@ def _texture(
     if not rest:
         raise AssetError(path, f"line {lineno}: map_Kd without a file name")
     target = resolve_inside(path.parent, " ".join(rest), path)
-    if target not in textures:
-        if not target.is_file():
-            raise AssetError(target, f"texture not found (referenced by {path}:{lineno})")
-        textures[target] = load_image(target)
-    return textures[target]
+    return textures.get(target, f"{path}:{lineno}")
 
 
 def _is_number(text: str) -> bool:
