@@ -279,3 +279,27 @@ def test_a_skeleton_of_another_model_is_refused_by_name():
         Skeleton(model)
     with pytest.raises(ValueError, match="at least one clip"):
         Animator([])
+
+
+def test_water_reflects_the_characters_above_it():
+    from engine.components import Camera, WaterSurface
+    from engine.resources import ActiveCamera
+    from engine.systems.transform import TransformSystem
+
+    world, model = make_world(), _bar_model()
+    world.create_entity(
+        Transform(position=(0, 0, -20)),
+        MeshRenderer(model),
+        Skeleton(model.skeleton),
+        Animator(model.animations),
+    )
+    world.create_entity(WaterSurface(size=10.0, height=-0.5, centre=(0.0, -15.0)))
+    world.create_entity(DirectionalLight(direction=(-0.3, -1.0, -0.2)))
+    camera = world.create_entity(Transform(position=(0, 3, 0)), Camera())
+    world.resource(ActiveCamera).entity = camera
+    tick(world, TransformSystem())
+    queue = extract(world)
+    (level,) = queue.water.levels
+    (mirrored,) = level.reflection.skinned
+    assert mirrored.palettes is not None and mirrored.id in queue.live_batch_ids
+    assert level.reflection.batches == []  # nothing static to reflect

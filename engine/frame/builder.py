@@ -131,10 +131,10 @@ class FrameBuilder:
         clipped by ``clip_plane``, each section that answers views filled for it, and no
         shadow maps or water of its own. ``request`` holds ViewRequest's fields but ``id``."""
         view = ViewRequest(id=self.view_id(key), **request)
-        sections: dict[str, object] = {"batches": [], "terrain": TerrainDraws()}
+        sections: dict[str, object] = {"batches": [], "skinned": [], "terrain": TerrainDraws()}
         for provider in self._providers.values():
             sections.update(provider(view, self.queue))
-        self.keep(sections["batches"])
+        self.keep([*sections["batches"], *sections["skinned"]])
         return dataclasses.replace(
             self.queue,
             camera=view.camera,
