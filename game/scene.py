@@ -9,6 +9,7 @@ entities draw as a handful of instanced batches. Things are scattered on the ter
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -28,14 +29,18 @@ from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
 from engine.systems.terrain import TerrainFollowSystem
 from engine.terrain import ScatterRule, height_at, scatter_entities
-from game import models
+from game import character, models
+from game.hikers import add_hikers
 from game.lake import add_lake
-from game.terrain import DEFAULT_RESOLUTION, Land, build_land
+from game.player import add_cameras, add_player
+from game.terrain import DEFAULT_RESOLUTION, PATH_POINTS, Land, build_land
 
 PLAY_RADIUS = 95.0  # things are scattered within this distance of the start
 CLEARING_RADIUS = 9.0
 SKY_COLOR = (0.62, 0.74, 0.86)
 FOG_DENSITY = 0.009
+PLAYER_START = (0.0, 2.0)  # facing -Z, into the clearing
+HIKER_STARTS = (48.0, 60.0, 71.0, 140.0)  # metres along the path from its far end
 START_HOURS = 10.0  # the demo starts mid-morning; --time-of-day changes it
 SKY_FACE_SIZE = 256
 
@@ -108,13 +113,19 @@ def build_scene(
     add_lake(app, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
     start_y = height_at(land.terrain, 0.0, 6.0) + 2.2
-    camera = world.create_entity(
+    free_camera = world.create_entity(
         Transform(position=(0.0, start_y, 6.0)),
         Camera(fov_y=65.0, near=0.1, far=400.0),
-        FreeFlyController(speed=6.0, pitch=-8.0),
         OnTerrain(offset=1.0, floor_only=True),  # fly freely, but never into the ground
     )
-    app.set_camera(camera)
+    x, z = PLAYER_START
+    hiker = character.build_character()
+    speeds = (character.WALK_SPEED, character.RUN_SPEED)
+    player = add_player(app, hiker, (x, height_at(land.terrain, x, z), z), 180.0, speeds)
+    path, walk = np.array(PATH_POINTS), character.WALK_SPEED
+    add_hikers(app, hiker, path, list(HIKER_STARTS), walk, partial(height_at, land.terrain))
+    free = FreeFlyController(speed=6.0, pitch=-8.0)
+    camera = add_cameras(app, player, free_camera, free, Camera(fov_y=65.0, near=0.1, far=400.0))
     app.add_system(TerrainFollowSystem())
     _add_sky(app, seed)
     return camera

@@ -59,6 +59,11 @@ class CameraSystem(System):
             )
         if inp.scroll:
             c.distance *= math.exp(-inp.scroll * c.zoom_speed * 0.2)
+        CameraSystem.place_orbit(world, t, c)
+
+    @staticmethod
+    def place_orbit(world: World, t: Transform, c: OrbitController) -> None:
+        """Put an orbit camera where its angles and distance say, looking at its target."""
         c.distance = float(np.clip(c.distance, c.min_distance, c.max_distance))
         target = np.zeros(3, dtype=np.float32)
         if c.target is not None:
