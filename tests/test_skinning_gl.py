@@ -127,3 +127,43 @@ def test_the_bent_bar_casts_a_bent_shadow(frames):
     assert at(-0.6, -1.0) < 0.7 * at(0.6, -1.0)
     # Straight, the bar's top would shadow 1.5 m out along -z; bent, that ground is lit.
     assert at(0.0, -1.8) > 0.9 * at(0.6, -1.8)
+
+
+def _hiker_world(camera: Transform, sun=(-0.4, -1.0, -0.5)):
+    from game.character import build_character
+
+    world = make_world(SIZE)
+    world.create_entity(Transform(), MeshRenderer(model(plane(8, 8), (0.45, 0.6, 0.35))))
+    world.resource(ActiveCamera).entity = world.create_entity(camera, Camera(fov_y=40.0))
+    world.resource(Environment).fog_density = 0.0
+    world.resource(Environment).ambient = 0.25
+    world.create_entity(DirectionalLight(direction=sun))
+    hiker = build_character()
+    world.create_entity(
+        Transform(),
+        MeshRenderer(hiker),
+        Skeleton(hiker.skeleton),
+        Animator(hiker.animations, "walk", time=0.3, playing=False),
+    )
+    tick(world, AnimationSystem())
+    return world
+
+
+def test_golden_the_hiker_mid_walk(frames, golden):
+    side = Transform(position=(4.0, 1.2, 2.0), rotation=quat_from_yaw_pitch(63.4, -4.0))
+    pixels = frames(_hiker_world(side)).render()
+    golden("hiker_walk", pixels)
+    shirt = pixels[:, :, 0].astype(int) - pixels[:, :, 2].astype(int) > 60  # the red plaid
+    assert shirt.mean() > 0.005
+
+
+def test_golden_the_hiker_mid_walk_shadow(frames, golden):
+    above = Transform(position=(0.0, 6.0, 0.0), rotation=quat_from_yaw_pitch(0.0, -90.0))
+    world = _hiker_world(above, sun=(0.0, -1.0, -0.6))
+    pixels = frames(world).render()
+    golden("hiker_walk_shadow", pixels)
+    luma = pixels.astype(float).mean(axis=2)
+    px_per_m = SIZE[0] / (2 * 6 * math.tan(math.radians(20)))
+    # The sun leans towards -z: the body's shadow lies about a metre that way, none behind.
+    shadowed = luma[int(64 - 1.0 * px_per_m), 64]
+    assert shadowed < 0.75 * luma[int(64 + 1.0 * px_per_m), 64]
