@@ -167,3 +167,41 @@ def test_golden_the_hiker_mid_walk_shadow(frames, golden):
     # The sun leans towards -z: the body's shadow lies about a metre that way, none behind.
     shadowed = luma[int(64 - 1.0 * px_per_m), 64]
     assert shadowed < 0.75 * luma[int(64 + 1.0 * px_per_m), 64]
+
+
+def test_a_moving_character_redraws_its_shadow_not_the_still_casters(frames):
+    world = make_world(SIZE)
+    world.create_entity(Transform(), MeshRenderer(model(plane(10, 10), (0.8, 0.8, 0.8))))
+    world.create_entity(
+        Transform(position=(2.0, 0.5, 0.0)), MeshRenderer(model(box(1, 1, 1), (0.3, 0.3, 0.8)))
+    )
+    cam = world.create_entity(
+        Transform(position=(0, 8, 0), rotation=quat_from_yaw_pitch(0, -90)), Camera()
+    )
+    world.resource(ActiveCamera).entity = cam
+    world.resource(Environment).fog_density = 0.0
+    world.resource(Environment).ambient = 0.2
+    world.create_entity(DirectionalLight(direction=(0.0, -1.0, -1.0)))
+    bar = _bar()
+    world.create_entity(
+        Transform(position=(-1.0, 0.0, 0.0)),
+        MeshRenderer(bar),
+        Skeleton(bar.skeleton),
+        Animator(bar.animations, loop=False),
+    )
+    shown = frames(world)
+    shadow = shown.renderer.pass_named("shadow")
+    px_per_m = SIZE[0] / (2 * 8 * math.tan(math.radians(30)))
+
+    def luma_at(x: float, z: float) -> float:
+        pixels = shown.render().astype(float).mean(axis=2)
+        return pixels[int(64 + z * px_per_m), int(64 + x * px_per_m)]
+
+    tick(world, AnimationSystem())
+    upright_tip = luma_at(-1.0, -1.8)  # the straight bar's top shadows 1.5-2 m towards -z
+    assert shadow.redrawn > 0
+    tick(world, AnimationSystem(), dt=0.5, steps=2)  # now bent: its top lies along -x
+    bent_tip = luma_at(-1.0, -1.8)
+    assert shadow.redrawn == 0 and shadow.moved > 0  # the plane and crate were not redrawn
+    assert bent_tip > 1.3 * upright_tip
+    assert luma_at(2.0, -1.0) < 0.7 * luma_at(2.0, 1.0)  # the crate's shadow is still there

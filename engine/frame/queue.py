@@ -94,13 +94,18 @@ class Batch:
 
 @dataclass(slots=True)
 class ShadowCascade:
-    """One cascade: world -> light clip matrix, the view depths it covers, what it draws."""
+    """One cascade: world -> light clip matrix, the view depths it covers, what it draws.
+
+    ``casters`` change seldom (their map is kept between frames); ``movers`` (skinned
+    characters) change every frame they move, and are drawn over a copy of the casters' map,
+    so a walking character does not redraw the forest around it."""
 
     view_projection: np.ndarray
     near: float
     far: float
     texel: float
     casters: list[Batch] = field(default_factory=list)
+    movers: list[Batch] = field(default_factory=list)
 
 
 @dataclass(slots=True)

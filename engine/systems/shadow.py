@@ -202,13 +202,17 @@ class ShadowPlanner:
             self._held = []
         distance = min(settings.distance, camera.far)
         splits = cascade_splits(camera.near, distance, settings.cascades, settings.split_lambda)
-        shadow_casters = [b for b in casters if b.casts_shadows]
-        world_state = tuple((b.id, b.version) for b in shadow_casters)
+        still = [b for b in casters if b.casts_shadows and b.palettes is None]
+        moving = [b for b in casters if b.casts_shadows and b.palettes is not None]
+        world_state = tuple((b.id, b.version) for b in still)
         cascades = []
         for index, (near, far) in enumerate(itertools.pairwise(splits)):
             box = self._box(index, camera, float(far), sun, settings)
-            touching = self._casters(index, box.matrix, shadow_casters, world_state, cull)
-            cascades.append(ShadowCascade(box.matrix, float(near), float(far), box.texel, touching))
+            touching = self._casters(index, box.matrix, still, world_state, cull)
+            movers = _pick(index, box.matrix, moving, cull) if moving else []
+            cascades.append(
+                ShadowCascade(box.matrix, float(near), float(far), box.texel, touching, movers)
+            )
         return ShadowFrame(
             cascades=cascades,
             map_size=settings.map_size,
@@ -232,10 +236,7 @@ class ShadowPlanner:
         held = self._picked.get(index)
         if held is not None and held[0] == key:
             return held[1]
-        if cull is None:
-            picked = _box_touches(view_projection, casters)
-        else:
-            picked = cull(index, frustum_planes(view_projection), casters)
+        picked = _pick(index, view_projection, casters, cull)
         self._picked[index] = (key, picked)
         return picked
 
@@ -296,7 +297,16 @@ class ShadowSystem(ExtractionSystem):
         frame.write(shadows=shadows)
         if shadows is not None:  # sub-batches drawn only into shadow maps
             for cascade in shadows.cascades:
-                frame.keep(cascade.casters)
+                frame.keep([*cascade.casters, *cascade.movers])
+
+
+def _pick(
+    index: int, view_projection: np.ndarray, casters: list[Batch], cull: CascadeCull | None
+) -> list[Batch]:
+    """The casters (or sub-batches) cascade ``index``'s box touches."""
+    if cull is None:
+        return _box_touches(view_projection, casters)
+    return cull(index, frustum_planes(view_projection), casters)
 
 
 def plan_shadows(

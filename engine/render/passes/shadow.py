@@ -1,8 +1,10 @@
 """The shadow pass: the sun's depth for each cascade into one depth-texture atlas.
 
 A cascade is redrawn only when its light box moved (by at least a texel: boxes are snapped)
-or one of its casters changed; a still camera under a still sun costs nothing here. The
-atlas is sampled with hardware depth comparison and linear filtering (2x2 PCF per tap).
+or one of its casters changed; a still camera under a still sun costs nothing here. Moving
+casters (skinned characters) are drawn over a copy of the still casters' depth, kept in a
+second atlas, so a walking character redraws itself, not the forest round it. The atlas is
+sampled with hardware depth comparison and linear filtering (2x2 PCF per tap).
 """
 
 from __future__ import annotations
@@ -59,16 +61,21 @@ class ShadowPass(RenderPass):
     def __init__(self) -> None:
         self._map: moderngl.Texture | None = None
         self._fbo: moderngl.Framebuffer | None = None
+        # The still casters' depth alone, for tiles that also draw movers (made when needed).
+        self._still_map: moderngl.Texture | None = None
+        self._still_fbo: moderngl.Framebuffer | None = None
+        self._still_held: list[tuple | None] = []  # per cascade: the signature it holds
         self._layout: tuple[int, int, int] | None = None
         self._signatures: list[tuple] = []
         self._receiver_frame: tuple[ShadowFrame, tuple[tuple, dict]] | None = None
         self._receivers: tuple[tuple, dict] | None = None  # (key, uniforms) last worked out
         self._written: dict[int, tuple[moderngl.Program, tuple]] = {}  # what each program has
-        self.redrawn = 0  # cascades drawn in the last frame, for stats and tests
+        self.redrawn = 0  # cascades whose still casters were drawn in the last frame
+        self.moved = 0  # cascades whose movers alone were drawn again
         self.triangles = 0  # and the triangles they drew
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
-        self.redrawn = self.triangles = 0
+        self.redrawn = self.moved = self.triangles = 0
         frame = queue.shadows
         if frame is None:
             return
@@ -77,14 +84,17 @@ class ShadowPass(RenderPass):
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.polygon_offset = POLYGON_OFFSET
-        self._fbo.use()
         for index, cascade in enumerate(frame.cascades):
-            signature = _signature(cascade)
+            signature = (_signature(cascade, cascade.casters), _versions(cascade.movers))
             if self._signatures[index] == signature:
                 continue
-            self._draw_cascade(renderer, frame, index, cascade)
+            if cascade.movers:
+                self._draw_with_movers(renderer, index, cascade, signature[0])
+            else:
+                self._draw_tile(renderer, self._fbo, index, cascade, cascade.casters)
+                self._still_held[index] = None
+                self.redrawn += 1
             self._signatures[index] = signature
-            self.redrawn += 1
         ctx.polygon_offset = (0.0, 0.0)
         ctx.enable(moderngl.CULL_FACE)
         renderer.outputs.shadows = self
@@ -94,6 +104,24 @@ class ShadowPass(RenderPass):
         """Forget what the maps hold, so every cascade is drawn again next frame (a caster
         changed in a way its batch's version does not show; or a naive reference)."""
         self._signatures = [None] * len(self._signatures)
+        self._still_held = [None] * len(self._still_held)
+
+    def _draw_with_movers(self, renderer, index: int, cascade, still: tuple) -> None:
+        """The still casters into the second atlas (when they changed), copied into the
+        map's tile, and the movers drawn over them."""
+        if self._still_fbo is None:
+            self._still_map = _depth_atlas(renderer.ctx, self._map.size)
+            self._still_fbo = _depth_framebuffer(renderer.ctx, self._still_map)
+        if self._still_held[index] != still:
+            self._draw_tile(renderer, self._still_fbo, index, cascade, cascade.casters)
+            self._still_held[index] = still
+            self.redrawn += 1
+        viewport = self._viewport(index)
+        self._fbo.scissor = viewport
+        self._fbo.use()
+        renderer.ctx.copy_framebuffer(self._fbo, self._still_fbo)
+        self._draw_tile(renderer, self._fbo, index, cascade, cascade.movers, clear=False)
+        self.moved += 1
 
     def _ensure_atlas(self, ctx: moderngl.Context, frame: ShadowFrame) -> None:
         layout = (frame.map_size, *atlas_layout(len(frame.cascades)))
@@ -101,22 +129,28 @@ class ShadowPass(RenderPass):
             return
         self.release()
         size, columns, rows = layout
-        self._map = ctx.depth_texture((size * columns, size * rows))
-        self._map.compare_func = "<="
-        self._map.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        self._map.repeat_x = self._map.repeat_y = False
-        self._fbo = ctx.framebuffer(depth_attachment=self._map)
+        self._map = _depth_atlas(ctx, (size * columns, size * rows))
+        self._fbo = _depth_framebuffer(ctx, self._map)
         self._fbo.clear(depth=1.0)
         self._layout = layout
         self._signatures = [None] * len(frame.cascades)
+        self._still_held = [None] * len(frame.cascades)
 
-    def _draw_cascade(self, renderer, frame: ShadowFrame, index: int, cascade) -> None:
+    def _viewport(self, index: int) -> tuple[int, int, int, int]:
         size, columns, _ = self._layout
-        viewport = ((index % columns) * size, (index // columns) * size, size, size)
-        self._fbo.viewport = viewport
-        self._fbo.scissor = viewport
-        self._fbo.clear(depth=1.0)
-        for batch in cascade.casters:
+        return ((index % columns) * size, (index // columns) * size, size, size)
+
+    def _draw_tile(
+        self, renderer, fbo, index: int, cascade, batches: list[Batch], clear: bool = True
+    ) -> None:
+        """Draw ``batches`` into cascade ``index``'s tile of ``fbo`` (cleared first)."""
+        viewport = self._viewport(index)
+        fbo.viewport = viewport
+        fbo.scissor = viewport
+        fbo.use()
+        if clear:
+            fbo.clear(depth=1.0)
+        for batch in batches:
             cutout = batch.material.alpha_cutoff > 0.0
             defines = {"ALPHA_TEST": 1} if cutout else {}
             program = renderer.shaders.get("shadow_depth", **defines, **skinning_defines(batch))
@@ -132,7 +166,7 @@ class ShadowPass(RenderPass):
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
             self.triangles += mesh.triangle_count * batch.instance_count
             renderer.count_draw(mesh.triangle_count * batch.instance_count)
-        self._fbo.scissor = None
+        fbo.scissor = None
 
     def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None:
         """Give a receiving shader the atlas and each cascade's matrix and depth range. The
@@ -189,10 +223,14 @@ class ShadowPass(RenderPass):
         }
 
     def release(self) -> None:
-        if self._fbo is not None:
-            self._fbo.release()
-            self._map.release()
-        self._fbo = self._map = None
+        for fbo in (self._fbo, self._still_fbo):
+            if fbo is not None:
+                fbo.extra.release()
+                fbo.release()
+        for held in (self._map, self._still_map):
+            if held is not None:
+                held.release()
+        self._fbo = self._map = self._still_fbo = self._still_map = None
         self._layout = None
         self._receiver_frame = self._receivers = None
         self._written.clear()
@@ -213,11 +251,32 @@ def fade_ramp(distance: float, fade: float) -> tuple[float, float]:
     return 1.0 / span, 1.0 - distance / span
 
 
-def _signature(cascade: ShadowCascade) -> tuple:
-    return (
-        cascade.view_projection.tobytes(),
-        tuple(sorted((b.id, b.version) for b in cascade.casters)),  # draw order is irrelevant
-    )
+def _signature(cascade: ShadowCascade, batches: list[Batch]) -> tuple:
+    return (cascade.view_projection.tobytes(), _versions(batches))
+
+
+def _versions(batches: list[Batch]) -> tuple:
+    return tuple(sorted((b.id, b.version) for b in batches))  # draw order is irrelevant
+
+
+def _depth_framebuffer(ctx: moderngl.Context, depth: moderngl.Texture) -> moderngl.Framebuffer:
+    """A framebuffer drawing into ``depth``. It has a one-byte colour buffer it never writes
+    (colour mask off) only because moderngl's copy_framebuffer blits depth just between
+    framebuffers that have colour attachments."""
+    colour = ctx.renderbuffer(depth.size, 1)
+    fbo = ctx.framebuffer([colour], depth_attachment=depth)
+    fbo.color_mask = (False, False, False, False)
+    fbo.extra = colour  # released with it
+    return fbo
+
+
+def _depth_atlas(ctx: moderngl.Context, size: tuple[int, int]) -> moderngl.Texture:
+    """A depth texture receivers sample with hardware comparison and 2x2 filtering."""
+    atlas = ctx.depth_texture(size)
+    atlas.compare_func = "<="
+    atlas.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    atlas.repeat_x = atlas.repeat_y = False
+    return atlas
 
 
 @dataclass(frozen=True, slots=True)
