@@ -243,7 +243,7 @@ def test_the_skinned_section_holds_posed_characters_in_one_batch():
     assert [b.instance_count for b in queue.batches] == [1]  # only the unposed one
     skeletons = [s for _, s in world.get_component(Skeleton)]
     np.testing.assert_allclose(batch.palettes[1], skeletons[1].palette[:, :3], atol=1e-6)
-    casters = [c for cascade in queue.shadows.cascades for c in cascade.casters]
+    casters = [c for cascade in queue.shadows.cascades for c in cascade.movers]
     assert any(c.palettes is not None for c in casters)
     assert batch.id in queue.live_batch_ids
 
