@@ -65,6 +65,7 @@ class ShadowPass(RenderPass):
         self._still_map: moderngl.Texture | None = None
         self._still_fbo: moderngl.Framebuffer | None = None
         self._still_held: list[tuple | None] = []  # per cascade: the signature it holds
+        self._movers_drawn = False  # whether the map holds movers over the still casters
         self._layout: tuple[int, int, int] | None = None
         self._signatures: list[tuple] = []
         self._receiver_frame: tuple[ShadowFrame, tuple[tuple, dict]] | None = None
@@ -84,17 +85,16 @@ class ShadowPass(RenderPass):
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.polygon_offset = POLYGON_OFFSET
-        for index, cascade in enumerate(frame.cascades):
-            signature = (_signature(cascade, cascade.casters), _versions(cascade.movers))
-            if self._signatures[index] == signature:
-                continue
-            if cascade.movers:
-                self._draw_with_movers(renderer, index, cascade, signature[0])
+        signatures = [
+            (_signature(cascade, cascade.casters), _versions(cascade.movers))
+            for cascade in frame.cascades
+        ]
+        if signatures != self._signatures:
+            if self._movers_drawn or any(c.movers for c in frame.cascades):
+                self._draw_with_movers(renderer, frame, [s[0] for s in signatures])
             else:
-                self._draw_tile(renderer, self._fbo, index, cascade, cascade.casters)
-                self._still_held[index] = None
-                self.redrawn += 1
-            self._signatures[index] = signature
+                self._draw_still(renderer, frame, signatures)
+            self._signatures = signatures
         ctx.polygon_offset = (0.0, 0.0)
         ctx.enable(moderngl.CULL_FACE)
         renderer.outputs.shadows = self
@@ -106,22 +106,36 @@ class ShadowPass(RenderPass):
         self._signatures = [None] * len(self._signatures)
         self._still_held = [None] * len(self._still_held)
 
-    def _draw_with_movers(self, renderer, index: int, cascade, still: tuple) -> None:
-        """The still casters into the second atlas (when they changed), copied into the
-        map's tile, and the movers drawn over them."""
+    def _draw_still(self, renderer, frame: ShadowFrame, signatures: list[tuple]) -> None:
+        """No movers: each changed cascade's casters straight into the map."""
+        for index, cascade in enumerate(frame.cascades):
+            if self._signatures[index] != signatures[index]:
+                self._draw_tile(renderer, self._fbo, index, cascade, cascade.casters)
+                self._still_held[index] = None
+                self.redrawn += 1
+
+    def _draw_with_movers(self, renderer, frame: ShadowFrame, still: list[tuple]) -> None:
+        """The still casters into the second atlas (the cascades where they changed), that
+        atlas copied whole into the map, and every cascade's movers drawn over it. A whole
+        copy, not a tile's: llvmpipe blits a scissored region ten times slower than all of
+        it, and drawing the few movers again costs less than that."""
+        ctx = renderer.ctx
         if self._still_fbo is None:
-            self._still_map = _depth_atlas(renderer.ctx, self._map.size)
-            self._still_fbo = _depth_framebuffer(renderer.ctx, self._still_map)
-        if self._still_held[index] != still:
-            self._draw_tile(renderer, self._still_fbo, index, cascade, cascade.casters)
-            self._still_held[index] = still
-            self.redrawn += 1
-        viewport = self._viewport(index)
-        self._fbo.scissor = viewport
+            self._still_map = _depth_atlas(ctx, self._map.size)
+            self._still_fbo = _depth_framebuffer(ctx, self._still_map)
+        for index, cascade in enumerate(frame.cascades):
+            if self._still_held[index] != still[index]:
+                self._draw_tile(renderer, self._still_fbo, index, cascade, cascade.casters)
+                self._still_held[index] = still[index]
+                self.redrawn += 1
+        self._fbo.scissor = None
         self._fbo.use()
-        renderer.ctx.copy_framebuffer(self._fbo, self._still_fbo)
-        self._draw_tile(renderer, self._fbo, index, cascade, cascade.movers, clear=False)
-        self.moved += 1
+        ctx.copy_framebuffer(self._fbo, self._still_fbo)
+        for index, cascade in enumerate(frame.cascades):
+            if cascade.movers:
+                self._draw_tile(renderer, self._fbo, index, cascade, cascade.movers, clear=False)
+                self.moved += 1
+        self._movers_drawn = any(c.movers for c in frame.cascades)
 
     def _ensure_atlas(self, ctx: moderngl.Context, frame: ShadowFrame) -> None:
         layout = (frame.map_size, *atlas_layout(len(frame.cascades)))
@@ -135,6 +149,7 @@ class ShadowPass(RenderPass):
         self._layout = layout
         self._signatures = [None] * len(frame.cascades)
         self._still_held = [None] * len(frame.cascades)
+        self._movers_drawn = False
 
     def _viewport(self, index: int) -> tuple[int, int, int, int]:
         size, columns, _ = self._layout
