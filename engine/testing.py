@@ -7,6 +7,7 @@ world.resource(Input).keys_down.add("w")
 tick(world, CameraSystem(), dt=0.1, steps=10)
 queue = extract(world)  # the engine's frame systems; queue.batches, .terrain, .shadows...
 queue = extract(world, [ViewSystem(), MySystem()])  # or only these, in stage order
+app = FakeApp(); build_my_scene(app)  # a scene builder, without a window or a GPU
 """
 
 from __future__ import annotations
@@ -19,6 +20,22 @@ from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.simulation import DEFAULT_STEP, Scheduler
 from engine.systems.base import ExtractionSystem, System
 from engine.world import World
+
+
+class FakeApp:
+    """What a scene builder uses of an App (``world``, ``set_camera``, ``add_system``), with
+    no window and no GL: the systems it adds are kept in ``systems``, in order."""
+
+    def __init__(self, size: tuple[int, int] = (256, 256)) -> None:
+        self.world = make_world(size)
+        self.systems: list[System | ExtractionSystem] = []
+
+    def set_camera(self, entity: int) -> None:
+        self.world.resource(ActiveCamera).entity = entity
+
+    def add_system(self, system: System | ExtractionSystem) -> System | ExtractionSystem:
+        self.systems.append(system)
+        return system
 
 
 def make_world(size: tuple[int, int] = (256, 256)) -> World:

@@ -98,6 +98,21 @@ def test_scene_flag_benches_the_demo(tmp_path, gl_context):
     assert json.loads(out.read_text())["draw_calls"] > 10  # the forest, not the bench scene
 
 
+@pytest.mark.gl
+def test_crowd_compares_walking_and_still_characters(tmp_path, gl_context):
+    out = tmp_path / "crowd.json"
+    args = ["crowd", "--characters", "3", "--pairs", "2", "--size", "64x64"]
+    result = bench(*args, "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    row = json.loads(out.read_text())
+    assert row["characters"] == 3 and row["frame_ms"]["walking"] > 0
+    assert row["frame_ms"]["still"] > 0 and "walking" in result.stdout
+    unanimated = tmp_path / "box.obj"
+    unanimated.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    result = bench("crowd", "--model", str(unanimated), "--size", "32x32")
+    assert result.returncode == 1 and "skeleton and animations" in result.stderr
+
+
 def assert_one_line_error(stderr: str) -> None:
     assert "Traceback" not in stderr
     lines = stderr.strip().splitlines()

@@ -12,7 +12,7 @@ from engine.components import Animator, Camera, FreeFlyController, OrbitControll
 from engine.resources import ActiveCamera, Input
 from engine.systems.animation import AnimationSystem
 from engine.systems.camera import CameraSystem
-from engine.testing import make_world, tick
+from engine.testing import FakeApp, tick
 from game import character
 from game.hikers import HikerSystem, add_hikers
 from game.player import (
@@ -26,26 +26,13 @@ from game.player import (
 )
 
 
-class _FakeApp:
-    def __init__(self) -> None:
-        self.world = make_world()
-        self.systems = []
-
-    def set_camera(self, entity: int) -> None:
-        self.world.resource(ActiveCamera).entity = entity
-
-    def add_system(self, system):
-        self.systems.append(system)
-        return system
-
-
 @pytest.fixture(scope="module")
 def hiker():
     return character.build_character()
 
 
 def _game(hiker):
-    app = _FakeApp()
+    app = FakeApp()
     player = add_player(app, hiker, (0.0, 0.0, 0.0), 180.0, (1.25, 3.0))
     free = app.world.create_entity(Transform(position=(0, 5, 5)), Camera())
     follow = add_cameras(app, player, free, FreeFlyController(), Camera())
@@ -127,7 +114,7 @@ def test_the_camera_follows_behind_and_c_switches_to_the_free_camera(hiker):
 
 
 def test_hikers_walk_their_path_there_and_back(hiker):
-    app = _FakeApp()
+    app = FakeApp()
     path = np.array([(0.0, 0.0), (0.0, 10.0)])
     (entity,) = add_hikers(app, hiker, path, [2.0], 1.0, lambda x, z: 0.5)
     world = app.world

@@ -18,6 +18,7 @@ from engine.systems.animation import AnimationSystem
 from engine.testing import make_world, tick
 from tests.gl_scene import SIZE, model
 from tests.test_animation import chain
+from tests.test_shadows_gl import _scene as top_down_scene
 
 pytestmark = pytest.mark.gl
 
@@ -75,8 +76,8 @@ def _pixel(x: float, y: float) -> tuple[int, int]:
     return int(SIZE[1] / 2 - (y - 1) * scale), int(SIZE[0] / 2 + x * scale)
 
 
-def test_a_posed_bar_bends_at_its_joint(frames):
-    world = _front_view()
+def _add_bent_bar(world) -> None:
+    """The bar at the origin, posed at the end of its clip: bent 90 degrees at y = 1."""
     bar = _bar()
     world.create_entity(
         Transform(),
@@ -85,6 +86,11 @@ def test_a_posed_bar_bends_at_its_joint(frames):
         Animator(bar.animations, time=1.0, loop=False, playing=False),
     )
     tick(world, AnimationSystem())
+
+
+def test_a_posed_bar_bends_at_its_joint(frames):
+    world = _front_view()
+    _add_bent_bar(world)
     pixels = frames(world).render()
     assert _is_bar(pixels[_pixel(0.0, 0.5)])  # the lower half stands
     assert _is_bar(pixels[_pixel(-0.6, 1.05)])  # the upper half points left
@@ -103,23 +109,8 @@ def test_a_skinned_bar_at_rest_draws_as_the_bar_unposed(frames):
 
 
 def test_the_bent_bar_casts_a_bent_shadow(frames):
-    world = make_world(SIZE)
-    world.create_entity(Transform(), MeshRenderer(model(plane(10, 10), (0.8, 0.8, 0.8))))
-    cam = world.create_entity(
-        Transform(position=(0, 8, 0), rotation=quat_from_yaw_pitch(0, -90)), Camera()
-    )
-    world.resource(ActiveCamera).entity = cam
-    world.resource(Environment).fog_density = 0.0
-    world.resource(Environment).ambient = 0.2
-    world.create_entity(DirectionalLight(direction=(0.0, -1.0, -1.0)))  # shadows towards -z
-    bar = _bar()
-    world.create_entity(
-        Transform(),
-        MeshRenderer(bar),
-        Skeleton(bar.skeleton),
-        Animator(bar.animations, time=1.0, loop=False, playing=False),
-    )
-    tick(world, AnimationSystem())
+    world, _ = top_down_scene(sun=(0.0, -1.0, -1.0))  # shadows towards -z
+    _add_bent_bar(world)
     luma = frames(world).render().astype(float).mean(axis=2)
     px_per_m = SIZE[0] / (2 * 8 * math.tan(math.radians(30)))
     at = lambda x, z: luma[int(64 + z * px_per_m), int(64 + x * px_per_m)]  # noqa: E731
@@ -170,18 +161,10 @@ def test_golden_the_hiker_mid_walk_shadow(frames, golden):
 
 
 def test_a_moving_character_redraws_its_shadow_not_the_still_casters(frames):
-    world = make_world(SIZE)
-    world.create_entity(Transform(), MeshRenderer(model(plane(10, 10), (0.8, 0.8, 0.8))))
+    world, _ = top_down_scene(sun=(0.0, -1.0, -1.0))
     world.create_entity(
         Transform(position=(2.0, 0.5, 0.0)), MeshRenderer(model(box(1, 1, 1), (0.3, 0.3, 0.8)))
     )
-    cam = world.create_entity(
-        Transform(position=(0, 8, 0), rotation=quat_from_yaw_pitch(0, -90)), Camera()
-    )
-    world.resource(ActiveCamera).entity = cam
-    world.resource(Environment).fog_density = 0.0
-    world.resource(Environment).ambient = 0.2
-    world.create_entity(DirectionalLight(direction=(0.0, -1.0, -1.0)))
     bar = _bar()
     world.create_entity(
         Transform(position=(-1.0, 0.0, 0.0)),

@@ -12,27 +12,11 @@ import pytest
 from engine.cli import run_cli
 from engine.components import Camera, MeshRenderer, OnTerrain, Transform
 from engine.components.terrain import Terrain
-from engine.resources import ActiveCamera
 from engine.systems.transform import TransformSystem
 from engine.terrain import blend_weights_at, height_at, slope_at
-from engine.testing import make_world, tick
+from engine.testing import FakeApp, tick
 from game.scene import CLEARING_RADIUS, build_scene
 from game.terrain import PATH_POINTS, build_land
-
-
-class _FakeApp:
-    """What build_scene uses of an App, without a window or a GL context."""
-
-    def __init__(self) -> None:
-        self.world = make_world()
-        self.systems = []
-
-    def set_camera(self, entity: int) -> None:
-        self.world.resource(ActiveCamera).entity = entity
-
-    def add_system(self, system):
-        self.systems.append(system)
-        return system
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +57,7 @@ def test_the_blend_map_paints_the_path_and_rock_on_steep_ground(land):
 
 
 def test_the_scene_stands_on_the_terrain():
-    app = _FakeApp()
+    app = FakeApp()
     camera = build_scene(app, seed=0, terrain_size=129)
     world = app.world
     terrain = world.get_component(Terrain)[0][1]

@@ -83,3 +83,19 @@ def add_scene_flags(command: argparse.ArgumentParser) -> None:
         help="a function(app) that builds the scene, e.g. game.scene:build_scene (built-in)",
     )
     command.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
+
+
+def alternating_frames(app: App, pairs: int, switch: Callable[[bool], None]) -> dict:
+    """Frame times of ``app`` with a variant on and off (``switch(True)`` / ``switch(False)``
+    before each frame), in ABBA order so a drifting machine speed touches both alike:
+    ``{True: [ms, ...], False: [ms, ...]}``."""
+    from engine.stats import FrameStats
+
+    times: dict[bool, list[float]] = {True: [], False: []}
+    for pair in range(pairs):
+        for on in (True, False) if pair % 2 == 0 else (False, True):
+            switch(on)
+            app.stats = FrameStats()
+            app.run(1)
+            times[on].extend(app.stats.frame_ms)
+    return times

@@ -14,11 +14,10 @@ import numpy as np
 from engine.app import App
 from engine.assets.loader import load_model
 from engine.assets.mesh import Model
-from engine.bench.core import SEED, median_difference
+from engine.bench.core import SEED, alternating_frames, median_difference
 from engine.bench.scene import scene_app
 from engine.components import Animator, MeshRenderer, Skeleton, Transform
 from engine.math.matrices import quat_from_axis_angle
-from engine.stats import FrameStats
 from engine.systems.base import System
 from engine.world import World
 
@@ -101,15 +100,13 @@ def run_crowd_cost(
         wander = add_crowd(app, model, count)
         animators = [a for _, a in app.world.get_component(Animator)]
         app.run(CROWD_WARMUP)
-        times: dict[bool, list[float]] = {True: [], False: []}
-        for pair in range(pairs):
-            for walking in (True, False) if pair % 2 == 0 else (False, True):
-                wander.walking = walking
-                for animator in animators:
-                    animator.playing = walking
-                app.stats = FrameStats()
-                app.run(1)
-                times[walking].extend(app.stats.frame_ms)
+
+        def switch(walking: bool) -> None:
+            wander.walking = walking
+            for animator in animators:
+                animator.playing = walking
+
+        times = alternating_frames(app, pairs, switch)
     finally:
         app.close()
     walking, still = statistics.median(times[True]), statistics.median(times[False])

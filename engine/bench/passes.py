@@ -7,10 +7,9 @@ import statistics
 from collections.abc import Callable
 
 from engine.app import App
-from engine.bench.core import median_difference
+from engine.bench.core import alternating_frames, median_difference
 from engine.bench.scene import scene_app
 from engine.render.passes import default_passes
-from engine.stats import FrameStats
 
 PASS_WARMUP = 5  # frames before measuring: shader compiles, uploads, the first bakes
 
@@ -36,13 +35,11 @@ def run_pass_cost(
     try:
         render_pass = app.renderer.pass_named(name)
         app.run(PASS_WARMUP)
-        times: dict[bool, list[float]] = {True: [], False: []}
-        for pair in range(pairs):
-            for enabled in (True, False) if pair % 2 == 0 else (False, True):
-                render_pass.enabled = enabled
-                app.stats = FrameStats()
-                app.run(1)
-                times[enabled].extend(app.stats.frame_ms)
+
+        def switch(enabled: bool) -> None:
+            render_pass.enabled = enabled
+
+        times = alternating_frames(app, pairs, switch)
     finally:
         app.close()
     on, off = statistics.median(times[True]), statistics.median(times[False])
