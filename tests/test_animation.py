@@ -303,3 +303,16 @@ def test_water_reflects_the_characters_above_it():
     (mirrored,) = level.reflection.skinned
     assert mirrored.palettes is not None and mirrored.id in queue.live_batch_ids
     assert level.reflection.batches == []  # nothing static to reflect
+
+
+def test_a_crowd_is_split_into_batches_a_palette_texture_can_hold(monkeypatch):
+    import engine.systems.skinned as skinned
+
+    monkeypatch.setattr(skinned, "MAX_INSTANCES", 4)
+    world, model = make_world(), _bar_model()
+    for i in range(10):
+        world.create_entity(
+            Transform(position=(i * 0.5, 0, -10)), MeshRenderer(model), Skeleton(model.skeleton)
+        )
+    queue = extract(world)
+    assert sorted(b.instance_count for b in queue.skinned) == [2, 4, 4]

@@ -2,8 +2,8 @@
 
 Every entity with a Transform, a MeshRenderer and a Skeleton is drawn here instead of by the
 RenderSystem: its model's parts become batches whose instances carry their skin palettes as
-plain arrays, one batch per (model, part) for however many characters share the model, so
-a crowd draws in a few calls. Batches are kept between frames (stable ids: the GPU buffers
+plain arrays, one batch per (model, part) for up to MAX_INSTANCES characters sharing the
+model, so a crowd draws in a few calls. Batches are kept between frames (stable ids: the GPU buffers
 are rewritten, not made anew) and change version when a member moved or was posed again.
 Shadows cull them with the other casters; reflections ask for them as a secondary view.
 """
@@ -26,6 +26,9 @@ from engine.systems.lights import assign_lights
 from engine.world import World
 
 _IDENTITY = np.eye(4, dtype=np.float32)
+# Instances a batch holds at most: its palette texture has a row per instance, and 1024 is
+# the least texture size OpenGL 3.3 promises.
+MAX_INSTANCES = 1024
 
 
 def skinned_parts(renderer: MeshRenderer) -> list[int]:
@@ -83,6 +86,7 @@ class SkinnedSystem(ExtractionSystem):
         store = world.transforms
         groups: dict[tuple, list[tuple[int, Skeleton, int]]] = defaultdict(list)
         parts = {}
+        counts: dict[tuple, int] = {}
         for entity, (_, renderer, skeleton) in world.get_components(
             Transform, MeshRenderer, Skeleton
         ):
@@ -94,7 +98,9 @@ class SkinnedSystem(ExtractionSystem):
                     f"({renderer.model.source}); make it with Skeleton(model.skeleton)"
                 )
             for index in skinned_parts(renderer):
-                key = (id(renderer.model), index, renderer.cast_shadows)
+                group = (id(renderer.model), index, renderer.cast_shadows)
+                count = counts[group] = counts.get(group, 0) + 1
+                key = (*group, (count - 1) // MAX_INSTANCES)
                 groups[key].append((store.row_of(entity), skeleton, renderer.atlas_index))
                 parts[key] = renderer.model.parts[index]
         fresh: dict[tuple, Batch] = {}
