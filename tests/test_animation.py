@@ -316,3 +316,19 @@ def test_a_crowd_is_split_into_batches_a_palette_texture_can_hold(monkeypatch):
         )
     queue = extract(world)
     assert sorted(b.instance_count for b in queue.skinned) == [2, 4, 4]
+
+
+def test_a_paused_character_is_not_posed_again_until_its_time_changes():
+    world = make_world()
+    character = Skeleton(chain())
+    animator = Animator([lift_clip()], time=1.0, playing=False)
+    world.create_entity(character, animator)
+    tick(world, AnimationSystem(), steps=1)
+    posed = character.version
+    assert character.node_position("j0")[1] == pytest.approx(1.0)
+    tick(world, AnimationSystem(), steps=3)
+    assert character.version == posed  # held: its batch is not uploaded again
+    animator.time = 1.5  # scrubbed while paused
+    tick(world, AnimationSystem(), steps=1)
+    assert character.version == posed + 1
+    assert character.node_position("j0")[1] == pytest.approx(1.5)

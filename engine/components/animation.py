@@ -35,6 +35,7 @@ class Skeleton:
     world: np.ndarray = field(init=False)
     palette: np.ndarray = field(init=False)
     version: int = 0
+    posed: tuple | None = None  # the Animator state the pose was made from (None: a script's)
 
     def __post_init__(self) -> None:
         if not isinstance(self.data, SkeletonData):
@@ -89,6 +90,20 @@ class Animator:
     @property
     def current(self) -> AnimationClip:
         return self.clips[self.index]
+
+    @property
+    def state(self) -> tuple:
+        """Everything the pose depends on: equal states give equal poses."""
+        return (
+            id(self.clips),
+            self.index,
+            self.time,
+            self.loop,
+            self.fade_from,
+            self.fade_time,
+            self.fade_duration,
+            self.fade_elapsed,
+        )
 
     @property
     def weight(self) -> float:

@@ -3,7 +3,9 @@
 Characters of one model share their SkeletonData, so the system gathers them and poses the
 group in numpy (``engine.animation.posing``): each clip is sampled once for all who play it,
 cross-fades blend two samples, and the local, global and palette matrices are batched
-products. A Skeleton without an Animator is posed from the local arrays a script wrote.
+products. A Skeleton without an Animator is posed from the local arrays a script wrote. A
+paused Animator whose clip and time have not changed since it last posed its Skeleton is
+skipped: the pose (and its version, so nothing is uploaded again) stays as it was.
 """
 
 from __future__ import annotations
@@ -33,11 +35,14 @@ class AnimationSystem(System):
         groups: dict[int, _Group] = {}
         animators = dict(world.get_component(Animator))
         for entity, skeleton in world.get_component(Skeleton):
+            animator = animators.get(entity)
+            if animator is not None and not animator.playing and skeleton.posed == animator.state:
+                continue  # paused where it was posed: nothing to do, nothing to upload
             group = groups.get(id(skeleton.data))
             if group is None:
                 group = groups[id(skeleton.data)] = _Group(skeleton.data)
             group.members.append(skeleton)
-            group.animators.append(animators.get(entity))
+            group.animators.append(animator)
         for group in groups.values():
             pose_group(group.skeleton, group.members, group.animators, dt)
 
@@ -67,6 +72,7 @@ def pose_group(
         member.world = world[i]
         member.palette = palette[i]
         member.version += 1
+        member.posed = None if animators[i] is None else animators[i].state
 
 
 def _animate(

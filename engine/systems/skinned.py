@@ -114,7 +114,14 @@ class SkinnedSystem(ExtractionSystem):
             batch = self._batches.get(key)
             if batch is None or not np.array_equal(batch.rows, rows):
                 part = parts[key]
-                batch = Batch(part.mesh, part.material, rows, _IDENTITY, casts_shadows=key[2])
+                batch = Batch(
+                    part.mesh,
+                    part.material,
+                    rows,
+                    _IDENTITY,
+                    casts_shadows=key[2],
+                    lod_mesh=part.lod_mesh,
+                )
             if self._state.get(key) != state:
                 _rebuild(batch, store.world, members)
                 self._state[key] = state
