@@ -21,6 +21,7 @@ from engine.systems.animation import AnimationSystem
 from engine.systems.base import ExtractionSystem, System
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
+from engine.systems.particles import ParticleSystem
 from engine.systems.transform import TransformSystem
 from engine.world import World
 
@@ -59,6 +60,7 @@ class App:
         self.scheduler.add(CameraSystem())
         self.scheduler.add(DayNightSystem())
         self.scheduler.add(AnimationSystem())
+        self.scheduler.add(ParticleSystem())
         self.scheduler.add(TransformSystem())
         self.extraction = default_extraction()
         self.stats = FrameStats()

@@ -14,6 +14,7 @@ from engine.frame.queue import RenderQueue
 from engine.schedule import SystemList
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem
+from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -73,8 +74,8 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
 
 
 def default_extraction() -> ExtractionSchedule:
-    """The engine's own frame systems: view, batches, skinned, terrain, sky, shadows,
-    water."""
+    """The engine's own frame systems: view, batches, skinned, terrain, sky, particles,
+    shadows, water."""
     return ExtractionSchedule(
         [
             ViewSystem(),
@@ -82,6 +83,7 @@ def default_extraction() -> ExtractionSchedule:
             SkinnedSystem(),
             TerrainSystem(),
             SkySystem(),
+            ParticleRenderSystem(),
             ShadowSystem(),
             WaterSystem(),
         ]

@@ -32,6 +32,7 @@ from engine.math.matrices import quat_from_yaw_pitch, view_from_world
 from engine.resources import ActiveCamera, Environment
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem, System
+from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowPlanner, ShadowSettings, ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -45,8 +46,8 @@ from engine.testing import extract, make_world, tick
 from tests.conftest import require_gl
 
 DEFAULT = [
-    "ViewSystem", "RenderSystem", "SkinnedSystem", "TerrainSystem", "SkySystem", "ShadowSystem",
-    "WaterSystem",
+    "ViewSystem", "RenderSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
+    "ParticleRenderSystem", "ShadowSystem", "WaterSystem",
 ]  # fmt: skip
 CRATE = Model.single(box(1.0, 1.0, 1.0))
 
@@ -259,7 +260,8 @@ def test_systems_run_in_frame_stage_order_whatever_the_add_order():
     schedule.run_input(world)
     assert log == ["At_input"]
     shuffled = [
-        WaterSystem(), ShadowSystem(), SkySystem(), TerrainSystem(), SkinnedSystem(), RenderSystem()
+        WaterSystem(), ShadowSystem(), ParticleRenderSystem(), SkySystem(), TerrainSystem(),
+        SkinnedSystem(), RenderSystem(),
     ]  # fmt: skip
     assert _names(ExtractionSchedule([*shuffled, ViewSystem()])) == DEFAULT
     assert _names(default_extraction()) == DEFAULT
@@ -294,7 +296,8 @@ def test_systems_are_removed_and_replaced_by_type_or_name():
     other = schedule.replace(type("OtherTerrain", (TerrainSystem,), {})(), "TerrainSystem")
     assert schedule.get("OtherTerrain") is other and schedule.get("TerrainSystem") is None
     assert _names(schedule) == [
-        "ViewSystem", "RenderSystem", "SkinnedSystem", "OtherTerrain", "SkySystem"
+        "ViewSystem", "RenderSystem", "SkinnedSystem", "OtherTerrain", "SkySystem",
+        "ParticleRenderSystem",
     ]  # fmt: skip
     with pytest.raises(KeyError, match="WaterSystem"):
         schedule.replace(WaterSystem())

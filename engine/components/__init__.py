@@ -4,6 +4,7 @@ from engine.components.animation import Animator, Skeleton
 from engine.components.camera import Camera, FreeFlyController, OrbitController
 from engine.components.light import DirectionalLight, PointLight
 from engine.components.mesh_renderer import MeshRenderer
+from engine.components.particles import Emitter
 from engine.components.sky import Sky
 from engine.components.terrain import OnTerrain, Terrain, TerrainLayer
 from engine.components.transform import Transform
@@ -13,6 +14,7 @@ __all__ = [
     "Animator",
     "Camera",
     "DirectionalLight",
+    "Emitter",
     "FreeFlyController",
     "MeshRenderer",
     "OnTerrain",

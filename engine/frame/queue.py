@@ -1,8 +1,8 @@
 """The render queue: plain data the extraction systems write and the passes read.
 
-Each section has one writer (see ``engine.systems.base.EXTRACTION_STAGES``): the view
-(camera, lights, fog), ``batches``, ``skinned``, ``terrain``, ``sky``, ``shadows``, ``water``. No GL
-here, so systems can build it and tests can assert on it without a context.
+Each section has one writer (see ``engine.systems.base.FRAME_STAGES``): the view (camera,
+lights, fog), ``batches``, ``skinned``, ``particles``, ``terrain``, ``sky``, ``shadows``,
+``water``. No GL here, so systems can build it and tests can assert on it without a context.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import numpy as np
 
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
+from engine.frame.particles import ParticleDraw
 from engine.frame.water import WaterFrame
 from engine.resources import Environment
 from engine.terrain.chunks import TerrainDraws
@@ -160,6 +161,8 @@ class RenderQueue:
     culled_batches: int = 0
     # Skinned (animated) batches in view, nearest first (see engine.systems.skinned).
     skinned: list[Batch] = field(default_factory=list)
+    # Particle emitters in view, farthest first (see engine.systems.particle_draws).
+    particles: list[ParticleDraw] = field(default_factory=list)
     # Plane (a, b, c, d): geometry where a*x + b*y + c*z + d < 0 is clipped away. The default
     # keeps everything; water reflections and refractions set it to cut at the surface.
     clip_plane: np.ndarray = field(default_factory=lambda: np.array([0, 0, 0, 1], np.float32))

@@ -124,17 +124,24 @@ class Renderer:
         return next((p for ps in self.passes.values() for p in ps if p.name == name), None)
 
     def draw_scene(
-        self, queue: RenderQueue, target: moderngl.Framebuffer, label: str | None = None
+        self,
+        queue: RenderQueue,
+        target: moderngl.Framebuffer,
+        label: str | None = None,
+        transparent: bool = True,
     ) -> None:
-        """Clear ``target`` to the fog colour and draw the scene passes into it.
+        """Clear ``target`` to the fog colour and draw the scene passes into it, then (unless
+        ``transparent`` is False) the transparent ones.
 
-        Pre-passes call this with their own camera and clip plane (water reflections). With
+        Pre-passes call this with their own camera and clip plane (water reflections). The
+        main view draws its transparent passes itself, after the water surface. With
         ``profile`` on and a ``label``, each scene pass is timed too, as ``label.pass``.
         """
         target.use()
         target.clear(*queue.fog_color, 1.0, depth=1.0)
         self.ctx.enable_direct(GL_CLIP_DISTANCE0)
-        for render_pass in self.passes["scene"]:
+        stages = ("scene", "transparent") if transparent else ("scene",)
+        for render_pass in (p for stage in stages for p in self.passes[stage]):
             if not render_pass.enabled:
                 continue
             if label is None:
@@ -144,7 +151,8 @@ class Renderer:
         self.ctx.disable_direct(GL_CLIP_DISTANCE0)
 
     def render(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
-        """Pre passes, the scene, post passes, overlay passes; with ``profile`` on, each is
+        """Pre passes, the scene, post passes, transparent passes, overlay passes; with
+        ``profile`` on, each is
         timed by finishing the GL queue around it (timer queries return nothing useful on
         llvmpipe). ``outputs`` starts empty: what a pass hands another is this frame's."""
         self.stats = DrawStats()
@@ -154,8 +162,9 @@ class Renderer:
         for render_pass in self.passes["pre"]:
             if render_pass.enabled:
                 self._timed(render_pass.name, render_pass.draw, queue, target)
-        self._timed("main", lambda _r, q, t: self.draw_scene(q, t, "main"), queue, target)
-        for render_pass in (*self.passes["post"], *self.passes["overlay"]):
+        self._timed("main", self._draw_main, queue, target)
+        after = ("post", "transparent", "overlay")
+        for render_pass in (p for stage in after for p in self.passes[stage]):
             if not render_pass.enabled:
                 continue
             target.use()
@@ -163,6 +172,9 @@ class Renderer:
         self._evict(queue.live_batch_ids)
         self.textures.end_frame()
         return self.stats
+
+    def _draw_main(self, _renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        self.draw_scene(queue, target, "main", transparent=False)
 
     def _timed(self, name: str, draw, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         if not self.profile:

@@ -3,15 +3,17 @@
 ``pre`` passes draw what the main view needs first (shadow maps, water reflection and
 refraction) and may call ``Renderer.draw_scene`` with their own camera and clip plane;
 ``scene`` passes draw the lit world into the main target front to back, sky last (reflections
-reuse them); ``post`` passes draw over it (water surface, particles); ``overlay`` passes
-draw the interface on top (GUI, text last), after everything else and never inside
-``draw_scene``, so no reflection holds them.
+reuse them); ``post`` passes draw over it (water surface); ``transparent`` passes draw
+blended things that write no depth (particles) after the water, and inside reflections
+after the scene passes; ``overlay`` passes draw the interface on top (GUI, text last),
+after everything else and never inside ``draw_scene``, so no reflection holds them.
 """
 
 from __future__ import annotations
 
 from engine.render.passes.base import RenderPass
 from engine.render.passes.entities import EntityPass
+from engine.render.passes.particles import ParticlePass
 from engine.render.passes.shadow import ShadowPass
 from engine.render.passes.sky import SkyPass
 from engine.render.passes.terrain import TerrainPass
@@ -19,7 +21,7 @@ from engine.render.passes.water import WaterPass
 from engine.render.passes.water_reflection import WaterReflectionPass
 from engine.render.passes.water_refraction import WaterRefractionPass
 
-STAGES = ("pre", "scene", "post", "overlay")
+STAGES = ("pre", "scene", "post", "transparent", "overlay")
 
 
 def default_passes() -> dict[str, list[RenderPass]]:
@@ -28,5 +30,6 @@ def default_passes() -> dict[str, list[RenderPass]]:
         "pre": [ShadowPass(), WaterReflectionPass()],
         "scene": [EntityPass(), TerrainPass(), SkyPass()],
         "post": [WaterRefractionPass(), WaterPass()],
+        "transparent": [ParticlePass()],
         "overlay": [],
     }

@@ -1,0 +1,1 @@
+"""Particles in numpy: emitters' live particles as arrays, values over life, presets."""

@@ -1,0 +1,137 @@
+"""An emitter's live particles as a structure of arrays, and their step in numpy.
+
+Rows [0, count) are alive. Spawning writes new rows at the end; the dead are removed by one
+gather of the living; integration is a few array operations. Nothing is done per particle
+in Python, so 100k particles cost what a few hundred numpy element-wise passes do.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from engine.components.particles import Emitter
+
+GRAVITY = 9.81  # m/s^2, scaled by each emitter's gravity factor
+_FIELDS = {"position": 3, "velocity": 3, "age": 0, "life": 0, "size": 0, "rotation": 0, "spin": 0}
+
+
+class ParticleState:
+    """Live particles (position, velocity, age, life, size, rotation, spin) and what the
+    next spawn needs: the emitter's random generator and the fraction of a particle its
+    rate has accumulated."""
+
+    def __init__(self, capacity: int, seed: int) -> None:
+        self.capacity = capacity
+        self.count = 0
+        self.carry = 0.0
+        self.rng = np.random.default_rng(seed)
+        self.version = 0  # bumped every step that changed anything
+        for name, width in _FIELDS.items():
+            shape = (capacity, width) if width else (capacity,)
+            setattr(self, name, np.zeros(shape, dtype=np.float32))
+
+    def alive(self, name: str) -> np.ndarray:
+        """The live rows of one field (a view)."""
+        return getattr(self, name)[: self.count]
+
+    def remove_dead(self) -> None:
+        age, life = self.alive("age"), self.alive("life")
+        keep = np.flatnonzero(age < life)
+        if len(keep) == self.count:
+            return
+        for name in _FIELDS:
+            array = getattr(self, name)
+            array[: len(keep)] = array[keep]
+        self.count = len(keep)
+
+    def clear(self) -> None:
+        self.count = 0
+        self.carry = 0.0
+        self.version += 1
+
+
+def step_emitter(emitter: Emitter, world: np.ndarray, dt: float) -> None:
+    """Age, kill, move and spawn one emitter's particles by ``dt`` seconds; ``world`` is the
+    emitter's world matrix (4x4), where new particles start."""
+    state = emitter.state
+    if state.count:
+        _integrate(emitter, state, dt)
+    wanted = emitter.burst
+    emitter.burst = 0
+    if emitter.emitting:
+        state.carry += emitter.rate * dt
+        whole = math.floor(state.carry)
+        state.carry -= whole
+        wanted += whole
+    room = emitter.max_particles - state.count
+    if wanted > 0 and room > 0:
+        _spawn(emitter, state, min(wanted, room), world)
+    if state.count or wanted:
+        state.version += 1
+
+
+def _integrate(emitter: Emitter, state: ParticleState, dt: float) -> None:
+    """Ageing first (those past their life are gone), then gravity, drag and motion: v gains
+    g*dt, is scaled by exp(-drag*dt), and moves x by v*dt (semi-implicit Euler)."""
+    state.alive("age")[:] += dt
+    state.remove_dead()
+    velocity = state.alive("velocity")
+    if emitter.gravity:
+        velocity[:, 1] -= GRAVITY * emitter.gravity * dt
+    if emitter.drag:
+        velocity *= math.exp(-emitter.drag * dt)
+    state.alive("position")[:] += velocity * dt
+    if emitter.spin != (0.0, 0.0):
+        state.alive("rotation")[:] += state.alive("spin") * dt
+
+
+def _spawn(emitter: Emitter, state: ParticleState, n: int, world: np.ndarray) -> None:
+    rng = state.rng
+    rows = slice(state.count, state.count + n)
+    local = _volume_offsets(emitter, rng, n)
+    state.position[rows] = local @ world[:3, :3].T + world[:3, 3]
+    directions = _cone_directions(emitter, rng, n) @ world[:3, :3].T
+    norms = np.linalg.norm(directions, axis=1, keepdims=True)
+    directions /= np.maximum(norms, 1e-12)
+    state.velocity[rows] = directions * rng.uniform(*emitter.speed, n)[:, None]
+    state.age[rows] = 0.0
+    state.life[rows] = rng.uniform(*emitter.lifetime, n)
+    state.size[rows] = rng.uniform(*emitter.size, n)
+    state.rotation[rows] = rng.uniform(*emitter.rotation, n)
+    state.spin[rows] = rng.uniform(*emitter.spin, n)
+    state.count += n
+
+
+def _volume_offsets(emitter: Emitter, rng: np.random.Generator, n: int) -> np.ndarray:
+    """Spawn points in the emitter's own space: its origin, or uniform in its box or ball."""
+    if emitter.volume == "point":
+        return np.zeros((n, 3))
+    extent = np.asarray(emitter.extent, dtype=np.float64)
+    if emitter.volume == "box":
+        return rng.uniform(-1.0, 1.0, (n, 3)) * extent
+    points = rng.normal(size=(n, 3))
+    points /= np.maximum(np.linalg.norm(points, axis=1, keepdims=True), 1e-12)
+    return points * (extent[0] * rng.uniform(0.0, 1.0, n) ** (1.0 / 3.0))[:, None]
+
+
+def _cone_directions(emitter: Emitter, rng: np.random.Generator, n: int) -> np.ndarray:
+    """Unit vectors uniform over the spherical cap within ``cone`` degrees of ``direction``."""
+    axis = np.asarray(emitter.direction, dtype=np.float64)
+    axis /= np.linalg.norm(axis)
+    cos_max = math.cos(math.radians(emitter.cone))
+    cos_theta = rng.uniform(cos_max, 1.0, n)
+    sin_theta = np.sqrt(np.maximum(1.0 - cos_theta**2, 0.0))
+    phi = rng.uniform(0.0, 2.0 * math.pi, n)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
+    u = np.cross(axis, helper)
+    u /= np.linalg.norm(u)
+    v = np.cross(axis, u)
+    return (
+        cos_theta[:, None] * axis
+        + (sin_theta * np.cos(phi))[:, None] * u
+        + (sin_theta * np.sin(phi))[:, None] * v
+    )
