@@ -15,12 +15,15 @@ from engine.cli import run_cli
 from game import character
 from game.character import (
     CLIP_NAMES,
+    LOD_DETAIL,
     RUN_PERIOD,
     RUN_SPEED,
     WALK_PERIOD,
     WALK_SPEED,
     build_character,
 )
+from game.character.body import build_mesh
+from game.character.texture import uv_rect
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -117,6 +120,70 @@ def test_rest_pose_skinning_reproduces_the_mesh(hiker):
     _, palette = pose_matrices(hiker.skeleton, GroupPose.rest(hiker.skeleton, 1))
     mesh = hiker.parts[0].mesh
     np.testing.assert_allclose(_skin(mesh, palette[0]), mesh.positions, atol=1e-5)
+
+
+def _regions(mesh):
+    """Per vertex, the texture region its UV falls in (None where it falls in none)."""
+    names = ("head", "hat", "pack", "roll", "torso", "sleeve", "skin", "legs", "boots")
+    out = np.full(len(mesh.uvs), None, dtype=object)
+    for name in names:
+        u0, v0, u1, v1 = uv_rect(name)
+        u, v = mesh.uvs.T
+        out[(u >= u0 - 1e-6) & (u <= u1 + 1e-6) & (v >= v0 - 1e-6) & (v <= v1 + 1e-6)] = name
+    return out
+
+
+def _box_gap(a, b):
+    """The largest difference between the bounding boxes of two point sets (N, 3)."""
+    return max(
+        np.abs(a.min(axis=0) - b.min(axis=0)).max(), np.abs(a.max(axis=0) - b.max(axis=0)).max()
+    )
+
+
+def _surface_points(points, indices):
+    """A mesh's (posed) vertices and its triangles' centres and edge midpoints."""
+    tri = points[indices.reshape(-1, 3)]
+    middles = [(tri[:, i] + tri[:, (i + 1) % 3]) / 2 for i in range(3)]
+    return np.concatenate([points, tri.mean(axis=1), *middles])
+
+
+def test_lod_is_a_coarser_hiker_on_the_same_skeleton(hiker):
+    part = hiker.parts[0]
+    full, lod = part.mesh, part.lod_mesh
+    assert lod is not None and lod.name != full.name
+    assert 500 <= lod.triangle_count < full.triangle_count / 3
+    assert lod.joints.dtype == np.uint16 and lod.joints.shape == (len(lod.positions), 4)
+    assert (lod.weights >= 0.0).all() and ((lod.weights > 0.0).sum(axis=1) <= 4).all()
+    np.testing.assert_allclose(lod.weights.sum(axis=1), 1.0, atol=1e-5)
+    assert int(lod.joints.max()) < hiker.skeleton.palette_size
+    used = {int(j) for j in np.unique(full.joints[full.weights > 0.0])}
+    assert {int(j) for j in np.unique(lod.joints[lod.weights > 0.0])} == used
+    np.testing.assert_allclose(np.linalg.norm(lod.normals, axis=1), 1.0, atol=1e-5)
+    # The same texture regions, on the same parts of the body.
+    regions, lod_regions = _regions(full), _regions(lod)
+    assert None not in set(lod_regions) and set(lod_regions) == set(regions)
+    assert _box_gap(lod.positions, full.positions) < 0.02
+    for name in set(regions):
+        assert _box_gap(lod.positions[lod_regions == name], full.positions[regions == name]) < 0.03
+    # Mid-walk, the two skinned meshes still agree: every coarse vertex lies on the fine surface.
+    for t in (0.25 * WALK_PERIOD, 0.5 * WALK_PERIOD):
+        _, palette = pose_at(hiker.skeleton, hiker.animations, "walk", t)
+        posed, posed_lod = _skin(full, palette), _skin(lod, palette)
+        assert _box_gap(posed_lod, posed) < 0.03
+        surface = _surface_points(posed, full.indices)
+        gaps = np.sqrt(((posed_lod[:, None] - surface[None]) ** 2).sum(-1).min(axis=1))
+        assert gaps.max() < 0.02
+
+
+def test_full_detail_is_the_default_and_detail_is_checked():
+    assert 0.0 < LOD_DETAIL < 1.0
+    full, again = build_mesh(), build_mesh(1.0)
+    for field in ("positions", "normals", "uvs", "indices", "joints", "weights"):
+        np.testing.assert_array_equal(getattr(again, field), getattr(full, field))
+    assert build_mesh(0.6).triangle_count > build_mesh(LOD_DETAIL).triangle_count
+    for bad in (0.0, 1.5):
+        with pytest.raises(ValueError, match="detail"):
+            build_mesh(bad)
 
 
 def test_clips_exist_loop_and_are_linear(hiker):

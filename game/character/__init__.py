@@ -17,7 +17,7 @@ from pathlib import Path
 from engine.assets.gltf_write import save_glb
 from engine.assets.mesh import Material, Model, ModelPart
 from engine.cli import CliParser
-from game.character.body import build_mesh
+from game.character.body import LOD_DETAIL, build_mesh
 from game.character.clips import (
     CLIP_NAMES,
     IDLE,
@@ -38,6 +38,7 @@ __all__ = [
     "IDLE_PERIOD",
     "JOINT_NAMES",
     "KEYS_PER_CYCLE",
+    "LOD_DETAIL",
     "RUN",
     "RUN_PERIOD",
     "RUN_SPEED",
@@ -50,11 +51,12 @@ __all__ = [
 
 
 def build_character() -> Model:
-    """The hiker: one skinned part (identity matrix) with one textured material, its
+    """The hiker: one skinned part (identity matrix) with one textured material and a coarser
+    stand-in (``build_mesh(LOD_DETAIL)``) for distance and the far shadow cascades, its
     skeleton and the idle, walk and run clips. Faces +Z, feet at y = 0, about 1.82 m tall."""
     material = Material("hiker", texture=build_texture(), shine_damper=8.0, reflectivity=0.04)
     return Model(
-        [ModelPart(build_mesh(), material)],
+        [ModelPart(build_mesh(), material, lod_mesh=build_mesh(LOD_DETAIL))],
         source="<procedural hiker>",
         skeleton=build_skeleton(),
         animations=build_clips(),

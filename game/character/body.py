@@ -3,6 +3,7 @@ pack and bedroll, lofted and joined into one MeshData with skin weights.
 
 Each vertex is weighted to the bone segments near it (the inverse fourth power of the
 softened distance, at most four, normalised), which blends every joint over a few centimetres.
+``build_mesh(LOD_DETAIL)`` is the same figure lofted coarser, the model's far stand-in.
 """
 
 from __future__ import annotations
@@ -12,8 +13,9 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from engine.assets.mesh import MeshData
-from game.character.loft import Piece, loft, vertical
+from game.character.loft import Piece, loft, thin_rings, vertical
 from game.character.skeleton import (
+    ANKLE_Y,
     BONE_SEGMENTS,
     BOOT_TOP,
     ELBOW,
@@ -21,7 +23,9 @@ from game.character.skeleton import (
     HEAD_TOP,
     HEIGHT,
     HIP_X,
+    HIP_Y,
     JOINT_INDEX,
+    KNEE_Y,
     SHOULDER,
     WRIST,
 )
@@ -158,31 +162,77 @@ _PACK = [
 _PACK_Z = -0.165
 
 
-def _pieces() -> list[Piece]:
+LOD_DETAIL = 0.35  # the far stand-in's detail
+_RING_TOLERANCE = 0.0035  # metres a thinned profile may stray from the full one, at detail 1
+
+
+def _segments(full: int, detail: float, least: int) -> int:
+    """A loft's segments at ``detail``: ``full`` at 1, else scaled, even and at least ``least``."""
+    if detail >= 1.0:
+        return full
+    return max(least, 2 * round(full * detail / 2))
+
+
+def _vertical(
+    rings: Sequence[tuple[float, ...]],
+    region: str,
+    segments: int,
+    bones: Sequence[str],
+    centre: Callable[[np.ndarray], np.ndarray],
+    v_range: tuple[float, float] | None,
+    detail: float,
+    least: tuple[int, int] = (6, 4),
+    joints: Sequence[float] = (),
+    ring_v: Sequence[float] | None = None,
+    **options,
+) -> Piece:
+    """``vertical`` at ``detail``: the segments scaled (at least ``least[0]``) and the rings
+    thinned toward their count scaled (at least ``least[1]``) while the profile strays no more
+    than ``_RING_TOLERANCE / detail``, keeping the ends, the creases and the rings nearest the
+    heights ``joints``, where the piece bends. At detail 1 it is ``vertical`` itself."""
+    count = len(rings) if detail >= 1.0 else max(least[1], round(len(rings) * detail))
+    profile = np.array(rings, dtype=np.float64)
+    keep = [int(np.argmin(np.abs(profile[:, 0] - y))) for y in joints]
+    kept = thin_rings(profile, count, keep, tolerance=_RING_TOLERANCE / detail)
+    return vertical(
+        [rings[k] for k in kept],
+        region,
+        _segments(segments, detail, least[0]),
+        bones,
+        centre,
+        v_range,
+        ring_v=None if ring_v is None else [ring_v[k] for k in kept],
+        **options,
+    )
+
+
+def _pieces(detail: float = 1.0) -> list[Piece]:
     torso_bones = ("hips", "spine", "chest")
     head = ("head",)
+    d, big = detail, (8, 4)  # the torso's, head's, hat's and pack's least segments and rings
+    spine = (1.10, 1.26)  # the spine's and the chest's joints
     pieces = [
-        vertical(_TORSO, "torso", 16, torso_bones, _at(0.0), (0.8, 1.5), softness=0.05,
-                  anchor="axis"),
-        vertical(_HEAD, "head", 16, ("chest", "neck", "head"), _at(0.0), (1.44, HEAD_TOP),
-                  softness=0.03),
-        vertical([(y, 0.93 * r, r, 0.0) for y, r, _ in _HAT], "hat", 16, head, _at(0.0),
-                  None, ring_v=[v for _, _, v in _HAT], anchor="vertex"),
-        vertical(_PACK, "pack", 12, torso_bones, _at(0.0, _PACK_Z), (1.02, 1.43),
+        _vertical(_TORSO, "torso", 16, torso_bones, _at(0.0), (0.8, 1.5), d, big, spine,
+                  softness=0.05, anchor="axis"),
+        _vertical(_HEAD, "head", 16, ("chest", "neck", "head"), _at(0.0), (1.44, HEAD_TOP), d,
+                  big, softness=0.03),
+        _vertical([(y, 0.93 * r, r, 0.0) for y, r, _ in _HAT], "hat", 16, head, _at(0.0), None,
+                  d, big, ring_v=[v for _, _, v in _HAT], anchor="vertex"),
+        _vertical(_PACK, "pack", 12, torso_bones, _at(0.0, _PACK_Z), (1.02, 1.43), d, big,
                   softness=0.05, exponent=4.0, anchor="axis"),
     ]  # fmt: skip
     roll_x = np.array([-0.175, -0.17, -0.17, 0.17, 0.17, 0.175])
     roll_r = np.array([0.0, 0.052, 0.052, 0.052, 0.052, 0.0])
     roll = np.stack([roll_x, np.full(6, 1.48), np.full(6, -0.16)], axis=1)
     pieces.append(
-        loft(roll, roll_r, roll_r, (roll_x + 0.175) / 0.35, "roll", 10, ("chest",),
-              axis=(1.0, 0.0, 0.0), front=(0.0, 0.0, -1.0))
+        loft(roll, roll_r, roll_r, (roll_x + 0.175) / 0.35, "roll", _segments(10, d, 6),
+              ("chest",), axis=(1.0, 0.0, 0.0), front=(0.0, 0.0, -1.0))
     )  # fmt: skip
     nose_z = np.array([0.1, 0.118, 0.128, 0.131])
     nose = np.stack([np.zeros(4), [1.648, 1.645, 1.636, 1.634], nose_z], axis=1)
     pieces.append(
-        loft(nose, [0.011, 0.011, 0.009, 0.0], [0.018, 0.016, 0.01, 0.0],
-              np.linspace(0, 1, 4), "skin", 6, head, axis=(0.0, 0.0, 1.0), front=(0.0, 1.0, 0.0))
+        loft(nose, [0.011, 0.011, 0.009, 0.0], [0.018, 0.016, 0.01, 0.0], np.linspace(0, 1, 4),
+              "skin", _segments(6, d, 3), head, axis=(0.0, 0.0, 1.0), front=(0.0, 1.0, 0.0))
     )  # fmt: skip
     for side, sign in (("L", 1.0), ("R", -1.0)):
         arm = (f"upper_arm.{side}", f"forearm.{side}")
@@ -191,24 +241,26 @@ def _pieces() -> list[Piece]:
         hand_line = [(FINGERTIP[1], FINGERTIP[0]), (WRIST[1], WRIST[0]), (1.0, WRIST[0])]
         leg = (f"thigh.{side}", f"shin.{side}")
         pieces += [
-            vertical(_ARM, "sleeve", 10, arm, _along(arm_line, sign), (0.9, 1.505),
-                      softness=0.045),
-            vertical(_HAND, "skin", 8, hand, _along(hand_line, sign), (0.715, 0.92),
-                      softness=0.02),
-            vertical(_LEG, "legs", 10, leg, _at(sign * HIP_X), (0.13, 1.0), softness=0.05),
-            vertical(_BOOT, "boots", 12, (f"shin.{side}", f"foot.{side}"), _at(sign * HIP_X),
-                      (0.0, BOOT_TOP), softness=0.03, exponent=3.0, anchor="vertex"),
-            _thumb(sign, f"hand.{side}"),
+            _vertical(_ARM, "sleeve", 10, arm, _along(arm_line, sign), (0.9, 1.505), d,
+                       joints=[ELBOW[1], SHOULDER[1]], softness=0.045),
+            _vertical(_HAND, "skin", 8, hand, _along(hand_line, sign), (0.715, 0.92), d,
+                       least=(4, 4), joints=[WRIST[1]], softness=0.02),
+            _vertical(_LEG, "legs", 10, leg, _at(sign * HIP_X), (0.13, 1.0), d,
+                       joints=[KNEE_Y, HIP_Y], softness=0.05),
+            _vertical(_BOOT, "boots", 12, (f"shin.{side}", f"foot.{side}"), _at(sign * HIP_X),
+                       (0.0, BOOT_TOP), d, joints=[ANKLE_Y], softness=0.03, exponent=3.0,
+                       anchor="vertex"),
+            _thumb(sign, f"hand.{side}", _segments(6, d, 3)),
         ]  # fmt: skip
     return pieces
 
 
-def _thumb(sign: float, bone: str) -> Piece:
+def _thumb(sign: float, bone: str, segments: int = 6) -> Piece:
     base = np.array([sign * 0.238, 0.865, 0.028])
     tip = np.array([sign * 0.232, 0.805, 0.05])
     t = np.array([0.0, 0.5, 0.9, 1.0])
     radius = np.array([0.013, 0.012, 0.01, 0.0])
-    return loft(base + t[:, None] * (tip - base), radius, radius, t, "skin", 6, (bone,),
+    return loft(base + t[:, None] * (tip - base), radius, radius, t, "skin", segments, (bone,),
                  axis=tip - base, front=(sign, 0.0, 0.0))  # fmt: skip
 
 
@@ -242,8 +294,14 @@ def _skin_weights(piece: Piece) -> tuple[np.ndarray, np.ndarray]:
     return joints, out
 
 
-def build_mesh() -> MeshData:
-    pieces = _pieces()
+def build_mesh(detail: float = 1.0) -> MeshData:
+    """The hiker's mesh. A ``detail`` in (0, 1) makes a coarser one of the same figure, for
+    distance and the far shadow cascades: fewer segments around each loft and fewer rings
+    along it, with the same texture regions, skeleton and weighting (``LOD_DETAIL``: 837
+    triangles to 2,810)."""
+    if not 0.0 < detail <= 1.0:
+        raise ValueError(f"detail must be in (0, 1], not {detail}")
+    pieces = _pieces(detail)
     offsets = np.cumsum([0] + [len(p.positions) for p in pieces[:-1]])
     skins = [_skin_weights(p) for p in pieces]
     return MeshData(
@@ -251,7 +309,7 @@ def build_mesh() -> MeshData:
         np.concatenate([p.normals for p in pieces]),
         np.concatenate([p.uvs for p in pieces]),
         np.concatenate([p.indices + o for p, o in zip(pieces, offsets, strict=True)]),
-        name="hiker",
+        name="hiker" if detail == 1.0 else f"hiker lod {detail:g}",
         joints=np.concatenate([j for j, _ in skins]),
         weights=np.concatenate([w for _, w in skins]),
     )

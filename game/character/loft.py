@@ -115,3 +115,38 @@ def vertical(
     else:
         v = (y - v_range[0]) / (v_range[1] - v_range[0])
     return loft(centres, rx, rz, v, region, segments, bones, **options)
+
+
+def thin_rings(
+    profile: np.ndarray, count: int, keep: Sequence[int] = (), tolerance: float = np.inf
+) -> np.ndarray:
+    """Indices, in order, of a loft's rings (``profile`` (K, D): one row per ring, e.g. height
+    and half-widths) to keep, ``count`` of them if it can. The ends, the rings of a crease
+    (equal to a neighbour) and those in ``keep`` always stay; of the others, the ring whose
+    removal moves the profile least goes, one at a time, while that error is within
+    ``tolerance``: the error of dropping a ring is how far the original rings between its kept
+    neighbours lie from the straight line joining those."""
+    profile = np.asarray(profile, dtype=np.float64)
+    rings = len(profile)
+    fixed = {0, rings - 1, *keep}
+    same = np.flatnonzero(np.all(profile[1:] == profile[:-1], axis=1))
+    fixed.update(same.tolist())
+    fixed.update((same + 1).tolist())
+    kept = list(range(rings))
+
+    def error(i: int, j: int) -> float:
+        a, b, between = profile[i], profile[j], profile[i + 1 : j]
+        ab = b - a
+        t = np.clip((between - a) @ ab / max(float(ab @ ab), 1e-18), 0.0, 1.0)
+        return float(np.linalg.norm(between - (a + t[:, None] * ab), axis=1).max())
+
+    while len(kept) > count:
+        costs = [
+            (error(kept[p - 1], kept[p + 1]), p)
+            for p in range(1, len(kept) - 1)
+            if kept[p] not in fixed
+        ]
+        if not costs or min(costs)[0] > tolerance:
+            break
+        kept.pop(min(costs)[1])
+    return np.array(kept)
