@@ -277,3 +277,19 @@ def test_naive_animation_baseline_computes_the_same_palettes():
     assert fast.shape == (12, JOINTS, 4, 4)
     np.testing.assert_allclose(fast, slow, atol=1e-9)
     assert not np.allclose(fast[0], fast[1])  # the crowd is not in step
+
+
+def test_particle_benchmark_holds_the_live_count_on_both_sides():
+    from engine.bench.particle_ticks import NaiveParticles, engine_particles
+
+    world, scheduler, emitter = engine_particles(2000)
+    naive = NaiveParticles(2000)
+    try:
+        for _ in range(30):
+            scheduler.step(world, 1 / 60)
+            naive.tick(1 / 60)
+    finally:
+        world.close()
+    assert 1600 < emitter.count < 2400 and 1600 < len(naive.particles) < 2400
+    ages = emitter.state.alive("age")
+    assert ages.max() > 2.0 and np.mean([p.age for p in naive.particles]) > 0.5  # lived, died

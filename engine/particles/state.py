@@ -1,7 +1,8 @@
 """An emitter's live particles as a structure of arrays, and their step in numpy.
 
-Rows [0, count) are alive. Spawning writes new rows at the end; the dead are removed by one
-gather of the living; integration is a few array operations. Nothing is done per particle
+Rows [0, count) are alive. Spawning writes new rows at the end; the dead are replaced by the
+living from the end of the rows (a step's few deaths move a few rows, not all of them);
+integration is a few array operations. Nothing is done per particle
 in Python, so 100k particles cost what a few hundred numpy element-wise passes do.
 """
 
@@ -30,6 +31,7 @@ class ParticleState:
         self.carry = 0.0
         self.rng = np.random.default_rng(seed)
         self.version = 0  # bumped every step that changed anything
+        self.cone_basis: tuple[tuple, np.ndarray] | None = None  # (direction, axis/u/v rows)
         for name, width in _FIELDS.items():
             shape = (capacity, width) if width else (capacity,)
             setattr(self, name, np.zeros(shape, dtype=np.float32))
@@ -39,14 +41,19 @@ class ParticleState:
         return getattr(self, name)[: self.count]
 
     def remove_dead(self) -> None:
-        age, life = self.alive("age"), self.alive("life")
-        keep = np.flatnonzero(age < life)
-        if len(keep) == self.count:
+        """Drop the particles past their life: each hole below the new count is filled by a
+        living particle from above it (order is not kept; drawing sorts what needs it)."""
+        dead = self.alive("age") >= self.alive("life")
+        holes = np.flatnonzero(dead)
+        if len(holes) == 0:
             return
+        count = self.count - len(holes)
+        holes = holes[holes < count]
+        movers = count + np.flatnonzero(~dead[count:])
         for name in _FIELDS:
             array = getattr(self, name)
-            array[: len(keep)] = array[keep]
-        self.count = len(keep)
+            array[holes] = array[movers]
+        self.count = count
 
     def clear(self) -> None:
         self.count = 0
@@ -90,20 +97,26 @@ def _integrate(emitter: Emitter, state: ParticleState, dt: float) -> None:
 
 
 def _spawn(emitter: Emitter, state: ParticleState, n: int, world: np.ndarray) -> None:
-    rng = state.rng
+    """``n`` new particles at the end of the rows; one draw of uniforms for all their
+    ranges (a call per range would cost more than the arithmetic at a step's few births)."""
+    u = state.rng.random((n, 8))
     rows = slice(state.count, state.count + n)
-    local = _volume_offsets(emitter, rng, n)
+    local = _volume_offsets(emitter, state.rng, n)
     state.position[rows] = local @ world[:3, :3].T + world[:3, 3]
-    directions = _cone_directions(emitter, rng, n) @ world[:3, :3].T
-    norms = np.linalg.norm(directions, axis=1, keepdims=True)
-    directions /= np.maximum(norms, 1e-12)
-    state.velocity[rows] = directions * rng.uniform(*emitter.speed, n)[:, None]
+    directions = _cone_directions(emitter, state, u[:, 0], u[:, 1]) @ world[:3, :3].T
+    directions /= np.maximum(np.linalg.norm(directions, axis=1, keepdims=True), 1e-12)
+    state.velocity[rows] = directions * _within(emitter.speed, u[:, 2])[:, None]
     state.age[rows] = 0.0
-    state.life[rows] = rng.uniform(*emitter.lifetime, n)
-    state.size[rows] = rng.uniform(*emitter.size, n)
-    state.rotation[rows] = rng.uniform(*emitter.rotation, n)
-    state.spin[rows] = rng.uniform(*emitter.spin, n)
+    state.life[rows] = _within(emitter.lifetime, u[:, 3])
+    state.size[rows] = _within(emitter.size, u[:, 4])
+    state.rotation[rows] = _within(emitter.rotation, u[:, 5])
+    state.spin[rows] = _within(emitter.spin, u[:, 6])
     state.count += n
+
+
+def _within(bounds: tuple[float, float], u: np.ndarray) -> np.ndarray:
+    low, high = bounds
+    return low + (high - low) * u
 
 
 def _volume_offsets(emitter: Emitter, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -118,20 +131,30 @@ def _volume_offsets(emitter: Emitter, rng: np.random.Generator, n: int) -> np.nd
     return points * (extent[0] * rng.uniform(0.0, 1.0, n) ** (1.0 / 3.0))[:, None]
 
 
-def _cone_directions(emitter: Emitter, rng: np.random.Generator, n: int) -> np.ndarray:
-    """Unit vectors uniform over the spherical cap within ``cone`` degrees of ``direction``."""
-    axis = np.asarray(emitter.direction, dtype=np.float64)
-    axis /= np.linalg.norm(axis)
-    cos_max = math.cos(math.radians(emitter.cone))
-    cos_theta = rng.uniform(cos_max, 1.0, n)
+def _cone_directions(
+    emitter: Emitter, state: ParticleState, u0: np.ndarray, u1: np.ndarray
+) -> np.ndarray:
+    """Unit vectors uniform over the spherical cap within ``cone`` degrees of ``direction``,
+    from two uniforms a particle."""
+    basis = _basis(emitter, state)
+    cos_theta = 1.0 - u0 * (1.0 - math.cos(math.radians(emitter.cone)))
     sin_theta = np.sqrt(np.maximum(1.0 - cos_theta**2, 0.0))
-    phi = rng.uniform(0.0, 2.0 * math.pi, n)
+    phi = u1 * (2.0 * math.pi)
+    weights = np.stack([cos_theta, sin_theta * np.cos(phi), sin_theta * np.sin(phi)], axis=1)
+    return weights @ basis
+
+
+def _basis(emitter: Emitter, state: ParticleState) -> np.ndarray:
+    """Rows (axis, u, v): the emitter's direction and two unit vectors across it, kept
+    while the direction stays the same."""
+    key = tuple(emitter.direction)
+    if state.cone_basis is not None and state.cone_basis[0] == key:
+        return state.cone_basis[1]
+    axis = np.asarray(key, dtype=np.float64)
+    axis /= np.linalg.norm(axis)
     helper = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
     u = np.cross(axis, helper)
     u /= np.linalg.norm(u)
-    v = np.cross(axis, u)
-    return (
-        cos_theta[:, None] * axis
-        + (sin_theta * np.cos(phi))[:, None] * u
-        + (sin_theta * np.sin(phi))[:, None] * v
-    )
+    basis = np.stack([axis, u, np.cross(axis, u)])
+    state.cone_basis = (key, basis)
+    return basis
