@@ -113,6 +113,18 @@ def test_crowd_compares_walking_and_still_characters(tmp_path, gl_context):
     assert result.returncode == 1 and "skeleton and animations" in result.stderr
 
 
+@pytest.mark.gl
+def test_particles_compares_frames_with_and_without_them(tmp_path, gl_context):
+    out = tmp_path / "particles.json"
+    result = bench(
+        "particles", "--count", "500", "--pairs", "2", "--size", "64x64", "--json", str(out)
+    )
+    assert result.returncode == 0, result.stderr
+    row = json.loads(out.read_text())
+    assert 300 < row["particles"] < 700 and row["frame_ms"]["with"] > 0
+    assert row["frame_ms"]["without"] > 0 and "particles" in result.stdout
+
+
 def assert_one_line_error(stderr: str) -> None:
     assert "Traceback" not in stderr
     lines = stderr.strip().splitlines()

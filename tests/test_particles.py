@@ -223,3 +223,17 @@ def test_bad_curves_are_refused():
         Curve.keys((0.5, 1.0), (0.2, 0.0))
     with pytest.raises(ValueError, match="channel"):
         Emitter(size_over_life=Curve.constant(1.0, 1.0))
+
+
+def test_lit_particles_take_the_hour_and_glowing_ones_do_not():
+    from engine.frame.particles import ParticleDraw
+    from engine.frame.queue import Lights, RenderQueue
+    from engine.render.passes.particles import light_of
+
+    rows = np.zeros((1, 11), np.float32)
+    smoke = ParticleDraw(None, (1, 1), False, True, rows, 1.0)
+    fire = ParticleDraw(None, (1, 1), True, False, rows, 1.0)
+    noon = RenderQueue(lights=Lights(sun_color=np.ones(3, np.float32), ambient=0.4))
+    night = RenderQueue(lights=Lights(sun_color=np.zeros(3, np.float32), ambient=0.05))
+    assert max(light_of(night, smoke)) < 0.2 * min(light_of(noon, smoke))
+    assert light_of(night, fire) == light_of(noon, fire) == (1.0, 1.0, 1.0)

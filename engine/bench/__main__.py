@@ -22,15 +22,15 @@ from engine.cli import CliParser, int_list, non_negative_int, positive_int, run_
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``scene``, ``shadows``, ``pass``, ``crowd`` and ``ticks`` subcommands; bad flags become
-    one-line usage errors. A pass's name is checked in :func:`main`, since listing the
-    passes loads GL."""
+    """The ``scene``, ``shadows``, ``pass``, ``crowd``, ``particles`` and ``ticks``
+    subcommands; bad flags become one-line usage errors. A pass's name is checked in
+    :func:`main`, since listing the passes loads GL."""
     parser = CliParser(
         prog="python -m engine.bench",
         description="Benchmark the engine: render a fixed scene, or time systems per tick.",
     )
     commands = parser.add_subparsers(
-        dest="command", required=True, metavar="{scene,shadows,pass,crowd,ticks}"
+        dest="command", required=True, metavar="{scene,shadows,pass,crowd,particles,ticks}"
     )
     scene = commands.add_parser("scene", help="render the benchmark scene headless")
     add_scene_flags(scene)
@@ -82,6 +82,16 @@ def build_parser() -> argparse.ArgumentParser:
     crowd.add_argument(
         "--pairs", type=positive_int, default=DEFAULT_PAIRS, metavar="N", help="frame pairs"
     )
+    particles = commands.add_parser(
+        "particles", help="what N visible particles cost a frame: with and without, A/B"
+    )
+    add_scene_flags(particles)
+    particles.add_argument(
+        "--count", type=positive_int, default=10000, metavar="N", help="live particles (10000)"
+    )
+    particles.add_argument(
+        "--pairs", type=positive_int, default=DEFAULT_PAIRS, metavar="N", help="frame pairs"
+    )
     ticks = commands.add_parser("ticks", help="time systems per tick vs naive esper")
     ticks.add_argument(
         "--counts",
@@ -128,6 +138,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         result = run_crowd_cost(args.size, args.characters, args.pairs, args.model, args.scene)
         print_table(("metric", "value"), crowd_rows(result))
+    elif args.command == "particles":
+        from engine.bench.particle_frames import particle_rows, run_particle_cost
+
+        result = run_particle_cost(args.size, args.count, args.pairs, args.scene)
+        print_table(("metric", "value"), particle_rows(result))
     else:
         from engine.bench.ticks import TICK_COLUMNS, run_ticks, tick_footer, tick_table
 

@@ -57,7 +57,10 @@ class ParticlePass(RenderPass):
             ctx.enable(moderngl.CULL_FACE)
 
     def _draw(self, renderer, uniforms: PassUniforms, queue, draw: ParticleDraw) -> None:
-        program = renderer.shaders.get("particle", **({"ADDITIVE": 1} if draw.additive else {}))
+        defines = {"ADDITIVE": 1} if draw.additive else {}
+        if draw.atlas != (1, 1):
+            defines["ATLAS"] = 1
+        program = renderer.shaders.get("particle", **defines)
         uniforms.first_use(program)
         set_uniform(program, "u_atlas", (float(draw.atlas[0]), float(draw.atlas[1])))
         set_uniform(program, "u_light", light_of(queue, draw))
