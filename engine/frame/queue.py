@@ -15,6 +15,7 @@ import numpy as np
 
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
+from engine.frame.gui import GuiFrame
 from engine.frame.particles import ParticleDraw
 from engine.frame.water import WaterFrame
 from engine.resources import Environment
@@ -172,6 +173,8 @@ class RenderQueue:
     sky: SkyDraw | None = None
     # Water tiles in view and their reflections (see engine.systems.water); None: no water.
     water: WaterFrame | None = None
+    # The interface, drawn over everything (see engine.systems.gui); never in reflections.
+    gui: GuiFrame = field(default_factory=GuiFrame)
 
     @property
     def draw_calls(self) -> int:

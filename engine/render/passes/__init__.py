@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from engine.render.passes.base import RenderPass
 from engine.render.passes.entities import EntityPass
+from engine.render.passes.gui import GuiPass
 from engine.render.passes.particles import ParticlePass
 from engine.render.passes.shadow import ShadowPass
 from engine.render.passes.sky import SkyPass
@@ -31,5 +32,5 @@ def default_passes() -> dict[str, list[RenderPass]]:
         "scene": [EntityPass(), TerrainPass(), SkyPass()],
         "post": [WaterRefractionPass(), WaterPass()],
         "transparent": [ParticlePass()],
-        "overlay": [],
+        "overlay": [GuiPass()],
     }

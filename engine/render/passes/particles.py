@@ -10,15 +10,15 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from engine.frame.particles import INSTANCE_WIDTH, ParticleDraw
+from engine.frame.particles import ParticleDraw
 from engine.frame.queue import RenderQueue
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import PassUniforms, set_uniform
+from engine.render.quads import InstancedQuads
 
 TEXTURE_UNIT = 0
 SUN_SHARE = 0.6  # of the sun's light a particle takes: smoke is lit through, not faced
 _CORNERS = np.array([[-0.5, -0.5], [0.5, -0.5], [-0.5, 0.5], [0.5, 0.5]], dtype=np.float32)
-_INSTANCE_FORMAT = "3f 1f 1f 4f 2f/i"
 _INSTANCE_NAMES = ("in_centre", "in_size", "in_rotation", "in_color", "in_frame")
 
 
@@ -35,9 +35,7 @@ class ParticlePass(RenderPass):
     name = "particles"
 
     def __init__(self) -> None:
-        self._corners: moderngl.Buffer | None = None
-        self._instances: moderngl.Buffer | None = None
-        self._vaos: dict[int, moderngl.VertexArray] = {}
+        self._quads = InstancedQuads(_CORNERS, "3f 1f 1f 4f 2f", _INSTANCE_NAMES)
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         if not queue.particles:
@@ -70,44 +68,8 @@ class ParticlePass(RenderPass):
             renderer.ctx.blend_func = moderngl.ONE, moderngl.ONE
         else:
             renderer.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self._upload(renderer.ctx, draw.instances)
-        self._vao(renderer.ctx, program).render(
-            moderngl.TRIANGLE_STRIP, vertices=4, instances=draw.count
-        )
+        self._quads.draw(renderer.ctx, program, draw.instances)
         renderer.count_draw(2 * draw.count)
 
-    def _upload(self, ctx: moderngl.Context, rows: np.ndarray) -> None:
-        data = np.ascontiguousarray(rows, dtype=np.float32).reshape(-1, INSTANCE_WIDTH)
-        if self._instances is None or self._instances.size < data.nbytes:
-            if self._instances is not None:
-                self._instances.release()
-                self._release_vaos()
-            self._instances = ctx.buffer(reserve=max(data.nbytes, 4096) * 2)
-        self._instances.write(data.tobytes())
-
-    def _vao(self, ctx: moderngl.Context, program: moderngl.Program) -> moderngl.VertexArray:
-        vao = self._vaos.get(program.glo)
-        if vao is None:
-            if self._corners is None:
-                self._corners = ctx.buffer(_CORNERS.tobytes())
-            vao = ctx.vertex_array(
-                program,
-                [
-                    (self._corners, "2f", "in_corner"),
-                    (self._instances, _INSTANCE_FORMAT, *_INSTANCE_NAMES),
-                ],
-            )
-            self._vaos[program.glo] = vao
-        return vao
-
-    def _release_vaos(self) -> None:
-        for vao in self._vaos.values():
-            vao.release()
-        self._vaos.clear()
-
     def release(self) -> None:
-        self._release_vaos()
-        for buffer in (self._corners, self._instances):
-            if buffer is not None:
-                buffer.release()
-        self._corners = self._instances = None
+        self._quads.release()

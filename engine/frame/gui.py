@@ -1,0 +1,73 @@
+"""The GUI's part of the render queue: rectangles and text in window pixels, plain arrays.
+
+Coordinates are pixels from the window's top-left corner, y down, as the GUI lays things
+out; the pass maps them with an orthographic projection. Layers draw in list order (each
+later one over the ones before), every layer in one draw: quads of one texture, or the
+glyphs of one label (one font page). Colours are sRGB with alpha, as materials take them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.assets.font import Font
+from engine.assets.mesh import ImageData
+
+
+@dataclass(eq=False, slots=True)
+class QuadLayer:
+    """Rectangles ``rects`` (N, 4: left, top, right, bottom) with texture coordinates
+    ``uvs`` (N, 4: u0, v0 at the top left, u1, v1; v down the image) and ``colors`` (N, 4)
+    multiplying ``texture`` (white when None); ``clip`` (left, top, right, bottom) limits
+    them, None for the whole window."""
+
+    rects: np.ndarray
+    uvs: np.ndarray
+    colors: np.ndarray
+    texture: ImageData | None = None
+    clip: tuple[float, float, float, float] | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class TextStyle:
+    """How a label's glyphs are shaded. SDF fonts use every field: ``width`` is where the
+    edge lies in the distance field (0.5: the glyph's outline as drawn); ``edge`` is softness
+    added to the pixel-wide anti-aliasing the shader does anyway; then an outline, a glow
+    and a drop shadow, each with its colour (sRGB + alpha) and its width in the field's
+    units (``outline_width`` 0.1: a tenth of the distance range) or offset in pixels
+    (``shadow_offset``). Bitmap fonts take ``color`` only."""
+
+    color: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    width: float = 0.5
+    edge: float = 0.02
+    outline_width: float = 0.0
+    outline_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
+    shadow_offset: tuple[float, float] = (0.0, 0.0)
+    shadow_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.6)
+    glow_width: float = 0.0
+    glow_color: tuple[float, float, float, float] = (1.0, 0.9, 0.5, 0.6)
+
+
+@dataclass(eq=False, slots=True)
+class TextLayer:
+    """One label's glyphs from one page of ``font``: ``rects`` (N, 4) in window pixels and
+    ``uvs`` (N, 4: u0, v0, u1, v1, v down the page), drawn in ``style``."""
+
+    font: Font
+    page: int
+    rects: np.ndarray
+    uvs: np.ndarray
+    style: TextStyle = field(default_factory=TextStyle)
+    clip: tuple[float, float, float, float] | None = None
+
+
+@dataclass(eq=False, slots=True)
+class GuiFrame:
+    """Everything the GUI draws this frame, bottom layer first; ``previews`` are the entity
+    previews whose images some QuadLayer shows (drawn by a pre pass into their own
+    targets)."""
+
+    layers: list[QuadLayer | TextLayer] = field(default_factory=list)
+    previews: list[object] = field(default_factory=list)
