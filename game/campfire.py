@@ -135,10 +135,10 @@ def add_campfire(app, position: tuple[float, float, float], seed: int = 0) -> Ca
     fire = world.create_entity(above(FIRE_HEIGHT), presets.fire(seed))
     sparks = world.create_entity(above(FIRE_HEIGHT + 0.1), presets.sparks(seed + 1))
     smoke = world.create_entity(above(SMOKE_HEIGHT), presets.smoke(seed + 2))
-    flicker = FlickerLight(intensity=1.8, color=FIRE_LIGHT, seed=seed)
+    flicker = FlickerLight(intensity=2.6, color=FIRE_LIGHT, seed=seed)
     light = world.create_entity(
         above(LIGHT_HEIGHT),
-        PointLight(color=FIRE_LIGHT, intensity=flicker.intensity, attenuation=(1.0, 0.35, 0.45)),
+        PointLight(color=FIRE_LIGHT, intensity=flicker.intensity, attenuation=(1.0, 0.2, 0.1)),
         flicker,
     )
     _ensure_system(app, FlickerSystem)

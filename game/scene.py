@@ -30,6 +30,7 @@ from engine.systems.daynight import set_time
 from engine.systems.terrain import TerrainFollowSystem
 from engine.terrain import ScatterRule, height_at, scatter_entities
 from game import character, models
+from game.campfire import add_campfire, add_falling_leaves
 from game.hikers import add_hikers
 from game.lake import add_lake
 from game.player import add_cameras, add_player
@@ -40,6 +41,8 @@ CLEARING_RADIUS = 9.0
 SKY_COLOR = (0.62, 0.74, 0.86)
 FOG_DENSITY = 0.009
 PLAYER_START = (0.0, 2.0)  # facing -Z, into the clearing
+CAMPFIRE = (-2.6, -4.5)  # in the clearing, left of the path ahead of the player
+LEAVES_NEAR = (0.0, -16.0)  # the broadleaf nearest this drops its leaves
 HIKER_STARTS = (48.0, 60.0, 71.0, 140.0)  # metres along the path from its far end
 START_HOURS = 10.0  # the demo starts mid-morning; --time-of-day changes it
 SKY_FACE_SIZE = 256
@@ -110,6 +113,9 @@ def build_scene(
         scatter_entities(world, terrain, variants, count, kind_seed, rules[rule], scale, 0.05)
     _add_ferns(app, land, rules["fern"], pop.ferns, seed)
     _add_lamp(app, land)
+    x, z = CAMPFIRE
+    add_campfire(app, (x, height_at(land.terrain, x, z), z), seed)
+    _add_leaves(app, seed)
     add_lake(app, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
     start_y = height_at(land.terrain, 0.0, 6.0) + 2.2
@@ -146,6 +152,21 @@ def _add_ferns(app: App, land: Land, rule: ScatterRule, count: int, seed: int) -
     kinds = np.random.default_rng([seed, 7]).integers(0, models.FERN_VARIANTS, len(ferns))
     for entity, kind in zip(ferns, kinds, strict=True):
         app.world.add_component(entity, MeshRenderer(fern, atlas_index=int(kind)))
+
+
+def _add_leaves(app: App, seed: int) -> None:
+    """Leaves falling from the broadleaf nearest the view ahead of the start."""
+    trees = [
+        (t, r)
+        for _, (t, r) in app.world.get_components(Transform, MeshRenderer)
+        if "broadleaf" in r.model.source
+    ]
+    if not trees:
+        return
+    ahead = np.array(LEAVES_NEAR)
+    t, r = min(trees, key=lambda tr: float(np.hypot(*(tr[0].position[[0, 2]] - ahead))))
+    scale = float(t.scale[0])
+    add_falling_leaves(app, tuple(t.position), r.model, seed, scale)
 
 
 def _add_lamp(app: App, land: Land) -> None:
