@@ -1,6 +1,8 @@
 #version 330 core
 #include "color.glsl"
-// ADDITIVE: the colour adds to what is behind (blend ONE, ONE), fading with the fog;
+// ADDITIVE: the colour adds to what is behind (premultiplied: blend ONE,
+// ONE_MINUS_SRC_ALPHA), which it also covers by ADDITIVE_COVER of its alpha, so flames
+// stay orange against a bright sky instead of washing out; it fades with the fog;
 // otherwise alpha-blended over it, fogged like everything else. ATLAS: the texture holds
 // frames, and this one is blended with the next (two taps; one without).
 in vec2 v_uv0;
@@ -13,6 +15,7 @@ uniform sampler2D u_texture;
 uniform vec3 u_fog_linear;
 
 out vec4 out_color;
+const float ADDITIVE_COVER = 0.35;
 
 void main() {
 #ifdef ATLAS
@@ -25,7 +28,8 @@ void main() {
         discard;
     }
 #ifdef ADDITIVE
-    out_color = encode_output(color.rgb * color.a * v_visibility, 1.0);
+    float shown = color.a * v_visibility;
+    out_color = vec4(encode_output(color.rgb * shown, 1.0).rgb, shown * ADDITIVE_COVER);
 #else
     out_color = encode_output(mix(u_fog_linear, color.rgb, v_visibility), color.a);
 #endif

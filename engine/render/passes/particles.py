@@ -65,7 +65,7 @@ class ParticlePass(RenderPass):
         set_uniform(program, "u_texture", TEXTURE_UNIT)
         renderer.textures.get(draw.texture).use(TEXTURE_UNIT)
         if draw.additive:
-            renderer.ctx.blend_func = moderngl.ONE, moderngl.ONE
+            renderer.ctx.blend_func = moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
         else:
             renderer.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         self._quads.draw(renderer.ctx, program, draw.instances)
