@@ -99,3 +99,14 @@ def alternating_frames(app: App, pairs: int, switch: Callable[[bool], None]) -> 
             app.run(1)
             times[on].extend(app.stats.frame_ms)
     return times
+
+
+def ab_summary(times: dict, on: str, off: str) -> dict:
+    """Medians of :func:`alternating_frames`' two sides under the names ``on`` and ``off``,
+    their ratio, and the median of the pairs' own differences."""
+    first, second = statistics.median(times[True]), statistics.median(times[False])
+    return {
+        "frame_ms": {on: first, off: second},
+        "ratio": first / second if second > 0 else float("nan"),
+        "paired_cost_ms": median_difference(times[True], times[False]),
+    }

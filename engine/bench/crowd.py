@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import importlib
 import math
-import statistics
 from collections.abc import Callable
 
 import numpy as np
@@ -14,7 +13,7 @@ import numpy as np
 from engine.app import App
 from engine.assets.loader import load_model
 from engine.assets.mesh import Model
-from engine.bench.core import SEED, alternating_frames, median_difference
+from engine.bench.core import SEED, ab_summary, alternating_frames
 from engine.bench.scene import scene_app
 from engine.components import Animator, MeshRenderer, Skeleton, Transform
 from engine.math.matrices import quat_from_axis_angle
@@ -109,15 +108,12 @@ def run_crowd_cost(
         times = alternating_frames(app, pairs, switch)
     finally:
         app.close()
-    walking, still = statistics.median(times[True]), statistics.median(times[False])
     return {
         "characters": count,
         "model": model_spec,
         "size": list(size),
         "pairs": pairs,
-        "frame_ms": {"walking": walking, "still": still},
-        "ratio": walking / still if still > 0 else math.nan,
-        "paired_cost_ms": median_difference(times[True], times[False]),
+        **ab_summary(times, "walking", "still"),
     }
 
 

@@ -5,11 +5,10 @@ has the full count."""
 
 from __future__ import annotations
 
-import statistics
 from collections.abc import Callable
 
 from engine.app import App
-from engine.bench.core import alternating_frames, median_difference
+from engine.bench.core import ab_summary, alternating_frames
 from engine.bench.scene import scene_app
 from engine.components import Emitter, Transform
 from engine.particles.curves import Curve
@@ -69,15 +68,12 @@ def run_particle_cost(
         times = alternating_frames(app, pairs, switch)
     finally:
         app.close()
-    with_them, without = statistics.median(times[True]), statistics.median(times[False])
     return {
         "particles": live,
         "emitters": EMITTERS,
         "size": list(size),
         "pairs": pairs,
-        "frame_ms": {"with": with_them, "without": without},
-        "ratio": with_them / without if without > 0 else float("nan"),
-        "paired_cost_ms": median_difference(times[True], times[False]),
+        **ab_summary(times, "with", "without"),
     }
 
 
