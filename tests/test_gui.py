@@ -1,0 +1,681 @@
+"""The GUI without GL: places and anchors (and a resize), groups nested and hidden, draw
+order and clips, button presses and clicks, text boxes (focus, typing, editing keys), what
+the GUI takes from the Input, glyph layout in a tiny fake font, and the frame's layers."""
+
+import numpy as np
+import pytest
+
+from engine.assets.font import Font, Glyph
+from engine.assets.mesh import ImageData
+from engine.bench.gui_ticks import EngineGui, NaiveGui
+from engine.bench.ticks import TICK_BENCHMARKS
+from engine.components import OrbitController, Transform
+from engine.components.gui import (
+    GuiButton,
+    GuiGroup,
+    GuiImage,
+    GuiNode,
+    GuiPanel,
+    PreviewWindow,
+    TextBox,
+    TextLabel,
+)
+from engine.extraction import ExtractionSchedule
+from engine.frame.gui import QuadLayer, TextLayer, TextStyle
+from engine.gui import Place, Rect, caret_positions, layout_text
+from engine.gui.draw import PreviewDraw
+from engine.gui.layout import draw_order
+from engine.gui.state import GuiState
+from engine.resources import Input, Viewport
+from engine.systems.camera import CameraSystem
+from engine.systems.gui import CapturedButtons, GuiRenderSystem, GuiSystem
+from engine.testing import make_world, tick
+
+PAGE0 = ImageData(np.zeros((64, 128, 4), dtype=np.uint8))
+PAGE1 = ImageData(np.zeros((32, 64, 4), dtype=np.uint8))
+
+
+def glyph(char, x, w, h, xo, yo, adv, page=0):
+    return Glyph(ord(char), x, 0, w, h, xo, yo, adv, page)
+
+
+def fake_font(fallback: bool = True, space: bool = True) -> Font:
+    """size 10, lines 12 apart; A and B kern by -1; C sits on the second page."""
+    glyphs = [
+        glyph("A", 0, 6, 8, 1, 2, 7),
+        glyph("B", 8, 5, 8, 0, 2, 6),
+        glyph("C", 16, 6, 9, 0, 1, 7, page=1),
+    ]
+    if space:
+        glyphs.append(glyph(" ", 0, 0, 0, 0, 0, 3))
+    if fallback:
+        glyphs.append(glyph("?", 24, 5, 8, 0, 2, 6))
+    return Font(
+        face="fake",
+        size=10,
+        line_height=12,
+        base=9,
+        pages=[PAGE0, PAGE1],
+        glyphs={g.id: g for g in glyphs},
+        kerning={(ord("A"), ord("B")): -1},
+    )
+
+
+FONT = fake_font()
+
+
+class Gui:
+    """A fake world with the GUI's two systems; the mouse in GUI pixels (top-left)."""
+
+    def __init__(self, size=(400, 300), **render) -> None:
+        self.world = make_world(size)
+        self.gui = GuiSystem(font_provider=lambda: FONT)
+        self.render = GuiRenderSystem(font_provider=lambda: FONT, caret_blink=0, **render)
+        self.schedule = ExtractionSchedule([self.gui, self.render])
+        self.input = self.world.resource(Input)
+
+    def node(self, place, *widgets, parent=None, order=0, visible=True, blocks=None) -> int:
+        node = GuiNode(place, parent=parent, order=order, visible=visible, blocks_mouse=blocks)
+        return self.world.create_entity(node, *widgets)
+
+    def mouse(self, x, y) -> None:
+        self.input.mouse_x = x
+        self.input.mouse_y = self.world.resource(Viewport).height - y
+
+    @property
+    def state(self) -> GuiState:
+        return self.world.resource(GuiState)
+
+    def rect(self, entity) -> Rect:
+        return self.state.rect(entity)
+
+    def frame(self, step=None):
+        """One rendered frame: the input stage, one fixed step (``step`` systems, or only the
+        Input's end of step), then the rest of the frame's queue."""
+        self.schedule.run_input(self.world)
+        if step is None:
+            self.input.end_frame()
+        else:
+            tick(self.world, step)
+        return self.schedule.run(self.world)
+
+    def click(self, x, y):
+        self.mouse(x, y)
+        self.press()
+        self.release()
+
+    def press(self, button="left"):
+        self.input.mouse_buttons.add(button)
+        return self.frame()
+
+    def release(self, button="left"):
+        self.input.mouse_buttons.discard(button)
+        return self.frame()
+
+
+# places
+
+
+@pytest.mark.parametrize(
+    "place, rect",
+    [
+        (Place(10, 20, 100, 50), (10, 20, 110, 70)),
+        (Place(10, 20, 100, 50, anchor="top_right"), (290, 20, 390, 70)),
+        (Place(10, 20, 100, 50, anchor="bottom_right"), (290, 230, 390, 280)),
+        (Place(10, 20, 100, 50, anchor="bottom_left"), (10, 230, 110, 280)),
+        (Place(10, 20, 100, 50, anchor="centre"), (160, 145, 260, 195)),
+        (Place(0, 0, 100, 50, anchor="bottom"), (150, 250, 250, 300)),
+        (Place(5, 0, 100, 50, anchor="right"), (295, 125, 395, 175)),
+        (Place(0.1, 0.2, 0.5, 0.25, units="frac"), (40, 60, 240, 135)),
+        (Place("10%", 0, "100%-20", "50%"), (40, 0, 420, 150)),
+        (Place("50%+5", "10px", 20, "25%-5"), (205, 10, 225, 80)),
+        (Place.fill(8), (8, 8, 392, 292)),
+        (Place(10, 20, 100, 50, anchor="top-right"), (290, 20, 390, 70)),
+        (Place(10, 20, 100, 50, anchor="center"), (160, 145, 260, 195)),
+    ],
+)
+def test_places_resolve_against_the_window(place, rect):
+    assert place.resolve(Rect.window(400, 300)) == pytest.approx(rect)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"anchor": "upper_left"},
+        {"units": "em"},
+        {"width": -5},
+        {"height": "-10%"},
+        {"x": "ten"},
+        {"y": "%"},
+        {"x": True},
+        {"width": float("nan")},
+    ],
+)
+def test_bad_places_are_refused_by_name(kwargs):
+    with pytest.raises(ValueError):
+        Place(**kwargs)
+
+
+def test_elements_follow_a_window_resize():
+    gui = Gui((400, 300))
+    corner = gui.node(Place(10, 20, 100, 50, anchor="top_right"), GuiPanel())
+    half = gui.node(Place(0, 0, "50%", "50%", anchor="bottom_left"), GuiPanel())
+    gui.frame()
+    assert gui.rect(corner) == (290, 20, 390, 70)
+    assert gui.rect(half) == (0, 150, 200, 300)
+    viewport = gui.world.resource(Viewport)
+    viewport.width, viewport.height = 800, 600
+    queue = gui.frame()
+    assert gui.rect(corner) == (690, 20, 790, 70)
+    assert gui.rect(half) == (0, 300, 400, 600)
+    np.testing.assert_allclose(queue.gui.layers[0].rects, [[690, 20, 790, 70], [0, 300, 400, 600]])
+
+
+# groups, order, clips
+
+
+def test_nested_groups_place_children_in_their_parents_and_hide_them():
+    gui = Gui()
+    outer = gui.node(Place(100, 50, 200, 150), GuiGroup())
+    inner = gui.node(Place(10, 10, "50%", "50%"), GuiGroup(), parent=outer)
+    button = gui.node(Place(0, 0, 20, 10, anchor="bottom_right"), GuiButton(), parent=inner)
+    backdrop = gui.node(Place.fill(), GuiPanel(), parent=outer, order=-1)
+    gui.mouse(200, 130)
+    queue = gui.frame()
+    assert gui.rect(inner) == (110, 60, 210, 135)
+    assert gui.rect(button) == (190, 125, 210, 135)
+    assert gui.rect(backdrop) == (100, 50, 300, 200)
+    assert gui.state.hovered == button
+    assert sum(len(layer.rects) for layer in queue.gui.layers) == 2
+
+    gui.world.component(inner, GuiNode).visible = False
+    queue = gui.frame()
+    assert not gui.state.layout.is_shown(button) and gui.state.layout.is_shown(backdrop)
+    assert gui.state.hovered is None
+    assert [len(layer.rects) for layer in queue.gui.layers] == [1]
+
+    gui.world.component(inner, GuiNode).visible = True
+    gui.world.component(outer, GuiNode).visible = False
+    queue = gui.frame()
+    assert queue.gui.layers == []
+    assert not gui.state.over_gui  # the hidden backdrop blocks nothing either
+
+
+def test_draw_order_is_parents_first_then_order_then_entity():
+    tree = draw_order([1, 2, 3, 4, 5, 6], [None, None, 1, 1, 2, 99], [5, 0, 2, 1, 0, 3])
+    entities = [[1, 2, 3, 4, 5, 6][i] for i in tree.index]
+    # roots 2 (order 0), 6 (order 3, its parent missing), 1 (order 5); 1's children by order
+    assert entities == [2, 5, 6, 1, 4, 3]
+    assert tree.depth.tolist() == [0, 1, 0, 0, 1, 1]
+    cycle = draw_order([1, 2, 3], [2, 1, None], [0, 0, 0])
+    assert cycle.index.tolist() == [2]  # 1 and 2 are each other's parent: never drawn
+
+
+def test_a_clipping_group_cuts_its_children_for_the_mouse_and_the_frame():
+    gui = Gui()
+    box = gui.node(Place(0, 0, 100, 100), GuiGroup(clip=True))
+    button = gui.node(Place(80, 80, 50, 50), GuiButton(), parent=box)
+    gui.mouse(120, 120)
+    queue = gui.frame()
+    assert gui.state.hovered is None
+    assert queue.gui.layers[0].clip == (0, 0, 100, 100)
+    gui.mouse(90, 90)
+    gui.frame()
+    assert gui.state.hovered == button
+
+
+# buttons
+
+
+def test_a_click_is_a_press_and_a_release_both_inside():
+    gui = Gui()
+    clicks = []
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton("AB", on_click=clicks.append))
+    button = gui.world.component(entity, GuiButton)
+    gui.mouse(200, 200)
+    gui.frame()
+    assert button.state == "released"
+    gui.mouse(50, 30)
+    gui.frame()
+    assert button.state == "hover"
+    gui.press()
+    assert button.state == "pressed" and clicks == [] and not button.clicked
+    gui.release()
+    assert clicks == [entity] and button.clicked and button.clicks == 1
+    assert button.state == "hover"
+    gui.frame()
+    assert not button.clicked and button.clicks == 1  # clicked lasts one frame
+
+
+def test_no_click_when_press_or_release_is_outside():
+    gui = Gui()
+    clicks = []
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton(on_click=clicks.append))
+    button = gui.world.component(entity, GuiButton)
+    gui.mouse(50, 30)
+    gui.press()
+    gui.mouse(200, 200)
+    gui.frame()
+    assert button.state == "released"  # pressed, but the mouse left it
+    gui.mouse(50, 30)
+    gui.frame()
+    assert button.state == "pressed"
+    gui.mouse(200, 200)
+    gui.release()
+    assert clicks == [] and button.clicks == 0
+    # pressed outside, released inside
+    gui.press()
+    gui.mouse(50, 30)
+    gui.frame()
+    assert button.state == "released"  # a press from elsewhere does not press it
+    gui.release()
+    assert clicks == [] and not button.clicked
+
+
+def test_a_disabled_button_neither_hovers_nor_clicks_but_blocks():
+    gui = Gui()
+    clicks = []
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton(on_click=clicks.append, enabled=False))
+    gui.click(50, 30)
+    button = gui.world.component(entity, GuiButton)
+    assert clicks == [] and button.state == "released"
+    assert gui.state.over_gui
+    queue = gui.frame()
+    np.testing.assert_allclose(queue.gui.layers[0].colors[0], button.disabled.color)
+
+
+def test_button_looks_follow_its_state():
+    gui = Gui()
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton())
+    button = gui.world.component(entity, GuiButton)
+    gui.mouse(300, 200)
+    assert gui.frame().gui.layers[0].colors[0].tolist() == pytest.approx(button.released.color)
+    gui.mouse(50, 30)
+    assert gui.frame().gui.layers[0].colors[0].tolist() == pytest.approx(button.hover.color)
+    queue = gui.press()
+    assert queue.gui.layers[0].colors[0].tolist() == pytest.approx(button.pressed.color)
+
+
+# what the GUI takes from the Input
+
+
+def test_a_press_on_the_gui_leaves_no_mouse_button_for_the_controllers():
+    gui = Gui()
+    gui.node(Place(10, 10, 100, 40), GuiButton())
+    camera = gui.world.create_entity(Transform(), OrbitController(sensitivity=1.0))
+    orbit = gui.world.component(camera, OrbitController)
+    gui.mouse(50, 30)
+    gui.input.mouse_buttons.add("left")
+    gui.input.mouse_dx = 10.0
+    gui.frame(step=CameraSystem())
+    assert "left" not in gui.input.mouse_buttons
+    assert orbit.yaw == 0.0
+    # dragged off the button, the press still belongs to the GUI
+    gui.mouse(300, 200)
+    gui.input.mouse_dx = 10.0
+    gui.frame(step=CameraSystem())
+    assert orbit.yaw == 0.0 and "left" not in gui.input.mouse_buttons
+    gui.input.mouse_buttons.discard("left")  # the window's release
+    gui.frame()
+    assert isinstance(gui.input.mouse_buttons, CapturedButtons)
+    assert not gui.input.mouse_buttons.held()
+    # a press over the world is the camera's
+    gui.input.mouse_buttons.add("left")
+    gui.input.mouse_dx = 10.0
+    gui.frame(step=CameraSystem())
+    assert "left" in gui.input.mouse_buttons
+    assert orbit.yaw == pytest.approx(-10.0)
+
+
+def test_scroll_over_the_gui_is_taken_and_labels_and_groups_let_it_through():
+    gui = Gui()
+    gui.node(Place(10, 10, 100, 40), GuiPanel())
+    gui.node(Place(10, 100, 100, 40), TextLabel("A"))
+    gui.node(Place(200, 100, 100, 40), GuiGroup())
+    gui.node(Place(200, 200, 100, 40), GuiPanel(), blocks=False)
+    for x, y, taken in [(50, 30, True), (50, 120, False), (250, 120, False), (250, 220, False)]:
+        gui.mouse(x, y)
+        gui.input.scroll = 2.0
+        gui.schedule.run_input(gui.world)
+        assert (gui.input.scroll == 0.0) == taken, (x, y)
+        gui.input.end_frame()
+        gui.schedule.run(gui.world)
+
+
+def test_a_plain_set_of_buttons_is_taken_as_the_whole_truth():
+    gui = Gui()
+    gui.node(Place(10, 10, 100, 40), GuiButton())
+    gui.mouse(50, 30)
+    gui.input.mouse_buttons = {"left", "right"}
+    gui.frame()
+    assert set(gui.input.mouse_buttons) == set()
+    assert gui.input.mouse_buttons.held() == {"left", "right"}
+    gui.input.mouse_buttons = {"right"}  # a script's own assignment: left went up
+    gui.frame()
+    assert gui.state.held == {"right"}
+
+
+# text boxes
+
+
+def _box(gui, **kwargs):
+    entity = gui.node(Place(10, 10, 200, 30), TextBox(**kwargs))
+    return entity, gui.world.component(entity, TextBox)
+
+
+def type_keys(gui, text="", keys=()):
+    gui.input.text = text
+    gui.input.keys_pressed.update(keys)
+    gui.input.keys_down.update(keys)
+    gui.frame()
+    gui.input.keys_down.difference_update(keys)  # released
+
+
+def test_a_click_focuses_a_text_box_and_a_click_elsewhere_unfocuses_it():
+    gui = Gui()
+    entity, box = _box(gui)
+    other = gui.node(Place(10, 100, 100, 30), GuiButton())
+    gui.click(50, 20)
+    assert box.focused and gui.state.focused == entity
+    gui.click(300, 250)  # the world
+    assert not box.focused and gui.state.focused is None
+    gui.click(50, 20)
+    gui.click(50, 110)  # another widget
+    assert not box.focused and gui.state.focused is None
+    assert gui.state.hovered == other
+
+
+def test_typing_goes_into_the_focused_box_and_not_to_the_game():
+    gui = Gui()
+    _, box = _box(gui)
+    gui.click(50, 20)
+    gui.input.text = "wA"
+    gui.input.keys_down.update({"w", "left_shift", "f5"})
+    gui.input.keys_pressed.update({"w", "f5"})
+    gui.schedule.run_input(gui.world)
+    assert box.text == "wA" and box.caret == 2
+    assert gui.input.text == ""
+    assert gui.input.keys_down == {"f5"} and gui.input.keys_pressed == {"f5"}
+
+
+def test_an_unfocused_box_leaves_the_keys_alone():
+    gui = Gui()
+    _, box = _box(gui)
+    gui.input.text = "w"
+    gui.input.keys_down.add("w")
+    gui.input.keys_pressed.add("w")
+    gui.schedule.run_input(gui.world)
+    assert box.text == "" and "w" in gui.input.keys_down and "w" in gui.input.keys_pressed
+    assert gui.input.text == "w"
+
+
+def test_editing_keys_move_the_caret_and_remove_characters():
+    gui = Gui()
+    _, box = _box(gui, text="hello", max_length=6)
+    gui.click(205, 20)  # past the end: the caret at the end
+    assert box.caret == 5
+    type_keys(gui, keys=["left"])
+    type_keys(gui, keys=["left"])
+    assert box.caret == 3
+    type_keys(gui, keys=["backspace"])
+    assert (box.text, box.caret) == ("helo", 2)
+    type_keys(gui, keys=["delete"])
+    assert (box.text, box.caret) == ("heo", 2)
+    type_keys(gui, keys=["home"])
+    assert box.caret == 0
+    type_keys(gui, keys=["backspace"])
+    assert (box.text, box.caret) == ("heo", 0)
+    type_keys(gui, "X")
+    assert (box.text, box.caret) == ("Xheo", 1)
+    type_keys(gui, keys=["end"])
+    type_keys(gui, keys=["delete"])
+    assert (box.text, box.caret) == ("Xheo", 4)
+    type_keys(gui, keys=["right"])
+    assert box.caret == 4
+    type_keys(gui, "abc")  # max_length 6
+    assert (box.text, box.caret) == ("Xheoab", 6)
+    type_keys(gui, "\r\t\x7f")  # control characters are not text
+    assert box.text == "Xheoab"
+
+
+def test_enter_calls_on_enter_and_escape_unfocuses():
+    gui = Gui()
+    entered = []
+    entity, box = _box(gui, on_enter=lambda e, text: entered.append((e, text)))
+    gui.click(50, 20)
+    type_keys(gui, "AB", ["enter"])
+    assert entered == [(entity, "AB")] and box.entered
+    gui.frame()
+    assert not box.entered
+    type_keys(gui, keys=["escape"])
+    assert not box.focused and gui.state.focused is None
+    assert "escape" not in gui.input.keys_pressed
+
+
+def test_a_click_puts_the_caret_nearest_the_mouse():
+    gui = Gui()
+    _, box = _box(gui, text="AAAA", size_px=10, padding=6)  # carets at 0, 7, 14, 21, 28
+    gui.click(10 + 6 + 15, 20)
+    assert box.caret == 2
+    gui.click(10 + 6 + 1, 20)
+    assert box.caret == 0
+
+
+def test_focus_set_by_a_script_moves_and_a_hidden_box_loses_it():
+    gui = Gui()
+    first, box1 = _box(gui)
+    second = gui.node(Place(10, 100, 200, 30), TextBox())
+    box2 = gui.world.component(second, TextBox)
+    gui.click(50, 20)
+    box2.focused = True
+    gui.frame()
+    assert gui.state.focused == second and not box1.focused
+    gui.world.component(second, GuiNode).visible = False
+    gui.frame()
+    assert gui.state.focused is None and not box2.focused
+    assert first != second
+
+
+def test_a_focused_box_draws_its_caret_and_scrolls_to_keep_it_in_view():
+    gui = Gui()
+    entity, box = _box(gui, text="AAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAAA", size_px=10)
+    gui.click(50, 20)
+    type_keys(gui, keys=["end"])
+    queue = gui.frame()
+    caret = queue.gui.layers[-1]
+    assert isinstance(caret, QuadLayer) and len(caret.rects) == 1
+    left, top, right, bottom = caret.rects[0]
+    assert right - left == box.caret_width and bottom - top == 12
+    inner = Rect(10, 10, 210, 40).inset(box.padding)
+    assert inner.left <= left and right <= inner.right
+    assert gui.state.scroll[entity] > 0
+    glyphs = next(layer for layer in queue.gui.layers if isinstance(layer, TextLayer))
+    assert glyphs.clip == pytest.approx(tuple(inner))
+
+
+def test_placeholder_shows_in_its_style_while_empty():
+    gui = Gui()
+    _, box = _box(gui, placeholder="A")
+    queue = gui.frame()
+    text = [layer for layer in queue.gui.layers if isinstance(layer, TextLayer)]
+    assert len(text) == 1 and text[0].style == box.placeholder_style
+
+
+# text layout
+
+
+def test_glyphs_are_placed_by_offset_advance_and_kerning():
+    rects, uvs, pages, bounds = layout_text(FONT, "AB", 10)
+    np.testing.assert_allclose(rects, [[1, 2, 7, 10], [6, 2, 11, 10]])  # B kerned in by 1
+    np.testing.assert_allclose(uvs[0], [0, 0, 6 / 128, 8 / 64])
+    np.testing.assert_allclose(uvs[1], [8 / 128, 0, 13 / 128, 8 / 64])
+    assert pages.tolist() == [0, 0]
+    assert (bounds.width, bounds.height, bounds.lines) == (12, 12, 1)
+    rects, _, _, bounds = layout_text(FONT, "AB", 20)  # twice the font's size
+    np.testing.assert_allclose(rects, [[2, 4, 14, 20], [12, 4, 22, 20]])
+    assert (bounds.width, bounds.height) == (24, 24)
+
+
+def test_spaces_advance_without_a_rect_and_do_not_count_at_a_line_end():
+    rects, _, _, bounds = layout_text(FONT, "A B  ", 10)
+    np.testing.assert_allclose(rects, [[1, 2, 7, 10], [10, 2, 15, 10]])
+    assert bounds.width == 16
+
+
+def test_missing_characters_take_the_fallback_glyph():
+    rects, uvs, _, _ = layout_text(FONT, "\u00e9A", 10)
+    np.testing.assert_allclose(rects, [[0, 2, 5, 10], [7, 2, 13, 10]])
+    np.testing.assert_allclose(uvs[0], [24 / 128, 0, 29 / 128, 8 / 64])
+    rects, _, _, _ = layout_text(fake_font(fallback=False), "\u00e9A", 10)
+    np.testing.assert_allclose(rects, [[4, 2, 10, 10]])  # a space's advance
+    rects, _, _, _ = layout_text(fake_font(fallback=False, space=False), "\u00e9A", 10)
+    np.testing.assert_allclose(rects, [[1, 2, 7, 10]])  # nothing to show: no room
+
+
+def test_empty_text_gives_empty_arrays():
+    rects, uvs, pages, bounds = layout_text(FONT, "", 10)
+    assert rects.shape == (0, 4) and uvs.shape == (0, 4) and pages.shape == (0,)
+    assert (bounds.width, bounds.height, bounds.lines) == (0, 0, 0)
+    rects, _, _, bounds = layout_text(FONT, "   ", 10)
+    assert rects.shape == (0, 4) and bounds.lines == 1 and bounds.width == 0
+
+
+def test_lines_wrap_at_spaces_and_break_at_newlines():
+    rects, _, _, bounds = layout_text(FONT, "AB AB AB", 10, max_width=14)
+    assert bounds.lines == 3 and bounds.height == 36 and bounds.width == 12
+    np.testing.assert_allclose(rects[::2, :2], [[1, 2], [1, 14], [1, 26]])
+    rects, _, _, bounds = layout_text(FONT, "AB AB AB", 10, max_width=30)
+    assert bounds.lines == 2 and bounds.width == 27  # "AB AB" fits in 30
+    np.testing.assert_allclose(rects[:, 0], [1, 6, 16, 21, 1, 6])
+    rects, _, _, bounds = layout_text(FONT, "A\nB", 10)
+    np.testing.assert_allclose(rects, [[1, 2, 7, 10], [0, 14, 5, 22]])
+    rects, _, _, bounds = layout_text(FONT, "AAAA", 10, max_width=10)
+    assert bounds.lines == 1 and bounds.width == 28  # one word wider than the line
+    rects, _, _, _ = layout_text(FONT, "A\nA", 10, line_spacing=1.5)
+    assert rects[1, 1] == 20
+
+
+@pytest.mark.parametrize("align, shift", [("left", 0), ("centre", 7.5), ("right", 15)])
+def test_each_line_is_aligned_within_the_widest(align, shift):
+    rects, _, _, bounds = layout_text(FONT, "AB AB AB", 10, max_width=30, align=align)
+    np.testing.assert_allclose(rects[:4, 0], [1, 6, 16, 21])  # the widest line
+    np.testing.assert_allclose(rects[4:, 0], [1 + shift, 6 + shift])
+    assert bounds.width == 27
+
+
+def test_glyphs_keep_their_page():
+    rects, uvs, pages, _ = layout_text(FONT, "AC", 10)
+    assert pages.tolist() == [0, 1]
+    np.testing.assert_allclose(uvs[1], [16 / 64, 0, 22 / 64, 9 / 32])
+    np.testing.assert_allclose(rects[1], [7, 1, 13, 10])
+
+
+def test_bad_align_is_refused():
+    with pytest.raises(ValueError):
+        layout_text(FONT, "A", 10, align="justify")
+
+
+def test_caret_positions_follow_advances_and_kerning():
+    np.testing.assert_allclose(caret_positions(FONT, "AB A", 10), [0, 6, 12, 15, 22])
+    np.testing.assert_allclose(caret_positions(FONT, "", 20), [0])
+
+
+# the frame
+
+
+def _small_tree(gui):
+    panel = gui.node(Place(0, 0, 400, 300), GuiPanel())
+    b1 = gui.node(Place(10, 10, 80, 30), GuiButton("AB"), parent=panel, order=0)
+    b2 = gui.node(Place(100, 10, 80, 30), GuiButton("AB"), parent=panel, order=1)
+    label = gui.node(Place(10, 60, 80, 20), TextLabel("A"), parent=panel, order=2)
+    box = gui.node(Place(10, 200, 150, 30), TextBox(text="A"), parent=panel, order=3)
+    return panel, b1, b2, label, box
+
+
+def test_the_frame_merges_pieces_into_few_layers_in_draw_order():
+    gui = Gui()
+    _small_tree(gui)
+    gui.mouse(390, 290)
+    layers = gui.frame().gui.layers
+    # the box's text is cut to its inside, so it is a layer of its own
+    assert [type(layer) for layer in layers] == [QuadLayer, TextLayer, TextLayer]
+    np.testing.assert_allclose(
+        layers[0].rects,
+        [[0, 0, 400, 300], [10, 10, 90, 40], [100, 10, 180, 40], [10, 200, 160, 230]],
+    )
+    assert len(layers[1].rects) == 2 + 2 + 1 and layers[1].clip is None
+    assert layers[1].font is FONT and layers[1].page == 0
+    assert len(layers[2].rects) == 1
+    assert layers[2].clip == pytest.approx((16, 206, 154, 224))
+
+
+def test_unmerged_the_frame_has_a_layer_a_piece():
+    gui = Gui(merge=False)
+    _small_tree(gui)
+    layers = gui.frame().gui.layers
+    kinds = [type(layer).__name__[0] for layer in layers]
+    assert kinds == ["Q", "Q", "T", "Q", "T", "T", "Q", "T"]
+    # the label centred in its button: block of width 12, 12 high, in 80 x 30 (scale 1.6)
+    b1_text = layers[2]
+    assert b1_text.rects[0, 0] == pytest.approx(round(10 + (80 - 12 * 1.6) / 2) + 1.6)
+
+
+def test_overlapping_pieces_keep_their_order():
+    gui = Gui()
+    back = gui.node(Place(0, 0, 100, 100), GuiPanel())
+    gui.node(Place(10, 10, 80, 20), TextLabel("AB"), parent=back)
+    gui.node(Place(0, 0, 100, 100), GuiPanel((1, 0, 0, 1)), parent=back, order=1)  # covers it
+    layers = gui.frame().gui.layers
+    assert [type(layer) for layer in layers] == [QuadLayer, TextLayer, QuadLayer]
+
+
+def test_textures_styles_and_pages_get_layers_of_their_own():
+    gui = Gui()
+    image = ImageData(np.full((4, 4, 4), 255, dtype=np.uint8))
+    gui.node(Place(0, 0, 50, 50), GuiPanel())
+    gui.node(Place(60, 0, 50, 50), GuiImage(image, uvs=(0, 0, 0.5, 0.5)))
+    gui.node(Place(120, 0, 50, 50), TextLabel("AC"))
+    gui.node(Place(200, 0, 50, 50), TextLabel("A", style=TextStyle(color=(1, 0, 0, 1))))
+    layers = gui.frame().gui.layers
+    quads = [layer for layer in layers if isinstance(layer, QuadLayer)]
+    texts = [layer for layer in layers if isinstance(layer, TextLayer)]
+    assert [q.texture for q in quads] == [None, image]
+    np.testing.assert_allclose(quads[1].uvs, [[0, 0, 0.5, 0.5]])
+    assert sorted((t.page, t.style.color[1]) for t in texts) == [(0, 0), (0, 1), (1, 1)]
+
+
+def test_a_label_with_no_font_draws_nothing():
+    gui = Gui()
+    gui.render.fonts.provider = lambda: None
+    gui.node(Place(0, 0, 50, 50), TextLabel("A"))
+    assert gui.frame().gui.layers == []
+    gui.node(Place(0, 0, 50, 50), TextLabel("A", font=FONT))
+    assert len(gui.frame().gui.layers) == 1
+
+
+def test_a_preview_window_gets_a_placeholder_layer():
+    gui = Gui()
+    gui.node(Place(0, 0, 400, 300), GuiPanel())
+    entity = gui.node(Place(10, 10, 64, 48), PreviewWindow(distance=4.0))
+    gui.node(Place(20, 20, 10, 10), GuiPanel(), order=1)  # over the preview
+    frame = gui.frame().gui
+    assert len(frame.previews) == 1
+    preview = frame.previews[0]
+    assert isinstance(preview, PreviewDraw)
+    assert preview.entity == entity and preview.size == (64, 48)
+    assert preview.preview.distance == 4.0
+    assert [layer is preview.layer for layer in frame.layers] == [False, True, False]
+    np.testing.assert_allclose(preview.layer.rects, [[10, 10, 74, 58]])
+    assert preview.layer.texture is None
+
+
+def test_the_gui_row_of_ticks_agrees_with_its_naive_baseline():
+    assert "gui" in TICK_BENCHMARKS
+    engine, naive = EngineGui(200), NaiveGui(200)
+    try:
+        row = {entity: i for i, entity in enumerate(engine.entities)}
+        hovered = [(engine.tick(), naive.tick()) for _ in range(120)]
+    finally:
+        engine.close()
+    assert sum(n is not None for _, n in hovered) > 10
+    assert all((e is None and n is None) or row.get(e) == n for e, n in hovered)
