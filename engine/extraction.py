@@ -14,7 +14,9 @@ from engine.frame.queue import RenderQueue
 from engine.schedule import SystemList
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem
+from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
+from engine.systems.previews import PreviewSystem
 from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -74,10 +76,11 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
 
 
 def default_extraction() -> ExtractionSchedule:
-    """The engine's own frame systems: view, batches, skinned, terrain, sky, particles,
-    shadows, water."""
+    """The engine's own frame systems: GUI input, view, batches, skinned, terrain, sky,
+    particles, shadows, water, the GUI's layers and its preview windows."""
     return ExtractionSchedule(
         [
+            GuiSystem(),
             ViewSystem(),
             RenderSystem(),
             SkinnedSystem(),
@@ -86,5 +89,7 @@ def default_extraction() -> ExtractionSchedule:
             ParticleRenderSystem(),
             ShadowSystem(),
             WaterSystem(),
+            GuiRenderSystem(),
+            PreviewSystem(),
         ]
     )

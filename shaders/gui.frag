@@ -1,7 +1,8 @@
 #version 330 core
 #include "color.glsl"
-// Variants: plain quads (texture times colour), TEXT (a bitmap font: its alpha is the
-// glyph's coverage) and SDF (a distance-field font: the edge, an outline, a drop shadow
+// Variants: plain quads (texture times colour), ENCODED (a texture already gamma-encoded,
+// as a preview window's image is), TEXT (a bitmap font: its alpha is the glyph's coverage)
+// and SDF (a distance-field font: the edge, an outline, a drop shadow
 // and a glow, all from the one distance texture, anti-aliased by the field's own slope).
 in vec2 v_uv;
 in vec4 v_color;
@@ -55,6 +56,9 @@ void main() {
         discard;
     }
     out_color = color;
+#elif defined(ENCODED)
+    vec4 texel = texture(u_texture, v_uv);
+    out_color = vec4(texel.rgb * v_color.rgb, texel.a * v_color.a);
 #elif defined(TEXT)
     out_color = vec4(v_color.rgb, v_color.a * texture(u_texture, v_uv).a);
 #else

@@ -32,7 +32,9 @@ from engine.math.matrices import quat_from_yaw_pitch, view_from_world
 from engine.resources import ActiveCamera, Environment
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem, System
+from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
+from engine.systems.previews import PreviewSystem
 from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowPlanner, ShadowSettings, ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -46,8 +48,8 @@ from engine.testing import extract, make_world, tick
 from tests.conftest import require_gl
 
 DEFAULT = [
-    "ViewSystem", "RenderSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
-    "ParticleRenderSystem", "ShadowSystem", "WaterSystem",
+    "GuiSystem", "ViewSystem", "RenderSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
+    "ParticleRenderSystem", "ShadowSystem", "WaterSystem", "GuiRenderSystem", "PreviewSystem",
 ]  # fmt: skip
 CRATE = Model.single(box(1.0, 1.0, 1.0))
 
@@ -260,8 +262,9 @@ def test_systems_run_in_frame_stage_order_whatever_the_add_order():
     schedule.run_input(world)
     assert log == ["At_input"]
     shuffled = [
-        WaterSystem(), ShadowSystem(), ParticleRenderSystem(), SkySystem(), TerrainSystem(),
-        SkinnedSystem(), RenderSystem(),
+        GuiRenderSystem(), PreviewSystem(), WaterSystem(), ShadowSystem(),
+        ParticleRenderSystem(), SkySystem(), TerrainSystem(), SkinnedSystem(), RenderSystem(),
+        GuiSystem(),
     ]  # fmt: skip
     assert _names(ExtractionSchedule([*shuffled, ViewSystem()])) == DEFAULT
     assert _names(default_extraction()) == DEFAULT
@@ -296,8 +299,8 @@ def test_systems_are_removed_and_replaced_by_type_or_name():
     other = schedule.replace(type("OtherTerrain", (TerrainSystem,), {})(), "TerrainSystem")
     assert schedule.get("OtherTerrain") is other and schedule.get("TerrainSystem") is None
     assert _names(schedule) == [
-        "ViewSystem", "RenderSystem", "SkinnedSystem", "OtherTerrain", "SkySystem",
-        "ParticleRenderSystem",
+        "GuiSystem", "ViewSystem", "RenderSystem", "SkinnedSystem", "OtherTerrain", "SkySystem",
+        "ParticleRenderSystem", "GuiRenderSystem", "PreviewSystem",
     ]  # fmt: skip
     with pytest.raises(KeyError, match="WaterSystem"):
         schedule.replace(WaterSystem())
@@ -311,7 +314,7 @@ def test_each_system_is_timed_under_its_own_name():
     schedule.add(_recorder("gui", []))
     for _ in range(2):
         schedule.run(world, stats)
-    assert set(stats.systems_ms) == {*DEFAULT, "At_gui"}
+    assert set(stats.systems_ms) == {*DEFAULT, "At_gui"} - {"GuiSystem"}  # input: run_input
     assert all(len(ms) == 2 and min(ms) >= 0.0 for ms in stats.systems_ms.values())
 
 

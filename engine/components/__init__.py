@@ -2,6 +2,16 @@
 
 from engine.components.animation import Animator, Skeleton
 from engine.components.camera import Camera, FreeFlyController, OrbitController
+from engine.components.gui import (
+    GuiButton,
+    GuiGroup,
+    GuiImage,
+    GuiNode,
+    GuiPanel,
+    PreviewWindow,
+    TextBox,
+    TextLabel,
+)
 from engine.components.light import DirectionalLight, PointLight
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.particles import Emitter
@@ -16,14 +26,22 @@ __all__ = [
     "DirectionalLight",
     "Emitter",
     "FreeFlyController",
+    "GuiButton",
+    "GuiGroup",
+    "GuiImage",
+    "GuiNode",
+    "GuiPanel",
     "MeshRenderer",
     "OnTerrain",
     "OrbitController",
     "PointLight",
+    "PreviewWindow",
     "Skeleton",
     "Sky",
     "Terrain",
     "TerrainLayer",
+    "TextBox",
+    "TextLabel",
     "Transform",
     "WaterSurface",
 ]

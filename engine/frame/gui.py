@@ -71,3 +71,16 @@ class GuiFrame:
 
     layers: list[QuadLayer | TextLayer] = field(default_factory=list)
     previews: list[object] = field(default_factory=list)
+
+
+@dataclass(eq=False, slots=True)
+class PreviewView:
+    """A preview window's own little scene: ``queue`` (its camera, the sun, its model's
+    batches) drawn into a ``size`` image by the preview pass, which the GUI pass shows
+    where it reaches ``layer``. ``key`` (the window's GUI node) keeps its target between
+    frames."""
+
+    key: int
+    layer: QuadLayer
+    size: tuple[int, int]
+    queue: object  # a RenderQueue (engine.frame.queue imports this module)

@@ -15,7 +15,7 @@ import numpy as np
 
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
-from engine.frame.gui import GuiFrame
+from engine.frame.gui import GuiFrame, PreviewView
 from engine.frame.particles import ParticleDraw
 from engine.frame.water import WaterFrame
 from engine.resources import Environment
@@ -175,6 +175,8 @@ class RenderQueue:
     water: WaterFrame | None = None
     # The interface, drawn over everything (see engine.systems.gui); never in reflections.
     gui: GuiFrame = field(default_factory=GuiFrame)
+    # The GUI's preview windows' scenes (see engine.systems.previews).
+    previews: list[PreviewView] = field(default_factory=list)
 
     @property
     def draw_calls(self) -> int:

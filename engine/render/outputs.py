@@ -34,3 +34,5 @@ class FrameOutputs:
         default_factory=dict
     )
     refractions: dict[int, tuple[moderngl.Texture, moderngl.Texture]] = field(default_factory=dict)
+    # Preview windows' images by id() of the GUI layer that shows each (this frame's).
+    previews: dict[int, moderngl.Texture] = field(default_factory=dict)

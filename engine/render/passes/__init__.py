@@ -15,6 +15,7 @@ from engine.render.passes.base import RenderPass
 from engine.render.passes.entities import EntityPass
 from engine.render.passes.gui import GuiPass
 from engine.render.passes.particles import ParticlePass
+from engine.render.passes.previews import PreviewPass
 from engine.render.passes.shadow import ShadowPass
 from engine.render.passes.sky import SkyPass
 from engine.render.passes.terrain import TerrainPass
@@ -28,7 +29,7 @@ STAGES = ("pre", "scene", "post", "transparent", "overlay")
 def default_passes() -> dict[str, list[RenderPass]]:
     """A fresh set of passes per stage, in drawing order."""
     return {
-        "pre": [ShadowPass(), WaterReflectionPass()],
+        "pre": [ShadowPass(), WaterReflectionPass(), PreviewPass()],
         "scene": [EntityPass(), TerrainPass(), SkyPass()],
         "post": [WaterRefractionPass(), WaterPass()],
         "transparent": [ParticlePass()],

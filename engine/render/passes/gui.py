@@ -67,10 +67,11 @@ class GuiPass(RenderPass):
         if isinstance(layer, TextLayer):
             program, rows = self._text(renderer, layer)
         else:
-            program = renderer.shaders.get("gui")
+            preview = renderer.outputs.previews.get(id(layer))
+            program = renderer.shaders.get("gui", **({"ENCODED": 1} if preview else {}))
             rows = instance_rows(layer.rects, layer.uvs, layer.colors)
             set_uniform(program, "u_texture", TEXTURE_UNIT)
-            renderer.textures.get(layer.texture).use(TEXTURE_UNIT)
+            (preview or renderer.textures.get(layer.texture)).use(TEXTURE_UNIT)
         set_uniform(program, "u_viewport", (float(size[0]), float(size[1])))
         target.scissor = _scissor(layer.clip, size)
         self._quads.draw(renderer.ctx, program, rows)
