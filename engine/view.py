@@ -24,6 +24,7 @@ from pathlib import Path
 from engine.animation.clip import find_clip
 from engine.animation.posing import pose_at
 from engine.app import App
+from engine.assets.bmfont import load_font
 from engine.assets.image import load_image
 from engine.assets.loader import load_model
 from engine.assets.mesh import ImageData, Model
@@ -37,11 +38,13 @@ from engine.components import (
     Skeleton,
     Transform,
 )
+from engine.font_view import build_font_scene
 from engine.resources import Environment, Viewport
 
 BACKGROUND = (0.42, 0.43, 0.45)
 FIT_MARGIN = 1.1
 DEFAULT_SCREENSHOT = Path("view.png")
+FONT_SAMPLE = "The quick brown fox jumps over the lazy dog. AVA Wo 0123"
 
 
 def framing_distance(radius: float, fov_y: float, aspect: float) -> float:
@@ -122,7 +125,22 @@ def build_parser() -> argparse.ArgumentParser:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("model", type=Path, help="a .obj, .gltf, .glb or .dae file")
+    parser.add_argument(
+        "model", type=Path, nargs="?", help="a .obj, .gltf, .glb or .dae file (or --font)"
+    )
+    parser.add_argument("--font", type=Path, metavar="FNT", help="preview a BMFont .fnt instead")
+    parser.add_argument("--text", default=FONT_SAMPLE, metavar="STRING", help="what --font sets")
+    parser.add_argument(
+        "--distance-range",
+        type=float_between(0.0, 1000.0),
+        metavar="PX",
+        help="the font is a distance field spanning PX atlas pixels (for files that do not say)",
+    )
+    parser.add_argument(
+        "--blank-pages",
+        action="store_true",
+        help="draw glyphs as boxes where the font's page images are missing",
+    )
     parser.add_argument("--headless", action="store_true", help="render off-screen, no window")
     parser.add_argument(
         "--size", type=parse_size, default=(1024, 768), metavar="WxH", help="(1024x768)"
@@ -167,7 +185,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.font is not None:
+        return _preview_font(args)
+    if args.model is None:
+        parser.error("give a MODEL file, or --font FILE.fnt")
     texture = load_image(args.texture) if args.texture is not None else None
     model = load_model(args.model, missing_texture=texture)
     if args.list_animations:
@@ -187,6 +210,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         if clip is not None:  # headless: held at --time; a window plays on from there
             animator = Animator(model.animations, clip, time=args.time, playing=not headless)
         build_view_scene(app, model, animator)
+        app.run(args.frames if args.frames is not None else (1 if headless else None))
+        screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)
+        if screenshot is not None:
+            print(f"wrote {app.screenshot(screenshot)}")
+    finally:
+        app.close()
+    return 0
+
+
+def _preview_font(args: argparse.Namespace) -> int:
+    font = load_font(args.font, args.distance_range, blank_pages=args.blank_pages)
+    app = App(size=args.size, title=f"font {args.font.name}", headless=args.headless or None)
+    try:
+        build_font_scene(app, font, args.text)
+        headless = app.window is None
         app.run(args.frames if args.frames is not None else (1 if headless else None))
         screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)
         if screenshot is not None:

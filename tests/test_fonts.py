@@ -81,9 +81,10 @@ def test_candara_loads_with_its_page_and_windows_line_endings():
     # The file says "chars count=95" and has 96 char lines (32..127): Hiero's count.
     assert len(font.glyphs) == 96
     assert set(font.glyphs) == set(range(32, 128))
-    assert font.glyphs[32] == Glyph(32, 0, 0, 0, 0, 0, 53, 30, 0)
-    assert font.glyphs[65] == Glyph(65, 230, 325, 56, 58, -8, 4, 55, 0)
-    assert font.glyphs[95] == Glyph(95, 74, 479, 50, 22, -8, 56, 48, 0)
+    # Hiero counts the padding (8 + 8) in xadvance (30, 55, 48 in the file): taken out.
+    assert font.glyphs[32] == Glyph(32, 0, 0, 0, 0, 0, 53, 14, 0)
+    assert font.glyphs[65] == Glyph(65, 230, 325, 56, 58, -8, 4, 39, 0)
+    assert font.glyphs[95] == Glyph(95, 74, 479, 50, 22, -8, 56, 32, 0)
     assert len(font.pages) == 1 and (font.pages[0].width, font.pages[0].height) == (512, 512)
     assert font.sdf and font.distance_range == 8
     assert font.source == str(path)

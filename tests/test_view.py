@@ -150,3 +150,28 @@ def test_animation_flags_refuse_what_the_model_lacks(tmp_path, cube, capsys):
     assert run_cli(main, "view", [str(cube), "--dump-joints", str(dump), "--headless"]) == 1
     assert "no skeleton" in capsys.readouterr().err
     assert not dump.exists()
+
+
+def test_font_preview_renders_the_testdata_fonts(tmp_path, capsys, gl_context):
+    from tests.conftest import require_testdata
+
+    fonts = require_testdata() / "fonts"
+    candara, shot = fonts / "thinmatrix" / "candara.fnt", tmp_path / "candara.png"
+    args = ["--font", str(candara), "--distance-range", "8", "--text", "Natura", "--headless"]
+    assert run_cli(main, "view", [*args, "--size", "320x240", "--screenshot", str(shot)]) == 0
+    pixels = np.asarray(Image.open(shot).convert("L"), dtype=float)
+    assert (pixels > 200).mean() > 0.01  # white letters on the dark background
+    for name in ("medium.txt", "medium.xml", "medium.bin"):
+        out = tmp_path / f"{name}.png"
+        font = fonts / "bmfont_rs" / name
+        flags = ["--font", str(font), "--blank-pages", "--headless", "--size", "160x120"]
+        assert run_cli(main, "view", [*flags, "--screenshot", str(out)]) == 0
+        assert np.asarray(Image.open(out).convert("L")).max() > 200
+    missing = ["--font", str(fonts / "bmfont_rs" / "medium.txt"), "--headless"]
+    assert run_cli(main, "view", missing) == 1
+    assert "sheet_0.png" in capsys.readouterr().err
+
+
+def test_the_viewer_wants_a_model_or_a_font(capsys):
+    assert run_cli(main, "view", ["--headless"]) == 2
+    assert "--font" in capsys.readouterr().err

@@ -29,6 +29,7 @@ them.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import re
@@ -37,6 +38,8 @@ import xml.parsers.expat
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from engine.assets.font import Font, Glyph
 from engine.assets.image import load_image, resolve_inside
@@ -78,9 +81,13 @@ class _Record:
     where: str  # "line 12", "block 4 (chars) entry 3"
 
 
-def load_font(path: str | Path, distance_range: float | None = None) -> Font:
+def load_font(
+    path: str | Path, distance_range: float | None = None, blank_pages: bool = False
+) -> Font:
     """Parse a BMFont file and load its page images (beside it); ``distance_range`` makes it
-    an SDF font with that range in atlas pixels (see the module's notes)."""
+    an SDF font with that range in atlas pixels (see the module's notes). A page image that
+    is not there is an error, unless ``blank_pages``: then it is a white page of the size
+    the file gives, so the text's layout can still be looked at (each glyph its box)."""
     path = Path(path)
     parsed = parse_bmfont(path)
     if distance_range is not None and not (math.isfinite(distance_range) and distance_range >= 0):
@@ -90,6 +97,10 @@ def load_font(path: str | Path, distance_range: float | None = None) -> Font:
     for page_id, name in enumerate(parsed.page_files):
         target = resolve_inside(path.parent, name, path)
         if not target.is_file():
+            if blank_pages and parsed.scale_w > 0 and parsed.scale_h > 0:
+                white = np.full((parsed.scale_h, parsed.scale_w, 4), 255, np.uint8)
+                pages.append(ImageData(white, f"{path} (page {page_id}, blank)"))
+                continue
             raise AssetError(path, f"page {page_id}: image {name!r} not found at {target}")
         image = load_image(target)
         pages.append(_distance_in_alpha(image) if sdf_range else image)
@@ -433,6 +444,9 @@ def _build(records: Iterator[_Record] | Sequence[_Record], source: str, form: st
                 f"font has {len(pages)} page(s)",
             )
     face = info.fields.get("face", "")
+    padding = _ints(info, "padding", 4, source)
+    if form == "text" and "outline" not in info.fields and any(padding):
+        glyphs = _without_padded_advances(glyphs, padding)
     return FontFile(
         face=face if isinstance(face, str) else "",
         size=abs(_int(info, "size", source)),  # negative: BMFont's "match char height"
@@ -443,12 +457,20 @@ def _build(records: Iterator[_Record] | Sequence[_Record], source: str, form: st
         page_files=tuple(pages[i][0] for i in range(len(pages))),
         glyphs=glyphs,
         kerning=kerning,
-        padding=_ints(info, "padding", 4, source),  # type: ignore[arg-type]
+        padding=padding,  # type: ignore[arg-type]
         spacing=_ints(info, "spacing", 2, source),  # type: ignore[arg-type]
         distance_range=_distance_range(single, source),
         source=source,
         format=form,
     )
+
+
+def _without_padded_advances(glyphs: dict[int, Glyph], padding) -> dict[int, Glyph]:
+    """Hiero (whose info line has no ``outline`` field, as BMFont's and ours do) counts a
+    glyph's padding in its ``xadvance``: taken back out, as ThinMatrix's loader does, or
+    its padded fonts set text far too loose."""
+    extra = padding[1] + padding[3]
+    return {i: dataclasses.replace(g, x_advance=g.x_advance - extra) for i, g in glyphs.items()}
 
 
 def _distance_range(single: dict[str, _Record], source: str) -> float:
