@@ -12,6 +12,7 @@ from engine.app import App, display_available
 from engine.cli import CliParser, float_between, non_negative_int, parse_size, run_cli
 from engine.systems.daynight import set_time
 from game.controls import TimeControls
+from game.interface import add_interface
 from game.scene import START_HOURS, build_scene
 from game.terrain import DEFAULT_RESOLUTION
 
@@ -70,6 +71,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.time_of_day is not None:
             set_time(app.world, args.time_of_day)
         app.add_system(TimeControls())
+        add_interface(app, seed=args.seed, terrain_size=args.terrain_size)
         app.run(frames=frames)
         if screenshot is not None:
             print(f"screenshot: {app.screenshot(screenshot)}")

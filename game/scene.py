@@ -90,12 +90,49 @@ def build_scene(
     population: Population | None = None,
     terrain_size: int = DEFAULT_RESOLUTION,
 ) -> int:
-    """Fill ``app.world`` with the demo scene; returns the camera entity.
+    """Fill ``app.world`` with the demo scene at START_HOURS; returns the camera entity.
 
     ``terrain_size`` is the terrain's vertices along a side (the land's extent stays the same).
     """
+    camera = populate(app, seed, terrain_size, population)
+    set_time(app.world, START_HOURS)
+    return camera
+
+
+class _SystemsOnce:
+    """What the scene's builders use of an App (or a FakeApp), adding a system only when
+    the app has none of its type: populating again leaves the systems as they are."""
+
+    def __init__(self, app) -> None:
+        self.app, self.world = app, app.world
+
+    def set_camera(self, entity: int) -> None:
+        self.app.set_camera(entity)
+
+    def get_system(self, kind: type):
+        get = getattr(self.app, "get_system", None)
+        if get is not None:
+            return get(kind)
+        return next((s for s in self.app.systems if isinstance(s, kind)), None)
+
+    def add_system(self, system):
+        return self.get_system(type(system)) or self.app.add_system(system)
+
+
+def populate(
+    app: App,
+    seed: int = 0,
+    terrain_size: int = DEFAULT_RESOLUTION,
+    population: Population | None = None,
+) -> int:
+    """The scene's entities (land, forest, lake, campfire, player, hikers, cameras, sky) from
+    ``seed``; returns the follow camera, made active. The systems they need are added to
+    ``app`` once: populating an app again (after deleting the scene's entities, as the
+    demo's interface does to regenerate the world) adds none. The time of day is left as it
+    is (``build_scene`` sets it)."""
+    scene = _SystemsOnce(app)
     pop = population or Population()
-    world = app.world
+    world = scene.world
     env = world.resource(Environment)
     env.fog_color, env.fog_density, env.ambient = SKY_COLOR, FOG_DENSITY, 0.12
     land = build_land(seed, terrain_size)
@@ -111,12 +148,12 @@ def build_scene(
         variants = [make(seed * 31 + v) for v in range(pop.variants)]
         terrain, kind_seed = land.terrain, seed * 101 + index
         scatter_entities(world, terrain, variants, count, kind_seed, rules[rule], scale, 0.05)
-    _add_ferns(app, land, rules["fern"], pop.ferns, seed)
-    _add_lamp(app, land)
+    _add_ferns(scene, land, rules["fern"], pop.ferns, seed)
+    _add_lamp(scene, land)
     x, z = CAMPFIRE
-    add_campfire(app, (x, height_at(land.terrain, x, z), z), seed)
-    _add_leaves(app, seed)
-    add_lake(app, land.lake_centre, land.lake_radius, land.lake_level)
+    add_campfire(scene, (x, height_at(land.terrain, x, z), z), seed)
+    _add_leaves(scene, seed)
+    add_lake(scene, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
     start_y = height_at(land.terrain, 0.0, 6.0) + 2.2
     free_camera = world.create_entity(
@@ -127,20 +164,19 @@ def build_scene(
     x, z = PLAYER_START
     hiker = character.build_character()
     speeds = (character.WALK_SPEED, character.RUN_SPEED)
-    player = add_player(app, hiker, (x, height_at(land.terrain, x, z), z), 180.0, speeds)
+    player = add_player(scene, hiker, (x, height_at(land.terrain, x, z), z), 180.0, speeds)
     path, walk = np.array(PATH_POINTS), character.WALK_SPEED
-    add_hikers(app, hiker, path, list(HIKER_STARTS), walk, partial(height_at, land.terrain))
+    add_hikers(scene, hiker, path, list(HIKER_STARTS), walk, partial(height_at, land.terrain))
     free = FreeFlyController(speed=6.0, pitch=-8.0)
-    camera = add_cameras(app, player, free_camera, free, Camera(fov_y=65.0, near=0.1, far=400.0))
-    app.add_system(TerrainFollowSystem())
-    _add_sky(app, seed)
+    camera = add_cameras(scene, player, free_camera, free, Camera(fov_y=65.0, near=0.1, far=400.0))
+    scene.add_system(TerrainFollowSystem())
+    _add_sky(scene, seed)
     return camera
 
 
 def _add_sky(app: App, seed: int) -> None:
-    """The four time-of-day skies and the clock that blends them, starting at START_HOURS."""
+    """The four time-of-day skies the clock blends."""
     app.world.create_entity(Sky(sky_cubemaps(SKY_FACE_SIZE, seed)))
-    set_time(app.world, START_HOURS)
 
 
 def _add_ferns(app: App, land: Land, rule: ScatterRule, count: int, seed: int) -> None:

@@ -1,0 +1,113 @@
+"""What the interface's buttons switch: shadows, water reflections, particles, the hour.
+
+- Shadows: the ``ShadowSettings`` resource's ``enabled`` (made when the world has none).
+- Reflections: the renderer's ``water_reflection`` pass. The engine has no setting for the
+  reflection alone (``WaterSettings.enabled`` takes the whole lake away), so the pass is
+  switched: the water is then shaded without a reflection. An app without a renderer (a
+  test's FakeApp) has nothing to switch, and the button is disabled.
+- Particles: off takes every ``Emitter`` component off its entity and keeps it aside, so
+  neither the ParticleSystem nor the ParticleRenderSystem sees it (nothing simulated,
+  nothing drawn); on puts them back with no particles alive, to grow again. Emitters that
+  come with a regenerated world are taken off too while particles are off
+  (:meth:`Switches.reapply`).
+- The hour: ``set_time`` one hour on or back, applied at once.
+"""
+
+from __future__ import annotations
+
+from engine.components.particles import Emitter
+from engine.resources import TimeOfDay
+from engine.systems.daynight import set_time
+from engine.systems.shadow import ShadowSettings
+
+REFLECTION_PASS = "water_reflection"
+
+
+class Switches:
+    """The interface's switches for one app (an App, or anything with a ``world`` and,
+    for reflections, a ``renderer``)."""
+
+    def __init__(self, app) -> None:
+        self.app = app
+        self.particles = True
+        self.stashed: dict[int, Emitter] = {}
+
+    @property
+    def world(self):
+        return self.app.world
+
+    # shadows
+
+    @property
+    def shadows(self) -> bool:
+        settings = self.world.try_resource(ShadowSettings)
+        return True if settings is None else bool(settings.enabled)
+
+    def toggle_shadows(self) -> bool:
+        settings = self.world.try_resource(ShadowSettings)
+        if settings is None:
+            settings = ShadowSettings()
+            self.world.set_resource(settings)
+        settings.enabled = not settings.enabled
+        return settings.enabled
+
+    # reflections
+
+    def _reflection_pass(self):
+        renderer = getattr(self.app, "renderer", None)
+        find = getattr(renderer, "pass_named", None)
+        return find(REFLECTION_PASS) if find is not None else None
+
+    @property
+    def can_reflect(self) -> bool:
+        return self._reflection_pass() is not None
+
+    @property
+    def reflections(self) -> bool:
+        found = self._reflection_pass()
+        return found is not None and bool(found.enabled)
+
+    def toggle_reflections(self) -> bool:
+        found = self._reflection_pass()
+        if found is None:
+            return False
+        found.enabled = not found.enabled
+        return found.enabled
+
+    # particles
+
+    def toggle_particles(self) -> bool:
+        self.particles = not self.particles
+        if self.particles:
+            world = self.world
+            for entity, emitter in self.stashed.items():
+                if world.entity_exists(entity) and not world.has_component(entity, Emitter):
+                    emitter.state.clear()
+                    world.add_component(entity, emitter)
+            self.stashed.clear()
+        else:
+            self.reapply()
+        return self.particles
+
+    def reapply(self) -> None:
+        """Take off the emitters in the world while particles are off (after a
+        regeneration: the emitters kept aside from the old world are dropped)."""
+        world = self.world
+        self.stashed = {e: em for e, em in self.stashed.items() if world.entity_exists(e)}
+        if self.particles:
+            return
+        for entity, emitter in list(world.get_component(Emitter)):
+            world.remove_component(entity, Emitter)
+            self.stashed[entity] = emitter
+
+    # the hour
+
+    @property
+    def hours(self) -> float | None:
+        time = self.world.try_resource(TimeOfDay)
+        return None if time is None else float(time.hours)
+
+    def step_hours(self, hours: float) -> float:
+        """Move the time of day ``hours`` on (back when negative), at once."""
+        set_time(self.world, (self.hours or 0.0) + hours)
+        return self.hours or 0.0

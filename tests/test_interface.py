@@ -1,0 +1,325 @@
+"""The nature demo's interface without GL: a fake app with the demo's scene, the GUI's input
+system and the interface's, clicks and keys through the Input as the window would give them.
+The buttons switch shadows, reflections, particles and the hour; the seed box regenerates
+the land and its forest (and refuses what is not a seed); F3, H and F1 show and hide; F12
+saves a screenshot; a small window keeps only the buttons."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from engine.components import MeshRenderer, Transform
+from engine.components.gui import GuiButton, GuiNode, PreviewWindow, TextBox, TextLabel
+from engine.components.particles import Emitter
+from engine.components.terrain import Terrain
+from engine.extraction import ExtractionSchedule
+from engine.gui.state import GuiState
+from engine.resources import ActiveCamera, Clock, Input, TimeOfDay, Viewport
+from engine.stats import FrameStats
+from engine.systems.base import ExtractionSystem
+from engine.systems.gui import GuiSystem
+from engine.systems.shadow import ShadowSettings
+from engine.testing import FakeApp
+from game.interface import Interface, add_interface, parse_seed
+from game.player import CameraRig, PlayerController
+from game.scene import Population, build_scene
+
+SMALL = Population(pines=12, broadleaves=6, rocks=4, bushes=4, ferns=8, variants=1)
+TERRAIN = 65
+HELP_SECONDS = 5.0
+
+
+class Demo:
+    """The demo's scene and interface in a fake app (1280x720, a fake renderer with a
+    reflection pass, frame stats); ``frame`` runs the input stage as the App does and ends
+    the frame's Input as a fixed step would."""
+
+    def __init__(self, size=(1280, 720), tmp_path=None) -> None:
+        self.app = FakeApp(size)
+        self.app.stats = FrameStats()
+        self.reflection = SimpleNamespace(name="water_reflection", enabled=True)
+        self.app.renderer = SimpleNamespace(
+            pass_named=lambda name: self.reflection if name == "water_reflection" else None
+        )
+        self.shots = []
+        if tmp_path is not None:
+            self.app.screenshot = self._shoot
+        self.world = self.app.world
+        build_scene(self.app, seed=0, population=SMALL, terrain_size=TERRAIN)
+        self.ui = add_interface(
+            self.app,
+            seed=0,
+            terrain_size=TERRAIN,
+            population=SMALL,
+            help_seconds=HELP_SECONDS,
+            out_dir=tmp_path or "out",
+        )
+        frame_systems = [s for s in self.app.systems if isinstance(s, ExtractionSystem)]
+        self.schedule = ExtractionSchedule([GuiSystem(), *frame_systems])
+        self.input = self.world.resource(Input)
+        self.frame()
+
+    def _shoot(self, path):
+        self.shots.append(path)
+        return path
+
+    def frame(self, seconds: float = 1.0 / 60.0) -> None:
+        self.schedule.run_input(self.world)
+        self.input.end_frame()
+        self.world.resource(Clock).time += seconds
+
+    def rect(self, entity):
+        return self.world.resource(GuiState).rect(entity)
+
+    def click(self, entity) -> None:
+        x, y = self.rect(entity).centre
+        self.input.mouse_x = x
+        self.input.mouse_y = self.world.resource(Viewport).height - y  # pyglet's y is up
+        self.input.mouse_buttons = {"left"}
+        self.frame()
+        self.input.mouse_buttons = set()
+        self.frame()
+
+    def press(self, *keys: str, text: str = "") -> None:
+        self.input.keys_pressed.update(keys)
+        self.input.text += text
+        self.frame()
+
+    def button(self, name: str) -> GuiButton:
+        return self.world.component(self.ui.widgets.buttons[name], GuiButton)
+
+    def shown(self, entity: int) -> bool:
+        return self.world.component(entity, GuiNode).visible
+
+    def text(self, entity: int) -> str:
+        return self.world.component(entity, TextLabel).text
+
+
+@pytest.fixture
+def demo(tmp_path):
+    return Demo(tmp_path=tmp_path)
+
+
+def test_the_interface_is_a_resource_and_its_system_runs_in_the_input_stage(demo):
+    assert demo.world.resource(Interface) is demo.ui
+    (system,) = [s for s in demo.app.systems if type(s).__name__ == "InterfaceSystem"]
+    assert system.stage == "input"
+    for name in ("stats_panel", "help_panel", "column", "seed_box", "preview_panel"):
+        assert demo.shown(getattr(demo.ui.widgets, name)), name
+
+
+def test_the_shadows_button_switches_the_shadow_settings(demo):
+    assert demo.button("shadows").label == "Shadows: on"
+    demo.click(demo.ui.widgets.buttons["shadows"])
+    assert demo.world.resource(ShadowSettings).enabled is False
+    assert demo.button("shadows").label == "Shadows: off"
+    demo.click(demo.ui.widgets.buttons["shadows"])
+    assert demo.world.resource(ShadowSettings).enabled is True
+    assert demo.button("shadows").label == "Shadows: on"
+
+
+def test_the_reflections_button_switches_the_reflection_pass(demo):
+    demo.click(demo.ui.widgets.buttons["reflections"])
+    assert demo.reflection.enabled is False
+    assert demo.button("reflections").label == "Reflections: off"
+    demo.click(demo.ui.widgets.buttons["reflections"])
+    assert demo.reflection.enabled is True and demo.button("reflections").label.endswith("on")
+
+
+def test_without_a_renderer_the_reflections_button_is_disabled(demo):
+    demo.app.renderer = None
+    demo.frame()
+    button = demo.button("reflections")
+    assert not button.enabled and button.label == "Reflections: n/a"
+    demo.click(demo.ui.widgets.buttons["reflections"])
+    assert button.clicks == 0
+
+
+def test_the_particles_button_takes_the_emitters_away_and_back(demo):
+    emitters = dict(demo.world.get_component(Emitter))
+    assert len(emitters) >= 3  # fire, sparks, smoke, falling leaves
+    demo.click(demo.ui.widgets.buttons["particles"])
+    assert demo.world.get_component(Emitter) == []
+    assert demo.button("particles").label == "Particles: off"
+    demo.click(demo.ui.widgets.buttons["particles"])
+    back = dict(demo.world.get_component(Emitter))
+    assert back.keys() == emitters.keys() and all(back[e] is emitters[e] for e in back)
+    assert all(e.count == 0 for e in back.values())  # they start again, none alive
+    assert demo.button("particles").label == "Particles: on"
+
+
+def test_the_hour_buttons_step_the_time_of_day(demo):
+    time = demo.world.resource(TimeOfDay)
+    start = time.hours
+    demo.click(demo.ui.widgets.buttons["later"])
+    assert time.hours == pytest.approx((start + 1.0) % 24.0, abs=0.01)
+    demo.click(demo.ui.widgets.buttons["earlier"])
+    demo.click(demo.ui.widgets.buttons["earlier"])
+    assert time.hours == pytest.approx((start - 1.0) % 24.0, abs=0.01)
+    hours = int(time.hours)
+    assert demo.text(demo.ui.widgets.time_label).startswith(f"Time {hours:02d}:")
+
+
+def _type_seed(demo: Demo, text: str) -> None:
+    box = demo.world.component(demo.ui.widgets.seed_box, TextBox)
+    demo.click(demo.ui.widgets.seed_box)
+    assert box.focused
+    demo.press("end")
+    for _ in box.text:
+        demo.press("backspace")
+    demo.press("enter", text=text)  # the text goes in before enter is read
+
+
+def _trees(world) -> np.ndarray:
+    return np.array(
+        sorted(
+            tuple(float(v) for v in t.position)
+            for _, (t, r) in world.get_components(Transform, MeshRenderer)
+            if "tree" in r.model.source
+        )
+    )
+
+
+def test_the_seed_box_regenerates_the_land_and_its_forest(demo):
+    world = demo.world
+    heights = world.get_component(Terrain)[0][1].heights.copy()
+    trees = _trees(world)
+    systems = [type(s) for s in demo.app.systems]
+    gui = {e for e, _ in world.get_component(GuiNode)}
+    hours = world.resource(TimeOfDay).hours
+    _type_seed(demo, "42")
+    assert demo.ui.seed == 42 and demo.ui.regenerations == 1
+    (terrain,) = [t for _, t in world.get_component(Terrain)]
+    assert not np.allclose(terrain.heights, heights)
+    again = _trees(world)
+    assert len(again) > 0 and (again.shape != trees.shape or not np.allclose(again, trees))
+    # The interface stays, the systems are not added twice, the time of day is kept.
+    assert {e for e, _ in world.get_component(GuiNode)} == gui
+    assert [type(s) for s in demo.app.systems] == systems
+    assert world.resource(TimeOfDay).hours == pytest.approx(hours, abs=0.01)
+    # The camera follows the new player, whom the preview shows.
+    ((player, _),) = world.get_component(PlayerController)
+    camera = world.resource(ActiveCamera).entity
+    assert world.entity_exists(camera) and camera == world.resource(CameraRig).follow
+    assert world.component(demo.ui.widgets.preview, PreviewWindow).entity == player
+    box = world.component(demo.ui.widgets.seed_box, TextBox)
+    assert box.text == "42" and not box.focused  # the keys go back to the game
+    assert "42" in demo.text(demo.ui.widgets.message_label)
+    assert demo.shown(demo.ui.widgets.message_panel)
+
+
+def test_regenerating_while_particles_are_off_keeps_them_off(demo):
+    demo.click(demo.ui.widgets.buttons["particles"])
+    _type_seed(demo, "3")
+    assert demo.ui.seed == 3 and demo.world.get_component(Emitter) == []
+    demo.click(demo.ui.widgets.buttons["particles"])
+    assert len(demo.world.get_component(Emitter)) >= 3
+
+
+@pytest.mark.parametrize("text", ["abc", "4.5", "-3", "", "1e9"])
+def test_a_bad_seed_says_so_and_changes_nothing(demo, text):
+    world = demo.world
+    heights = world.get_component(Terrain)[0][1].heights.copy()
+    _type_seed(demo, text)
+    assert demo.ui.regenerations == 0 and demo.ui.seed == 0
+    np.testing.assert_array_equal(world.get_component(Terrain)[0][1].heights, heights)
+    hint = world.component(demo.ui.widgets.seed_hint, TextLabel)
+    assert hint.text != "Enter: a new world" and hint.style.color[0] > hint.style.color[2]
+    assert demo.shown(demo.ui.widgets.message_panel)
+    assert "whole number" in demo.text(demo.ui.widgets.message_label)
+    demo.frame(seconds=10.0)
+    demo.frame()
+    assert not demo.shown(demo.ui.widgets.message_panel)  # gone after a few seconds
+
+
+def test_parse_seed():
+    assert parse_seed(" 17 ") == 17 and parse_seed("0") == 0
+    for bad in ("", "x", "-1", "2.0", "1000000000"):
+        with pytest.raises(ValueError):
+            parse_seed(bad)
+
+
+def test_f3_toggles_the_stats_and_h_and_f1_the_help(demo):
+    w = demo.ui.widgets
+    demo.press("f3")
+    assert not demo.shown(w.stats_panel)
+    help_top = demo.rect(w.help_panel).top
+    demo.frame()
+    assert demo.rect(w.help_panel).top < help_top  # up into the stats' place
+    demo.press("f3")
+    assert demo.shown(w.stats_panel)
+    demo.press("h")
+    assert not demo.shown(w.help_panel)
+    demo.press("f1")
+    assert demo.shown(w.help_panel)
+    demo.press("f1")
+    assert not demo.shown(w.help_panel)
+    demo.frame()  # a frame with no key: nothing changes
+    assert not demo.shown(w.help_panel) and demo.shown(w.stats_panel)
+
+
+def test_the_help_hides_itself_after_its_seconds_unless_asked_for(demo):
+    w = demo.ui.widgets
+    assert demo.shown(w.help_panel)
+    demo.frame(seconds=HELP_SECONDS)
+    demo.frame()
+    assert not demo.shown(w.help_panel)
+    demo.press("h")
+    demo.frame(seconds=2 * HELP_SECONDS)
+    demo.frame()
+    assert demo.shown(w.help_panel)  # asked for: it stays
+
+
+def test_typing_h_into_the_seed_box_does_not_toggle_the_help(demo):
+    w = demo.ui.widgets
+    demo.click(w.seed_box)
+    demo.press("h", text="h")
+    assert demo.shown(w.help_panel)
+    assert demo.world.component(w.seed_box, TextBox).text.endswith("h")
+    demo.press("f3")  # function keys still reach the interface
+    assert not demo.shown(w.stats_panel)
+
+
+def test_the_stats_show_the_frames_numbers_a_few_times_a_second(demo):
+    (system,) = [s for s in demo.app.systems if type(s).__name__ == "InterfaceSystem"]
+    wall = [100.0]
+    system.wall = lambda: wall[0]
+    stats = demo.app.stats
+    stats.frame_ms.extend([20.0] * 10)
+    stats.draw_calls, stats.triangles = 123, 45678
+    demo.press("f3")
+    demo.press("f3")  # shown again: numbers at once
+    text = demo.text(demo.ui.widgets.stats_label)
+    assert "20.0 ms" in text and "123 draw calls" in text and "45,678 triangles" in text
+    stats.frame_ms.extend([10.0] * 30)
+    stats.draw_calls = 99
+    wall[0] += 0.1
+    demo.frame()
+    assert "123 draw calls" in demo.text(demo.ui.widgets.stats_label)  # not yet
+    wall[0] += 0.2
+    demo.frame()
+    text = demo.text(demo.ui.widgets.stats_label)
+    assert text.startswith("100 fps") and "10.0 ms" in text and "99 draw calls" in text
+
+
+def test_f12_saves_a_numbered_screenshot_and_says_so(demo, tmp_path):
+    (tmp_path / "screenshot-1.png").write_bytes(b"")  # taken: the next number is used
+    demo.press("f12")
+    demo.press("f12")
+    assert demo.shots == [tmp_path / "screenshot-2.png", tmp_path / "screenshot-3.png"]
+    assert demo.text(demo.ui.widgets.message_label).endswith("screenshot-3.png")
+    assert demo.shown(demo.ui.widgets.message_panel)
+
+
+def test_a_small_window_keeps_only_the_buttons(tmp_path):
+    demo = Demo(size=(320, 240), tmp_path=tmp_path)
+    w = demo.ui.widgets
+    assert demo.shown(w.column)
+    assert not demo.shown(w.stats_panel) and not demo.shown(w.help_panel)
+    assert not demo.shown(w.preview_panel)
+    demo.world.resource(Viewport).width, demo.world.resource(Viewport).height = 1280, 720
+    demo.frame()
+    assert demo.shown(w.stats_panel) and demo.shown(w.help_panel) and demo.shown(w.preview_panel)
