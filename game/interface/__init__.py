@@ -30,7 +30,7 @@ from game.interface.switches import Switches
 from game.interface.system import SEED_HINT, Interface, InterfaceSystem
 from game.interface.widgets import HELP, Actions, Widgets, build_widgets
 from game.player import PlayerController
-from game.scene import Population
+from game.scene import Population, build_scene
 from game.terrain import DEFAULT_RESOLUTION
 
 HELP_SECONDS = 10.0
@@ -90,3 +90,10 @@ def add_interface(
     world.set_resource(interface)
     app.add_system(InterfaceSystem(app, interface))
     return interface
+
+
+def build_demo(app) -> None:
+    """The whole demo as the game starts it, scene and interface: a ``--scene`` for
+    ``engine.bench`` (``python -m engine.bench pass gui --scene game.interface:build_demo``)."""
+    build_scene(app)
+    add_interface(app, seed=0, terrain_size=DEFAULT_RESOLUTION, help_seconds=None)
