@@ -203,27 +203,28 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"wrote {args.dump_joints} ({len(joints)} joints)")
     if texture is not None:
         apply_texture(model, texture)
-    app = App(size=args.size, title=f"view {args.model.name}", headless=args.headless or None)
-    try:
-        headless = app.window is None
+
+    def build(app: App) -> None:
         animator = None
         if clip is not None:  # headless: held at --time; a window plays on from there
-            animator = Animator(model.animations, clip, time=args.time, playing=not headless)
+            playing = app.window is not None
+            animator = Animator(model.animations, clip, time=args.time, playing=playing)
         build_view_scene(app, model, animator)
-        app.run(args.frames if args.frames is not None else (1 if headless else None))
-        screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)
-        if screenshot is not None:
-            print(f"wrote {app.screenshot(screenshot)}")
-    finally:
-        app.close()
-    return 0
+
+    return _show(args, f"view {args.model.name}", build)
 
 
 def _preview_font(args: argparse.Namespace) -> int:
     font = load_font(args.font, args.distance_range, blank_pages=args.blank_pages)
-    app = App(size=args.size, title=f"font {args.font.name}", headless=args.headless or None)
+    return _show(args, f"font {args.font.name}", lambda app: build_font_scene(app, font, args.text))
+
+
+def _show(args: argparse.Namespace, title: str, build) -> int:
+    """Open the App, ``build(app)`` what it shows, run it (headless: one frame and a
+    screenshot; a window: until it closes) and close it."""
+    app = App(size=args.size, title=title, headless=args.headless or None)
     try:
-        build_font_scene(app, font, args.text)
+        build(app)
         headless = app.window is None
         app.run(args.frames if args.frames is not None else (1 if headless else None))
         screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)
