@@ -33,6 +33,13 @@ def _parser() -> CliParser:
     parser.add_argument("--screenshot", type=Path, help="PNG of the last frame")
     parser.add_argument("--stats", type=Path, help="JSON frame statistics")
     parser.add_argument(
+        "--record",
+        type=Path,
+        metavar="DIR",
+        help=f"headless: write every frame as DIR/frame-0001.png, ... "
+        f"(--frames of them, {HEADLESS_FRAMES})",
+    )
+    parser.add_argument(
         "--terrain-size",
         type=_terrain_size,
         default=DEFAULT_RESOLUTION,
@@ -58,10 +65,12 @@ def _terrain_size(text: str) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    headless = args.headless or not display_available()
+    headless = args.headless or args.record is not None or not display_available()
     frames = args.frames
     screenshot, stats_path = args.screenshot, args.stats
-    if headless and frames is None:
+    if args.record is not None:
+        frames = HEADLESS_FRAMES if frames is None else frames
+    elif headless and frames is None:
         frames = HEADLESS_FRAMES
         screenshot = screenshot or DEFAULT_OUT / "demo.png"
         stats_path = stats_path or DEFAULT_OUT / "stats.json"
@@ -72,7 +81,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             set_time(app.world, args.time_of_day)
         app.add_system(TimeControls())
         add_interface(app, seed=args.seed, terrain_size=args.terrain_size)
-        app.run(frames=frames)
+        if args.record is not None:
+            _record(app, args.record, frames)
+        else:
+            app.run(frames=frames)
         if screenshot is not None:
             print(f"screenshot: {app.screenshot(screenshot)}")
         if stats_path is not None:
@@ -80,6 +92,22 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         app.close()
     return 0
+
+
+def record_name(index: int) -> str:
+    """The file of the ``index``-th recorded frame, from 1: ``frame-0001.png``."""
+    return f"frame-{index:04d}.png"
+
+
+def _record(app: App, folder: Path, frames: int) -> None:
+    """Run ``frames`` frames one at a time, saving each as it was drawn."""
+    for index in range(1, frames + 1):
+        app.run(1)
+        app.screenshot(folder / record_name(index))
+    if frames:
+        print(f"recorded: {folder / record_name(1)} ... {record_name(frames)} ({frames} frames)")
+    else:
+        print("recorded: no frames (--frames 0)")
 
 
 def _write_stats(app: App, path: Path) -> None:

@@ -305,3 +305,71 @@ def test_particle_benchmark_holds_the_live_count_on_both_sides():
     assert 1600 < emitter.count < 2400 and 1600 < len(naive.particles) < 2400
     ages = emitter.state.alive("age")
     assert ages.max() > 2.0 and np.mean([p.age for p in naive.particles]) > 0.5  # lived, died
+
+
+@pytest.mark.gl
+def test_thesis_preset_holds_the_seeds_scene(tmp_path, gl_context):
+    out = tmp_path / "thesis.json"
+    args = ["scene", "--preset", "thesis", "--size", "64x64", "--frames", "1", "--warmup", "0"]
+    result = bench(*args, "--passes", "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(out.read_text())
+    assert summary["preset"] == "thesis" and summary["errors"] == []
+    assert summary["entity_vertices"] >= 40_000
+    assert summary["terrain_vertices"] == 129 * 129
+    assert summary["particles"] >= 200
+    for key in ("frame_ms", "fps", "cpu_ms", "draw_calls", "triangles", "systems_ms"):
+        assert key in summary
+    assert {"shadow", "water_reflection", "main", "particles", "gui"} <= summary["passes_ms"].keys()
+    assert "PathCamera" in summary["systems_ms"]
+    assert "entity vertices" in result.stdout
+
+
+@pytest.mark.gl
+def test_forest_preset_measures_the_naive_reference_in_the_same_run(tmp_path, gl_context):
+    out = tmp_path / "forest.json"
+    args = ["scene", "--preset", "forest", "--entities", "50", "--size", "64x64"]
+    result = bench(*args, "--frames", "1", "--warmup", "0", "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(out.read_text())
+    assert summary["preset"] == "forest" and summary["entities"] == 50
+    assert summary["frames"] == 1 and summary["errors"] == []
+    assert all(350 <= v <= 450 for v in summary["tree_vertices"])  # "about 400 vertices"
+    assert summary["entity_vertices"] >= 50 * min(summary["tree_vertices"])
+    naive = summary["naive"]
+    assert naive["frame_ms"]["median"] > 0 and naive["triangles"] > 0
+    assert summary["speedup"] > 0
+    assert set(summary["comparison"]["frame_ms"]) == {"engine", "naive"}
+    assert "speedup (naive / engine)" in result.stdout
+
+
+def test_full_detail_switches_every_level_of_detail_off_and_back():
+    from engine.bench.presets import FOREST_TREE_VERTICES, forest_tree, full_detail, model_vertices
+    from engine.frame.queue import Batch
+    from engine.render.passes import entities, shadow
+
+    assert model_vertices(forest_tree(0)) == FOREST_TREE_VERTICES
+    part = forest_tree(0).parts[1]
+    assert part.lod_mesh is not None  # the crown has a stand-in: the comparison means something
+    rows = np.zeros(1, np.int64)
+    batch = Batch(part.mesh, part.material, rows, part.matrix, lod_mesh=part.lod_mesh)
+    far = entities.LOD_DISTANCE + 1.0
+    assert entities.lod_mesh_for(batch, far) is part.lod_mesh
+    assert shadow.caster_mesh(batch, 1) is part.lod_mesh
+    with full_detail():
+        assert entities.lod_mesh_for(batch, far) is part.mesh
+        assert shadow.caster_mesh(batch, 1) is part.mesh
+    assert entities.lod_mesh_for(batch, far) is part.lod_mesh
+    assert shadow.caster_mesh(batch, 1) is part.lod_mesh
+
+
+def test_preset_flags_are_usage_errors_where_they_do_not_fit(capsys):
+    for args in (
+        ["scene", "--preset", "thesis", "--entities", "5"],
+        ["scene", "--preset", "forest", "--moving"],
+        ["scene", "--preset", "forest", "--scene", "game.scene:build_scene"],
+        ["scene", "--preset", "nope"],
+    ):
+        assert run_cli(main, "bench", args) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("bench: error:") and "\n" not in err

@@ -15,7 +15,9 @@ from engine.bench.core import (
     DEFAULT_PAIRS,
     DEFAULT_REPEATS,
     add_scene_flags,
+    check_scene_flags,
     print_table,
+    scene_build,
     write_json,
 )
 from engine.cli import CliParser, int_list, non_negative_int, positive_int, run_cli
@@ -32,7 +34,10 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(
         dest="command", required=True, metavar="{scene,shadows,pass,crowd,particles,ticks}"
     )
-    scene = commands.add_parser("scene", help="render the benchmark scene headless")
+    scene = commands.add_parser(
+        "scene",
+        help="render the benchmark scene (or a --preset: thesis, forest vs naive) headless",
+    )
     add_scene_flags(scene)
     scene.add_argument(
         "--frames", type=positive_int, default=120, metavar="N", help="frames measured (120)"
@@ -112,17 +117,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run one subcommand: print its table, and write its JSON when ``--json`` is given."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    if hasattr(args, "preset"):
+        check_scene_flags(parser, args)
     if args.command == "scene":
         from engine.bench.scene import run_scene, scene_rows
 
-        result: object = run_scene(
-            args.size, args.frames, args.warmup, args.passes, args.scene, args.moving
-        )
+        if args.preset == "forest":
+            from engine.bench.presets import DEFAULT_ENTITIES, run_forest
+
+            entities = args.entities or DEFAULT_ENTITIES
+            result: object = run_forest(args.size, entities, args.frames, args.warmup, args.passes)
+        else:
+            build = scene_build(args)
+            result = run_scene(args.size, args.frames, args.warmup, args.passes, build, args.moving)
         print_table(("metric", "value"), scene_rows(result))
     elif args.command == "shadows":
         from engine.bench.shadows import SHADOW_COLUMNS, run_shadows, shadow_rows
 
-        result = run_shadows(args.size, args.blocks, args.scene, args.moving)
+        result = run_shadows(args.size, args.blocks, scene_build(args), args.moving)
         print_table(SHADOW_COLUMNS, shadow_rows(result))
     elif args.command == "pass":
         from engine.bench.passes import pass_names, pass_rows, run_pass_cost
@@ -131,17 +143,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.name not in names:
             choices = ", ".join(map(repr, names))
             parser.error(f"argument name: invalid choice: {args.name!r} (choose from {choices})")
-        result = run_pass_cost(args.size, args.name, args.pairs, args.scene, args.moving)
+        result = run_pass_cost(args.size, args.name, args.pairs, scene_build(args), args.moving)
         print_table(("metric", "value"), pass_rows(result))
     elif args.command == "crowd":
         from engine.bench.crowd import crowd_rows, run_crowd_cost
 
-        result = run_crowd_cost(args.size, args.characters, args.pairs, args.model, args.scene)
+        result = run_crowd_cost(
+            args.size, args.characters, args.pairs, args.model, scene_build(args)
+        )
         print_table(("metric", "value"), crowd_rows(result))
     elif args.command == "particles":
         from engine.bench.particle_frames import particle_rows, run_particle_cost
 
-        result = run_particle_cost(args.size, args.count, args.pairs, args.scene)
+        result = run_particle_cost(args.size, args.count, args.pairs, scene_build(args))
         print_table(("metric", "value"), particle_rows(result))
     else:
         from engine.bench.ticks import TICK_COLUMNS, run_ticks, tick_footer, tick_table

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from engine.cli import parse_size
+from engine.cli import parse_size, positive_int
 
 if TYPE_CHECKING:
     from engine.app import App
@@ -26,6 +26,7 @@ DEFAULT_BLOCKS = 60
 DEFAULT_PAIRS = 150  # pass: frame pairs, one with the pass and one without
 DEFAULT_COUNTS = (1000, 10000, 100000)  # ticks: entity counts
 DEFAULT_REPEATS = 7  # ticks: timed ticks
+PRESETS = ("thesis", "forest")  # scenes engine.bench.presets builds (--preset)
 
 
 def print_table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> None:
@@ -68,21 +69,57 @@ def scene_builder(spec: str) -> Callable[[App], object]:
 def add_scene_flags(command: argparse.ArgumentParser) -> None:
     """The flags every subcommand that renders a scene takes. ``--scene`` defaults to None,
     the built-in scene, which :func:`engine.bench.scene.scene_app` resolves, so that parsing
-    loads no GL."""
+    loads no GL; ``--preset`` (one of PRESETS, instead of ``--scene``) is resolved by
+    :func:`scene_build`."""
     command.add_argument(
         "--size", type=parse_size, default=(1280, 720), metavar="WxH", help="(1280x720)"
     )
     command.add_argument(
-        "--moving", action="store_true", help="walk and turn the camera while measuring"
+        "--moving",
+        action="store_true",
+        help="walk and turn the camera while measuring (presets move on their own path)",
     )
-    command.add_argument(
+    which = command.add_mutually_exclusive_group()
+    which.add_argument(
         "--scene",
         type=scene_builder,
         default=None,
         metavar="MODULE:FUNC",
         help="a function(app) that builds the scene, e.g. game.scene:build_scene (built-in)",
     )
+    which.add_argument(
+        "--preset",
+        choices=PRESETS,
+        default=None,
+        help="a benchmark scene of engine.bench.presets, its camera on a fixed path",
+    )
+    command.add_argument(
+        "--entities",
+        type=positive_int,
+        default=None,
+        metavar="N",
+        help="--preset forest: trees (1000)",
+    )
     command.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
+
+
+def check_scene_flags(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
+    """Usage errors between the scene flags: ``--entities`` only with the forest, and no
+    ``--moving`` with a preset (its camera has its own path)."""
+    if getattr(args, "entities", None) is not None and args.preset != "forest":
+        parser.error("argument --entities: only --preset forest takes it")
+    if args.preset is not None and args.moving:
+        parser.error("argument --moving: a preset moves its camera on its own path")
+
+
+def scene_build(args: argparse.Namespace) -> Callable[[App], object] | None:
+    """The ``build`` a subcommand runs: ``--scene``'s function, ``--preset``'s builder, or
+    None (the built-in scene)."""
+    if args.preset is None:
+        return args.scene
+    from engine.bench.presets import preset_builder
+
+    return preset_builder(args.preset, args.entities)
 
 
 def alternating_frames(app: App, pairs: int, switch: Callable[[bool], None]) -> dict:

@@ -94,15 +94,22 @@ class Dolly(System):
 def scene_app(size: tuple[int, int], build: Callable[[App], object] | None, moving: bool) -> App:
     """A headless App with the scene built (``build``, or the built-in scene when None, the
     ``--scene`` default), and the camera walking when ``moving``."""
+    return built_scene_app(size, build, moving)[0]
+
+
+def built_scene_app(
+    size: tuple[int, int], build: Callable[[App], object] | None, moving: bool
+) -> tuple[App, object]:
+    """:func:`scene_app`, and what ``build`` returned (a preset's facts about its scene)."""
     app = App(size=size, headless=True)
     try:
-        (build or build_bench_scene)(app)
+        built = (build or build_bench_scene)(app)
     except BaseException:
         app.close()
         raise
     if moving:
         app.add_system(Dolly())
-    return app
+    return app, built
 
 
 def run_scene(
@@ -113,14 +120,19 @@ def run_scene(
     build: Callable[[App], object] | None = None,
     moving: bool = False,
 ) -> dict:
-    """Warm up (shader compiles, uploads), then measure ``frames`` frames; the stats summary."""
-    app = scene_app(size, build, moving)
+    """Warm up (shader compiles, uploads), then measure ``frames`` frames; the stats summary,
+    with what the builder said of its scene when it returned a dict (a preset's vertex
+    count)."""
+    app, built = built_scene_app(size, build, moving)
     try:
         app.renderer.profile = passes
         app.run(warmup)
         app.stats = FrameStats()
         app.run(frames)
-        return app.stats.summary(app.size)
+        summary = app.stats.summary(app.size)
+        if isinstance(built, dict):
+            summary.update(built)
+        return summary
     finally:
         app.close()
 
@@ -135,6 +147,41 @@ def scene_rows(summary: dict) -> list[tuple[str, str]]:
         ("draw_calls", str(summary["draw_calls"])),
         ("triangles", str(summary["triangles"])),
     ]
+    rows += _preset_rows(summary)
     rows += [(f"system {name} ms", f"{ms:.3f}") for name, ms in summary["systems_ms"].items()]
     rows += [(f"pass {name} ms", f"{ms:.3f}") for name, ms in summary.get("passes_ms", {}).items()]
+    return rows
+
+
+def _preset_rows(summary: dict) -> list[tuple[str, str]]:
+    """What a preset adds: its scene's size and, for the forest, the naive reference."""
+    rows = []
+    if "preset" in summary:
+        rows.append(("preset", str(summary["preset"])))
+    if "entities" in summary:
+        rows.append(("trees", str(summary["entities"])))
+    if "tree_vertices" in summary:
+        rows.append(("vertices a tree", ", ".join(map(str, summary["tree_vertices"]))))
+    for key, name in (
+        ("entity_vertices", "entity vertices"),
+        ("terrain_vertices", "terrain vertices"),
+        ("particles", "live particles"),
+    ):
+        if key in summary:
+            rows.append((name, str(summary[key])))
+    naive = summary.get("naive")
+    if naive is not None:
+        rows += [
+            ("naive frame_ms median", f"{naive['frame_ms']['median']:.2f}"),
+            ("naive frame_ms p95", f"{naive['frame_ms']['p95']:.2f}"),
+            ("naive fps", f"{naive['fps']:.1f}"),
+            ("naive draw_calls", str(naive["draw_calls"])),
+            ("naive triangles", str(naive["triangles"])),
+            ("speedup (naive / engine)", f"{summary['speedup']:.2f}"),
+            ("paired cost ms (engine - naive)", f"{summary['comparison']['paired_cost_ms']:.2f}"),
+        ]
+        rows += [
+            (f"naive pass {name} ms", f"{ms:.3f}")
+            for name, ms in naive.get("passes_ms", {}).items()
+        ]
     return rows
