@@ -23,6 +23,7 @@ import contextlib
 import math
 import time
 from collections.abc import Callable, Iterator
+from dataclasses import replace
 from functools import partial
 
 import numpy as np
@@ -44,7 +45,6 @@ from engine.components import (
 )
 from engine.gui.layout import Place
 from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch
-from engine.particles import presets
 from engine.resources import Clock, Environment
 from engine.sky import sky_cubemaps
 from engine.stats import FrameStats
@@ -64,7 +64,7 @@ THESIS_ORBIT_RADIUS = 46.0  # metres from the lake's centre
 THESIS_ORBIT_SECONDS = 120.0  # one lap: 3 degrees a second
 THESIS_EYE = 2.5  # metres above the ground (or the water)
 THESIS_START_ANGLE = 72.0  # degrees round the lake from +X towards +Z: behind the fire
-FIRE_SCALE, SMOKE_SCALE, SPARKS_SCALE = 1.6, 2.5, 4.0  # the fire's emitters: 250 alive
+FIRE_DENSER = (2.5, 2.5, 4.0)  # the campfire's flames, smoke and sparks: 250 alive
 PARTICLE_WARMUP_S = 6.0  # simulated before the first frame, so the fire burns at full size
 # (kind, make(seed), count, scale range, sink): about 42,000 vertices with the hiker and fire
 THESIS_KINDS = (
@@ -246,11 +246,13 @@ def build_thesis(app: App) -> dict:
     ground = partial(height_at, terrain)
     x, z = campfire
     fire = add_campfire(app, (x, float(ground(x, z)), z), seed)
-    # The seed's fire kept about 250 particles alive; the demo's campfire keeps 90. A
-    # bigger fire on the same stones: the presets' own scales, about 250 alive.
-    world.add_component(fire.fire, presets.fire(seed, FIRE_SCALE))
-    world.add_component(fire.smoke, presets.smoke(seed + 2, SMOKE_SCALE))
-    world.add_component(fire.sparks, presets.sparks(seed + 1, SPARKS_SCALE))
+    # The seed's fire kept about 250 particles alive; the demo's campfire keeps about 90:
+    # the same flames, smoke and sparks, only denser.
+    for entity, denser in zip((fire.fire, fire.smoke, fire.sparks), FIRE_DENSER, strict=True):
+        emitter = world.component(entity, Emitter)
+        rate = emitter.rate * denser
+        capacity = math.ceil(emitter.max_particles * denser)
+        world.add_component(entity, replace(emitter, rate=rate, max_particles=capacity))
     add_lake(app, land.lake_centre, land.lake_radius, land.lake_level)
     hiker = character.build_character()
     add_hikers(app, hiker, np.array(PATH_POINTS), [44.0], character.WALK_SPEED, ground)
