@@ -27,6 +27,7 @@ from engine.components import (
     WaterSurface,
 )
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
+from engine.instances import place_instances
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.systems.base import ExtractionSystem, System
 from engine.systems.shadow import ShadowSettings
@@ -72,6 +73,7 @@ __all__ = [
     "WaterSurface",
     "World",
     "load_model",
+    "place_instances",
 ]
 
 _LAZY = {"App": ("engine.app", "App"), "load_model": ("engine.assets.loader", "load_model")}

@@ -11,7 +11,7 @@ import itertools
 
 import numpy as np
 
-from engine.components.transform import Transform
+from engine.components.transform import Transform, bound_transforms
 
 _GROW = 2
 _IDENTITY = np.eye(4, dtype=np.float32)
@@ -38,6 +38,52 @@ def compose_matrices(
     m[:, :3, 3] = pos
     m[:, 3, 3] = 1.0
     return m
+
+
+def transform_arrays(
+    count: int,
+    positions: object,
+    rotations: object | None = None,
+    scales: object | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``count`` positions (N, 3), rotations (N, 4; None: identity) and scales (N, 3 or N;
+    None: 1) as float32 arrays; a ValueError names the array with the wrong shape."""
+    pos = _float_array("positions", positions, count, (3,))
+    if rotations is None:
+        rot = np.zeros((count, 4), dtype=np.float32)
+        rot[:, 3] = 1.0
+    else:
+        rot = _float_array("rotations", rotations, count, (4,))
+    if scales is None:
+        scale = np.ones((count, 3), dtype=np.float32)
+    else:
+        scale = _float_array("scales", scales, None, None)
+        if scale.ndim == 0:  # one scale for all
+            scale = np.full((count, 3), scale, dtype=np.float32)
+        elif scale.ndim == 1:  # uniform per instance
+            scale = np.repeat(_float_array("scales", scale, count, ())[:, None], 3, axis=1)
+        scale = _float_array("scales", scale, count, (3,))
+    return pos, rot, scale
+
+
+def _float_array(
+    name: str, values: object, count: int | None, row: tuple[int, ...] | None
+) -> np.ndarray:
+    try:
+        arr = np.asarray(values, dtype=np.float32)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be an array of numbers: {exc}") from None
+    if count is None or row is None:
+        return arr
+    want = (count, *row)
+    shape = "(N,)" if not row else f"(N, {row[0]})"
+    if arr.ndim != len(want) or arr.shape[1:] != want[1:]:
+        raise ValueError(f"{name} must have shape {shape}, got {arr.shape}")
+    if arr.shape[0] != count:
+        raise ValueError(f"{name} has {arr.shape[0]} rows, expected {count}")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} holds NaN or infinite values")
+    return arr
 
 
 class TransformStore:
@@ -98,8 +144,10 @@ class TransformStore:
         return self._entity_row[entity]
 
     def rows_of(self, entities: list[int] | np.ndarray) -> np.ndarray:
+        if isinstance(entities, np.ndarray):
+            entities = entities.tolist()
         get = self._entity_row.__getitem__
-        return np.fromiter((get(e) for e in entities), dtype=np.int64, count=len(entities))
+        return np.fromiter(map(get, entities), dtype=np.int64, count=len(entities))
 
     def attach(self, entity: int, transform: Transform) -> None:
         """Bind ``transform`` to a row for ``entity``, copying its local values in."""
@@ -122,6 +170,52 @@ class TransformStore:
         self._entity_row[entity] = row
         transform._store, transform._row, transform._local = self, row, None
         self._hierarchy_dirty = True
+
+    def attach_many(
+        self,
+        entities: np.ndarray,
+        positions: np.ndarray,
+        rotations: np.ndarray | None = None,
+        scales: np.ndarray | None = None,
+    ) -> list[Transform]:
+        """Rows for ``entities`` (none of them bound yet) written from arrays in one go, and the
+        Transforms bound to them: what ``attach`` does for each, without Python per value.
+
+        ``positions`` is (N, 3); ``rotations`` (N, 4) quaternions xyzw or None (identity);
+        ``scales`` (N, 3), (N,) or None (1). Rows are taken in the order ``attach`` would take
+        them, so placing in bulk and one by one give the same rows.
+        """
+        entities = np.asarray(entities, dtype=np.int64).reshape(-1)
+        n = len(entities)
+        pos, rot, scale = transform_arrays(n, positions, rotations, scales)
+        if n == 0:
+            return []
+        entity_list = entities.tolist()
+        distinct = bool(np.all(entities[1:] > entities[:-1])) or len(set(entity_list)) == n
+        if not distinct or not self._entity_row.keys().isdisjoint(entity_list):
+            raise ValueError("attach_many: entities must be distinct and not bound yet")
+        taken = self._free[::-1][:n]  # the rows attach would pop, in its order
+        del self._free[len(self._free) - len(taken) :]
+        if len(taken) < n:  # then the grown ones, as attach's doublings would give them
+            capacity = self._cap
+            while capacity - self._cap < n - len(taken):
+                capacity *= _GROW
+            self._allocate(capacity)
+            rest = n - len(taken)
+            taken += self._free[::-1][:rest]
+            del self._free[len(self._free) - rest :]
+        rows = np.array(taken, dtype=np.int64)
+        self.local[rows, 0:3] = pos
+        self.local[rows, 3:7] = rot
+        self.local[rows, 7:10] = scale
+        self._prev[rows] = np.nan
+        self.parent[rows] = -1
+        self.entity[rows] = entities
+        self.alive[rows] = True
+        row_list = rows.tolist()
+        self._entity_row.update(zip(entity_list, row_list, strict=True))
+        self._hierarchy_dirty = True
+        return bound_transforms(self, row_list)
 
     def detach(self, entity: int, transform: Transform | None = None) -> None:
         """Free the entity's row; the component keeps a local copy of its values."""

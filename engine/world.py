@@ -7,14 +7,17 @@ entities. Resources are singletons keyed by type (Input, Clock, Settings, Active
 
 from __future__ import annotations
 
+import gc
 import itertools
-from collections.abc import Iterator
+import operator
+from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, TypeVar
 
 import esper
+import numpy as np
 
 from engine.components.transform import Transform
-from engine.transform_store import TransformStore
+from engine.transform_store import TransformStore, transform_arrays
 
 C = TypeVar("C")
 R = TypeVar("R")
@@ -50,6 +53,78 @@ class World:
         for component in components:
             self.add_component(entity, component)
         return entity
+
+    def create_entities(
+        self,
+        count: int,
+        *columns: Sequence[Any],
+        positions: Any = None,
+        rotations: Any = None,
+        scales: Any = None,
+    ) -> np.ndarray:
+        """``count`` entities at once; entity ``i`` gets ``column[i]`` of each column (a
+        sequence of ``count`` components of one type; sharing one frozen component, ``[c] *
+        count``, is fine) and, when ``positions`` (N, 3) is given, a Transform bound to a row
+        written from ``positions``, ``rotations`` (N, 4 or None) and ``scales`` (N, 3, N or
+        None). Each component type's generation moves once. Returns the entity ids (int64).
+
+        The same entities ``create_entity`` would make, with the Python per entity cut to
+        a dict and a Transform object: placing 100,000 takes about a tenth of a second.
+        """
+        if isinstance(count, bool) or int(count) != count or count < 0:
+            raise ValueError(f"count must be a non-negative integer, got {count!r}")
+        count = int(count)
+        types = []
+        for index, column in enumerate(columns):
+            if len(column) != count:
+                raise ValueError(f"column {index} has {len(column)} components, expected {count}")
+            kinds = set(map(type, column))
+            if len(kinds) > 1:
+                names = sorted(k.__name__ for k in kinds)
+                raise ValueError(f"column {index} mixes component types {names}")
+            kind = kinds.pop() if kinds else type(None)
+            if kind is Transform:
+                raise ValueError("pass Transforms as positions=, rotations=, scales= arrays")
+            if kind in types and count:
+                raise ValueError(f"two columns of {kind.__name__}")
+            types.append(kind)
+        if positions is None and (rotations is not None or scales is not None):
+            raise ValueError("rotations and scales need positions")
+        self._activate()
+        if positions is not None:  # refused before any entity is made
+            positions, rotations, scales = transform_arrays(count, positions, rotations, scales)
+        ids = list(itertools.islice(esper._entity_count, count))
+        entities = np.array(ids, dtype=np.int64)
+        if count == 0:
+            return entities
+        # Tens of thousands of new containers would set off the cyclic collector many
+        # times over (a third of the time at 100,000); none of them can form a cycle.
+        collecting = gc.isenabled()
+        gc.disable()
+        try:
+            self._make(ids, entities, columns, types, positions, rotations, scales)
+        finally:
+            if collecting:
+                gc.enable()
+        return entities
+
+    def _make(self, ids, entities, columns, types, positions, rotations, scales) -> None:
+        if positions is not None:
+            transforms = self.transforms.attach_many(entities, positions, rotations, scales)
+            columns = (transforms, *columns)
+            types.insert(0, Transform)
+        if not columns:
+            dicts = [{} for _ in ids]
+        elif len(columns) == 2:
+            a, b = types
+            dicts = [{a: x, b: y} for x, y in zip(*columns, strict=True)]
+        else:
+            dicts = [dict(zip(types, row, strict=True)) for row in zip(*columns, strict=True)]
+        esper._entities.update(zip(ids, dicts, strict=True))
+        for kind in types:
+            esper._components.setdefault(kind, set()).update(ids)
+            self._bump(kind)
+        esper.clear_cache()
 
     def delete_entity(self, entity: int) -> None:
         self._activate()
@@ -101,6 +176,23 @@ class World:
     def get_components(self, *component_types: type) -> list[tuple[int, tuple[Any, ...]]]:
         self._activate()
         return esper.get_components(*component_types)
+
+    def entities_with(self, *component_types: type) -> list[int]:
+        """Ids of the entities holding every one of ``component_types``, in no set order:
+        a set intersection, without the (entity, components) tuples of ``get_components``."""
+        self._activate()
+        sets = [esper._components.get(t) for t in component_types]
+        if not sets or any(s is None for s in sets):
+            return []
+        sets.sort(key=len)
+        return list(sets[0].intersection(*sets[1:]))
+
+    def components_of(self, entities: Iterable[int], component_type: type[C]) -> list[C]:
+        """The ``component_type`` component of each of ``entities`` (KeyError if one lacks it)."""
+        self._activate()
+        return list(
+            map(operator.itemgetter(component_type), map(esper._entities.__getitem__, entities))
+        )
 
     def entities(self) -> Iterator[int]:
         self._activate()

@@ -107,3 +107,18 @@ class Transform:
             f"Transform(position={self.position.tolist()}, rotation={self.rotation.tolist()}, "
             f"scale={self.scale.tolist()}, parent={self.parent})"
         )
+
+
+def bound_transforms(store: TransformStore, rows: list[int]) -> list[Transform]:
+    """Transforms already bound to ``rows`` of ``store`` (which holds their values): what
+    ``TransformStore.attach_many`` hands out, made without ``__init__``'s local copy."""
+    new = Transform.__new__
+    out = []
+    append = out.append
+    for row in rows:
+        t = new(Transform)
+        t._local = None
+        t._store = store
+        t._row = row
+        append(t)
+    return out

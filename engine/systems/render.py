@@ -8,7 +8,6 @@ a forest spread over the map still culls by region while sharing a draw call per
 
 from __future__ import annotations
 
-import math
 from collections import defaultdict
 
 import numpy as np
@@ -26,6 +25,7 @@ from engine.systems.skinned import skinned_parts
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
+_IDENTITY = np.eye(4, dtype=np.float32)
 
 
 class RenderSystem(ExtractionSystem):
@@ -83,30 +83,9 @@ class RenderSystem(ExtractionSystem):
         if generations == self._generations:
             return
         self._generations = generations
-        store = world.transforms
-        groups: dict[tuple, list[tuple[int, int]]] = defaultdict(list)
-        casts: dict[tuple, bool] = {}
-        parts: dict[tuple, tuple] = {}
-        for entity, (_, renderer) in world.get_components(Transform, MeshRenderer):
-            if not renderer.visible:
-                continue
-            row = store.row_of(entity)
-            pos = store.position[row]
-            cell = _cell(pos, self.cell_size)
-            posed = set(skinned_parts(renderer)) if world.has_component(entity, Skeleton) else ()
-            for index, part in enumerate(renderer.model.parts):
-                if index in posed:  # the SkinnedSystem draws it
-                    continue
-                key = (id(renderer.model), index, cell, renderer.cast_shadows)
-                groups[key].append((row, renderer.atlas_index))
-                parts[key] = part
-                casts[key] = renderer.cast_shadows
         fresh: dict[tuple, Batch] = {}
-        for key, members in groups.items():
-            rows = np.array([m[0] for m in members], dtype=np.int64)
-            atlas = np.array([m[1] for m in members], dtype=np.float32)
+        for key, (part, rows, atlas) in _groups(world, self.cell_size).items():
             old = self._batches.get(key)
-            part = parts[key]
             if _same_batch(old, part, rows, atlas):
                 fresh[key] = old
                 continue
@@ -116,10 +95,81 @@ class RenderSystem(ExtractionSystem):
                 rows,
                 part.matrix,
                 atlas=atlas,
-                casts_shadows=casts[key],
+                casts_shadows=key[3],
                 lod_mesh=part.lod_mesh,
             )
         self._batches = fresh
+
+
+def _groups(world: World, cell_size: float) -> dict[tuple, tuple[object, np.ndarray, np.ndarray]]:
+    """Every visible MeshRenderer's parts grouped per (model, part index, cell, shadows): the
+    part and its members' transform rows (ascending) and atlas indices.
+
+    Vectorised, so 100,000 instances cost tens of milliseconds, not Python per entity:
+    entities are grouped by their MeshRenderer's look (model, atlas cell, shadows, visible;
+    found once per distinct MeshRenderer object, one for all instances placed in bulk),
+    whether they hold a Skeleton (the SkinnedSystem draws their posed parts) and their cell,
+    in numpy.
+    """
+    entities = world.entities_with(Transform, MeshRenderer)
+    if not entities:
+        return {}
+    store = world.transforms
+    count = len(entities)
+    renderers = world.components_of(entities, MeshRenderer)
+    rows = store.rows_of(entities)
+    ids = np.fromiter(map(id, renderers), dtype=np.int64, count=count)
+    unique_ids, first, inverse = np.unique(ids, return_index=True, return_inverse=True)
+    looks: dict[tuple, int] = {}
+    look_renderers: list[MeshRenderer] = []
+    look_of = np.empty(len(unique_ids), dtype=np.int64)
+    for u, index in enumerate(first.tolist()):
+        r = renderers[index]
+        look = (id(r.model), r.atlas_index, r.cast_shadows, r.visible)
+        found = looks.get(look)
+        if found is None:
+            found = looks[look] = len(look_renderers)
+            look_renderers.append(r)
+        look_of[u] = found
+    group = look_of[inverse.reshape(-1)] * 2
+    skinned = world.entities_with(Transform, MeshRenderer, Skeleton)
+    if skinned:
+        group += np.isin(np.array(entities, dtype=np.int64), skinned)
+    pos = store.position[rows].astype(np.float64)  # cells centred on the origin
+    cx = np.floor(pos[:, 0] / cell_size + 0.5).astype(np.int64)
+    cz = np.floor(pos[:, 2] / cell_size + 0.5).astype(np.int64)
+    order = np.lexsort((rows, cz, cx, group))
+    keys = np.stack([group[order], cx[order], cz[order]], axis=1)
+    starts = np.flatnonzero(np.r_[True, np.any(keys[1:] != keys[:-1], axis=1)])
+    ends = np.r_[starts[1:], count]
+    sorted_rows = rows[order]
+    chunks: dict[tuple, list[tuple[np.ndarray, int]]] = defaultdict(list)
+    parts: dict[tuple, object] = {}
+    for start, end in zip(starts.tolist(), ends.tolist(), strict=True):
+        g, x, z = keys[start].tolist()
+        renderer = look_renderers[g // 2]
+        if not renderer.visible:
+            continue
+        posed = set(skinned_parts(renderer)) if g % 2 else ()
+        members = sorted_rows[start:end]
+        for index, part in enumerate(renderer.model.parts):
+            if index in posed:  # the SkinnedSystem draws it
+                continue
+            key = (id(renderer.model), index, (x, z), renderer.cast_shadows)
+            chunks[key].append((members, renderer.atlas_index))
+            parts[key] = part
+    out: dict[tuple, tuple[object, np.ndarray, np.ndarray]] = {}
+    for key, pieces in chunks.items():
+        if len(pieces) == 1:
+            members, atlas_index = pieces[0]
+            atlas = np.full(len(members), atlas_index, dtype=np.float32)
+        else:  # looks that differ only by atlas cell share a batch
+            members = np.concatenate([m for m, _ in pieces])
+            atlas = np.concatenate([np.full(len(m), a, np.float32) for m, a in pieces])
+            by_row = np.argsort(members, kind="stable")
+            members, atlas = members[by_row], atlas[by_row]
+        out[key] = (parts[key], members, atlas)
+    return out
 
 
 def _in_view(camera: CameraView, batches: list[Batch]) -> list[Batch]:
@@ -134,11 +184,6 @@ def _in_view(camera: CameraView, batches: list[Batch]) -> list[Batch]:
     return visible
 
 
-def _cell(position: np.ndarray, size: float) -> tuple[int, int]:
-    """Grid cell of a position; cells are centred on the origin so small scenes share one."""
-    return (math.floor(position[0] / size + 0.5), math.floor(position[2] / size + 0.5))
-
-
 def _same_batch(old: Batch | None, part, rows: np.ndarray, atlas: np.ndarray) -> bool:
     return (
         old is not None
@@ -151,11 +196,19 @@ def _same_batch(old: Batch | None, part, rows: np.ndarray, atlas: np.ndarray) ->
 
 
 def _rebuild_instances(batch: Batch, world_matrices: np.ndarray, tick: int) -> None:
-    matrices = world_matrices[batch.rows] @ batch.part_matrix
+    """The batch's instance matrices (world @ part) and bounding sphere, as one matrix
+    product over all its instances (4x4 per instance as rows of one (N*4, 4) array)."""
+    n = len(batch.rows)
+    flat = world_matrices[batch.rows].reshape(n * 4, 4)
+    part = batch.part_matrix
+    if not np.array_equal(part, _IDENTITY):
+        flat = flat @ part
+    matrices = flat.reshape(n, 4, 4)
     batch.matrices = np.ascontiguousarray(matrices, dtype=np.float32)
     centre, radius = batch.mesh.bounds()
-    centres = (matrices[:, :3, :3] @ centre) + matrices[:, :3, 3]
-    scales = np.linalg.norm(matrices[:, :3, :3], axis=1).max(axis=1)
+    centres = (flat @ np.append(centre, 1.0).astype(flat.dtype)).reshape(n, 4)[:, :3]
+    basis = matrices[:, :3, :3]
+    scales = np.sqrt(np.einsum("nij,nij->nj", basis, basis).max(axis=1))
     batch.centre = centres.mean(axis=0).astype(np.float32)
     batch.radius = float((np.linalg.norm(centres - batch.centre, axis=1) + radius * scales).max())
     batch.built_tick = tick
