@@ -276,20 +276,16 @@ def test_place_instances_refuses_a_non_model():
         place_instances(_world(), _mesh(), np.zeros((1, 3)))
 
 
-def test_hundred_thousand_instances_place_quickly():
+def test_a_hundred_thousand_instances_place_and_batch():
+    """Speed is the placement row of ``engine.bench ticks``; this checks the result."""
     world = _world()
     n = 100_000
     rng = np.random.default_rng(1)
     positions = rng.uniform(-300, 300, (n, 3))
     yaw = rng.uniform(0, 2 * math.pi, n)
     rotations = np.stack([np.zeros(n), np.sin(yaw / 2), np.zeros(n), np.cos(yaw / 2)], 1)
-    import time
-
-    start = time.perf_counter()
     placed = place_instances(world, _model(), positions, rotations, rng.uniform(0.8, 1.2, n))
-    elapsed = time.perf_counter() - start
     assert len(placed) == n
-    assert elapsed < 2.0  # ~0.15 s on a desktop core; generous for slow CI machines
     tick(world, TransformSystem())
     batches = _batches_by_key(world)
     assert sum(b.instance_count for b in batches.values()) == 2 * n
