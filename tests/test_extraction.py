@@ -420,3 +420,23 @@ def test_app_times_its_frame_systems_and_removes_or_replaces_them(app):
     app.run(2)
     assert len(planner.plans) == 2 and planner.plans[-1][1] is not None
     assert app.stats.errors == []
+
+
+def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
+    from engine.assets.mesh import Material, ModelPart
+    from engine.frame.queue import LOD_DISTANCE
+
+    fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
+    tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
+    world = make_world()
+    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=500.0))
+    world.resource(ActiveCamera).entity = camera
+    depths = [5.0, 20.0, LOD_DISTANCE + 5.0, LOD_DISTANCE + 20.0, LOD_DISTANCE + 25.0]
+    for z in depths:  # one cell (64 m), so one batch, straddling the distance
+        world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))
+    tick(world, TransformSystem())
+    schedule = ExtractionSchedule([ViewSystem(), RenderSystem()])
+    first = extract(world, schedule).batches
+    assert sorted((b.far, b.instance_count) for b in first) == [(False, 2), (True, 3)]
+    again = extract(world, schedule).batches
+    assert {b.id for b in again} == {b.id for b in first}  # still camera: nothing new to upload

@@ -121,7 +121,7 @@ def test_far_batches_draw_their_lod_stand_in(ctx):
     from engine.assets.mesh import Material, Model, ModelPart
     from engine.assets.shapes import uv_sphere
     from engine.components import MeshRenderer, Transform
-    from engine.render.passes.entities import LOD_DISTANCE
+    from engine.frame.queue import LOD_DISTANCE
 
     fine, coarse = uv_sphere(1.0, 32, 16), uv_sphere(1.0, 8, 4)
     ball = Model([ModelPart(fine, Material(name="ball"), lod_mesh=coarse)])

@@ -395,15 +395,16 @@ def full_detail() -> Iterator[None]:
 
     Whatever level of detail the engine gains must be switched off here too, or the
     forest's ratio stops meaning "against drawing everything at full detail"."""
-    from engine.render.passes import entities, shadow
+    from engine.frame import queue
+    from engine.render.passes import shadow
 
-    distance, caster = entities.LOD_DISTANCE, shadow.caster_mesh
-    entities.LOD_DISTANCE = math.inf
+    distance, caster = queue.LOD_DISTANCE, shadow.caster_mesh
+    queue.LOD_DISTANCE = math.inf
     shadow.caster_mesh = lambda batch, cascade: batch.mesh
     try:
         yield
     finally:
-        entities.LOD_DISTANCE, shadow.caster_mesh = distance, caster
+        queue.LOD_DISTANCE, shadow.caster_mesh = distance, caster
 
 
 def _block(app: App, stats: FrameStats, frames: int, naive: bool) -> None:

@@ -22,6 +22,11 @@ from engine.resources import Environment
 from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
+# Instances this far from the eye (beyond their bounds) draw their part's LOD stand-in:
+# past the shadow distance, where fog has begun and a lumpy crown's 120 triangles look like
+# its 480. Read at each use (as ``engine.frame.queue.LOD_DISTANCE``), so one assignment
+# changes it everywhere (the forest benchmark's full-detail reference does).
+LOD_DISTANCE = 60.0
 _ENVIRONMENT = Environment()  # a frame whose view system did not run keeps the default fog
 _batch_ids = itertools.count(1)
 
@@ -81,6 +86,8 @@ class Batch:
     # Skinned batches: each instance's skin palette (N, P, 3, 4), the top three rows of its
     # joint matrices in model space; the mesh's joints index P. None for static batches.
     palettes: np.ndarray | None = None
+    # Drawn with lod_mesh: a main-view sub-batch of the instances past LOD_DISTANCE.
+    far: bool = False
     version: int = 0
     built_tick: int = -1
     id: int = field(default_factory=lambda: next(_batch_ids))

@@ -102,6 +102,15 @@ class InstanceCuller:
         for key in [k for k in self.mesh_bounds if k not in meshes]:
             del self.mesh_bounds[key]
 
+    def spheres_of(self, batch: Batch) -> _Spheres:
+        """Each instance's bounding sphere (centres (N, 3), radii (N,)), kept per version."""
+        return self._spheres(batch)
+
+    def subset(self, key: tuple[int, int], batch: Batch, mask: np.ndarray) -> Batch:
+        """The sub-batch of ``batch``'s instances under ``mask``, kept under ``key`` (a view
+        id and the batch's id) while the same instances are picked."""
+        return self._subset(key, batch, mask, self._spheres(batch))
+
     def _spheres(self, batch: Batch) -> _Spheres:
         cached = self.spheres.get(batch.id)
         if cached is not None and cached.version == batch.version:

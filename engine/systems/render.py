@@ -8,6 +8,7 @@ a forest spread over the map still culls by region while sharing a draw call per
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
 
 import numpy as np
@@ -15,6 +16,7 @@ import numpy as np
 from engine.components.animation import Skeleton
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
+from engine.frame import queue as frame_queue
 from engine.frame.builder import FrameBuilder, Instances, ViewRequest
 from engine.frame.queue import Batch, CameraView, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
@@ -51,12 +53,42 @@ class RenderSystem(ExtractionSystem):
             if batch.built_tick < 0 or store.changed_tick[batch.rows].max() > batch.built_tick:
                 _rebuild_instances(batch, store.world, store.tick)
         visible = _in_view(camera, batches)
+        visible = self._by_detail(visible, camera.position, frame)
         assign_lights(visible, frame.queue.lights)
         self.culler.retain(batches)
         frame.write(batches=visible, culled_batches=len(batches) - len(visible))
         frame.keep(batches)
+        frame.keep(visible)
         frame.share_instances(Instances(batches, self.culler.cull))
         frame.provide_view("batches", self._view_batches)
+
+    def _by_detail(self, visible: list[Batch], eye, frame: FrameBuilder) -> list[Batch]:
+        """Each batch with a LOD stand-in split, instance by instance, into those nearer
+        than LOD_DISTANCE (drawn in full) and those past it (a ``far`` sub-batch, drawn with
+        the stand-in), so a cell of forest round the camera draws its far trees coarse.
+        Sub-batches are kept while the same instances fall on each side (a camera turning on
+        the spot uploads nothing)."""
+        limit = frame_queue.LOD_DISTANCE
+        if not math.isfinite(limit):
+            return visible
+        eye = np.asarray(eye, dtype=np.float64)
+        out: list[Batch] = []
+        near_id, far_id = frame.view_id(("detail", "near")), frame.view_id(("detail", "far"))
+        for batch in visible:
+            if batch.lod_mesh is None:
+                out.append(batch)
+                continue
+            spheres = self.culler.spheres_of(batch)
+            far = np.linalg.norm(spheres.centres - eye, axis=1) - spheres.radii > limit
+            if not far.any():
+                out.append(batch)
+                continue
+            if not far.all():
+                out.append(self.culler.subset((near_id, batch.id), batch, ~far))
+            coarse = self.culler.subset((far_id, batch.id), batch, far)
+            coarse.far = True
+            out.append(coarse)
+        return out
 
     def _view_batches(self, view: ViewRequest, main: RenderQueue) -> dict[str, object]:
         """What a secondary view sees: its instances one by one (a reflection's narrow

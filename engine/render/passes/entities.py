@@ -6,11 +6,14 @@ alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern 
 
 from __future__ import annotations
 
+import math
+
 import moderngl
 import numpy as np
 
 from engine.assets.mesh import Material, MeshData
 from engine.color import srgb_to_linear
+from engine.frame import queue as frame_queue
 from engine.frame.queue import Batch, RenderQueue
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import (
@@ -28,9 +31,6 @@ _CHANNEL_MASKS = {
     "a": (0.0, 0.0, 0.0, 1.0),
 }
 TEXTURE_UNIT, NORMAL_UNIT, SPECULAR_UNIT = 0, 1, 2
-# Batches wholly this far from the eye draw their parts' LOD stand-ins: past the shadow
-# distance, where fog has begun and a lumpy crown's 120 triangles look like its 480.
-LOD_DISTANCE = 60.0
 
 
 def variant(material: Material, point_lights: int) -> dict[str, int]:
@@ -53,11 +53,13 @@ def gap_to(batch: Batch, eye) -> float:
 
 
 def lod_mesh_for(batch: Batch, gap: float) -> MeshData:
-    """The batch's stand-in once all of it is LOD_DISTANCE from the eye (``gap``, from
-    :func:`gap_to`), else its mesh."""
-    if batch.lod_mesh is None:
+    """The batch's stand-in when the extraction marked it ``far`` or all of it is
+    LOD_DISTANCE from the eye (``gap``, from :func:`gap_to`; views whose batches were not
+    split), else its mesh."""
+    limit = frame_queue.LOD_DISTANCE
+    if batch.lod_mesh is None or not math.isfinite(limit):
         return batch.mesh
-    return batch.lod_mesh if gap > LOD_DISTANCE else batch.mesh
+    return batch.lod_mesh if batch.far or gap > limit else batch.mesh
 
 
 class EntityPass(RenderPass):
