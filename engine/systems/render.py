@@ -13,6 +13,8 @@ from collections import defaultdict
 
 import numpy as np
 
+from engine.assets.mesh import MeshData
+from engine.assets.simplify import stand_in_for
 from engine.components.animation import Skeleton
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
@@ -38,8 +40,10 @@ class RenderSystem(ExtractionSystem):
 
     stage = "batches"
 
-    def __init__(self, cell_size: float = DEFAULT_CELL_SIZE) -> None:
+    def __init__(self, cell_size: float = DEFAULT_CELL_SIZE, auto_lod: bool = True) -> None:
         self.cell_size = cell_size
+        self.auto_lod = auto_lod  # give parts without a LOD stand-in one of their own
+        self._auto_lods: dict[int, tuple[MeshData, MeshData | None]] = {}
         self.culler = InstanceCuller()
         self._batches: dict[tuple, Batch] = {}
         self._generations: tuple[int, int] = (-1, -1)
@@ -118,7 +122,8 @@ class RenderSystem(ExtractionSystem):
         fresh: dict[tuple, Batch] = {}
         for key, (part, rows, atlas) in _groups(world, self.cell_size).items():
             old = self._batches.get(key)
-            if _same_batch(old, part, rows, atlas):
+            lod = self._stand_in(part)
+            if _same_batch(old, part, lod, rows, atlas):
                 fresh[key] = old
                 continue
             fresh[key] = Batch(
@@ -128,9 +133,22 @@ class RenderSystem(ExtractionSystem):
                 part.matrix,
                 atlas=atlas,
                 casts_shadows=key[3],
-                lod_mesh=part.lod_mesh,
+                lod_mesh=lod,
             )
         self._batches = fresh
+        used = {id(b.mesh) for b in fresh.values()}
+        self._auto_lods = {k: v for k, v in self._auto_lods.items() if k in used}
+
+    def _stand_in(self, part) -> MeshData | None:
+        """The part's own LOD stand-in, or one made for it (engine.assets.simplify), once
+        per mesh."""
+        if part.lod_mesh is not None or not self.auto_lod:
+            return part.lod_mesh
+        held = self._auto_lods.get(id(part.mesh))
+        if held is None or held[0] is not part.mesh:
+            held = (part.mesh, stand_in_for(part.mesh, part.material))
+            self._auto_lods[id(part.mesh)] = held
+        return held[1]
 
 
 def _groups(world: World, cell_size: float) -> dict[tuple, tuple[object, np.ndarray, np.ndarray]]:
@@ -216,11 +234,11 @@ def _in_view(camera: CameraView, batches: list[Batch]) -> list[Batch]:
     return visible
 
 
-def _same_batch(old: Batch | None, part, rows: np.ndarray, atlas: np.ndarray) -> bool:
+def _same_batch(old: Batch | None, part, lod, rows: np.ndarray, atlas: np.ndarray) -> bool:
     return (
         old is not None
         and old.mesh is part.mesh
-        and old.lod_mesh is part.lod_mesh
+        and old.lod_mesh is lod
         and old.material is part.material
         and np.array_equal(old.rows, rows)
         and np.array_equal(old.atlas, atlas)
