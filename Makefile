@@ -2,7 +2,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: setup demo test golden lint format clean
+.PHONY: setup demo test golden screenshots lint format clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -36,6 +36,10 @@ test: lint $(BYTECODE)
 # Rewrite the golden images from this checkout's renders (then look at them before committing).
 golden: $(STAMP) $(BYTECODE)
 	$(PY) -m pytest -q -m gl --regen-golden
+
+# The README's pictures of the demo at four times of day, rendered headless into docs/.
+screenshots: $(STAMP) $(BYTECODE)
+	$(PY) -m game.screenshots docs
 
 clean:
 	rm -rf $(VENV) build dist .pytest_cache .ruff_cache

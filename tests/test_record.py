@@ -28,3 +28,14 @@ def test_record_writes_numbered_frames_that_move(tmp_path, gl_context):
     assert any(np.abs(a - b).max() > 0 for a, b in itertools.pairwise(frames))  # it runs on
     assert not (tmp_path / "out").exists()  # no default screenshot or stats beside them
     assert "frame-0001.png" in result.stdout
+
+
+def test_the_readme_screenshots_are_rendered_headless(tmp_path, gl_context):
+    from game.screenshots import HOURS, main
+
+    assert main([str(tmp_path), "--size", "96x54", "--frames", "1"]) == 0
+    shots = sorted(tmp_path.glob("demo-*.png"))
+    assert [p.name for p in shots] == sorted(f"demo-{int(h):02d}.png" for h in HOURS)
+    noon = np.asarray(Image.open(tmp_path / "demo-12.png").convert("L"), dtype=float)
+    night = np.asarray(Image.open(tmp_path / "demo-00.png").convert("L"), dtype=float)
+    assert night.mean() < noon.mean()
