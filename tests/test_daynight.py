@@ -83,7 +83,8 @@ def test_light_comes_from_the_sun_by_day_and_the_moon_by_night():
     assert midnight.light_color.max() < 0.5  # dim...
     assert midnight.light_color[2] > midnight.light_color[0]  # ...and blue
     assert dawn.light_color[0] > dawn.light_color[2] * 1.5  # warm
-    assert noon.ambient > dawn.ambient > midnight.ambient > 0.05  # night stays readable
+    assert noon.ambient > dawn.ambient > midnight.ambient >= 0.05  # night stays readable
+    assert midnight.light_color.max() < 0.25  # moonlight: dark, not a blue dusk
 
 
 def test_light_and_ambient_change_smoothly_through_sunrise_and_sunset():

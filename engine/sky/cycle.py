@@ -58,14 +58,14 @@ class Palette:
 
 
 PALETTES: tuple[Palette, ...] = (
-    Palette(  # night: dark blue, stars, a cold moon light that keeps the scene readable
+    Palette(  # night: dark blue, stars, a faint cold moonlight: dark, still readable
         zenith=(0.015, 0.025, 0.075),
         horizon=(0.09, 0.12, 0.22),
         cloud_lit=(0.13, 0.15, 0.23),
         cloud_shade=(0.05, 0.06, 0.11),
         stars=1.0,
-        light=(0.20, 0.26, 0.42),
-        ambient=0.075,
+        light=(0.10, 0.13, 0.22),
+        ambient=0.05,
         sun_disc=(0.0, 0.0, 0.0),
         glow=(0.0, 0.0, 0.0),
     ),
