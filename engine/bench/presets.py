@@ -398,13 +398,14 @@ def full_detail() -> Iterator[None]:
     from engine.frame import queue
     from engine.render.passes import shadow
 
-    distance, caster = queue.LOD_DISTANCE, shadow.caster_mesh
-    queue.LOD_DISTANCE = math.inf
+    distance, impostors, caster = queue.LOD_DISTANCE, queue.IMPOSTOR_DISTANCE, shadow.caster_mesh
+    queue.LOD_DISTANCE = queue.IMPOSTOR_DISTANCE = math.inf
     shadow.caster_mesh = lambda batch, cascade: batch.mesh
     try:
         yield
     finally:
-        queue.LOD_DISTANCE, shadow.caster_mesh = distance, caster
+        queue.LOD_DISTANCE, queue.IMPOSTOR_DISTANCE = distance, impostors
+        shadow.caster_mesh = caster
 
 
 def _block(app: App, stats: FrameStats, frames: int, naive: bool) -> None:

@@ -1,8 +1,9 @@
 """The render queue: plain data the extraction systems write and the passes read.
 
 Each section has one writer (see ``engine.systems.base.FRAME_STAGES``): the view (camera,
-lights, fog), ``batches``, ``skinned``, ``particles``, ``terrain``, ``sky``, ``shadows``,
-``water``. No GL here, so systems can build it and tests can assert on it without a context.
+lights, fog), ``batches`` (and ``impostors``), ``skinned``, ``particles``, ``terrain``,
+``sky``, ``shadows``, ``water``. No GL here, so systems can build it and tests can assert on
+it without a context.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
 from engine.frame.gui import GuiFrame, PreviewView
+from engine.frame.impostors import ImpostorDraw
 from engine.frame.particles import ParticleDraw
 from engine.frame.water import WaterFrame
 from engine.resources import Environment
@@ -27,6 +29,10 @@ MAX_POINT_LIGHTS = 4
 # its 480. Read at each use (as ``engine.frame.queue.LOD_DISTANCE``), so one assignment
 # changes it everywhere (the forest benchmark's full-detail reference does).
 LOD_DISTANCE = 60.0
+# Static instances this far from the eye (beyond their bounds) draw as impostors: one
+# camera-facing quad each, from views of the mesh baked once (engine.frame.impostors). Read
+# at each use like LOD_DISTANCE; the full-detail reference sets it to inf too.
+IMPOSTOR_DISTANCE = 120.0
 _ENVIRONMENT = Environment()  # a frame whose view system did not run keeps the default fog
 _batch_ids = itertools.count(1)
 
@@ -167,6 +173,8 @@ class RenderQueue:
     # secondary views (shadow cascades, reflections) draw this frame.
     live_batch_ids: set[int] = field(default_factory=set)
     culled_batches: int = 0
+    # Static instances past IMPOSTOR_DISTANCE, one draw per batch (see engine.systems.render).
+    impostors: list[ImpostorDraw] = field(default_factory=list)
     # Skinned (animated) batches in view, nearest first (see engine.systems.skinned).
     skinned: list[Batch] = field(default_factory=list)
     # Particle emitters in view, farthest first (see engine.systems.particle_draws).

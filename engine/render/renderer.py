@@ -11,6 +11,7 @@ import numpy as np
 from engine.assets.mesh import MeshData
 from engine.frame.queue import Batch, RenderQueue
 from engine.render.gpu_mesh import GpuMesh, instance_data
+from engine.render.impostors import ImpostorCache
 from engine.render.outputs import FrameOutputs
 from engine.render.passes import default_passes
 from engine.render.passes.base import RenderPass
@@ -50,6 +51,7 @@ class Renderer:
         self.ctx = ctx
         self.shaders = ShaderLibrary(ctx)
         self.textures = TextureCache(ctx)
+        self.impostors = ImpostorCache(ctx)  # far instances' baked views
         self.passes: dict[str, list[RenderPass]] = default_passes()
         self._meshes: dict[int, tuple[MeshData, GpuMesh]] = {}
         self._instances: dict[int, _InstanceBuffer] = {}
@@ -171,6 +173,7 @@ class Renderer:
             self._timed(render_pass.name, render_pass.draw, queue, target)
         self._evict(queue.live_batch_ids)
         self.textures.end_frame()
+        self.impostors.end_frame()
         return self.stats
 
     def _draw_main(self, _renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
@@ -206,5 +209,6 @@ class Renderer:
         for _, mesh in self._meshes.values():
             mesh.release()
         self._meshes.clear()
+        self.impostors.release()
         self.textures.release()
         self.shaders.release()

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
+from collections.abc import Hashable
 
 import numpy as np
 
@@ -20,6 +21,7 @@ from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
 from engine.frame import queue as frame_queue
 from engine.frame.builder import FrameBuilder, Instances, ViewRequest
+from engine.frame.impostors import ImpostorDraw, impostor_draw
 from engine.frame.queue import Batch, CameraView, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
 from engine.systems.base import ExtractionSystem
@@ -57,46 +59,77 @@ class RenderSystem(ExtractionSystem):
             if batch.built_tick < 0 or store.changed_tick[batch.rows].max() > batch.built_tick:
                 _rebuild_instances(batch, store.world, store.tick)
         visible = _in_view(camera, batches)
-        visible = self._by_detail(visible, camera.position, frame)
+        visible, impostors = self._by_detail(visible, camera.position, frame)
         assign_lights(visible, frame.queue.lights)
         self.culler.retain(batches)
-        frame.write(batches=visible, culled_batches=len(batches) - len(visible))
+        frame.write(
+            batches=visible, impostors=impostors, culled_batches=len(batches) - len(visible)
+        )
         frame.keep(batches)
         frame.keep(visible)
         frame.share_instances(Instances(batches, self.culler.cull))
-        frame.provide_view("batches", self._view_batches)
+        frame.provide_view("batches", lambda view, main: self._view_batches(view, main, frame))
 
-    def _by_detail(self, visible: list[Batch], eye, frame: FrameBuilder) -> list[Batch]:
-        """Each batch with a LOD stand-in split, instance by instance, into those nearer
-        than LOD_DISTANCE (drawn in full) and those past it (a ``far`` sub-batch, drawn with
-        the stand-in), so a cell of forest round the camera draws its far trees coarse.
-        Sub-batches are kept while the same instances fall on each side (a camera turning on
-        the spot uploads nothing)."""
-        limit = frame_queue.LOD_DISTANCE
-        if not math.isfinite(limit):
-            return visible
+    def _by_detail(
+        self,
+        visible: list[Batch],
+        eye,
+        frame: FrameBuilder,
+        view: Hashable = "main",
+        lods: bool = True,
+    ) -> tuple[list[Batch], list[ImpostorDraw]]:
+        """Each batch split, instance by instance, into bands of distance: those nearer than
+        LOD_DISTANCE (drawn in full), those past it (a ``far`` sub-batch, drawn with the
+        part's stand-in, if it has one) and those past IMPOSTOR_DISTANCE (an impostor draw,
+        static batches only), so a cell of forest round the camera draws its far trees
+        coarse and its farthest as quads. Sub-batches are kept while the same instances fall
+        in each band (a camera turning on the spot uploads nothing)."""
+        lod_limit = frame_queue.LOD_DISTANCE
+        impostor_limit = frame_queue.IMPOSTOR_DISTANCE
+        lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
+        if not (lods or impostors):
+            return visible, []
         eye = np.asarray(eye, dtype=np.float64)
         out: list[Batch] = []
-        near_id, far_id = frame.view_id(("detail", "near")), frame.view_id(("detail", "far"))
+        far_draws: list[ImpostorDraw] = []
+        near_id = frame.view_id(("detail", view, "near"))
+        far_id = frame.view_id(("detail", view, "far"))
         for batch in visible:
-            if batch.lod_mesh is None:
+            coarse = lods and batch.lod_mesh is not None
+            # Skinned batches pose every frame; atlas cells would each need their own bake.
+            quads = impostors and batch.palettes is None and batch.material.atlas_rows == 1
+            if not (coarse or quads):
                 out.append(batch)
                 continue
             spheres = self.culler.spheres_of(batch)
-            far = np.linalg.norm(spheres.centres - eye, axis=1) - spheres.radii > limit
-            if not far.any():
+            gap = np.linalg.norm(spheres.centres - eye, axis=1) - spheres.radii
+            past = gap > impostor_limit if quads else np.zeros(len(gap), bool)
+            far = (gap > lod_limit) & ~past if coarse else np.zeros(len(gap), bool)
+            if not (far.any() or past.any()):
                 out.append(batch)
                 continue
-            if not far.all():
-                out.append(self.culler.subset((near_id, batch.id), batch, ~far))
-            coarse = self.culler.subset((far_id, batch.id), batch, far)
-            coarse.far = True
-            out.append(coarse)
-        return out
+            near = ~(far | past)
+            if near.all():
+                out.append(batch)
+            elif near.any():
+                out.append(self.culler.subset((near_id, batch.id), batch, near))
+            if far.any():
+                sub = self.culler.subset((far_id, batch.id), batch, far)
+                sub.far = True
+                out.append(sub)
+            if past.any():
+                matrices = batch.matrices[past]
+                far_draws.append(
+                    impostor_draw(batch.mesh, batch.material, batch.part_matrix, matrices)
+                )
+        return out, far_draws
 
-    def _view_batches(self, view: ViewRequest, main: RenderQueue) -> dict[str, object]:
+    def _view_batches(
+        self, view: ViewRequest, main: RenderQueue, frame: FrameBuilder
+    ) -> dict[str, object]:
         """What a secondary view sees: its instances one by one (a reflection's narrow
-        frustum would take whole forests through a batch's wide sphere)."""
+        frustum would take whole forests through a batch's wide sphere), those past
+        IMPOSTOR_DISTANCE from its eye as impostors (the rest keep their whole-batch LOD)."""
         batches = list(self._batches.values())
         seen = self.culler.cull(
             view.id,
@@ -106,9 +139,20 @@ class RenderSystem(ExtractionSystem):
             view.pixels_per_radian,
             view.min_pixels,
         )
+        seen, impostors = self._impostors_of(seen, view.camera.position, frame, view.id)
         lit = {b.id for b in main.batches}
         assign_lights([b for b in seen if b.id not in lit], main.lights)
-        return {"batches": seen, "culled_batches": len(batches) - len(seen)}
+        return {
+            "batches": seen,
+            "impostors": impostors,
+            "culled_batches": len(batches) - len(seen),
+        }
+
+    def _impostors_of(
+        self, seen: list[Batch], eye, frame: FrameBuilder, view: Hashable
+    ) -> tuple[list[Batch], list[ImpostorDraw]]:
+        """:meth:`_by_detail` with the impostor band alone."""
+        return self._by_detail(seen, eye, frame, view, lods=False)
 
     def _refresh_membership(self, world: World) -> None:
         generations = (

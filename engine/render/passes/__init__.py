@@ -14,6 +14,7 @@ from __future__ import annotations
 from engine.render.passes.base import RenderPass
 from engine.render.passes.entities import EntityPass
 from engine.render.passes.gui import GuiPass
+from engine.render.passes.impostors import ImpostorPass
 from engine.render.passes.particles import ParticlePass
 from engine.render.passes.previews import PreviewPass
 from engine.render.passes.shadow import ShadowPass
@@ -30,7 +31,7 @@ def default_passes() -> dict[str, list[RenderPass]]:
     """A fresh set of passes per stage, in drawing order."""
     return {
         "pre": [ShadowPass(), WaterReflectionPass(), PreviewPass()],
-        "scene": [EntityPass(), TerrainPass(), SkyPass()],
+        "scene": [EntityPass(), ImpostorPass(), TerrainPass(), SkyPass()],
         "post": [WaterRefractionPass(), WaterPass()],
         "transparent": [ParticlePass()],
         "overlay": [GuiPass()],

@@ -1,0 +1,56 @@
+"""Impostors: instances so far away that one camera-facing quad each, textured from views
+of their mesh baked once (``engine.render.impostors``), stands in for the mesh.
+
+The extraction (``engine.systems.render``) moves the instances of a static batch beyond
+``engine.frame.queue.IMPOSTOR_DISTANCE`` here; the impostor pass draws them. No GL here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine.assets.mesh import Material, MeshData
+
+
+@dataclass(eq=False, slots=True)
+class ImpostorDraw:
+    """One batch's far instances, drawn as one instanced draw of quads.
+
+    ``model_key`` names what the atlas is baked from: the mesh and material (the mesh is
+    baked in its own space; the part matrix is inside each instance's matrix). Per instance:
+    ``positions`` (N, 3) the instance matrix's origin, ``yaws`` (N,) its turn about +Y in
+    radians (the mesh's +X goes to (cos, 0, -sin)), ``scales`` (N,) its largest axis scale.
+    """
+
+    model_key: tuple[int, int]
+    mesh: MeshData
+    material: Material
+    part_matrix: np.ndarray
+    positions: np.ndarray
+    yaws: np.ndarray
+    scales: np.ndarray
+
+    @property
+    def instance_count(self) -> int:
+        return len(self.positions)
+
+
+def impostor_draw(
+    mesh: MeshData, material: Material, part_matrix: np.ndarray, matrices: np.ndarray
+) -> ImpostorDraw:
+    """The draw of instances with these (N, 4, 4) matrices (world @ part)."""
+    m = np.asarray(matrices, dtype=np.float32)
+    basis = m[:, :3, :3]
+    scales = np.sqrt(np.einsum("nij,nij->nj", basis, basis).max(axis=1))
+    yaws = np.arctan2(-m[:, 2, 0], m[:, 0, 0])
+    return ImpostorDraw(
+        (id(mesh), id(material)),
+        mesh,
+        material,
+        part_matrix,
+        np.ascontiguousarray(m[:, :3, 3]),
+        yaws.astype(np.float32),
+        scales.astype(np.float32),
+    )

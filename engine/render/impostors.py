@@ -1,0 +1,138 @@
+"""Impostor atlases: VIEWS side views of a mesh, baked once at first use and kept per
+(mesh, material) while drawn.
+
+Each view looks horizontally at the mesh's bounds centre from an angle about +Y (view k from
+mesh-space direction (sin, 0, cos) of k / VIEWS turns), through an orthographic camera as
+wide as the bounds sphere, into one cell of a row: one atlas of albedo (sRGB-encoded, alpha
+the coverage) and one of mesh-space normals, so the impostor pass relights them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from engine.assets.mesh import Material, MeshData
+from engine.color import srgb_to_linear
+from engine.math.matrices import look_at, orthographic
+from engine.render.gpu_mesh import GpuMesh
+from engine.render.passes.common import set_matrix, set_uniform
+
+VIEWS = 8
+CELL = 128  # pixels a side of each view
+MIP_LEVELS = 4  # coarser ones would bleed one view into the next
+IDLE_FRAMES = 600  # an atlas not drawn for this long is released
+
+
+@dataclass(slots=True)
+class Impostor:
+    """One baked model: its atlases and the bounds (mesh space) its views were fitted to."""
+
+    mesh: MeshData
+    material: Material
+    albedo: moderngl.Texture
+    normals: moderngl.Texture
+    centre: np.ndarray
+    radius: float
+    views: int = VIEWS  # cells in the atlases' row
+    last_used: int = 0
+
+    def release(self) -> None:
+        self.albedo.release()
+        self.normals.release()
+
+
+def view_matrices(centre: np.ndarray, radius: float, views: int = VIEWS) -> list[np.ndarray]:
+    """The bake's view-projection per view: from mesh-space direction (sin, 0, cos) of
+    ``k / views`` turns, looking at ``centre`` orthographically over the bounds sphere."""
+    radius = max(float(radius), 1e-4)
+    projection = orthographic(-radius, radius, -radius, radius, 0.0, 4.0 * radius)
+    out = []
+    for k in range(views):
+        angle = 2.0 * math.pi * k / views
+        direction = np.array([math.sin(angle), 0.0, math.cos(angle)])
+        eye = np.asarray(centre, dtype=np.float64) + direction * 2.0 * radius
+        out.append(projection @ look_at(eye, centre))
+    return out
+
+
+class ImpostorCache:
+    """Baked impostors per (mesh, material), owned by the Renderer."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self._entries: dict[tuple[int, int], Impostor] = {}
+        self._frame = 0
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def get(self, renderer, mesh: MeshData, material: Material) -> Impostor:
+        """The impostor of ``mesh`` drawn with ``material``, baked now if it is new. Binds
+        other framebuffers: the caller uses its target again after."""
+        key = (id(mesh), id(material))
+        entry = self._entries.get(key)
+        if entry is None or entry.mesh is not mesh or entry.material is not material:
+            if entry is not None:
+                entry.release()
+            entry = self._entries[key] = self._bake(renderer, mesh, material)
+        entry.last_used = self._frame
+        return entry
+
+    def end_frame(self) -> None:
+        self._frame += 1
+        idle = [k for k, e in self._entries.items() if self._frame - e.last_used > IDLE_FRAMES]
+        for key in idle:
+            self._entries.pop(key).release()
+
+    def _bake(self, renderer, mesh: MeshData, material: Material) -> Impostor:
+        ctx = self.ctx
+        size = (CELL * VIEWS, CELL)
+        albedo, normals = ctx.texture(size, 4), ctx.texture(size, 4)
+        depth = ctx.depth_renderbuffer(size)
+        fbo = ctx.framebuffer(color_attachments=[albedo, normals], depth_attachment=depth)
+        centre, radius = mesh.bounds()
+        program = renderer.shaders.get("impostor_bake")
+        set_uniform(program, "u_base_color", srgb_to_linear(material.base_color))
+        set_uniform(program, "u_alpha_cutoff", material.alpha_cutoff)
+        set_uniform(program, "u_fake_lighting", material.fake_lighting)
+        set_uniform(program, "u_texture", 0)
+        renderer.textures.get(material.texture).use(0)
+        gpu = GpuMesh(ctx, mesh)
+        vao = gpu.vertex_array(program)
+        scissor, previous = ctx.scissor, ctx.fbo
+        ctx.scissor = None
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.BLEND)
+        if material.double_sided:
+            ctx.disable(moderngl.CULL_FACE)
+        else:
+            ctx.enable(moderngl.CULL_FACE)
+        try:
+            fbo.use()
+            fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+            for k, matrix in enumerate(view_matrices(centre, radius)):
+                fbo.viewport = (k * CELL, 0, CELL, CELL)
+                set_matrix(program, "u_view_projection", matrix)
+                vao.render(moderngl.TRIANGLES)
+        finally:
+            previous.use()  # never leave a released framebuffer bound
+            ctx.scissor = scissor
+            ctx.enable(moderngl.CULL_FACE)
+            vao.release()
+            gpu.release()
+            fbo.release()
+            depth.release()
+        for texture in (albedo, normals):
+            texture.build_mipmaps(0, MIP_LEVELS)
+            texture.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            texture.repeat_x = texture.repeat_y = False
+        return Impostor(mesh, material, albedo, normals, centre.astype(np.float32), radius)
+
+    def release(self) -> None:
+        for entry in self._entries.values():
+            entry.release()
+        self._entries.clear()

@@ -1,0 +1,67 @@
+"""Impostors: far static instances as camera-facing quads, one instanced draw per batch.
+
+Drawn in the scene stage right after the entities (so reflections draw them too), cut out
+at half coverage with depth written, so they hide and are hidden like geometry; relit with
+the sun and ambient from the baked normals and fogged like the entities.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from engine.frame.impostors import ImpostorDraw
+from engine.frame.queue import RenderQueue
+from engine.render.passes.base import RenderPass
+from engine.render.passes.common import PassUniforms, set_uniform
+from engine.render.quads import InstancedQuads
+
+ALBEDO_UNIT, NORMAL_UNIT = 0, 1
+PUSH = 0.5  # of the bounds radius each quad is moved towards the eye (a trunk behind a crown)
+_CORNERS = np.array([[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]], dtype=np.float32)
+_INSTANCE_NAMES = ("in_origin", "in_yaw", "in_scale")
+
+
+def instance_rows(draw: ImpostorDraw) -> np.ndarray:
+    """(N, 5) rows: origin, yaw, scale."""
+    rows = np.empty((draw.instance_count, 5), dtype=np.float32)
+    rows[:, :3] = draw.positions
+    rows[:, 3] = draw.yaws
+    rows[:, 4] = draw.scales
+    return rows
+
+
+class ImpostorPass(RenderPass):
+    name = "impostors"
+
+    def __init__(self) -> None:
+        self._quads = InstancedQuads(_CORNERS, "3f 1f 1f", _INSTANCE_NAMES)
+
+    def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        if not queue.impostors:
+            return
+        ctx = renderer.ctx
+        baked = [renderer.impostors.get(renderer, d.mesh, d.material) for d in queue.impostors]
+        target.use()  # baking binds its own framebuffer
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
+        uniforms = PassUniforms(queue)
+        program = renderer.shaders.get("impostor", POINT_LIGHTS=0, SPECULAR=0)
+        uniforms.first_use(program)
+        set_uniform(program, "u_push", PUSH)
+        set_uniform(program, "u_albedo", ALBEDO_UNIT)
+        set_uniform(program, "u_normals", NORMAL_UNIT)
+        try:
+            for draw, impostor in zip(queue.impostors, baked, strict=True):
+                set_uniform(program, "u_centre", tuple(float(v) for v in impostor.centre))
+                set_uniform(program, "u_radius", float(impostor.radius))
+                set_uniform(program, "u_views", float(impostor.views))
+                impostor.albedo.use(ALBEDO_UNIT)
+                impostor.normals.use(NORMAL_UNIT)
+                self._quads.draw(ctx, program, instance_rows(draw))
+                renderer.count_draw(2 * draw.instance_count)
+        finally:
+            ctx.enable(moderngl.CULL_FACE)
+
+    def release(self) -> None:
+        self._quads.release()

@@ -1,0 +1,109 @@
+"""Impostors: far static instances drawn as camera-facing quads from baked views."""
+
+import math
+
+import numpy as np
+import pytest
+
+from engine.assets.mesh import Material, Model, ModelPart
+from engine.assets.shapes import box, transform_matrix
+from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
+from engine.extraction import ExtractionSchedule
+from engine.frame import queue as frame_queue
+from engine.frame.impostors import impostor_draw
+from engine.math.matrices import quat_from_yaw_pitch
+from engine.resources import ActiveCamera, Environment
+from engine.systems.render import RenderSystem
+from engine.systems.shadow import ShadowSettings
+from engine.systems.transform import TransformSystem
+from engine.systems.view import ViewSystem
+from engine.testing import extract, make_world, tick
+
+
+def _row_of_boxes(depths):
+    part = ModelPart(box(1.0, 2.0, 1.0), Material(name="post"), lod_mesh=box(1.0, 2.0, 1.0))
+    world = make_world()
+    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=1000.0))
+    world.resource(ActiveCamera).entity = camera
+    post = Model([part])
+    for z in depths:
+        world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(post))
+    return world, camera
+
+
+def test_instances_past_the_impostor_distance_become_impostors_and_come_back():
+    limit = frame_queue.IMPOSTOR_DISTANCE
+    depths = [limit + 10.0, limit + 20.0, limit + 40.0]  # one cell: one batch
+    world, camera = _row_of_boxes(depths)
+    tick(world, TransformSystem())
+    schedule = ExtractionSchedule([ViewSystem(), RenderSystem(cell_size=1000.0)])
+    queue = extract(world, schedule)
+    assert queue.batches == []
+    (draw,) = queue.impostors
+    assert draw.instance_count == 3
+    np.testing.assert_allclose(sorted(-draw.positions[:, 2]), depths, rtol=1e-5)
+    np.testing.assert_allclose(draw.scales, 1.0, rtol=1e-5)
+    world.component(camera, Transform).position = (0.0, 1.0, -limit)  # walk up to them
+    tick(world, TransformSystem())
+    queue = extract(world, schedule)
+    assert queue.impostors == []
+    assert sum(b.instance_count for b in queue.batches) == 3
+
+
+def test_the_full_detail_switch_keeps_every_instance_a_batch(monkeypatch):
+    monkeypatch.setattr(frame_queue, "IMPOSTOR_DISTANCE", math.inf)
+    world, _ = _row_of_boxes([500.0])
+    tick(world, TransformSystem())
+    queue = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()]))
+    assert queue.impostors == [] and len(queue.batches) == 1
+
+
+def test_impostor_draws_take_yaw_and_scale_from_the_instance_matrix():
+    matrices = np.stack(
+        [transform_matrix((1.0, 2.0, 3.0), yaw, 2.5) for yaw in (0.0, 0.5, -2.0)]
+    ).astype(np.float32)
+    mesh = box(1.0, 1.0, 1.0)
+    draw = impostor_draw(mesh, Material(), np.eye(4), matrices)
+    np.testing.assert_allclose(draw.yaws, [0.0, 0.5, -2.0], atol=1e-5)
+    np.testing.assert_allclose(draw.scales, 2.5, rtol=1e-5)
+    np.testing.assert_allclose(draw.positions, [[1.0, 2.0, 3.0]] * 3)
+
+
+@pytest.mark.gl
+def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx, monkeypatch):
+    from engine.bench.presets import forest_tree
+    from tests.gl_scene import SIZE, render
+
+    tree = forest_tree(0)
+    distance = frame_queue.IMPOSTOR_DISTANCE + 20.0
+
+    def drawn():
+        world = make_world(SIZE)
+        world.set_resource(ShadowSettings(enabled=False))
+        world.resource(Environment).fog_density = 0.0
+        world.resource(Environment).fog_color = (0.0, 0.0, 1.0)
+        world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4)))
+        camera = world.create_entity(
+            Transform(position=(0.0, 3.0, distance), rotation=quat_from_yaw_pitch(0, 0)),
+            Camera(fov_y=4.0, far=1000.0),
+        )
+        world.resource(ActiveCamera).entity = camera
+        world.create_entity(
+            Transform(position=(0.0, 0.0, 0.0), rotation=quat_from_yaw_pitch(30, 0)),
+            MeshRenderer(tree),
+        )
+        return render(ctx, world)
+
+    impostor, stats = drawn()
+    assert stats.triangles == 2 * len(tree.parts)  # a quad a part
+    monkeypatch.setattr(frame_queue, "IMPOSTOR_DISTANCE", math.inf)
+    mesh, _ = drawn()
+    sky = np.array([0, 0, 255])
+    covered = [np.abs(p.astype(int) - sky).sum(axis=2) > 30 for p in (impostor, mesh)]
+    union, both = covered[0] | covered[1], covered[0] & covered[1]
+    assert covered[1].sum() > 500  # the tree fills a good part of the view
+    assert both.sum() / union.sum() > 0.5
+    means = [
+        p[c].astype(float).mean(axis=0) for p, c in zip((impostor, mesh), covered, strict=True)
+    ]
+    assert np.abs(means[0] - means[1]).max() < 25, means
