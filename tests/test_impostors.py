@@ -107,3 +107,12 @@ def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx, monkeypatch):
         p[c].astype(float).mean(axis=0) for p, c in zip((impostor, mesh), covered, strict=True)
     ]
     assert np.abs(means[0] - means[1]).max() < 25, means
+
+
+def test_full_detail_switches_impostors_off_and_back():
+    from engine.bench.presets import full_detail
+
+    limit = frame_queue.IMPOSTOR_DISTANCE
+    with full_detail():
+        assert math.isinf(frame_queue.IMPOSTOR_DISTANCE)
+    assert limit == frame_queue.IMPOSTOR_DISTANCE
