@@ -323,3 +323,13 @@ def test_a_small_window_keeps_only_the_buttons(tmp_path):
     demo.world.resource(Viewport).width, demo.world.resource(Viewport).height = 1280, 720
     demo.frame()
     assert demo.shown(w.stats_panel) and demo.shown(w.help_panel) and demo.shown(w.preview_panel)
+
+
+def test_the_help_stays_hidden_where_the_window_is_too_short_for_it(tmp_path):
+    demo = Demo(size=(640, 360), tmp_path=tmp_path)
+    w = demo.ui.widgets
+    assert demo.ui.show_help and not demo.shown(w.help_panel)  # it would hide the game
+    assert demo.shown(w.stats_panel) and demo.shown(w.column)
+    demo.world.resource(Viewport).height = 720
+    demo.frame()
+    assert demo.shown(w.help_panel)

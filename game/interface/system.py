@@ -193,7 +193,8 @@ class InterfaceSystem(ExtractionSystem):
     def _arrange(self, world: World) -> dict[str, bool]:
         """Show what is asked for where the window has room: the column always; the stats
         and the help (moved up into the stats' place while they are hidden) where they miss
-        the column; the preview where it misses all three."""
+        the column, the help only where all of it fits above the window's bottom (on a small
+        window it would hide the game); the preview where it misses all three."""
         ui, w = self.interface, self.interface.widgets
         viewport = world.try_resource(Viewport) or Viewport()
         window = Rect.window(viewport.width, viewport.height)
@@ -205,7 +206,8 @@ class InterfaceSystem(ExtractionSystem):
         if help_node.place.y != top:
             help_node.place = replace(help_node.place, y=top)
         help_rect = help_node.place.resolve(window)
-        shown["help"] = ui.show_help and not _overlap(help_rect, column)
+        fits = help_rect.bottom <= window.bottom
+        shown["help"] = ui.show_help and fits and not _overlap(help_rect, column)
         taken = [column] + [r for r, k in ((stats, "stats"), (help_rect, "help")) if shown[k]]
         preview = _node(world, w.preview_panel).place.resolve(window)
         shown["preview"] = not any(_overlap(preview, r) for r in taken)
