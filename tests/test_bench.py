@@ -377,3 +377,13 @@ def test_preset_flags_are_usage_errors_where_they_do_not_fit(capsys):
         assert run_cli(main, "bench", args) == 2
         err = capsys.readouterr().err.strip()
         assert err.startswith("bench: error:") and "\n" not in err
+
+
+@pytest.mark.gl
+def test_startup_times_the_demo_to_its_first_frame(tmp_path, gl_context):
+    out = tmp_path / "startup.json"
+    result = bench("startup", "--runs", "1", "--no-ursina", "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    row = json.loads(out.read_text())
+    assert row["ours"]["median_s"] > 0 and len(row["ours"]["runs_s"]) == 1
+    assert row["ursina"] is None and "ours" in result.stdout

@@ -32,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Benchmark the engine: render a fixed scene, or time systems per tick.",
     )
     commands = parser.add_subparsers(
-        dest="command", required=True, metavar="{scene,shadows,pass,crowd,particles,ticks}"
+        dest="command", required=True, metavar="{scene,shadows,pass,crowd,particles,ticks,startup}"
     )
     scene = commands.add_parser(
         "scene",
@@ -110,6 +110,20 @@ def build_parser() -> argparse.ArgumentParser:
         "--repeats", type=positive_int, default=DEFAULT_REPEATS, metavar="R", help="timed ticks (7)"
     )
     ticks.add_argument("--json", type=Path, metavar="PATH", help="also write the rows here")
+    startup = commands.add_parser(
+        "startup", help="launch to first frame: the demo vs Ursina's terrain and trees"
+    )
+    startup.add_argument(
+        "--runs", type=positive_int, default=5, metavar="N", help="timed runs after a warm-up (5)"
+    )
+    startup.add_argument(
+        "--ursina-venv",
+        type=Path,
+        metavar="DIR",
+        help="venv for Ursina, made if missing and kept (default: a temporary one)",
+    )
+    startup.add_argument("--no-ursina", action="store_true", help="time only the demo")
+    startup.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
     return parser
 
 
@@ -157,6 +171,11 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         result = run_particle_cost(args.size, args.count, args.pairs, scene_build(args))
         print_table(("metric", "value"), particle_rows(result))
+    elif args.command == "startup":
+        from engine.bench.startup import run_startup, startup_rows
+
+        result = run_startup(args.runs, args.ursina_venv, not args.no_ursina)
+        print_table(("wall to first frame", "median s"), startup_rows(result))
     else:
         from engine.bench.ticks import TICK_COLUMNS, run_ticks, tick_footer, tick_table
 
