@@ -24,8 +24,8 @@ from engine.cli import CliParser, int_list, non_negative_int, positive_int, run_
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``scene``, ``shadows``, ``pass``, ``crowd``, ``particles`` and ``ticks``
-    subcommands; bad flags become one-line usage errors. A pass's name is checked in
+    """The ``scene``, ``shadows``, ``pass``, ``crowd``, ``particles``, ``startup`` and
+    ``ticks`` subcommands; bad flags become one-line usage errors. A pass's name is checked in
     :func:`main`, since listing the passes loads GL."""
     parser = CliParser(
         prog="python -m engine.bench",
