@@ -26,7 +26,15 @@ def key_name(symbol: int) -> str:
 
 
 def connect(window: Any, inp: Input) -> None:
-    """Register handlers on a pyglet window that keep ``inp`` up to date."""
+    """Register handlers on a pyglet window that keep ``inp`` up to date. The mouse's
+    position is kept in framebuffer pixels, as the Viewport and the GUI count them (on a
+    HiDPI screen pyglet gives window points, half as many); its motion stays in points, so
+    looking round turns as far on any screen."""
+
+    def place(x: float, y: float) -> None:
+        fb_width, fb_height = window.get_framebuffer_size()
+        inp.mouse_x = x * fb_width / max(window.width, 1)
+        inp.mouse_y = y * fb_height / max(window.height, 1)
 
     def on_key_press(symbol: int, modifiers: int) -> None:
         name = key_name(symbol)
@@ -40,7 +48,7 @@ def connect(window: Any, inp: Input) -> None:
         inp.text += text
 
     def on_mouse_motion(x: int, y: int, dx: int, dy: int) -> None:
-        inp.mouse_x, inp.mouse_y = x, y
+        place(x, y)
         inp.mouse_dx += dx
         inp.mouse_dy += dy
 
@@ -48,9 +56,11 @@ def connect(window: Any, inp: Input) -> None:
         on_mouse_motion(x, y, dx, dy)
 
     def on_mouse_press(x: int, y: int, button: int, modifiers: int) -> None:
+        place(x, y)  # a click lands where it is, even with no motion before it
         inp.mouse_buttons.add(_BUTTONS.get(button, str(button)))
 
     def on_mouse_release(x: int, y: int, button: int, modifiers: int) -> None:
+        place(x, y)
         inp.mouse_buttons.discard(_BUTTONS.get(button, str(button)))
 
     def on_mouse_scroll(x: int, y: int, scroll_x: float, scroll_y: float) -> None:
