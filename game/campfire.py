@@ -20,6 +20,8 @@ from engine.components import MeshRenderer, PointLight, Transform
 from engine.math.matrices import quat_from_axis_angle
 from engine.particles import presets
 from engine.particles.flicker import FlickerLight, FlickerSystem
+from engine.particles.state import warm_up
+from engine.systems.particles import emitter_matrix
 from game import models
 
 STONES = 9
@@ -27,6 +29,8 @@ RING_RADIUS = 0.55  # metres from the fire's centre to the stones' middles
 LOGS = 4
 FIRE_HEIGHT = 0.22  # the flames' emitter above the ground: among the logs, not under it
 SMOKE_HEIGHT = 1.0
+WARM_UP_SECONDS = 4.0  # of burning before the first frame: flames full, smoke risen
+WARM_UP_STEP = 1.0 / 30.0  # coarser than a frame: warming costs start-up time
 LIGHT_HEIGHT = 0.7
 FIRE_LIGHT = (1.0, 0.6, 0.28)
 
@@ -132,9 +136,12 @@ def add_campfire(app, position: tuple[float, float, float], seed: int = 0) -> Ca
     model = world.create_entity(
         Transform(position=(x, y, z), rotation=turn), MeshRenderer(campfire_model(seed))
     )
-    fire = world.create_entity(above(FIRE_HEIGHT), presets.fire(seed))
-    sparks = world.create_entity(above(FIRE_HEIGHT + 0.1), presets.sparks(seed + 1))
-    smoke = world.create_entity(above(SMOKE_HEIGHT), presets.smoke(seed + 2))
+    emitters = [
+        (FIRE_HEIGHT, presets.fire(seed)),
+        (FIRE_HEIGHT + 0.1, presets.sparks(seed + 1)),
+        (SMOKE_HEIGHT, presets.smoke(seed + 2)),
+    ]
+    fire, sparks, smoke = (_burning(world, above(h), e) for h, e in emitters)
     flicker = FlickerLight(intensity=2.6, color=FIRE_LIGHT, seed=seed)
     light = world.create_entity(
         above(LIGHT_HEIGHT),
@@ -143,6 +150,12 @@ def add_campfire(app, position: tuple[float, float, float], seed: int = 0) -> Ca
     )
     _ensure_system(app, FlickerSystem)
     return Campfire(model, fire, smoke, sparks, light)
+
+
+def _burning(world, place: Transform, emitter) -> int:
+    """An emitter's entity, warmed up so it is in full flow from the first frame."""
+    warm_up(emitter, emitter_matrix(place), WARM_UP_SECONDS, WARM_UP_STEP)
+    return world.create_entity(place, emitter)
 
 
 def crown_box(tree: Model) -> tuple[np.ndarray, np.ndarray]:
@@ -180,7 +193,9 @@ def add_falling_leaves(
         height = (centre[1] - 0.3 * half[1]) * scale
         x, z = x + centre[0] * scale, z + centre[2] * scale
     emitters = presets.falling_leaves(seed, area, height, rate)
-    world = app.world
+    world, place = app.world, Transform(position=(x, y + height, z))
+    for emitter in emitters:  # leaves already on their way down, as they would be
+        warm_up(emitter, emitter_matrix(place), WARM_UP_SECONDS, WARM_UP_STEP)
     return [
         world.create_entity(Transform(position=(x, y + height, z)), emitter) for emitter in emitters
     ]

@@ -254,3 +254,16 @@ def test_falling_leaves_start_in_a_broadleaf_crown():
         assert centre[1] - half[1] < position[1] - 1.0 < centre[1]  # the crown's lower half
         emitter = app.world.component(entity, Emitter)
         assert emitter.volume == "box" and emitter.extent[0] < half[0]
+
+
+def test_a_new_campfire_is_already_burning_and_its_smoke_risen():
+    from engine.components.particles import Emitter
+    from engine.testing import FakeApp
+    from game.campfire import SMOKE_HEIGHT, add_campfire
+
+    app = FakeApp()
+    fire = add_campfire(app, (0.0, 0.0, 0.0), seed=3)
+    flames = app.world.component(fire.fire, Emitter)
+    smoke = app.world.component(fire.smoke, Emitter)
+    assert flames.count > 20  # in full flow before its first step
+    assert smoke.state.alive("position")[:, 1].max() > SMOKE_HEIGHT + 1.5

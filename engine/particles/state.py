@@ -30,7 +30,6 @@ class ParticleState:
         self.count = 0
         self.carry = 0.0
         self.rng = np.random.default_rng(seed)
-        self.version = 0  # bumped every step that changed anything
         self.cone_basis: tuple[tuple, np.ndarray] | None = None  # (direction, axis/u/v rows)
         for name, width in _FIELDS.items():
             shape = (capacity, width) if width else (capacity,)
@@ -58,7 +57,6 @@ class ParticleState:
     def clear(self) -> None:
         self.count = 0
         self.carry = 0.0
-        self.version += 1
 
 
 def step_emitter(emitter: Emitter, world: np.ndarray, dt: float) -> None:
@@ -77,8 +75,14 @@ def step_emitter(emitter: Emitter, world: np.ndarray, dt: float) -> None:
     room = emitter.max_particles - state.count
     if wanted > 0 and room > 0:
         _spawn(emitter, state, min(wanted, room), world)
-    if state.count or wanted:
-        state.version += 1
+
+
+def warm_up(emitter: Emitter, world: np.ndarray, seconds: float, dt: float = 1.0 / 60.0) -> None:
+    """Step an emitter standing at ``world`` for ``seconds`` before its first frame, so a
+    fire is burning and smoke already rising when the scene is first seen, not growing
+    from nothing."""
+    for _ in range(round(seconds / dt)):
+        step_emitter(emitter, world, dt)
 
 
 def _integrate(emitter: Emitter, state: ParticleState, dt: float) -> None:
