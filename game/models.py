@@ -266,25 +266,31 @@ def pine_tree(seed: int = 0) -> Model:
     )
 
 
-def _crown(
-    radius: float, centre_y: float, rng: np.random.Generator, seed: int
+def lumpy_crown(
+    radius: float,
+    centre_y: float,
+    rng: np.random.Generator,
+    seed: int,
+    angles: np.ndarray,
+    side_scale: tuple[float, float] = (0.55, 0.7),
 ) -> tuple[MeshData, MeshData]:
-    """A broad, squashed main lump with two smaller lumps bulging out of its sides; and the
-    same lumps a subdivision coarser (a quarter of the triangles), the crown's LOD stand-in."""
+    """A broad, squashed main lump with smaller lumps bulging out of its sides at ``angles``
+    (radians about +Y, each ``side_scale`` of the radius across); and the same lumps a
+    subdivision coarser (a quarter of the triangles), the crown's LOD stand-in."""
     lumps = [
         (
             (2, 0.22, seed),
             transform_matrix((0.0, centre_y, 0.0), 0.0, (radius, radius * 0.8, radius)),
         )
     ]
-    for k, angle in enumerate(rng.uniform(0, 2 * np.pi) + np.array([0.0, 2.4])):
+    for k, angle in enumerate(angles):
         spread = 0.7 * radius
         at = (
             np.sin(angle) * spread,
             centre_y - rng.uniform(0.0, 0.35) * radius,
             np.cos(angle) * spread,
         )
-        scale = radius * rng.uniform(0.55, 0.7)
+        scale = radius * rng.uniform(*side_scale)
         lumps.append(((1, 0.25, seed * 7 + k + 1), transform_matrix(at, angle, scale)))
     return tuple(
         merge([(_lumpy_sphere(s - coarser, r, sd), m) for (s, r, sd), m in lumps], "crown")
@@ -299,7 +305,8 @@ def broadleaf_tree(seed: int = 0) -> Model:
     trunk_h = rng.uniform(1.6, 2.3)
     radius = rng.uniform(1.6, 2.1)
     trunk = cylinder(0.22, 0.12, trunk_h + 0.6 * radius, 8, caps=False)
-    crown, coarse = _crown(radius, trunk_h + 0.7 * radius, rng, seed)
+    angles = rng.uniform(0, 2 * np.pi) + np.array([0.0, 2.4])
+    crown, coarse = lumpy_crown(radius, trunk_h + 0.7 * radius, rng, seed, angles)
     return Model(
         [
             ModelPart(trunk, material("bark")),

@@ -29,9 +29,8 @@ from functools import partial
 import numpy as np
 
 from engine.app import App
-from engine.assets.mesh import MeshData, Model, ModelPart
-from engine.assets.noise import fbm3
-from engine.assets.shapes import cylinder, displace, icosphere, merge, plane, transform_matrix
+from engine.assets.mesh import Model, ModelPart
+from engine.assets.shapes import cylinder, plane
 from engine.bench.core import PRESETS, SEED
 from engine.components import (
     Camera,
@@ -284,12 +283,6 @@ def build_thesis(app: App) -> dict:
 # forest
 
 
-def _lump(subdivisions: int, roughness: float, seed: int) -> MeshData:
-    sphere = icosphere(1.0, subdivisions)
-    offsets = roughness * fbm3(sphere.positions * 1.6 + seed * 3.7, octaves=3, seed=seed)
-    return displace(sphere, offsets)
-
-
 def forest_tree(seed: int = 0) -> Model:
     """A broadleaf of FOREST_TREE_VERTICES vertices (576 triangles): a trunk under a lumpy
     crown of one big lump and three smaller ones round it; the crown's LOD stand-in is the
@@ -301,27 +294,10 @@ def forest_tree(seed: int = 0) -> Model:
     rng = np.random.default_rng([seed, 400])
     trunk_h, radius = rng.uniform(1.8, 2.4), rng.uniform(1.6, 2.1)
     trunk = cylinder(0.22, 0.12, trunk_h + 0.6 * radius, 8, caps=False)
-    centre_y = trunk_h + 0.7 * radius
-    lumps = [
-        (
-            (2, 0.22, seed),
-            transform_matrix((0.0, centre_y, 0.0), 0.0, (radius, 0.8 * radius, radius)),
-        )
-    ]
     start = rng.uniform(0.0, 2.0 * np.pi)
-    for k in range(3):
-        angle = start + k * 2.0 * np.pi / 3.0 + rng.uniform(-0.3, 0.3)
-        spread = 0.7 * radius
-        at = (
-            np.sin(angle) * spread,
-            centre_y - rng.uniform(0.0, 0.35) * radius,
-            np.cos(angle) * spread,
-        )
-        scale = radius * rng.uniform(0.5, 0.65)
-        lumps.append(((1, 0.25, seed * 7 + k + 1), transform_matrix(at, angle, scale)))
-    crown, coarse = (
-        merge([(_lump(s - coarser, r, sd), m) for (s, r, sd), m in lumps], "crown")
-        for coarser in (0, 1)
+    angles = start + np.arange(3) * 2.0 * np.pi / 3.0 + rng.uniform(-0.3, 0.3, 3)
+    crown, coarse = models.lumpy_crown(
+        radius, trunk_h + 0.7 * radius, rng, seed, angles, side_scale=(0.5, 0.65)
     )
     return Model(
         [
