@@ -178,7 +178,9 @@ def test_cross_fade_weights_rise_linearly_and_the_pose_blends():
     tick(world, AnimationSystem(), dt=0.25, steps=1)
     # lift is at t = 1.25 (height 1.25), bend leaves the root at 0; weight 0.25 on bend.
     assert character.node_position("j0")[1] == pytest.approx(1.25 * 0.75)
-    assert fading.play("bend") is None and fading.index == 1  # already playing: no restart
+    playing_since = fading.time
+    fading.play("bend")  # already playing: no restart
+    assert fading.index == 1 and fading.time == playing_since
 
 
 def test_group_posing_equals_posing_each_character_alone():

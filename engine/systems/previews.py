@@ -66,8 +66,9 @@ class PreviewSystem(ExtractionSystem):
             model, skeleton = _subject(world, draw.preview)
             if model is None:
                 continue
-            batches = [self._batch(draw.entity, i, part, skeleton) for i, part in _parts(model)]
-            live.update((draw.entity, i) for i, _ in _parts(model))
+            parts = enumerate(model.parts)
+            batches = [self._batch(draw.entity, i, part, skeleton) for i, part in parts]
+            live.update((draw.entity, i) for i in range(len(model.parts)))
             preview = draw.preview
             centre, radius = model.bounds()
             distance = preview.distance if preview.distance > 0 else radius * 3.0
@@ -117,7 +118,3 @@ def _subject(world: World, preview) -> tuple[Model | None, Skeleton | None]:
             return renderer.model, skeleton
     model = preview.model if isinstance(preview.model, Model) else None
     return model, None
-
-
-def _parts(model: Model):
-    return list(enumerate(model.parts))

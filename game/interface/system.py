@@ -19,6 +19,7 @@ window keeps the buttons and drops the rest.
 from __future__ import annotations
 
 import logging
+import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -226,7 +227,7 @@ class InterfaceSystem(ExtractionSystem):
         stats = getattr(self.app, "stats", None)
         frame_ms = list(getattr(stats, "frame_ms", ()))
         new = frame_ms[self._stats_frames :] if self._stats_at is not None else frame_ms[-30:]
-        ms = sum(new) / len(new) if new else 0.0
+        ms = statistics.median(new) if new else 0.0  # one slow frame (a compile) is not it
         elapsed = wall - self._stats_at if self._stats_at is not None else 0.0
         fps = len(new) / elapsed if elapsed > 0 and new else (1000.0 / ms if ms > 0 else 0.0)
         draws, triangles = _draws(self.app, stats)
