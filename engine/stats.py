@@ -1,23 +1,85 @@
-"""Frame statistics: collected every frame, summarised as medians for --stats and benchmarks."""
+"""Frame statistics: collected every frame, summarised as medians for --stats and benchmarks.
+
+Each timing keeps only its last HISTORY values, in a ring allocated once: a game running for
+hours must not grow by a float a frame per system (lists did, about 0.5 KiB a frame).
+"""
 
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 
+# Values kept per timing: a minute at 60 fps, more than any benchmark measures in one go.
+HISTORY = 3600
 
-def _median(values: list[float]) -> float:
-    return float(np.median(values)) if values else 0.0
+
+class Series:
+    """The last ``capacity`` values of one timing, oldest first, in a preallocated numpy
+    ring, so its memory is fixed from the first value on. It reads like the list it
+    replaced (``len``, iteration, indexing, ``np.median``); ``total`` counts every value
+    ever appended, and :meth:`since` gives those appended after an earlier ``total``."""
+
+    __slots__ = ("_values", "total")
+
+    def __init__(self, values: Iterable[float] = (), capacity: int = HISTORY) -> None:
+        if capacity < 1:
+            raise ValueError(f"a series keeps at least one value, got capacity {capacity}")
+        self._values = np.zeros(capacity, dtype=np.float64)
+        self.total = 0
+        self.extend(values)
+
+    def append(self, value: float) -> None:
+        self._values[self.total % len(self._values)] = value
+        self.total += 1
+
+    def extend(self, values: Iterable[float]) -> None:
+        for value in values:
+            self.append(value)
+
+    def __len__(self) -> int:
+        return min(self.total, len(self._values))
+
+    def array(self) -> np.ndarray:
+        """The kept values, oldest first (a copy)."""
+        capacity = len(self._values)
+        if self.total <= capacity:
+            return self._values[: self.total].copy()
+        start = self.total % capacity
+        return np.concatenate([self._values[start:], self._values[:start]])
+
+    def since(self, total: int) -> list[float]:
+        """The values appended after ``total`` had been reached (as many as are kept)."""
+        count = min(max(self.total - total, 0), len(self))
+        return self.array()[len(self) - count :].tolist()
+
+    def __iter__(self) -> Iterator[float]:
+        return iter(self.array().tolist())
+
+    def __getitem__(self, index: int | slice) -> float | list[float]:
+        values = self.array()[index]
+        return values.tolist() if isinstance(index, slice) else float(values)
+
+    def __array__(self, dtype=None, copy=None) -> np.ndarray:
+        values = self.array()
+        return values if dtype is None else values.astype(dtype)
+
+    def __repr__(self) -> str:
+        return f"Series({self.array().tolist()!r}, total={self.total})"
+
+
+def _median(values: Series) -> float:
+    return float(np.median(np.asarray(values, dtype=np.float64))) if len(values) else 0.0
 
 
 @dataclass(slots=True)
 class FrameStats:
-    frame_ms: list[float] = field(default_factory=list)
-    cpu_ms: list[float] = field(default_factory=list)
-    systems_ms: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
-    passes_ms: dict[str, list[float]] = field(default_factory=lambda: defaultdict(list))
+    frame_ms: Series = field(default_factory=Series)
+    cpu_ms: Series = field(default_factory=Series)
+    systems_ms: dict[str, Series] = field(default_factory=lambda: defaultdict(Series))
+    passes_ms: dict[str, Series] = field(default_factory=lambda: defaultdict(Series))
     draw_calls: int = 0
     triangles: int = 0
     culled_batches: int = 0
@@ -25,17 +87,19 @@ class FrameStats:
 
     @property
     def frames(self) -> int:
-        return len(self.frame_ms)
+        """Frames run (the medians cover the last HISTORY of them)."""
+        return self.frame_ms.total
 
     def summary(self, size: tuple[int, int]) -> dict:
-        """The JSON shape of ``--stats``: medians (and p95 frame time) over the frames run."""
+        """The JSON shape of ``--stats``: medians (and p95 frame time) over the last HISTORY
+        frames run."""
         frame_median = _median(self.frame_ms)
         result = {
             "frames": self.frames,
             "size": list(size),
             "frame_ms": {
                 "median": frame_median,
-                "p95": float(np.percentile(self.frame_ms, 95)) if self.frame_ms else 0.0,
+                "p95": float(np.percentile(np.asarray(self.frame_ms), 95)) if self.frames else 0.0,
             },
             "fps": 1000.0 / frame_median if frame_median > 0 else 0.0,
             "cpu_ms": {"median": _median(self.cpu_ms)},

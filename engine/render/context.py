@@ -5,27 +5,34 @@ from __future__ import annotations
 import moderngl
 
 from engine.errors import ContextError
+from engine.render.gl_objects import GlObjects
 
 REQUIRED_GL = 330
 
 
 def create_headless_context() -> moderngl.Context:
-    """An EGL context with no display (Mesa llvmpipe on CPU-only machines)."""
+    """An EGL context with no display (Mesa llvmpipe on CPU-only machines), its GL objects
+    counted from the start (engine.render.gl_objects)."""
     try:
-        return moderngl.create_standalone_context(backend="egl", require=REQUIRED_GL)
+        ctx = moderngl.create_standalone_context(backend="egl", require=REQUIRED_GL)
     except Exception as exc:  # moderngl/glcontext raise several types for a missing EGL
         raise ContextError(
             f"cannot create a headless OpenGL {REQUIRED_GL // 100}.{REQUIRED_GL % 100 // 10} "
             f"context through EGL ({exc}); install Mesa's EGL (libegl1, libegl-mesa0)"
         ) from None
+    GlObjects.of(ctx)
+    return ctx
 
 
 def attach_to_window() -> moderngl.Context:
-    """Wrap the OpenGL context that the current pyglet window made current."""
+    """Wrap the OpenGL context that the current pyglet window made current, its GL objects
+    counted from the start."""
     try:
-        return moderngl.create_context(require=REQUIRED_GL)
+        ctx = moderngl.create_context(require=REQUIRED_GL)
     except Exception as exc:
         raise ContextError(f"the window's OpenGL context is unusable: {exc}") from None
+    GlObjects.of(ctx)
+    return ctx
 
 
 def check_gl_error(ctx: moderngl.Context, where: str) -> None:
