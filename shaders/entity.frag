@@ -1,6 +1,6 @@
 #version 330 core
-// Variants by define: POINT_LIGHTS (0-4), NORMAL_MAP, SPECULAR_MAP, ALPHA_TEST. Each costs
-// texture taps or a discard per pixel, so a material pays only for what it uses.
+// Variants by define: POINT_LIGHTS (0-4), NORMAL_MAP, SPECULAR_MAP, ALPHA_TEST, LOD_FADE.
+// Each costs texture taps or a discard per pixel, so a material pays only for what it uses.
 #include "color.glsl"
 #include "lighting.glsl"
 #include "shadows.glsl"
@@ -13,6 +13,10 @@ in float v_visibility;
 in vec3 v_tangent;
 in float v_handedness;
 uniform sampler2D u_normal_map;
+#endif
+#ifdef LOD_FADE
+#include "dither.glsl"
+flat in vec2 v_lod_fade;
 #endif
 #ifdef SPECULAR_MAP
 uniform sampler2D u_specular_map;
@@ -43,6 +47,11 @@ vec3 surface_normal() {
 }
 
 void main() {
+#ifdef LOD_FADE
+    if (lod_dithered_out(v_lod_fade)) {
+        discard;
+    }
+#endif
     vec4 albedo = texture(u_texture, v_uv) * u_base_color;
 #ifdef ALPHA_TEST
     if (albedo.a < u_alpha_cutoff) {

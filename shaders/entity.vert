@@ -3,9 +3,15 @@
 #include "shadow_coords.glsl"
 // Instanced static meshes: one model matrix and atlas cell offset per instance.
 // Variants: NORMAL_MAP (tangent frame passed on), SKINNED (the model matrix times the
-// vertex's blended joint matrices), FAKE_LIGHTING is a uniform.
+// vertex's blended joint matrices), LOD_FADE (dithered against the neighbour level of
+// detail in a band, see lod_fade.glsl), FAKE_LIGHTING is a uniform.
 #ifdef SKINNED
 #include "skinning.glsl"
+#endif
+#ifdef LOD_FADE
+#include "lod_fade.glsl"
+uniform vec4 u_bounds;  // the full mesh's bounds sphere in its space: centre, radius
+flat out vec2 v_lod_fade;
 #endif
 in vec3 in_position;
 in vec3 in_normal;
@@ -23,6 +29,9 @@ uniform mat4 u_view;
 uniform int u_atlas_rows;
 uniform vec4 u_clip_plane;
 uniform bool u_fake_lighting;
+#ifdef LOD_FADE
+uniform vec3 u_camera_position;
+#endif
 
 out vec3 v_world_pos;
 out vec3 v_normal;
@@ -36,6 +45,12 @@ void main() {
     mat4 model = in_model;
 #endif
     vec4 world = model * vec4(in_position, 1.0);
+#ifdef LOD_FADE
+    mat3 basis = mat3(in_model);
+    float scale = max(length(basis[0]), max(length(basis[1]), length(basis[2])));
+    vec3 centre = (in_model * vec4(u_bounds.xyz, 1.0)).xyz;
+    v_lod_fade = lod_fade(centre, u_bounds.w * scale, u_camera_position);
+#endif
     v_world_pos = world.xyz;
     gl_ClipDistance[0] = dot(world, u_clip_plane);
     mat3 normal_matrix = mat3(model);

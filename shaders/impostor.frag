@@ -3,6 +3,10 @@
 // fogged like the entities; cut out at half coverage, so they write depth like geometry.
 #include "color.glsl"
 #include "lighting.glsl"
+#ifdef LOD_FADE
+#include "dither.glsl"
+flat in vec2 v_lod_fade;
+#endif
 
 in vec2 v_uv;
 in vec3 v_world_pos;
@@ -16,6 +20,11 @@ uniform vec3 u_fog_linear;
 out vec4 out_color;
 
 void main() {
+#ifdef LOD_FADE
+    if (lod_dithered_out(v_lod_fade)) {
+        discard;
+    }
+#endif
     vec4 albedo = texture(u_albedo, v_uv);
     if (albedo.a < 0.5) {
         discard;

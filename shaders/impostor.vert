@@ -1,7 +1,12 @@
 #version 330 core
 #include "fog.glsl"
 // Impostors: one quad per far instance, turned about +Y to face the eye, textured from the
-// baked side view nearest the direction the eye sees the instance from.
+// baked side view nearest the direction the eye sees the instance from. LOD_FADE: dithered
+// in against the mesh's stand-in across a band (see lod_fade.glsl).
+#ifdef LOD_FADE
+#include "lod_fade.glsl"
+flat out vec2 v_lod_fade;
+#endif
 in vec2 in_corner;  // (+-1, +-1)
 in vec3 in_origin;  // the instance matrix's origin
 in float in_yaw;  // its turn about +Y: the mesh's +X goes to (cos, 0, -sin)
@@ -38,6 +43,9 @@ void main() {
     float view = mod(floor(atan(seen.x, seen.z) / step + 0.5), u_views);
     vec3 right = vec3(to_eye.z, 0.0, -to_eye.x);
     float radius = u_radius * in_scale;
+#ifdef LOD_FADE
+    v_lod_fade = lod_fade(centre, radius, u_camera_position);
+#endif
     float push = radius * u_push;
     // Moved towards the eye, the quad is shrunk to keep its size on screen.
     float size = radius * max(1.0 - push / max(length(u_camera_position - centre), 1e-3), 0.5);

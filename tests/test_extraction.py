@@ -431,7 +431,7 @@ def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
     world = make_world()
     camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=500.0))
     world.resource(ActiveCamera).entity = camera
-    depths = [5.0, 20.0, LOD_DISTANCE + 5.0, LOD_DISTANCE + 20.0, LOD_DISTANCE + 25.0]
+    depths = [5.0, 20.0, LOD_DISTANCE + 10.0, LOD_DISTANCE + 20.0, LOD_DISTANCE + 25.0]
     for z in depths:  # one cell (64 m), so one batch, straddling the distance
         world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))
     tick(world, TransformSystem())
@@ -440,3 +440,44 @@ def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
     assert sorted((b.far, b.instance_count) for b in first) == [(False, 2), (True, 3)]
     again = extract(world, schedule).batches
     assert {b.id for b in again} == {b.id for b in first}  # still camera: nothing new to upload
+    assert all(b.fade is None for b in first)  # none near the edge: none cross-fading
+
+
+def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
+    from engine.assets.mesh import Material, ModelPart
+    from engine.frame.queue import IMPOSTOR_DISTANCE, LOD_DISTANCE
+
+    fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
+    tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
+    world = make_world()
+    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=500.0))
+    world.resource(ActiveCamera).entity = camera
+    for z in (5.0, LOD_DISTANCE + 1.0, LOD_DISTANCE + 20.0):
+        world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))
+    tick(world, TransformSystem())
+    batches = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()])).batches
+    drawn = sorted((b.near, b.far, b.fade or (), b.instance_count) for b in batches)
+    assert drawn == [
+        (False, False, (), 1),  # the near tree's cell, drawn whole
+        (False, True, (), 1),
+        (False, True, (LOD_DISTANCE, IMPOSTOR_DISTANCE), 1),
+        (True, False, (-math.inf, LOD_DISTANCE), 1),
+    ]
+    fading = [b for b in batches if b.fade is not None]
+    assert fading[0].matrices.tobytes() == fading[1].matrices.tobytes()  # the same tree
+
+
+@pytest.mark.parametrize("band", [4.0, 10.0, 70.0])
+def test_detail_levels_draw_each_instance_whole_once_or_fading_at_two_neighbours(band):
+    from engine.systems.render import detail_levels
+
+    gap = np.linspace(-5.0, 300.0, 4000)
+    levels = detail_levels(gap, [60.0, 120.0], band)
+    solid = np.stack([s for s, _, _ in levels]).astype(int)
+    fade = np.stack([f for _, f, _ in levels]).astype(int)
+    whole = solid.sum(axis=0) == 1
+    assert np.all(whole | (fade.sum(axis=0) >= 2))
+    assert not np.any(whole & (fade.sum(axis=0) > 0))
+    for level, (_, f, (lower, upper)) in enumerate(levels):
+        assert (lower, upper) == ((-math.inf, 60.0, 120.0)[level], (60.0, 120.0, math.inf)[level])
+        assert np.all((np.abs(gap[f] - lower) <= band) | (np.abs(gap[f] - upper) <= band))

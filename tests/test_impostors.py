@@ -116,3 +116,69 @@ def test_full_detail_switches_impostors_off_and_back():
     with full_detail():
         assert math.isinf(frame_queue.IMPOSTOR_DISTANCE)
     assert limit == frame_queue.IMPOSTOR_DISTANCE
+
+
+def _coverage_across_a_switch(ctx, monkeypatch, limit_name: str, model: Model) -> dict:
+    """What covers the sky at the far level, the near level and half-way across the band
+    where the first gives way to the second (``limit_name`` set to the instance's gap)."""
+    from tests.gl_scene import SIZE, render
+
+    distance = 150.0
+
+    def drawn(limit: float):
+        monkeypatch.setattr(frame_queue, limit_name, limit)
+        world = make_world(SIZE)
+        world.set_resource(ShadowSettings(enabled=False))
+        world.resource(Environment).fog_density = 0.0
+        world.resource(Environment).fog_color = (0.0, 0.0, 1.0)
+        world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4)))
+        camera = world.create_entity(
+            Transform(position=(0.0, 1.0, distance)), Camera(fov_y=3.0, far=1000.0)
+        )
+        world.resource(ActiveCamera).entity = camera
+        world.create_entity(Transform(position=(0.0, 1.0, 0.0)), MeshRenderer(model))
+        pixels, stats = render(ctx, world)
+        covered = np.abs(pixels.astype(int) - (0, 0, 255)).sum(axis=2) > 30
+        return covered, stats.draw_calls
+
+    _, radius = model.parts[0].mesh.bounds()
+    gap = distance - radius
+    return {"far": drawn(gap - 30.0), "near": drawn(gap + 30.0), "fading": drawn(gap)}
+
+
+def _assert_dithered_between(levels: dict, hole_tolerance: float) -> None:
+    (far, far_draws), (near, near_draws), (fading, fading_draws) = (
+        levels["far"],
+        levels["near"],
+        levels["fading"],
+    )
+    assert fading_draws == far_draws + near_draws  # both levels drawn in the band
+    both, either = near & far, near | far
+    assert np.mean(fading[both]) >= 1.0 - hole_tolerance  # no holes where both cover
+    assert not np.any(fading & ~either)  # nothing neither level draws
+    only_one = either & ~both
+    assert only_one.sum() > 30  # the levels differ enough for the dither to show
+    assert 0.25 < np.mean(fading[only_one]) < 0.75  # each level keeps about half
+
+
+@pytest.mark.gl
+def test_a_mesh_and_its_stand_in_dither_into_each_other_across_the_lod_distance(ctx, monkeypatch):
+    from engine.assets.shapes import uv_sphere
+
+    ball = Model(
+        [ModelPart(uv_sphere(1.0, 32, 16), Material(name="ball"), lod_mesh=uv_sphere(1.0, 5, 3))]
+    )
+    monkeypatch.setattr(frame_queue, "IMPOSTOR_DISTANCE", math.inf)
+    _assert_dithered_between(
+        _coverage_across_a_switch(ctx, monkeypatch, "LOD_DISTANCE", ball), hole_tolerance=0.0
+    )
+
+
+@pytest.mark.gl
+def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx, monkeypatch):
+    from engine.bench.presets import forest_tree
+
+    monkeypatch.setattr(frame_queue, "LOD_DISTANCE", 1.0)
+    levels = _coverage_across_a_switch(ctx, monkeypatch, "IMPOSTOR_DISTANCE", forest_tree(0))
+    # A quad's cut-out edge and the mesh's differ by a pixel here and there.
+    _assert_dithered_between(levels, hole_tolerance=0.05)

@@ -31,6 +31,9 @@ class ImpostorDraw:
     positions: np.ndarray
     yaws: np.ndarray
     scales: np.ndarray
+    # The gap from the eye across which these instances fade in over the mesh's stand-in
+    # (engine.frame.queue.LOD_FADE_BAND); None: drawn whole.
+    fade_from: float | None = None
 
     @property
     def instance_count(self) -> int:

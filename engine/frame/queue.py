@@ -33,6 +33,9 @@ LOD_DISTANCE = 60.0
 # camera-facing quad each, from views of the mesh baked once (engine.frame.impostors). Read
 # at each use like LOD_DISTANCE; the full-detail reference sets it to inf too.
 IMPOSTOR_DISTANCE = 120.0
+# Metres of gap across which an instance at one of those distances is drawn at both levels,
+# each dithering away the other's pixels (shaders/lod_fade.glsl), so nothing pops.
+LOD_FADE_BAND = 10.0
 _ENVIRONMENT = Environment()  # a frame whose view system did not run keeps the default fog
 _batch_ids = itertools.count(1)
 
@@ -94,6 +97,11 @@ class Batch:
     palettes: np.ndarray | None = None
     # Drawn with lod_mesh: a main-view sub-batch of the instances past LOD_DISTANCE.
     far: bool = False
+    # Drawn with mesh, whatever the sub-batch's bounds: instances nearer than LOD_DISTANCE.
+    near: bool = False
+    # A sub-batch in a cross-fade band: the gaps (lower, upper; +-inf for none) across which
+    # it fades in and out, over LOD_FADE_BAND. None: drawn whole.
+    fade: tuple[float, float] | None = None
     version: int = 0
     built_tick: int = -1
     id: int = field(default_factory=lambda: next(_batch_ids))

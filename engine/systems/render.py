@@ -8,6 +8,7 @@ a forest spread over the map still culls by region while sharing a draw call per
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections import defaultdict
 from collections.abc import Hashable
@@ -31,6 +32,8 @@ from engine.systems.skinned import skinned_parts
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
+# Metres a fade band's instances reach past it: the shader measures the gap in float32.
+FADE_MARGIN = 0.25
 _IDENTITY = np.eye(4, dtype=np.float32)
 
 
@@ -78,12 +81,13 @@ class RenderSystem(ExtractionSystem):
         view: Hashable = "main",
         lods: bool = True,
     ) -> tuple[list[Batch], list[ImpostorDraw]]:
-        """Each batch split, instance by instance, into bands of distance: those nearer than
-        LOD_DISTANCE (drawn in full), those past it (a ``far`` sub-batch, drawn with the
-        part's stand-in, if it has one) and those past IMPOSTOR_DISTANCE (an impostor draw,
-        static batches only), so a cell of forest round the camera draws its far trees
-        coarse and its farthest as quads. Sub-batches are kept while the same instances fall
-        in each band (a camera turning on the spot uploads nothing)."""
+        """Each batch split, instance by instance, into levels of detail by distance: nearer
+        than LOD_DISTANCE (drawn in full), past it (drawn with the part's stand-in, if it
+        has one) and past IMPOSTOR_DISTANCE (impostors, static batches only), so a cell of
+        forest round the camera draws its far trees coarse and its farthest as quads. An
+        instance within half of LOD_FADE_BAND of a level's edge is drawn by both levels
+        (``fade`` sub-batches), which dither against each other. Sub-batches are kept while
+        the same instances fall in each (a camera turning on the spot uploads nothing)."""
         lod_limit = frame_queue.LOD_DISTANCE
         impostor_limit = frame_queue.IMPOSTOR_DISTANCE
         lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
@@ -92,8 +96,6 @@ class RenderSystem(ExtractionSystem):
         eye = np.asarray(eye, dtype=np.float64)
         out: list[Batch] = []
         far_draws: list[ImpostorDraw] = []
-        near_id = frame.view_id(("detail", view, "near"))
-        far_id = frame.view_id(("detail", view, "far"))
         for batch in visible:
             coarse = lods and batch.lod_mesh is not None
             # Skinned batches pose every frame; atlas cells would each need their own bake.
@@ -103,25 +105,30 @@ class RenderSystem(ExtractionSystem):
                 continue
             spheres = self.culler.spheres_of(batch)
             gap = np.linalg.norm(spheres.centres - eye, axis=1) - spheres.radii
-            past = gap > impostor_limit if quads else np.zeros(len(gap), bool)
-            far = (gap > lod_limit) & ~past if coarse else np.zeros(len(gap), bool)
-            if not (far.any() or past.any()):
+            edges = [lod_limit] if coarse else []
+            edges += [impostor_limit] if quads else []
+            levels = detail_levels(gap, edges, frame_queue.LOD_FADE_BAND)
+            if levels[0][0].all():
                 out.append(batch)
                 continue
-            near = ~(far | past)
-            if near.all():
-                out.append(batch)
-            elif near.any():
-                out.append(self.culler.subset((near_id, batch.id), batch, near))
-            if far.any():
-                sub = self.culler.subset((far_id, batch.id), batch, far)
-                sub.far = True
-                out.append(sub)
-            if past.any():
-                matrices = batch.matrices[past]
-                far_draws.append(
-                    impostor_draw(batch.mesh, batch.material, batch.part_matrix, matrices)
-                )
+            if quads:
+                (solid, fade, window), levels = levels[-1], levels[:-1]
+                for mask, fade_from in ((solid, None), (fade, window[0])):
+                    if mask.any():
+                        draw = impostor_draw(
+                            batch.mesh, batch.material, batch.part_matrix, batch.matrices[mask]
+                        )
+                        draw.fade_from = fade_from
+                        far_draws.append(draw)
+            for level, (solid, fade, window) in enumerate(levels):
+                for kind, mask in (("solid", solid), ("fade", fade)):
+                    if not mask.any():
+                        continue
+                    key = frame.view_id(("detail", view, level, kind))
+                    sub = self.culler.subset((key, batch.id), batch, mask)
+                    sub.near, sub.far = coarse and level == 0, coarse and level == 1
+                    sub.fade = window if kind == "fade" else None
+                    out.append(sub)
         return out, far_draws
 
     def _view_batches(
@@ -193,6 +200,23 @@ class RenderSystem(ExtractionSystem):
             held = (part.mesh, stand_in_for(part.mesh, part.material))
             self._auto_lods[id(part.mesh)] = held
         return held[1]
+
+
+def detail_levels(
+    gap: np.ndarray, edges: list[float], band: float
+) -> list[tuple[np.ndarray, np.ndarray, tuple[float, float]]]:
+    """Per level of detail (one more than ``edges``, the ascending gaps where one level
+    gives way to the next): the mask of instances it draws whole, the mask of those it
+    draws fading (within half a ``band`` of one of its edges, and a little more, so the
+    shader's own measure of the gap lands inside), and its (lower, upper) edges."""
+    reach = 0.5 * band + FADE_MARGIN
+    bounds = [-math.inf, *edges, math.inf]
+    out = []
+    for lower, upper in itertools.pairwise(bounds):
+        solid = (gap >= lower + reach) & (gap < upper - reach)
+        fade = (np.abs(gap - lower) < reach) | (np.abs(gap - upper) < reach)
+        out.append((solid, fade, (lower, upper)))
+    return out
 
 
 def _groups(world: World, cell_size: float) -> dict[tuple, tuple[object, np.ndarray, np.ndarray]]:

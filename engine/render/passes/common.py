@@ -8,10 +8,12 @@ import moderngl
 import numpy as np
 
 from engine.color import srgb_to_linear
+from engine.frame import queue as frame_queue
 from engine.frame.queue import MAX_POINT_LIGHTS, Batch, Lights, RenderQueue
 
 GL_CLIP_DISTANCE0 = 0x3000
 PALETTE_UNIT = 7  # skin palettes; past every material, shadow and terrain unit
+LOD_NEVER = 1e9  # metres: a fade edge no instance reaches, for a level with none
 # Values compared with the last one written: plain numbers and tuples of them (arrays go as
 # bytes).
 _COMPARABLE = (int, float, bool, tuple)
@@ -180,3 +182,25 @@ def bind_palette(renderer, program: moderngl.Program, batch: Batch) -> None:
         return
     renderer.batch_palette(batch).use(PALETTE_UNIT)
     set_uniform(program, "u_palette", PALETTE_UNIT)
+
+
+def lod_fade_defines(batch: Batch) -> dict[str, int]:
+    """The LOD_FADE variant for a sub-batch in a cross-fade band."""
+    return {"LOD_FADE": 1} if batch.fade is not None else {}
+
+
+def lod_fade_edges(lower: float, upper: float) -> tuple[float, float, float]:
+    """``u_lod_edges`` for a level fading in past ``lower`` and out past ``upper`` (either
+    infinite for none: sent as a gap no instance reaches)."""
+    lower, upper = max(lower, -LOD_NEVER), min(upper, LOD_NEVER)
+    return (lower, upper, frame_queue.LOD_FADE_BAND)
+
+
+def bind_lod_fade(program: moderngl.Program, batch: Batch) -> None:
+    """Give a LOD_FADE program the batch's edges and its full mesh's bounds sphere (both
+    levels of an instance measure its gap from the same sphere, so they dither apart)."""
+    if batch.fade is None:
+        return
+    set_uniform(program, "u_lod_edges", lod_fade_edges(*batch.fade))
+    centre, radius = batch.mesh.bounds()
+    set_uniform(program, "u_bounds", (*(float(v) for v in centre), float(radius)))

@@ -18,7 +18,9 @@ from engine.frame.queue import Batch, RenderQueue
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import (
     PassUniforms,
+    bind_lod_fade,
     bind_palette,
+    lod_fade_defines,
     set_uniform,
     skinning_defines,
 )
@@ -57,7 +59,7 @@ def lod_mesh_for(batch: Batch, gap: float) -> MeshData:
     LOD_DISTANCE from the eye (``gap``, from :func:`gap_to`; views whose batches were not
     split), else its mesh."""
     limit = frame_queue.LOD_DISTANCE
-    if batch.lod_mesh is None or not math.isfinite(limit):
+    if batch.lod_mesh is None or batch.near or not math.isfinite(limit):
         return batch.mesh
     return batch.lod_mesh if batch.far or gap > limit else batch.mesh
 
@@ -77,12 +79,14 @@ class EntityPass(RenderPass):
             gap = gap_to(batch, eye)
             receiving = shadows.defines(gap, batch.material.vertex_shadows)
             defines = variant(batch.material, len(batch.lights)) | receiving
+            defines |= lod_fade_defines(batch)
             program = renderer.shaders.get(self.program_name, **defines, **skinning_defines(batch))
             if uniforms.first_use(program) and receiving:
                 renderer.outputs.shadows.bind(program, queue.shadows)
             uniforms.point_lights(program, batch.lights)
             self._bind_material(renderer, program, batch.material)
             bind_palette(renderer, program, batch)
+            bind_lod_fade(program, batch)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
             mesh = lod_mesh_for(batch, gap)

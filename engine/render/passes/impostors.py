@@ -7,13 +7,15 @@ the sun and ambient from the baked normals and fogged like the entities.
 
 from __future__ import annotations
 
+import math
+
 import moderngl
 import numpy as np
 
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.queue import RenderQueue
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import PassUniforms, set_uniform
+from engine.render.passes.common import PassUniforms, lod_fade_edges, set_uniform
 from engine.render.quads import InstancedQuads
 
 ALBEDO_UNIT, NORMAL_UNIT = 0, 1
@@ -46,13 +48,9 @@ class ImpostorPass(RenderPass):
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.BLEND | moderngl.CULL_FACE)
         uniforms = PassUniforms(queue)
-        program = renderer.shaders.get("impostor", POINT_LIGHTS=0, SPECULAR=0)
-        uniforms.first_use(program)
-        set_uniform(program, "u_push", PUSH)
-        set_uniform(program, "u_albedo", ALBEDO_UNIT)
-        set_uniform(program, "u_normals", NORMAL_UNIT)
         try:
             for draw, impostor in zip(queue.impostors, baked, strict=True):
+                program = self._program(renderer, uniforms, draw.fade_from)
                 set_uniform(program, "u_centre", tuple(float(v) for v in impostor.centre))
                 set_uniform(program, "u_radius", float(impostor.radius))
                 set_uniform(program, "u_views", float(impostor.views))
@@ -62,6 +60,19 @@ class ImpostorPass(RenderPass):
                 renderer.count_draw(2 * draw.instance_count)
         finally:
             ctx.enable(moderngl.CULL_FACE)
+
+    @staticmethod
+    def _program(renderer, uniforms: PassUniforms, fade_from: float | None) -> moderngl.Program:
+        """The impostor shader, dithered in past ``fade_from`` for a band's instances."""
+        fading = {"LOD_FADE": 1} if fade_from is not None else {}
+        program = renderer.shaders.get("impostor", POINT_LIGHTS=0, SPECULAR=0, **fading)
+        if uniforms.first_use(program):
+            set_uniform(program, "u_push", PUSH)
+            set_uniform(program, "u_albedo", ALBEDO_UNIT)
+            set_uniform(program, "u_normals", NORMAL_UNIT)
+        if fade_from is not None:
+            set_uniform(program, "u_lod_edges", lod_fade_edges(fade_from, math.inf))
+        return program
 
     def release(self) -> None:
         self._quads.release()
