@@ -365,11 +365,58 @@ def test_textures_are_url_decoded_and_uvs_flipped_colours_kept(tmp_path):
     assert red.material.base_color == pytest.approx((0.8, 0.1, 0.2, 1.0))
 
 
-def test_a_missing_texture_is_an_error_naming_the_image_and_the_model(tmp_path):
+def test_strict_refuses_a_missing_texture_naming_the_image_and_the_model(tmp_path):
     path = _textured(tmp_path, "gone%20away.png")
-    with pytest.raises(AssetError, match="texture not found") as info:
-        load_collada(path)
+    with pytest.raises(AssetError, match=r"texture .* not found") as info:
+        load_collada(path, strict=True)
     assert "gone away.png" in str(info.value) and str(path) in str(info.value)
+
+
+def test_a_missing_texture_is_the_placeholder_and_one_warning(tmp_path, caplog):
+    from engine.assets.lenient import placeholder_texture
+
+    path = _textured(tmp_path, "gone%20away.png")
+    textured, _ = load_collada(path).parts
+    assert textured.material.texture is placeholder_texture()
+    (record,) = caplog.records
+    assert record.levelname == "WARNING" and str(path) in record.getMessage()
+    assert "gone away.png not found" in record.getMessage()
+
+
+@pytest.mark.parametrize(
+    "reference",
+    ["../outside.png", "/etc/passwd", "file:///etc/passwd", "file%3A//x.png", "C:/art/x.png"],
+)
+def test_an_image_path_out_of_the_folder_is_refused_even_leniently(tmp_path, reference):
+    (tmp_path / "outside.png").write_bytes(b"")
+    (tmp_path / "model").mkdir()
+    path = _textured(tmp_path / "model", reference)
+    with pytest.raises(AssetError, match="refuses file reference") as info:
+        load_collada(path)
+    assert info.value.path == str(path)
+
+
+def test_a_doctype_or_a_zip_is_refused(tmp_path):
+    import zipfile
+
+    text = _textured(tmp_path, "x.png").read_text()
+    entity = '<!DOCTYPE c [<!ENTITY e SYSTEM "file:///etc/passwd">]>'
+    path = _write(tmp_path, text.replace("?>", "?>" + entity, 1), "doctype.dae")
+    with pytest.raises(AssetError, match="refuses a DOCTYPE"):
+        load_collada(path)
+    zipped = tmp_path / "zipped.dae"
+    with zipfile.ZipFile(zipped, "w") as archive:
+        archive.writestr("model.dae", text)
+    with pytest.raises(AssetError, match="zip archive"):
+        load_collada(zipped)
+
+
+def test_a_document_without_geometry_is_an_empty_model(tmp_path, caplog):
+    path = _write(tmp_path, _document('<node id="Empty"/>'))
+    assert load_collada(path).parts == []
+    assert "holds no triangles" in caplog.records[0].getMessage()
+    with pytest.raises(AssetError, match="holds no triangles"):
+        load_collada(path, strict=True)
 
 
 def test_rigid_parts_of_an_animated_model_get_their_node_as_a_palette_slot(tmp_path):
@@ -420,7 +467,7 @@ def _chain_with(tmp_path: Path, old: str, new: str) -> Path:
 @pytest.mark.parametrize(
     ("old", "new", "problem"),
     [
-        ("</COLLADA>", "</COLLAD>", "malformed COLLADA"),
+        ("</COLLADA>", "</COLLAD>", "malformed XML: mismatched tag"),
         ('target="Mid/transform"', 'target="Elbow/transform"', "missing node 'Elbow'"),
         ('target="Mid/transform"', 'target="Mid/location"', "no transform 'location'"),
         (">0.0 1.0</float_array>", ">1.0 1.0</float_array>", "key times are not increasing"),
@@ -468,7 +515,7 @@ def character(tmp_path_factory):
 def test_the_shared_character_names_its_missing_texture():
     path = require_testdata() / "collada" / "model.dae"
     with pytest.raises(AssetError, match=r"character Texture\.png"):
-        load_model(path)
+        load_model(path, strict=True)
 
 
 def test_character_has_sixteen_joints_a_clip_and_a_texture(character):

@@ -419,15 +419,25 @@ def _indexed() -> _Doc:
         (lambda d: _edit(d, "accessors", 0, componentType=5130), "componentType 5130"),
         (lambda d: _edit(d, "accessors", 0, type="VEC2"), "type 'VEC2'"),
         (lambda d: _edit(d, "accessors", 0, count=0), "count must be an integer >= 1"),
-        (lambda d: _edit(d, "nodes", 0, mesh=4), "node 0 mesh refers to 4"),
+        (
+            lambda d: _edit(d, "nodes", 0, mesh=4),
+            "node 0 refers to mesh 4, but the file defines only mesh 0",
+        ),
+        (
+            lambda d: _edit(d, "nodes", 0, skin=0),
+            "node 0 refers to skin 0, but the file defines no skins",
+        ),
         (lambda d: _edit(d, "nodes", 0, children=[0]), "cycle"),
         (lambda d: _edit(d, "scenes", 0, nodes=[0, 0]), "appears twice"),
-        (lambda d: d.json.update(scene=3) or d, "scene refers to 3"),
+        (
+            lambda d: d.json.update(scene=3) or d,
+            "the default scene refers to scene 3, but the file defines only scene 0",
+        ),
         (lambda d: d.json.update(asset={"version": "1.0"}) or d, "only glTF 2.x"),
         (lambda d: d.json["meshes"][0]["primitives"][0].update(mode=1) or d, "mode 1"),
         (
             lambda d: d.json["meshes"][0]["primitives"][0].update(material=2) or d,
-            "material refers to 2",
+            "mesh 0 primitive 0 refers to material 2, but the file defines no materials",
         ),
         (lambda d: d.json["meshes"][0]["primitives"][0].update(attributes={}) or d, "no POSITION"),
     ],
@@ -498,7 +508,10 @@ def test_broken_glb_containers_are_refused(tmp_path: Path, mutate: Any, phrase: 
             '{"asset": {"version": "2.0"}, "scenes": [{"nodes": ["x"]}]}',
             "JSON does not fit glTF (ValueError",
         ),
-        ('{"asset": {"version": "2.0"}, "scenes": [{"nodes": [5]}]}', "scene node refers to 5"),
+        (
+            '{"asset": {"version": "2.0"}, "scenes": [{"nodes": [5]}]}',
+            "the scene refers to node 5, but the file defines no nodes",
+        ),
     ],
 )
 def test_bad_json_is_refused(tmp_path: Path, text: str, phrase: str) -> None:
@@ -577,3 +590,65 @@ def test_every_broken_validator_file_is_refused_naming_it() -> None:
         with pytest.raises(AssetError) as info:
             load_gltf(path)
         assert path.name in str(info.value)
+
+
+def _textured_by_uri(tmp_path: Path, uri: str) -> Path:
+    doc = _Doc()
+    doc.json["images"] = [{"uri": uri}]
+    doc.json["textures"] = [{"source": 0}]
+    doc.json["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+    doc.triangle(material=0)
+    return doc.write(tmp_path)
+
+
+def test_a_missing_image_file_is_the_placeholder_and_a_warning(tmp_path: Path, caplog) -> None:
+    from engine.assets.lenient import placeholder_texture
+
+    path = _textured_by_uri(tmp_path, "gone.png")
+    assert load_gltf(path).parts[0].material.texture is placeholder_texture()
+    (record,) = caplog.records
+    assert record.levelname == "WARNING"
+    assert str(path) in record.getMessage() and "gone.png not found" in record.getMessage()
+    error = _refused_strictly(path)
+    assert error.path == str((tmp_path / "gone.png").resolve())
+
+
+def _refused_strictly(path: Path) -> AssetError:
+    with pytest.raises(AssetError) as info:
+        load_gltf(path, strict=True)
+    return info.value
+
+
+def _textured_from_image_3(doc: _Doc) -> None:
+    doc.json["textures"] = [{"source": 3}]
+    doc.json["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
+    doc.json["meshes"][0]["primitives"][0]["material"] = 0
+
+
+@pytest.mark.parametrize(
+    ("broken", "phrase"),
+    [
+        (_textured_from_image_3, "texture 0 refers to image 3, but the file defines no images"),
+        (
+            lambda d: d.json["accessors"][0].update(bufferView=9),
+            "POSITION) refers to bufferView 9, but the file defines only bufferViews 0..1",
+        ),
+        (
+            lambda d: d.json["meshes"][0]["primitives"][0].update(indices=7),
+            "mesh 0 primitive 0 indices refers to accessor 7, but the file defines only "
+            "accessors 0..1",
+        ),
+        (
+            lambda d: d.json["bufferViews"][0].update(buffer=2),
+            "bufferView 0 refers to buffer 2, but the file defines only buffer 0",
+        ),
+        (
+            lambda d: d.json.update(skins=[{"joints": [4]}]),
+            "skin 0 joint 0 refers to node 4, but the file defines only node 0",
+        ),
+    ],
+)
+def test_reference_errors_say_what_refers_to_what(tmp_path: Path, broken: Any, phrase: str):
+    doc = _indexed()
+    broken(doc)
+    _refused(doc.write(tmp_path), phrase)

@@ -397,13 +397,25 @@ def _set(doc: _Doc, where: str, value: Any) -> None:
 @pytest.mark.parametrize(
     ("where", "value", "phrases"),
     [
-        ("channels.0.target.node", 9, ("'walk'", "channel 0 target node refers to 9")),
-        ("channels.0.sampler", 3, ("channel 0 sampler refers to 3",)),
+        (
+            "channels.0.target.node",
+            9,
+            ("'walk'", "channel 0 target refers to node 9, but the file defines only nodes 0.."),
+        ),
+        (
+            "channels.0.sampler",
+            3,
+            ("channel 0 refers to sampler 3, but animation 0 defines only sampler 0",),
+        ),
         ("channels.0.sampler", None, ("channel 0 has no sampler",)),
         ("channels.0.target.path", "colour", ("path 'colour'",)),
         ("samplers.0.interpolation", "BEZIER", ("interpolation 'BEZIER'",)),
         ("samplers.0.interpolation", "CUBICSPLINE", ("3 values", "needs 3 x 3")),
-        ("samplers.0.input", 40, ("input refers to 40",)),
+        (
+            "samplers.0.input",
+            40,
+            ("input refers to accessor 40, but the file defines only accessors 0..",),
+        ),
     ],
 )
 def test_broken_channels_and_samplers_are_refused(

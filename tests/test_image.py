@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from engine.assets.image import image_from_bytes, load_image, resolve_inside
+from engine.assets.image import image_from_bytes, load_image
+from engine.assets.paths import resolve_inside
 from engine.errors import AssetError
 from tests.conftest import require_testdata
 

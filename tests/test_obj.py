@@ -1,7 +1,9 @@
-"""OBJ/MTL loading: face formats, grouping, materials, confinement and line-numbered errors."""
+"""OBJ/MTL loading: face formats, grouping, materials, confinement, line-numbered errors, and
+leniency (what is missing warns, or with strict=True refuses)."""
 
 from __future__ import annotations
 
+import logging
 import shutil
 from pathlib import Path
 
@@ -9,6 +11,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from engine.assets.lenient import placeholder_texture
 from engine.assets.loader import load_model
 from engine.assets.obj import load_obj
 from engine.errors import AssetError
@@ -35,9 +38,14 @@ def _write(folder: Path, name: str, text: str) -> Path:
 
 
 def _error(path: Path) -> AssetError:
+    """The error a strict load gives (lenient ones put up with what is missing)."""
     with pytest.raises(AssetError) as info:
-        load_obj(path)
+        load_obj(path, strict=True)
     return info.value
+
+
+def _warnings(caplog: pytest.LogCaptureFixture) -> list[str]:
+    return [r.getMessage() for r in caplog.records if r.levelno == logging.WARNING]
 
 
 def test_full_corners_share_vertices_and_keep_uvs(tmp_path: Path) -> None:
@@ -114,17 +122,67 @@ def test_texture_shared_by_two_materials_loads_once(tmp_path: Path) -> None:
     assert a.material.texture is b.material.texture
 
 
-def test_missing_mtl_names_the_missing_file(tmp_path: Path) -> None:
+def test_strict_refuses_a_missing_mtl_naming_it(tmp_path: Path) -> None:
     error = _error(_write(tmp_path, "m.obj", "mtllib gone.mtl\n" + QUAD + "f 1 2 3\n"))
     assert error.path == str((tmp_path / "gone.mtl").resolve())
     assert "m.obj:1" in str(error)
 
 
-def test_missing_texture_names_the_missing_file(tmp_path: Path) -> None:
+def test_strict_refuses_a_missing_texture_naming_it(tmp_path: Path) -> None:
     _write(tmp_path, "m.mtl", "newmtl a\nmap_Kd gone.png\n")
     error = _error(_write(tmp_path, "m.obj", "mtllib m.mtl\n" + QUAD + "usemtl a\nf 1 2 3\n"))
     assert error.path == str((tmp_path / "gone.png").resolve())
     assert "m.mtl:2" in str(error)
+
+
+def test_strict_refuses_an_undefined_material(tmp_path: Path) -> None:
+    error = _error(_write(tmp_path, "m.obj", QUAD + "usemtl Default\nf 1 2 3\n"))
+    assert "line 10: material 'Default' is not defined by any mtllib" in str(error)
+
+
+def test_a_missing_mtl_loads_with_the_default_material_and_one_warning(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    path = _write(tmp_path, "m.obj", "mtllib gone.mtl\n" + QUAD + "usemtl Default\nf 1 2 3\n")
+    (part,) = load_obj(path).parts
+    assert part.material.name == "default" and part.material.texture is None
+    (line,) = _warnings(caplog)
+    assert line.startswith(f"{path}: ") and "'gone.mtl' not found" in line
+    assert "material 'Default' is not defined" in line
+
+
+def test_a_missing_texture_is_the_placeholder_with_a_warning(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    _write(tmp_path, "m.mtl", "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd gone.png\n")
+    path = _write(tmp_path, "m.obj", "mtllib m.mtl\n" + QUAD + "usemtl a\nf 1 2 3\n")
+    (part,) = load_model(path).parts
+    placeholder = placeholder_texture()
+    assert part.material.texture is placeholder
+    colours = {tuple(c) for c in placeholder.pixels.reshape(-1, 4).tolist()}
+    assert colours == {(255, 0, 255, 255), (0, 0, 0, 255)}  # magenta and black: obvious
+    (line,) = _warnings(caplog)
+    assert str(path) in line and "gone.png not found" in line and "m.mtl:3" in line
+
+
+def test_texture_argument_paints_untextured_parts_and_stands_in(tmp_path: Path) -> None:
+    Image.new("RGB", (2, 2), (255, 0, 0)).save(tmp_path / "red.png")
+    _write(tmp_path, "m.mtl", "newmtl a\nmap_Kd gone.png\nnewmtl b\nKd 0 1 0\n")
+    text = "mtllib m.mtl\n" + QUAD + "usemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\nusemtl c\nf 2 3 4\n"
+    a, b, c = load_model(_write(tmp_path, "m.obj", text), texture=tmp_path / "red.png").parts
+    assert a.material.texture is b.material.texture is c.material.texture
+    assert a.material.texture.pixels[0, 0].tolist() == [255, 0, 0, 255]
+    assert b.material.base_color[:3] == (0.0, 1.0, 0.0)  # the rest of the material is kept
+
+
+def test_plain_white_parts_are_a_warning(tmp_path: Path, caplog: pytest.LogCaptureFixture) -> None:
+    path = _write(tmp_path, "m.obj", QUAD + "f 1 2 3\n")
+    load_model(path)
+    (line,) = _warnings(caplog)
+    assert str(path) in line and "draw plain white" in line and "texture=" in line
+    caplog.clear()
+    load_model(path, texture=placeholder_texture())
+    assert not _warnings(caplog)
 
 
 @pytest.mark.parametrize("reference", ["../outside.mtl", "/etc/passwd"])
@@ -155,7 +213,6 @@ def test_texture_outside_the_folder_is_refused(tmp_path: Path) -> None:
         ("v 1 two 3\n", 10, "malformed number"),
         ("v 1 2\n", 10, "expected 3 numbers"),
         ("vn nan 0 1\n", 10, "not finite"),
-        ("usemtl nothing\n", 10, "not defined"),
     ],
 )
 def test_bad_lines_name_file_and_line(tmp_path: Path, body: str, line: int, problem: str) -> None:
@@ -172,9 +229,14 @@ def test_mtl_errors_name_the_mtl_line(tmp_path: Path) -> None:
     assert "line 2: Kd before any newmtl" in error.problem
 
 
-def test_file_without_faces_is_refused(tmp_path: Path) -> None:
-    assert "no faces" in str(_error(_write(tmp_path, "empty.obj", "")))
-    assert "no faces" in str(_error(_write(tmp_path, "points.obj", QUAD)))
+def test_file_without_faces_is_empty_with_a_warning_or_strictly_refused(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    for name, text in (("empty.obj", ""), ("points.obj", QUAD)):
+        path = _write(tmp_path, name, text)
+        assert "holds no triangles" in str(_error(path))
+        assert load_obj(path).parts == []
+    assert len(_warnings(caplog)) == 2 and "holds no triangles" in _warnings(caplog)[0]
 
 
 def test_loader_dispatches_and_refuses_unknown(tmp_path: Path) -> None:

@@ -40,8 +40,10 @@ import numpy as np
 
 from engine.assets.bmfont_formats import Record, binary_records, text_records, xml_records
 from engine.assets.font import Font, Glyph
-from engine.assets.image import load_image, resolve_inside
+from engine.assets.image import load_image, read_asset_bytes
+from engine.assets.limits import check_image_size
 from engine.assets.mesh import ImageData
+from engine.assets.paths import resolve_inside
 from engine.errors import AssetError
 from engine.paths import ASSET_DIR
 
@@ -87,6 +89,7 @@ def load_font(
         target = resolve_inside(path.parent, name, path)
         if not target.is_file():
             if blank_pages and parsed.scale_w > 0 and parsed.scale_h > 0:
+                check_image_size(parsed.scale_w, parsed.scale_h, f"{path} (page {page_id})")
                 white = np.full((parsed.scale_h, parsed.scale_w, 4), 255, np.uint8)
                 pages.append(ImageData(white, f"{path} (page {page_id}, blank)"))
                 continue
@@ -137,14 +140,7 @@ def default_font() -> Font:
 
 def parse_bmfont(path: str | Path) -> FontFile:
     """Read a BMFont file of any of the three formats, without its page images."""
-    path = Path(path)
-    if not path.is_file():
-        raise AssetError(path, "font file not found")
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise AssetError(path, f"cannot read font file: {exc.strerror or exc}") from exc
-    return parse_bmfont_bytes(data, str(path))
+    return parse_bmfont_bytes(read_asset_bytes(path, "font file"), str(path))
 
 
 def parse_bmfont_bytes(data: bytes, source: str) -> FontFile:

@@ -11,6 +11,7 @@ import xml.parsers.expat
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from engine.assets.xml_guard import refuse_doctype
 from engine.errors import AssetError
 
 Value = str | int | tuple[int, ...]
@@ -69,6 +70,7 @@ def xml_records(data: bytes, source: str) -> list[Record]:
     records: list[Record] = []
     depth = [0]
     parser = xml.parsers.expat.ParserCreate()
+    refuse_doctype(parser, source)
 
     def start(tag: str, attrs: dict[str, str]) -> None:
         depth[0] += 1

@@ -21,16 +21,20 @@ a palette slot for its node (identity inverse bind) and vertices naming it with 
 the rest palette of that slot is the part's matrix. More than four influences per vertex keep
 the four strongest, renormalised; a used vertex with no weight is an error.
 
-Textures: image references are URL-decoded and resolved next to the file (an absolute path, as
-exporters write the author's own, is looked up by its file name there). A missing texture is
-an AssetError naming the image and the model, as the OBJ loader does. Texture coordinates are
-flipped to OpenGL convention (v' = 1 - v).
+Textures: image references are URL-decoded and resolved next to the file; one leading out of
+its folder (``..``, an absolute path, ``file:``) is refused (see :mod:`engine.assets.paths`).
+A missing texture is put up with as the OBJ loader does (the placeholder and a warning, or
+with ``strict=True`` an AssetError). Texture coordinates are flipped to OpenGL convention
+(v' = 1 - v). The document is read from memory, so pycollada never opens another file, and
+one with a DOCTYPE or zipped (.zae) is refused.
 """
 
 from __future__ import annotations
 
+import io
+import zipfile
 from dataclasses import dataclass, field
-from pathlib import Path, PurePosixPath
+from pathlib import Path
 from typing import Any
 from urllib.parse import unquote
 from xml.etree.ElementTree import Element
@@ -44,8 +48,11 @@ from collada import scene as dae_scene
 
 from engine.animation.skeleton import SkeletonData
 from engine.assets.collada_animation import AnimationReader, build_clip, decompose
-from engine.assets.image import TextureFiles, resolve_inside
+from engine.assets.image import read_asset_bytes
+from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
+from engine.assets.paths import resolve_inside
+from engine.assets.xml_guard import check_xml
 from engine.errors import AssetError
 
 _TO_Y_UP = {
@@ -69,20 +76,28 @@ _ERRORS = (
 )
 
 
-def load_collada(path: str | Path, missing_texture: ImageData | None = None) -> Model:
+def load_collada(
+    path: str | Path, missing_texture: ImageData | None = None, *, strict: bool = False
+) -> Model:
     """Load the default visual scene's meshes, skins, skeleton and animation clips; a
-    texture file that is missing is an error, or ``missing_texture`` when given."""
-    path = Path(path)
-    if not path.is_file():
-        raise AssetError(path, "COLLADA file not found")
+    missing texture file is ``missing_texture`` (or the placeholder) and a warning, or with
+    ``strict`` an AssetError."""
+    context = LoadContext(path, strict, missing_texture)
+    return context.finish(read_collada(Path(path), context))
+
+
+def read_collada(path: Path, context: LoadContext) -> Model:
+    """:func:`load_collada` inside a load that ``context`` reports on."""
+    data = read_asset_bytes(path, "COLLADA file")
+    if zipfile.is_zipfile(io.BytesIO(data)):
+        raise AssetError(path, "is a zip archive (.zae); only plain COLLADA XML is read")
+    check_xml(data, str(path))
     try:
-        doc = collada.Collada(str(path))
-    except OSError as exc:
-        raise AssetError(path, f"cannot read COLLADA file: {exc.strerror or exc}") from exc
+        doc = collada.Collada(io.BytesIO(data))
     except _ERRORS as exc:
         raise AssetError(path, f"malformed COLLADA ({type(exc).__name__}: {exc})") from exc
     try:
-        return _Builder(doc, path, TextureFiles(missing_texture)).model()
+        return _Builder(doc, path, context).model()
     except _ERRORS as exc:
         raise AssetError(path, f"malformed COLLADA ({type(exc).__name__}: {exc})") from exc
 
@@ -103,8 +118,8 @@ class _Node:
 class _Builder:
     """State of one load: the flattened scene, the skin palette and the caches."""
 
-    def __init__(self, doc: Any, path: Path, textures: TextureFiles) -> None:
-        self.doc, self.path, self.textures = doc, path, textures
+    def __init__(self, doc: Any, path: Path, context: LoadContext) -> None:
+        self.doc, self.path, self.context = doc, path, context
         axis = getattr(doc.assetInfo, "upaxis", None) or "Y_UP"
         if axis not in _TO_Y_UP:
             raise AssetError(path, f"unknown up_axis {axis!r}")
@@ -124,8 +139,8 @@ class _Builder:
 
     def model(self) -> Model:
         scene = self.doc.scene or (self.doc.scenes[0] if len(self.doc.scenes) else None)
-        if scene is None:
-            raise AssetError(self.path, "has no visual scene")
+        if scene is None:  # libraries only: a valid, empty model
+            return Model([], str(self.path))
         self._walk(scene.nodes, -1, ())
         stacks = [n.stack for n in self.nodes]
         clips = AnimationReader(self.doc, self.path, self.node_ids, stacks).clips(self.path.stem)
@@ -141,7 +156,7 @@ class _Builder:
             self._skeleton_nodes(skins, animated)
         parts = [part for i in range(len(self.nodes)) for part in self._node_parts(i, skins)]
         if not parts:
-            raise AssetError(self.path, "contains no triangles")
+            return Model([], str(self.path))
         if skins or animated:
             skeleton = self._skeleton()
             clips = [
@@ -406,16 +421,8 @@ class _Builder:
         reference = getattr(getattr(surface, "image", None), "path", None)
         if not reference:
             raise AssetError(self.path, f"material {owner!r}: its texture names no image file")
-        return self.textures.get(self._image_file(reference), str(self.path))
-
-    def _image_file(self, reference: str) -> Path:
-        ref = unquote(reference.strip())
-        if ref.lower().startswith("file://"):
-            ref = ref[len("file://") :]
-        posix = PurePosixPath(ref.replace("\\", "/"))
-        if posix.is_absolute() or (len(ref) > 1 and ref[1] == ":"):
-            ref = posix.name  # the author's absolute path: look beside the model instead
-        return resolve_inside(self.path.parent, ref, self.path)
+        target = resolve_inside(self.path.parent, unquote(reference), self.path)
+        return self.context.texture(target, f"{self.path} material {owner!r}")
 
 
 def _names(data: Any) -> list[str]:

@@ -15,6 +15,7 @@ import numpy as np
 
 from engine.assets.image import load_image
 from engine.assets.mesh import ImageData
+from engine.assets.paths import resolve_inside
 from engine.errors import AssetError
 
 FACE_NAMES: tuple[str, ...] = ("right", "left", "top", "bottom", "front", "back")
@@ -83,14 +84,15 @@ def _find_face(folder: Path, index: int) -> Path:
     if len(found) > 1:
         listed = ", ".join(p.name for p in found)
         raise AssetError(folder, f"cube map face {FACE_NAMES[index]!r} is ambiguous: {listed}")
-    return found[0]
+    return resolve_inside(folder, found[0].name, folder)  # a face linked out is refused
 
 
 def load_cubemap(folder: str | Path) -> CubeMapData:
     """Load the six faces ``right left top bottom front back`` (or ``px nx ...``) of a folder.
 
-    Raises AssetError naming the folder for a missing or ambiguous face, and naming the file
-    for a face that cannot be decoded, is not square, or differs in size from the others.
+    Raises AssetError naming the folder for a missing or ambiguous face or one that is a
+    symlink out of the folder, and naming the file for a face that cannot be decoded, is not
+    square, or differs in size from the others.
     """
     folder = Path(folder)
     if not folder.is_dir():

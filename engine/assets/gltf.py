@@ -11,6 +11,10 @@ file's rest pose puts it, ``world(first joint) @ inverseBind(first joint)``, whi
 pose for ordinary files. Texture coordinates are flipped to OpenGL convention (v' = 1 - v) to
 match the OBJ loader; images stay top to bottom. A file with skins or animations also gets a
 skeleton and clips, and every part is then skinned to its palette (see gltf_animation).
+
+An image file that is missing is put up with (see :mod:`engine.assets.lenient`): the
+placeholder texture stands in and the load warns, or with ``strict=True`` refuses. Buffers
+and images are only read from the file's own folder or from ``data:`` URIs.
 """
 
 from __future__ import annotations
@@ -24,7 +28,8 @@ from pygltflib import GLTF2
 
 from engine.assets import gltf_accessors as acc
 from engine.assets.gltf_animation import Rig, normalised_weights
-from engine.assets.image import image_from_bytes
+from engine.assets.image import image_from_bytes, read_asset_bytes
+from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.errors import AssetError
 
@@ -33,22 +38,26 @@ _INDEX_TYPES = acc.UNSIGNED
 _JOINT_TYPES = frozenset({5121, 5123})
 
 
-def load_gltf(path: str | Path) -> Model:
-    """Load every triangle primitive of the default scene, with materials and textures."""
-    path = Path(path)
-    if not path.is_file():
-        raise AssetError(path, "glTF file not found")
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise AssetError(path, f"cannot read glTF file: {exc.strerror or exc}") from exc
+def load_gltf(
+    path: str | Path, missing_texture: ImageData | None = None, *, strict: bool = False
+) -> Model:
+    """Load every triangle primitive of the default scene, with materials and textures; a
+    missing image file is ``missing_texture`` (or the placeholder) and a warning, or with
+    ``strict`` an AssetError."""
+    context = LoadContext(path, strict, missing_texture)
+    return context.finish(read_gltf(Path(path), context))
+
+
+def read_gltf(path: Path, context: LoadContext) -> Model:
+    """:func:`load_gltf` inside a load that ``context`` reports on."""
+    raw = read_asset_bytes(path, "glTF file")
     if path.suffix.lower() == ".glb" or raw[:4] == acc.GLB_MAGIC:
         text, binary = acc.split_glb(raw, path)
     else:
         text, binary = acc.decode_json_text(raw, path), None
     gltf = _parse(text, path)
     try:
-        return _Builder(gltf, acc.BinaryData(gltf, path, binary), path).model()
+        return _Builder(gltf, acc.BinaryData(gltf, path, binary), path, context).model()
     except (TypeError, ValueError, AttributeError, KeyError) as exc:
         # pygltflib does not type-check JSON, so a wrong type in an unchecked corner lands here.
         raise AssetError(path, f"malformed glTF ({type(exc).__name__}: {exc})") from exc
@@ -91,8 +100,9 @@ def _quaternion_matrix(q: np.ndarray) -> np.ndarray:
 class _Builder:
     """State of one load: caches make instanced meshes and shared textures one object each."""
 
-    def __init__(self, gltf: GLTF2, data: acc.BinaryData, path: Path) -> None:
+    def __init__(self, gltf: GLTF2, data: acc.BinaryData, path: Path, context: LoadContext) -> None:
         self.gltf = gltf
+        self.context = context
         self.data = data
         self.path = path
         self.meshes: dict[tuple[int, int], MeshData] = {}
@@ -112,8 +122,8 @@ class _Builder:
         for i, skin in enumerate(self.gltf.skins or []):
             if not skin.joints:
                 raise AssetError(self.path, f"skin {i} has an empty joints array")
-            for joint in skin.joints:
-                acc.pick(self.gltf.nodes, joint, f"skin {i} joint", self.path)
+            for k, joint in enumerate(skin.joints):
+                acc.pick(self.gltf.nodes, joint, f"skin {i} joint {k}", "node", self.path)
 
     def _numbers(self, values: Any, count: int, what: str) -> np.ndarray:
         array = np.asarray(values, dtype=np.float64).reshape(-1)
@@ -141,11 +151,11 @@ class _Builder:
         parent: dict[int, int] = {}
         for i, node in enumerate(nodes):
             if node.mesh is not None:
-                acc.pick(self.gltf.meshes, node.mesh, f"node {i} mesh", self.path)
+                acc.pick(self.gltf.meshes, node.mesh, f"node {i}", "mesh", self.path)
             if node.skin is not None:
-                acc.pick(self.gltf.skins, node.skin, f"node {i} skin", self.path)
+                acc.pick(self.gltf.skins, node.skin, f"node {i}", "skin", self.path)
             for child in node.children or []:
-                acc.pick(nodes, child, f"node {i} child", self.path)
+                acc.pick(nodes, child, f"node {i} (its children)", "node", self.path)
                 if child in parent:
                     raise AssetError(self.path, f"node {child} has more than one parent")
                 parent[child] = i
@@ -173,14 +183,15 @@ class _Builder:
         """Nodes of the default scene (or the first, or all roots if there is none), in order."""
         gltf, nodes = self.gltf, self.gltf.nodes or []
         if gltf.scene is not None:
-            roots = acc.pick(gltf.scenes, gltf.scene, "scene", self.path).nodes or []
+            scene = acc.pick(gltf.scenes, gltf.scene, "the default scene", "scene", self.path)
+            roots = scene.nodes or []
         elif gltf.scenes:
             roots = gltf.scenes[0].nodes or []
         else:
             children = {c for n in nodes for c in n.children or []}
             roots = [i for i in range(len(nodes)) if i not in children]
         for root in roots:
-            acc.pick(nodes, root, "scene node", self.path)
+            acc.pick(nodes, root, "the scene", "node", self.path)
         order: list[int] = []
         seen: set[int] = set()
         stack = list(reversed(roots))
@@ -241,7 +252,7 @@ class _Builder:
         positions = self.data.floats(attrs.POSITION, ("VEC3",), f"{where} POSITION")
         n = len(positions)
         indices = self._indices(prim.indices, n, where)
-        uv_name = f"TEXCOORD_{self._uv_set(prim.material)}"
+        uv_name = f"TEXCOORD_{self._uv_set(prim.material, where)}"
         uv_index = getattr(attrs, uv_name, None)
         uvs = np.zeros((n, 2), np.float32)
         if uv_index is not None:
@@ -307,11 +318,11 @@ class _Builder:
         )
         return joints.astype(np.uint16), weights
 
-    def _uv_set(self, material_index: Any) -> int:
+    def _uv_set(self, material_index: Any, where: str) -> int:
         """The TEXCOORD set the base colour texture samples (0 when untextured)."""
         if material_index is None:
             return 0
-        material = acc.pick(self.gltf.materials, material_index, "primitive material", self.path)
+        material = acc.pick(self.gltf.materials, material_index, where, "material", self.path)
         pbr = material.pbrMetallicRoughness
         info = pbr.baseColorTexture if pbr is not None else None
         return acc.integer(info.texCoord or 0, "texCoord", self.path) if info else 0
@@ -322,7 +333,7 @@ class _Builder:
         return self.materials[index]
 
     def _read_material(self, index: int) -> Material:
-        material = acc.pick(self.gltf.materials, index, "primitive material", self.path)
+        material = acc.pick(self.gltf.materials, index, "a primitive", "material", self.path)
         pbr = material.pbrMetallicRoughness
         factor = [1.0, 1.0, 1.0, 1.0]
         texture = None
@@ -330,7 +341,8 @@ class _Builder:
             if pbr.baseColorFactor is not None:
                 factor = self._numbers(pbr.baseColorFactor, 4, f"material {index} baseColorFactor")
             if pbr.baseColorTexture is not None:
-                texture = self._texture(pbr.baseColorTexture.index, f"material {index}")
+                owner = f"material {index} baseColorTexture"
+                texture = self._texture(pbr.baseColorTexture.index, owner)
         r, g, b, a = (float(c) for c in factor)
         return Material(
             name=material.name or f"material{index}",
@@ -341,19 +353,24 @@ class _Builder:
 
     def _texture(self, index: Any, owner: str) -> ImageData | None:
         """Decode a texture's image once; a texture without a source (extension-only) has none."""
-        texture = acc.pick(self.gltf.textures, index, f"{owner} texture", self.path)
+        texture = acc.pick(self.gltf.textures, index, owner, "texture", self.path)
         if texture.source is None:
             return None
         source = texture.source
         if source not in self.images:
-            image = acc.pick(self.gltf.images, source, f"texture {index} source", self.path)
-            what = f"image {source}"
-            if image.bufferView is not None:
-                view, _ = self.data.view(image.bufferView, f"{what} bufferView")
-                data, name = bytes(view), f"{self.path} ({what})"
-            elif image.uri is not None:
-                data, name = acc.fetch_uri(image.uri, self.path.parent, self.path, what)
-            else:
-                raise AssetError(self.path, f"{what} has neither uri nor bufferView")
-            self.images[source] = image_from_bytes(data, name)
+            image = acc.pick(self.gltf.images, source, f"texture {index}", "image", self.path)
+            self.images[source] = self._image(image, f"image {source}")
         return self.images[source]
+
+    def _image(self, image: Any, what: str) -> ImageData:
+        if image.bufferView is not None:
+            view, _ = self.data.view(image.bufferView, what)
+            return image_from_bytes(bytes(view), f"{self.path} ({what})")
+        uri = image.uri
+        if uri is None:
+            raise AssetError(self.path, f"{what} has neither uri nor bufferView")
+        if isinstance(uri, str) and uri.startswith("data:"):
+            data = acc.decode_data_uri(uri, self.path, what)
+            return image_from_bytes(data, f"{self.path} ({what}, data URI)")
+        target = acc.local_file(uri, self.path.parent, self.path, what)
+        return self.context.texture(target, f"{self.path} {what}")

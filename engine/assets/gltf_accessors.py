@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import base64
 import binascii
-import re
 import struct
 from pathlib import Path
 from typing import Any
@@ -18,14 +17,14 @@ from urllib.parse import unquote, unquote_to_bytes
 import numpy as np
 from pygltflib import GLTF2
 
-from engine.assets.image import resolve_inside
+from engine.assets.limits import check_elements
+from engine.assets.paths import has_scheme, resolve_inside
 from engine.errors import AssetError
 
 GLB_MAGIC = b"glTF"
 _CHUNK_JSON = 0x4E4F534A
 _CHUNK_BIN = 0x004E4942
 _STRIDES = range(4, 253, 4)
-_SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*:")
 
 COMPONENTS: dict[int, np.dtype] = {
     5120: np.dtype("<i1"),
@@ -90,25 +89,43 @@ def integer(value: Any, what: str, path: Path, minimum: int = 0) -> int:
     return value
 
 
-def pick(items: list | None, index: Any, what: str, path: Path) -> Any:
-    """``items[index]`` for a reference between glTF objects, with a clear error if dangling."""
+_PLURALS = {"mesh": "meshes"}
+
+
+def pick(
+    items: list | None, index: Any, owner: str, kind: str, path: Path, holder: str = "the file"
+) -> Any:
+    """``items[index]`` for a reference from ``owner`` to a ``kind`` ("node 0" to a "skin")
+    that ``holder`` defines, with an error saying what was referred to and what there is."""
     items = items or []
+    plural = _PLURALS.get(kind, f"{kind}s")
     if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(items):
-        raise AssetError(path, f"{what} refers to {index!r}, but only {len(items)} exist")
+        if not items:
+            has = f"{holder} defines no {plural}"
+        elif len(items) == 1:
+            has = f"{holder} defines only {kind} 0"
+        else:
+            has = f"{holder} defines only {plural} 0..{len(items) - 1}"
+        raise AssetError(path, f"{owner} refers to {kind} {index!r}, but {has}")
     if items[index] is None:
-        raise AssetError(path, f"{what} refers to {index}, which is null")
+        raise AssetError(path, f"{owner} refers to {kind} {index}, which is null")
     return items[index]
 
 
-def fetch_uri(uri: Any, folder: Path, path: Path, what: str) -> tuple[bytes, str]:
-    """Bytes behind a buffer or image URI, and a name for them; only data: or local files."""
+def local_file(uri: Any, folder: Path, path: Path, what: str) -> Path:
+    """The file a buffer or image URI names, confined to ``folder`` (URIs are %-encoded)."""
     if not isinstance(uri, str) or not uri:
         raise AssetError(path, f"{what} has an invalid uri {uri!r}")
-    if uri.startswith("data:"):
-        return _decode_data_uri(uri, path, what), f"{path} ({what}, data URI)"
-    if _SCHEME.match(uri):
-        raise AssetError(path, f"{what}: refuses uri {uri!r} (only relative files and data:)")
-    target = resolve_inside(folder, unquote(uri), path)
+    if has_scheme(uri):
+        raise AssetError(path, f"{what}: refuses uri {uri[:80]!r} (only relative files and data:)")
+    return resolve_inside(folder, unquote(uri), path)
+
+
+def fetch_uri(uri: Any, folder: Path, path: Path, what: str) -> tuple[bytes, str]:
+    """Bytes behind a buffer URI, and a name for them; only data: or local files."""
+    if isinstance(uri, str) and uri.startswith("data:"):
+        return decode_data_uri(uri, path, what), f"{path} ({what}, data URI)"
+    target = local_file(uri, folder, path, what)
     if not target.is_file():
         raise AssetError(target, f"file not found ({what} of {path})")
     try:
@@ -117,7 +134,8 @@ def fetch_uri(uri: Any, folder: Path, path: Path, what: str) -> tuple[bytes, str
         raise AssetError(target, f"cannot read ({what} of {path}): {exc.strerror}") from exc
 
 
-def _decode_data_uri(uri: str, path: Path, what: str) -> bytes:
+def decode_data_uri(uri: str, path: Path, what: str) -> bytes:
+    """The payload of a ``data:[type][;base64],payload`` URI."""
     header, comma, payload = uri[5:].partition(",")
     if not comma:
         raise AssetError(path, f"{what}: data URI has no ',' before its payload")
@@ -140,7 +158,7 @@ class BinaryData:
 
     def buffer(self, index: int, what: str) -> bytes:
         """A buffer's bytes, which must match its declared byteLength."""
-        buf = pick(self.gltf.buffers, index, what, self.path)
+        buf = pick(self.gltf.buffers, index, what, "buffer", self.path)
         if index not in self._buffers:
             declared = integer(buf.byteLength, f"buffer {index} byteLength", self.path, 1)
             if buf.uri is None:
@@ -166,9 +184,9 @@ class BinaryData:
 
     def view(self, index: Any, what: str) -> tuple[memoryview, int | None]:
         """The bytes of a bufferView and its byteStride (None when tightly packed)."""
-        bv = pick(self.gltf.bufferViews, index, what, self.path)
+        bv = pick(self.gltf.bufferViews, index, what, "bufferView", self.path)
         name = f"bufferView {index}"
-        data = self.buffer(bv.buffer, f"{name} buffer")
+        data = self.buffer(bv.buffer, name)
         offset = integer(bv.byteOffset or 0, f"{name} byteOffset", self.path)
         length = integer(bv.byteLength, f"{name} byteLength", self.path, 1)
         if offset + length > len(data):
@@ -207,7 +225,7 @@ class BinaryData:
         what: str,
         components: frozenset[int] = frozenset(COMPONENTS),
     ) -> tuple[np.ndarray, Any]:
-        accessor = pick(self.gltf.accessors, index, what, self.path)
+        accessor = pick(self.gltf.accessors, index, what, "accessor", self.path)
         name = f"accessor {index} ({what})"
         ctype = accessor.componentType
         if not isinstance(ctype, int) or ctype not in components:
@@ -219,6 +237,7 @@ class BinaryData:
             raise AssetError(self.path, f"{name}: type {accessor.type!r}, expected {types}")
         width = _WIDTHS[accessor.type]
         count = integer(accessor.count, f"{name} count", self.path, 1)
+        check_elements(count * width, name, self.path)
         if accessor.bufferView is None:
             values = np.zeros((count, width), dtype)
         else:
@@ -238,7 +257,7 @@ class BinaryData:
         packed: bool,
     ) -> np.ndarray:
         """Copy ``shape`` elements out of a bufferView, honouring its byteStride."""
-        data, stride = self.view(view, f"{name} bufferView")
+        data, stride = self.view(view, name)
         count, width = shape
         element = width * dtype.itemsize
         step = element if packed or stride is None else stride
@@ -256,6 +275,10 @@ class BinaryData:
     def _apply_sparse(self, values: np.ndarray, sparse: Any, name: str) -> None:
         """Overwrite the elements a sparse accessor lists (indices and values are packed)."""
         count = integer(sparse.count, f"{name} sparse count", self.path, 1)
+        if count > len(values):
+            raise AssetError(
+                self.path, f"{name}: sparse count {count} is more than its {len(values)} elements"
+            )
         if sparse.indices is None or sparse.values is None:
             raise AssetError(self.path, f"{name}: sparse needs both indices and values")
         ctype = sparse.indices.componentType

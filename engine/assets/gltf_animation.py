@@ -274,10 +274,11 @@ class Rig:
                 )
             if target.node is None:
                 raise AssetError(self.path, f"{where} has no target node")
-            acc.pick(self.gltf.nodes, target.node, f"{where} target node", self.path)
+            acc.pick(self.gltf.nodes, target.node, f"{where} target", "node", self.path)
             if channel.sampler is None:
                 raise AssetError(self.path, f"{where} has no sampler")
-            sampler = acc.pick(samplers, channel.sampler, f"{where} sampler", self.path)
+            holder = f"animation {a}"
+            sampler = acc.pick(samplers, channel.sampler, where, "sampler", self.path, holder)
             track = self._track(sampler, path, f"{where} ({path}, sampler {channel.sampler})")
             channels.append((target.node, path, track))
         return name, channels
@@ -320,7 +321,7 @@ class Rig:
             raise AssetError(self.path, f"{where}: {exc}") from None
 
     def _check_components(self, index: Any, allowed: frozenset[int], what: str) -> None:
-        accessor = acc.pick(self.gltf.accessors, index, what, self.path)
+        accessor = acc.pick(self.gltf.accessors, index, what, "accessor", self.path)
         ctype = accessor.componentType
         if ctype not in allowed:
             raise AssetError(

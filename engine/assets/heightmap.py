@@ -12,17 +12,16 @@ to corners) or, with ``resample=False``, refused; it is never cropped.
 
 from __future__ import annotations
 
-import io
 import math
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, UnidentifiedImageError
+from PIL import Image
 
+from engine.assets.image import open_image, read_asset_bytes
 from engine.assets.mesh import ImageData
 from engine.errors import AssetError
 
-_DECODE_ERRORS = (OSError, ValueError, SyntaxError, EOFError, Image.DecompressionBombError)
 _SIXTEEN_BIT = {"I;16": "<u2", "I;16L": "<u2", "I;16B": ">u2", "I;16N": "=u2"}
 MIN_RESOLUTION = 2
 
@@ -35,14 +34,7 @@ def load_heightmap(
     resample: bool = True,
 ) -> np.ndarray:
     """Heights (n, n) float32 from an image file; ``resolution`` None keeps the image's size."""
-    path = Path(path)
-    if not path.is_file():
-        raise AssetError(path, "heightmap file not found")
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise AssetError(path, f"cannot read heightmap: {exc.strerror or exc}") from exc
-    values = decode_heightmap(data, str(path))
+    values = decode_heightmap(read_asset_bytes(path, "heightmap file"), str(path))
     return heights_from_values(values, min_height, max_height, resolution, resample, str(path))
 
 
@@ -50,16 +42,9 @@ def decode_heightmap(data: bytes, source: str) -> np.ndarray:
     """The image's heights as floats in [0, 1]: grey or red, 8 or 16 bit, validated square."""
     if not data:
         raise AssetError(source, "heightmap file is empty")
-    try:
-        with Image.open(io.BytesIO(data)) as img:
-            img.load()
-            values = _unit_values(img)
-    except UnidentifiedImageError:
-        raise AssetError(
-            source, "not a recognised image, or its header is invalid (a zero size?)"
-        ) from None
-    except _DECODE_ERRORS as exc:
-        raise AssetError(source, f"cannot decode heightmap: {exc}") from exc
+    with open_image(data, source) as img:
+        img.load()
+        values = _unit_values(img)
     check_square(values.shape, source)
     return values
 

@@ -3,35 +3,84 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
-from engine.assets.collada import load_collada
-from engine.assets.gltf import load_gltf
-from engine.assets.mesh import ImageData, Model
-from engine.assets.obj import load_obj
+from engine.assets.collada import read_collada
+from engine.assets.gltf import read_gltf
+from engine.assets.image import load_image
+from engine.assets.lenient import LoadContext
+from engine.assets.mesh import ImageData, Material, Model
+from engine.assets.obj import read_obj
 from engine.errors import AssetError
 
-_LOADERS: dict[str, Callable[[Path], Model]] = {
-    ".obj": load_obj,
-    ".gltf": load_gltf,
-    ".glb": load_gltf,
-    ".dae": load_collada,
+_READERS: dict[str, Callable[[Path, LoadContext], Model]] = {
+    ".obj": read_obj,
+    ".gltf": read_gltf,
+    ".glb": read_gltf,
+    ".dae": read_collada,
 }
-# Formats that name texture files beside the model, which may have gone missing.
-_TEXTURE_FILES = {".obj", ".dae"}
+_WHITE = (1.0, 1.0, 1.0)
 
 
-def load_model(path: str | Path, missing_texture: ImageData | None = None) -> Model:
+def load_model(
+    path: str | Path,
+    texture: str | Path | ImageData | None = None,
+    *,
+    strict: bool = False,
+    missing_texture: ImageData | None = None,
+) -> Model:
     """Load a model by its extension (.obj, .gltf, .glb, .dae; case does not matter).
-    ``missing_texture`` stands in for texture files an OBJ or COLLADA model names that are
-    not there (by default they are an error naming the file)."""
+
+    ``texture`` (an image file or an ImageData) is given to every part that has none, e.g.
+    an OBJ shipped without its MTL; it also stands in for texture files the model names that
+    are missing, unless ``missing_texture`` is given for that. Lenient by default, as other
+    tools are: a missing MTL file, material or texture loads with a default material or a
+    magenta-and-black placeholder, and one warning (logger ``engine.assets``) names the file
+    and what was missing, as it does parts that would draw plain white (no texture, white
+    material). ``strict=True`` refuses all of that with an AssetError instead. Broken data,
+    paths out of the model's folder and sizes over the limits are errors either way.
+    """
     path = Path(path)
-    loader = _LOADERS.get(path.suffix.lower())
-    if loader is None:
-        known = ", ".join(sorted(_LOADERS))
+    reader = _READERS.get(path.suffix.lower())
+    if reader is None:
+        known = ", ".join(sorted(_READERS))
         raise AssetError(path, f"unknown model format {path.suffix or '(none)'!r}; use {known}")
     if not path.is_file():
         raise AssetError(path, "model file not found")
-    if missing_texture is not None and path.suffix.lower() in _TEXTURE_FILES:
-        return loader(path, missing_texture)
-    return loader(path)
+    image = texture if isinstance(texture, ImageData) or texture is None else load_image(texture)
+    context = LoadContext(path, strict, missing_texture or image)
+    model = reader(path, context)
+    if image is not None:
+        _give_texture(model, image)
+    else:
+        _note_plain_white(model, context)
+    return context.finish(model)
+
+
+def _give_texture(model: Model, image: ImageData) -> None:
+    """Every untextured part gets ``image``; parts that shared a material still share one."""
+    textured: dict[int, Material] = {}
+    for part in model.parts:
+        material = part.material
+        if material.texture is None:
+            if id(material) not in textured:
+                textured[id(material)] = replace(material, texture=image)
+            part.material = textured[id(material)]
+
+
+def _note_plain_white(model: Model, context: LoadContext) -> None:
+    """A part with no texture and a white material draws as a white silhouette: usually an
+    asset whose material or texture went missing, so the warning says how to give one."""
+    white = [
+        part.material.name
+        for part in model.parts
+        if part.material.texture is None and tuple(part.material.base_color[:3]) == _WHITE
+    ]
+    if white:
+        names = ", ".join(sorted(set(white)))
+        context.note(
+            f"{len(white)} of {len(model.parts)} part(s) have no texture and a white "
+            f"material ({names}), so they draw plain white; load_model(..., texture=IMAGE) "
+            "gives them one"
+        )

@@ -8,6 +8,10 @@ as written (the glTF loader converts with v' = 1 - v).
 Faces are grouped by material: ``g`` and ``o`` only name things, so each material in use gives
 one ModelPart. Each distinct (position, uv, normal) corner becomes one vertex. Every file the
 OBJ references must lie in its own folder, and every defect is reported with its line number.
+
+Lenient, as Blender and assimp are (see :mod:`engine.assets.lenient`): a missing MTL file, a
+``usemtl`` no MTL defines and a missing texture give a default material or the placeholder
+texture and one warning; ``strict=True`` refuses them instead.
 """
 
 from __future__ import annotations
@@ -17,32 +21,35 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.assets.image import TextureFiles, resolve_inside
+from engine.assets.image import read_asset_bytes
+from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
+from engine.assets.paths import resolve_inside
 from engine.errors import AssetError
 
 _DEFAULT = "default"
 
 
-def load_obj(path: str | Path, missing_texture: ImageData | None = None) -> Model:
-    """Load an OBJ (and its MTL files and textures) into one part per material used; a
-    texture file that is missing is an error, or ``missing_texture`` when given."""
-    path = Path(path)
-    parser = _ObjParser(path, TextureFiles(missing_texture))
-    for lineno, line in enumerate(_read_lines(path, "OBJ file", None), 1):
+def load_obj(
+    path: str | Path, missing_texture: ImageData | None = None, *, strict: bool = False
+) -> Model:
+    """Load an OBJ (and its MTL files and textures) into one part per material used. What
+    is missing (an MTL file, a material, a texture: ``missing_texture`` or the placeholder
+    stands in) is one warning, or with ``strict`` an AssetError."""
+    context = LoadContext(path, strict, missing_texture)
+    return context.finish(read_obj(Path(path), context))
+
+
+def read_obj(path: Path, context: LoadContext) -> Model:
+    """:func:`load_obj` inside a load that ``context`` reports on."""
+    parser = _ObjParser(path, context)
+    for lineno, line in enumerate(_read_lines(path, "OBJ file"), 1):
         parser.feed(lineno, line)
     return parser.finish()
 
 
-def _read_lines(path: Path, what: str, referrer: str | None) -> list[str]:
-    """Read a text asset; a missing file names who referenced it so the fix is obvious."""
-    if not path.is_file():
-        where = f" (referenced by {referrer})" if referrer else ""
-        raise AssetError(path, f"{what} not found{where}")
-    try:
-        return path.read_text(encoding="utf-8", errors="replace").splitlines()
-    except OSError as exc:
-        raise AssetError(path, f"cannot read {what}: {exc.strerror or exc}") from exc
+def _read_lines(path: Path, what: str) -> list[str]:
+    return read_asset_bytes(path, what).decode("utf-8", errors="replace").splitlines()
 
 
 def _rest_of(line: str) -> str:
@@ -67,13 +74,14 @@ def _floats(path: Path, lineno: int, fields: list[str], need: int, keep: int) ->
 class _ObjParser:
     """Line-by-line OBJ state: vertex pools, materials and the triangle corners per material."""
 
-    def __init__(self, path: Path, textures: TextureFiles) -> None:
+    def __init__(self, path: Path, context: LoadContext) -> None:
         self.path = path
         self.positions: list[list[float]] = []
         self.uvs: list[list[float]] = []
         self.normals: list[list[float]] = []
         self.materials: dict[str, Material] = {}
-        self.textures = textures
+        self.context = context
+        self.used: dict[str, int] = {}  # material name -> the line first using it
         self.corners: dict[str, list[tuple[int, int, int]]] = {}
         self.current = _DEFAULT
 
@@ -136,10 +144,7 @@ class _ObjParser:
         if not name:
             raise AssetError(self.path, f"line {lineno}: usemtl without a material name")
         self.current = name
-        if name not in self.materials:
-            raise AssetError(
-                self.path, f"line {lineno}: material {self.current!r} is not defined by any mtllib"
-            )
+        self.used.setdefault(name, lineno)
 
     def _material_library(self, lineno: int, names: str) -> None:
         """``mtllib`` may list several files; a single name with spaces is tried first."""
@@ -150,19 +155,29 @@ class _ObjParser:
         refs = [names] if whole.is_file() or " " not in names else names.split()
         for ref in refs:
             mtl = resolve_inside(folder, ref, self.path)
-            referrer = f"{self.path}:{lineno}"
-            lines = _read_lines(mtl, "MTL file", referrer)
-            self.materials.update(_parse_mtl(mtl, lines, self.textures))
+            if not mtl.is_file():
+                self.context.problem(
+                    f"MTL file {ref!r} not found (mtllib at {self.path}:{lineno}); its "
+                    "materials are the default",
+                    mtl,
+                )
+                continue
+            lines = _read_lines(mtl, "MTL file")
+            self.materials.update(_parse_mtl(mtl, lines, self.context))
 
     def finish(self) -> Model:
         """Turn the collected corners into de-duplicated meshes, one part per material."""
+        for name, lineno in self.used.items():
+            if name not in self.materials:
+                self.context.problem(
+                    f"line {lineno}: material {name!r} is not defined by any mtllib; it is "
+                    "the default"
+                )
         parts = [
             ModelPart(self._mesh(name, corners), self.materials.get(name) or Material())
             for name, corners in self.corners.items()
             if corners
         ]
-        if not parts:
-            raise AssetError(self.path, "contains no faces")
         return Model(parts, str(self.path))
 
     def _mesh(self, name: str, corners: list[tuple[int, int, int]]) -> MeshData:
@@ -191,7 +206,7 @@ class _ObjParser:
         )
 
 
-def _parse_mtl(path: Path, lines: list[str], textures: TextureFiles) -> dict[str, Material]:
+def _parse_mtl(path: Path, lines: list[str], context: LoadContext) -> dict[str, Material]:
     """Read the Phong subset of MTL that the renderer uses; other statements are ignored."""
     materials: dict[str, Material] = {}
     current: Material | None = None
@@ -208,7 +223,7 @@ def _parse_mtl(path: Path, lines: list[str], textures: TextureFiles) -> dict[str
         elif key in ("Kd", "d", "Tr", "Ns", "Ks", "map_Kd"):
             if current is None:
                 raise AssetError(path, f"line {lineno}: {key} before any newmtl")
-            _apply_mtl(path, lineno, key, rest, current, textures)
+            _apply_mtl(path, lineno, key, rest, current, context)
     return materials
 
 
@@ -218,10 +233,10 @@ def _apply_mtl(
     key: str,
     fields: list[str],
     mat: Material,
-    textures: TextureFiles,
+    context: LoadContext,
 ) -> None:
     if key == "map_Kd":
-        mat.texture = _texture(path, lineno, fields, textures)
+        mat.texture = _texture(path, lineno, fields, context)
         return
     values = _floats(path, lineno, fields, 1, 3)
     if key == "Kd":
@@ -236,7 +251,7 @@ def _apply_mtl(
         mat.reflectivity = float(np.mean(values * 3 if len(values) == 1 else values))
 
 
-def _texture(path: Path, lineno: int, fields: list[str], textures: TextureFiles) -> ImageData:
+def _texture(path: Path, lineno: int, fields: list[str], context: LoadContext) -> ImageData:
     """Resolve ``map_Kd [-options] file`` next to the MTL, loading each image only once."""
     rest = list(fields)
     while rest and rest[0].startswith("-"):  # options such as -s 1 1 1 or -clamp on
@@ -246,7 +261,7 @@ def _texture(path: Path, lineno: int, fields: list[str], textures: TextureFiles)
     if not rest:
         raise AssetError(path, f"line {lineno}: map_Kd without a file name")
     target = resolve_inside(path.parent, " ".join(rest), path)
-    return textures.get(target, f"{path}:{lineno}")
+    return context.texture(target, f"{path}:{lineno}")
 
 
 def _is_number(text: str) -> bool:
