@@ -469,7 +469,7 @@ def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
 
 @pytest.mark.parametrize("band", [4.0, 10.0, 70.0])
 def test_detail_levels_draw_each_instance_whole_once_or_fading_at_two_neighbours(band):
-    from engine.systems.render import detail_levels
+    from engine.systems.detail import detail_levels
 
     gap = np.linspace(-5.0, 300.0, 4000)
     levels = detail_levels(gap, [60.0, 120.0], band)

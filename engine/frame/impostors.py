@@ -16,7 +16,8 @@ from engine.assets.mesh import Material, MeshData
 
 @dataclass(eq=False, slots=True)
 class ImpostorDraw:
-    """One batch's far instances, drawn as one instanced draw of quads.
+    """Far instances of one mesh and material (from any number of batches), drawn as one
+    instanced draw of quads.
 
     ``model_key`` names what the atlas is baked from: the mesh and material (the mesh is
     baked in its own space; the part matrix is inside each instance's matrix). Per instance:
@@ -27,7 +28,6 @@ class ImpostorDraw:
     model_key: tuple[int, int]
     mesh: MeshData
     material: Material
-    part_matrix: np.ndarray
     positions: np.ndarray
     yaws: np.ndarray
     scales: np.ndarray
@@ -40,9 +40,7 @@ class ImpostorDraw:
         return len(self.positions)
 
 
-def impostor_draw(
-    mesh: MeshData, material: Material, part_matrix: np.ndarray, matrices: np.ndarray
-) -> ImpostorDraw:
+def impostor_draw(mesh: MeshData, material: Material, matrices: np.ndarray) -> ImpostorDraw:
     """The draw of instances with these (N, 4, 4) matrices (world @ part)."""
     m = np.asarray(matrices, dtype=np.float32)
     basis = m[:, :3, :3]
@@ -52,8 +50,20 @@ def impostor_draw(
         (id(mesh), id(material)),
         mesh,
         material,
-        part_matrix,
         np.ascontiguousarray(m[:, :3, 3]),
         yaws.astype(np.float32),
         scales.astype(np.float32),
     )
+
+
+def impostor_draws(
+    pieces: dict[tuple[MeshData, Material, float | None], list[np.ndarray]],
+) -> list[ImpostorDraw]:
+    """One draw per (mesh, material, fade edge) of all its instances' matrices, gathered
+    from many batches (a forest's cells share a tree's atlas, so one draw takes them all)."""
+    draws = []
+    for (mesh, material, fade_from), matrices in pieces.items():
+        draw = impostor_draw(mesh, material, np.concatenate(matrices))
+        draw.fade_from = fade_from
+        draws.append(draw)
+    return draws

@@ -37,6 +37,7 @@ class GpuMesh:
         self.vbo = ctx.buffer(np.ascontiguousarray(data).tobytes())
         self.ibo = ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
         self.index_count = len(mesh.indices)
+        self.bounds = mesh.bounds()  # (centre, radius) in mesh space, for the LOD cross-fade
         self.skin = None
         if mesh.joints is not None and mesh.weights is not None:
             skin = np.hstack([mesh.joints, skin_weights(mesh.weights)]).astype(np.float32)

@@ -8,8 +8,6 @@ a forest spread over the map still culls by region while sharing a draw call per
 
 from __future__ import annotations
 
-import itertools
-import math
 from collections import defaultdict
 from collections.abc import Hashable
 
@@ -20,20 +18,18 @@ from engine.assets.simplify import stand_in_for
 from engine.components.animation import Skeleton
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
-from engine.frame import queue as frame_queue
 from engine.frame.builder import FrameBuilder, Instances, ViewRequest
-from engine.frame.impostors import ImpostorDraw, impostor_draw
+from engine.frame.impostors import ImpostorDraw
 from engine.frame.queue import Batch, CameraView, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
 from engine.systems.base import ExtractionSystem
+from engine.systems.detail import split_by_detail
 from engine.systems.instance_culling import InstanceCuller
 from engine.systems.lights import assign_lights
 from engine.systems.skinned import skinned_parts
 from engine.world import World
 
 DEFAULT_CELL_SIZE = 64.0
-# Metres a fade band's instances reach past it: the shader measures the gap in float32.
-FADE_MARGIN = 0.25
 _IDENTITY = np.eye(4, dtype=np.float32)
 
 
@@ -81,55 +77,10 @@ class RenderSystem(ExtractionSystem):
         view: Hashable = "main",
         lods: bool = True,
     ) -> tuple[list[Batch], list[ImpostorDraw]]:
-        """Each batch split, instance by instance, into levels of detail by distance: nearer
-        than LOD_DISTANCE (drawn in full), past it (drawn with the part's stand-in, if it
-        has one) and past IMPOSTOR_DISTANCE (impostors, static batches only), so a cell of
-        forest round the camera draws its far trees coarse and its farthest as quads. An
-        instance within half of LOD_FADE_BAND of a level's edge is drawn by both levels
-        (``fade`` sub-batches), which dither against each other. Sub-batches are kept while
-        the same instances fall in each (a camera turning on the spot uploads nothing)."""
-        lod_limit = frame_queue.LOD_DISTANCE
-        impostor_limit = frame_queue.IMPOSTOR_DISTANCE
-        lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
-        if not (lods or impostors):
-            return visible, []
-        eye = np.asarray(eye, dtype=np.float64)
-        out: list[Batch] = []
-        far_draws: list[ImpostorDraw] = []
-        for batch in visible:
-            coarse = lods and batch.lod_mesh is not None
-            # Skinned batches pose every frame; atlas cells would each need their own bake.
-            quads = impostors and batch.palettes is None and batch.material.atlas_rows == 1
-            if not (coarse or quads):
-                out.append(batch)
-                continue
-            spheres = self.culler.spheres_of(batch)
-            gap = np.linalg.norm(spheres.centres - eye, axis=1) - spheres.radii
-            edges = [lod_limit] if coarse else []
-            edges += [impostor_limit] if quads else []
-            levels = detail_levels(gap, edges, frame_queue.LOD_FADE_BAND)
-            if levels[0][0].all():
-                out.append(batch)
-                continue
-            if quads:
-                (solid, fade, window), levels = levels[-1], levels[:-1]
-                for mask, fade_from in ((solid, None), (fade, window[0])):
-                    if mask.any():
-                        draw = impostor_draw(
-                            batch.mesh, batch.material, batch.part_matrix, batch.matrices[mask]
-                        )
-                        draw.fade_from = fade_from
-                        far_draws.append(draw)
-            for level, (solid, fade, window) in enumerate(levels):
-                for kind, mask in (("solid", solid), ("fade", fade)):
-                    if not mask.any():
-                        continue
-                    key = frame.view_id(("detail", view, level, kind))
-                    sub = self.culler.subset((key, batch.id), batch, mask)
-                    sub.near, sub.far = coarse and level == 0, coarse and level == 1
-                    sub.fade = window if kind == "fade" else None
-                    out.append(sub)
-        return out, far_draws
+        """:func:`engine.systems.detail.split_by_detail`, its sub-batches kept per view."""
+        return split_by_detail(
+            self.culler, visible, eye, lambda level: frame.view_id(("detail", view, level)), lods
+        )
 
     def _view_batches(
         self, view: ViewRequest, main: RenderQueue, frame: FrameBuilder
@@ -200,23 +151,6 @@ class RenderSystem(ExtractionSystem):
             held = (part.mesh, stand_in_for(part.mesh, part.material))
             self._auto_lods[id(part.mesh)] = held
         return held[1]
-
-
-def detail_levels(
-    gap: np.ndarray, edges: list[float], band: float
-) -> list[tuple[np.ndarray, np.ndarray, tuple[float, float]]]:
-    """Per level of detail (one more than ``edges``, the ascending gaps where one level
-    gives way to the next): the mask of instances it draws whole, the mask of those it
-    draws fading (within half a ``band`` of one of its edges, and a little more, so the
-    shader's own measure of the gap lands inside), and its (lower, upper) edges."""
-    reach = 0.5 * band + FADE_MARGIN
-    bounds = [-math.inf, *edges, math.inf]
-    out = []
-    for lower, upper in itertools.pairwise(bounds):
-        solid = (gap >= lower + reach) & (gap < upper - reach)
-        fade = (np.abs(gap - lower) < reach) | (np.abs(gap - upper) < reach)
-        out.append((solid, fade, (lower, upper)))
-    return out
 
 
 def _groups(world: World, cell_size: float) -> dict[tuple, tuple[object, np.ndarray, np.ndarray]]:

@@ -196,11 +196,11 @@ def lod_fade_edges(lower: float, upper: float) -> tuple[float, float, float]:
     return (lower, upper, frame_queue.LOD_FADE_BAND)
 
 
-def bind_lod_fade(program: moderngl.Program, batch: Batch) -> None:
+def bind_lod_fade(renderer, program: moderngl.Program, batch: Batch) -> None:
     """Give a LOD_FADE program the batch's edges and its full mesh's bounds sphere (both
     levels of an instance measure its gap from the same sphere, so they dither apart)."""
     if batch.fade is None:
         return
     set_uniform(program, "u_lod_edges", lod_fade_edges(*batch.fade))
-    centre, radius = batch.mesh.bounds()
+    centre, radius = renderer.gpu_mesh(batch.mesh).bounds
     set_uniform(program, "u_bounds", (*(float(v) for v in centre), float(radius)))

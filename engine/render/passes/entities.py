@@ -86,7 +86,7 @@ class EntityPass(RenderPass):
             uniforms.point_lights(program, batch.lights)
             self._bind_material(renderer, program, batch.material)
             bind_palette(renderer, program, batch)
-            bind_lod_fade(program, batch)
+            bind_lod_fade(renderer, program, batch)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
             mesh = lod_mesh_for(batch, gap)

@@ -1,0 +1,131 @@
+"""Levels of detail per instance: each batch in view split by its instances' distance from
+the eye into full meshes, stand-ins and impostors, with cross-fade bands between them.
+
+Vectorised over every instance of every batch at once (a forest in view is a few hundred
+batches of tens of trees), so the per-batch Python is only the sub-batches it hands out.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections import defaultdict
+from collections.abc import Callable, Hashable
+
+import numpy as np
+
+from engine.frame import queue as frame_queue
+from engine.frame.impostors import ImpostorDraw, impostor_draws
+from engine.frame.queue import Batch
+from engine.systems.instance_culling import InstanceCuller
+
+# Metres a fade band's instances reach past it: the shader measures the gap in float32.
+FADE_MARGIN = 0.25
+Levels = list[tuple[np.ndarray, np.ndarray, tuple[float, float]]]
+
+
+def detail_levels(gap: np.ndarray, edges: list[float], band: float) -> Levels:
+    """Per level of detail (one more than ``edges``, the ascending gaps where one level
+    gives way to the next): the mask of instances it draws whole, the mask of those it
+    draws fading (within half a ``band`` of one of its edges, and a little more, so the
+    shader's own measure of the gap lands inside), and its (lower, upper) edges."""
+    reach = 0.5 * band + FADE_MARGIN
+    bounds = [-math.inf, *edges, math.inf]
+    out = []
+    for lower, upper in itertools.pairwise(bounds):
+        solid = (gap >= lower + reach) & (gap < upper - reach)
+        fade = (np.abs(gap - lower) < reach) | (np.abs(gap - upper) < reach)
+        out.append((solid, fade, (lower, upper)))
+    return out
+
+
+def split_by_detail(
+    culler: InstanceCuller,
+    visible: list[Batch],
+    eye,
+    view_id: Callable[[Hashable], int],
+    lods: bool = True,
+) -> tuple[list[Batch], list[ImpostorDraw]]:
+    """``visible`` (nearest first) with each batch split, instance by instance, into levels
+    of detail: nearer than LOD_DISTANCE (drawn in full), past it (drawn with the part's
+    stand-in, if it has one; not when ``lods`` is off) and past IMPOSTOR_DISTANCE
+    (impostors, static batches only), so a cell of forest round the camera draws its far
+    trees coarse and its farthest as quads. An instance within half of LOD_FADE_BAND of a
+    level's edge is drawn by both levels (``fade`` sub-batches), which dither against each
+    other. Sub-batches are kept (by ``view_id`` of their level) while the same instances
+    fall in each, so a camera turning on the spot uploads nothing; impostors are one draw
+    per model and band, across all batches."""
+    lod_limit, impostor_limit = frame_queue.LOD_DISTANCE, frame_queue.IMPOSTOR_DISTANCE
+    lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
+    if not (lods or impostors):
+        return visible, []
+    eye = np.asarray(eye, dtype=np.float64)
+    kinds: dict[tuple[bool, bool], list[int]] = defaultdict(list)
+    for index, batch in enumerate(visible):
+        coarse = lods and batch.lod_mesh is not None
+        # Skinned batches pose every frame; atlas cells would each need their own bake.
+        quads = impostors and batch.palettes is None and batch.material.atlas_rows == 1
+        if coarse or quads:
+            kinds[coarse, quads].append(index)
+    split: dict[int, list[Batch]] = {}
+    far_pieces: dict[tuple, list[np.ndarray]] = defaultdict(list)
+    for (coarse, quads), indices in kinds.items():
+        edges = [lod_limit] * coarse + [impostor_limit] * quads
+        batches = [visible[i] for i in indices]
+        measured = _levels_of(culler, batches, eye, edges)
+        for index, (batch, levels) in zip(indices, measured, strict=True):
+            if levels is None:
+                continue
+            if quads:
+                (solid, fade, window), levels = levels[-1], levels[:-1]
+                for mask, fade_from in ((solid, None), (fade, window[0])):
+                    if mask.any():
+                        far_pieces[batch.mesh, batch.material, fade_from].append(
+                            batch.matrices[mask]
+                        )
+            split[index] = _sub_batches(culler, batch, levels, coarse, view_id)
+    out = [sub for i, b in enumerate(visible) for sub in split.get(i, (b,))]
+    return out, impostor_draws(far_pieces)
+
+
+def _levels_of(
+    culler: InstanceCuller, batches: list[Batch], eye: np.ndarray, edges: list[float]
+) -> list[tuple[Batch, Levels | None]]:
+    """Each batch's :func:`detail_levels`, measured for all instances in one go; None for a
+    batch whose instances are all whole at the first level (drawn as it is)."""
+    spheres = [culler.spheres_of(b) for b in batches]
+    counts = np.array([len(s.radii) for s in spheres])
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    centres = np.concatenate([s.centres for s in spheres])
+    radii = np.concatenate([s.radii for s in spheres])
+    gap = np.linalg.norm(centres - eye, axis=1) - radii
+    levels = detail_levels(gap, edges, frame_queue.LOD_FADE_BAND)
+    near_whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
+    out = []
+    for i, batch in enumerate(batches):
+        if near_whole[i]:
+            out.append((batch, None))
+            continue
+        part = slice(starts[i], starts[i] + counts[i])
+        out.append((batch, [(solid[part], fade[part], w) for solid, fade, w in levels]))
+    return out
+
+
+def _sub_batches(
+    culler: InstanceCuller,
+    batch: Batch,
+    levels: Levels,
+    coarse: bool,
+    view_id: Callable[[Hashable], int],
+) -> list[Batch]:
+    """The batch's mesh levels as sub-batches: each level's whole and fading instances."""
+    out = []
+    for level, (solid, fade, window) in enumerate(levels):
+        for kind, mask in (("solid", solid), ("fade", fade)):
+            if not mask.any():
+                continue
+            sub = culler.subset((view_id((level, kind)), batch.id), batch, mask)
+            sub.near, sub.far = coarse and level == 0, coarse and level == 1
+            sub.fade = window if kind == "fade" else None
+            out.append(sub)
+    return out
