@@ -72,11 +72,16 @@ __all__ = [
     "Viewport",
     "WaterSurface",
     "World",
+    "load_image",
     "load_model",
     "place_instances",
 ]
 
-_LAZY = {"App": ("engine.app", "App"), "load_model": ("engine.assets.loader", "load_model")}
+_LAZY = {
+    "App": ("engine.app", "App"),
+    "load_image": ("engine.assets.image", "load_image"),
+    "load_model": ("engine.assets.loader", "load_model"),
+}
 
 
 def __getattr__(name: str) -> Any:

@@ -4,6 +4,10 @@ In a window, drag with the left mouse button to orbit and scroll to zoom; it run
 window closes (or for --frames N). Headless (--headless, or no display at all) it renders
 --frames frames (1) and writes --screenshot (view.png). The camera frames the model's
 bounding sphere over a plain grey background, with no ground, so any size of model fits.
+Both sides of every face are drawn (the viewer only: a game culls back faces unless a
+material is double-sided), so a face wound the wrong way or flipped normals still show.
+A file that is valid but holds no triangles is said so, and the viewer exits with 0.
+Missing textures show as a magenta and black checker, with a warning naming the file.
 
 Animated models: --list-animations prints each clip's index, name and length;
 --animation CLIP plays a clip (by name or index) from --time T, and headless shows the pose
@@ -25,9 +29,8 @@ from engine.animation.clip import find_clip
 from engine.animation.posing import pose_at
 from engine.app import App
 from engine.assets.bmfont import load_font
-from engine.assets.image import load_image
 from engine.assets.loader import load_model
-from engine.assets.mesh import ImageData, Model
+from engine.assets.mesh import Material, Model
 from engine.cli import CliParser, float_between, parse_size, positive_int, run_cli
 from engine.components import (
     Animator,
@@ -112,11 +115,15 @@ def joint_positions(model: Model, clip: int | None, time: float) -> dict[str, li
     return {skeleton.names[n]: world[n, :3, 3].round(6).tolist() for n in nodes}
 
 
-def apply_texture(model: Model, image: ImageData) -> None:
-    """Give every untextured part ``image``, keeping its other material settings."""
+def show_both_sides(model: Model) -> None:
+    """Make every part double-sided, so the viewer shows faces from behind too (parts that
+    shared a material still share one)."""
+    seen: dict[int, Material] = {}
     for part in model.parts:
-        if part.material.texture is None:
-            part.material = replace(part.material, texture=image)
+        key = id(part.material)
+        if key not in seen:
+            seen[key] = replace(part.material, double_sided=True)
+        part.material = seen[key]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -191,8 +198,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _preview_font(args)
     if args.model is None:
         parser.error("give a MODEL file, or --font FILE.fnt")
-    texture = load_image(args.texture) if args.texture is not None else None
-    model = load_model(args.model, missing_texture=texture)
+    model = load_model(args.model, texture=args.texture)
+    if not model.parts:
+        print(f"{args.model}: the file holds no triangles; there is nothing to show")
+        return 0
     if args.list_animations:
         print("\n".join(animation_lines(model)) or f"{args.model}: no animations")
         return 0
@@ -201,8 +210,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         joints = joint_positions(model, clip, args.time)
         args.dump_joints.write_text(json.dumps(joints, indent=1))
         print(f"wrote {args.dump_joints} ({len(joints)} joints)")
-    if texture is not None:
-        apply_texture(model, texture)
+    show_both_sides(model)
 
     def build(app: App) -> None:
         animator = None

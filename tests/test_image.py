@@ -119,3 +119,9 @@ def test_real_textures_load() -> None:
     fern = load_image(require_testdata() / "obj" / "thinmatrix" / "fern.png")
     assert fern.width == fern.height and fern.width >= 2
     assert fern.pixels[..., 3].min() < 255  # the fern atlas has transparent gaps
+
+
+def test_load_image_is_part_of_the_public_api() -> None:
+    import engine
+
+    assert "load_image" in engine.__all__ and engine.load_image is load_image

@@ -102,18 +102,43 @@ def test_bad_flags_are_one_line_and_nonzero(cube, args, capsys):
 
 
 def test_texture_flag_paints_untextured_parts(tmp_path, cube, gl_context, capsys):
-    from engine.view import apply_texture
-
     texture = tmp_path / "red.png"
     Image.new("RGBA", (4, 4), (255, 0, 0, 255)).save(texture)
-    from engine.assets.image import load_image
-    from engine.assets.loader import load_model
-
-    model = load_model(cube)
-    apply_texture(model, load_image(texture))
-    assert all(p.material.texture is not None for p in model.parts)
+    shot = tmp_path / "red_cube.png"
+    args = [str(cube), "--headless", "--size", "64x64", "--texture", str(texture)]
+    assert run_cli(main, "view", [*args, "--screenshot", str(shot)]) == 0
+    r, g, b = np.asarray(Image.open(shot).convert("RGB"), dtype=np.int16)[32, 32]
+    assert r > g + 40 and r > b + 40  # the cube is painted red
     assert run_cli(main, "view", [str(cube), "--texture", str(tmp_path / "no.png")]) == 1
     assert "no.png" in capsys.readouterr().err
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("corners", ["1 2 3", "1 3 2"])
+def test_a_single_triangle_shows_whichever_way_it_is_wound(tmp_path, corners, gl_context):
+    """Both sides are drawn: a triangle facing away from the camera is not culled away."""
+    path = tmp_path / "tri.obj"
+    path.write_text(f"v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf {corners}\n")
+    shot = tmp_path / "tri.png"
+    result = view(str(path), "--headless", "--size", "64x64", "--screenshot", str(shot))
+    assert result.returncode == 0, result.stderr
+    pixels = np.asarray(Image.open(shot).convert("RGB"), dtype=np.int16)
+    drawn = np.abs(pixels - pixels[0, 0]).max(axis=2) > 3  # the background is one colour
+    assert drawn.mean() > 0.05, "the triangle is not drawn"
+
+
+def test_an_empty_file_says_it_holds_nothing_and_exits_0(tmp_path, capsys):
+    path = tmp_path / "empty.obj"
+    path.write_text("# nothing here\n")
+    assert run_cli(main, "view", [str(path), "--headless"]) == 0
+    assert "holds no triangles; there is nothing to show" in capsys.readouterr().out
+    assert not (tmp_path / "view.png").exists()
+
+
+def test_help_says_both_sides_are_drawn(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    assert "Both sides of every face are drawn" in capsys.readouterr().out
 
 
 def test_list_animations_and_dump_joints_of_a_skinned_file(tmp_path, capsys, gl_context):
