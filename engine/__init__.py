@@ -28,28 +28,57 @@ from engine.components import (
 )
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.instances import place_instances
+from engine.particles.flicker import FlickerSystem
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
-from engine.systems.base import ExtractionSystem, System
-from engine.systems.shadow import ShadowSettings
+from engine.systems.animation import AnimationSystem
+from engine.systems.base import (
+    FRAME_STAGES,
+    SIMULATION_STAGES,
+    ExtractionSystem,
+    Stage,
+    System,
+)
+from engine.systems.camera import CameraSystem
+from engine.systems.daynight import DayNightSystem
+from engine.systems.gui import GuiRenderSystem, GuiSystem
+from engine.systems.particle_draws import ParticleRenderSystem
+from engine.systems.particles import ParticleSystem
+from engine.systems.previews import PreviewSystem
+from engine.systems.render import RenderSystem
+from engine.systems.shadow import ShadowSettings, ShadowSystem
+from engine.systems.skinned import SkinnedSystem
+from engine.systems.sky import SkySystem
+from engine.systems.terrain import TerrainFollowSystem, TerrainSystem
+from engine.systems.transform import TransformSystem
+from engine.systems.view import ViewSystem
+from engine.systems.water import WaterSettings, WaterSystem
 from engine.world import World
 
 if TYPE_CHECKING:
     from engine.app import App
 
 __all__ = [
+    "FRAME_STAGES",
+    "SIMULATION_STAGES",
     "ActiveCamera",
+    "AnimationSystem",
     "Animator",
     "App",
     "AssetError",
     "Camera",
+    "CameraSystem",
     "Clock",
     "ContextError",
+    "DayNightSystem",
     "DirectionalLight",
     "Emitter",
     "EngineError",
     "Environment",
     "ExtractionSystem",
+    "FlickerSystem",
     "FreeFlyController",
+    "GuiRenderSystem",
+    "GuiSystem",
     "ImageData",
     "Input",
     "Material",
@@ -59,18 +88,32 @@ __all__ = [
     "ModelPart",
     "OnTerrain",
     "OrbitController",
+    "ParticleRenderSystem",
+    "ParticleSystem",
     "PointLight",
+    "PreviewSystem",
+    "RenderSystem",
     "ShaderError",
     "ShadowSettings",
+    "ShadowSystem",
     "Skeleton",
+    "SkinnedSystem",
     "Sky",
+    "SkySystem",
+    "Stage",
     "System",
     "Terrain",
+    "TerrainFollowSystem",
     "TerrainLayer",
+    "TerrainSystem",
     "TimeOfDay",
     "Transform",
+    "TransformSystem",
+    "ViewSystem",
     "Viewport",
+    "WaterSettings",
     "WaterSurface",
+    "WaterSystem",
     "World",
     "load_image",
     "load_model",

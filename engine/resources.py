@@ -32,7 +32,15 @@ class Input:
 
 @dataclass(slots=True)
 class Clock:
-    """Simulation time: ``dt`` is the fixed step being simulated, ``time`` the total so far."""
+    """Simulation time, advanced by the fixed-step loop (never by the wall clock).
+
+    ``dt`` is the fixed step being simulated (seconds). ``time`` is the simulated time at
+    the *start* of the step being run: every system in one step reads the same value, 0.0 in
+    the first step, and the loop adds ``dt`` only after the step's last system. So after
+    ``n`` steps a system has seen ``0, dt, ..., (n - 1) * dt`` and ``time`` reads
+    ``n * dt``; a system that wants the end of its step uses ``time + dt``. ``frame``
+    counts rendered frames (a frame runs zero or more steps: headless, exactly one).
+    """
 
     time: float = 0.0
     dt: float = 1.0 / 60.0

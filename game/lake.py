@@ -14,10 +14,11 @@ from engine.components import FreeFlyController, Transform
 from engine.components.terrain import Terrain
 from engine.components.water import WaterSurface
 from engine.terrain import height_at
+from engine.terrain.basin import WATER_REACH
 
-# Half the tile's side as a share of the basin's radius: the tile's corners (at sqrt(2)
-# times that) must stay on the shore, which is above the water out to about 1.2 radii.
-TILE_REACH = 0.82
+# Half the tile's side as a share of the basin's radius, as the engine sizes a basin's water:
+# the tile's corners (at sqrt(2) times that) stay on the shore, above the water.
+TILE_REACH = WATER_REACH
 LAKE_TINT = (0.09, 0.24, 0.25)
 
 

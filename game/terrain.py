@@ -23,6 +23,7 @@ from engine.components.terrain import Terrain, TerrainLayer
 from engine.terrain import (
     HeightGenerator,
     blend_map_image,
+    carve_basin,
     height_field,
     path_distance,
     pixel_centres,
@@ -43,7 +44,7 @@ CHUNK_SIZE = 50.0
 LOD_DISTANCE = 50.0
 LAKE_CENTRE = (-17.0, -36.0)
 LAKE_RADIUS = 15.0
-LAKE_DEPTH = 4.2  # of the bowl below the levelled shore
+LAKE_DEPTH = 4.2  # of the bowl below the levelled shore (engine.terrain.basin)
 SHORE_ABOVE_WATER = 0.7  # the shore is this far above where a water surface would lie
 VALLEY_DEPTH = 7.0
 VALLEY_RADIUS = 75.0
@@ -67,6 +68,7 @@ _SOURCES = (
     textures,
     terrain_package.generator,
     terrain_package.build,
+    terrain_package.basin,
     sys.modules[__name__],
 )
 
@@ -94,21 +96,21 @@ class LandHeights:
     """
 
     def __init__(self, seed: int) -> None:
-        self.hills = HeightGenerator(seed=seed, amplitude=40.0, scale=3.0)
-        self.ridge = HeightGenerator(seed=seed + 1, amplitude=120.0, scale=4.0)
-        lake_x, lake_z = LAKE_CENTRE
-        self.shore = float(self.hills.heights(lake_x, lake_z)) - VALLEY_DEPTH
-        self.lake_level = self.shore - SHORE_ABOVE_WATER
+        self.hills = HeightGenerator(seed=seed, amplitude=14.6, scale=3.0)
+        self.ridge = HeightGenerator(seed=seed + 1, amplitude=43.8, scale=4.0)
+        self.basin = carve_basin(
+            self._valley, LAKE_CENTRE, LAKE_RADIUS, LAKE_DEPTH, freeboard=SHORE_ABOVE_WATER
+        )
+        self.lake_level = self.basin.water_level
+
+    def _valley(self, xs: np.ndarray, zs: np.ndarray) -> np.ndarray:
+        """The hills, sloping down to the lake over VALLEY_RADIUS."""
+        d = np.hypot(xs[None, :] - LAKE_CENTRE[0], zs[:, None] - LAKE_CENTRE[1])
+        return self.hills.grid(xs, zs) - VALLEY_DEPTH * np.exp(-((d / VALLEY_RADIUS) ** 2))
 
     def __call__(self, xs: np.ndarray, zs: np.ndarray) -> np.ndarray:
-        h = self.hills.grid(xs, zs)
+        h = self.basin(xs, zs)
         x, z = xs[None, :], zs[:, None]
-        d = np.hypot(x - LAKE_CENTRE[0], z - LAKE_CENTRE[1])
-        h = h - VALLEY_DEPTH * np.exp(-((d / VALLEY_RADIUS) ** 2))
-        shore = 1.0 - _smoothstep(LAKE_RADIUS, LAKE_RADIUS * 2.4, d)
-        h = h + (self.shore - h) * shore
-        bowl = 0.5 * (1.0 + np.cos(np.pi * np.minimum(d / LAKE_RADIUS, 1.0)))
-        h = h - LAKE_DEPTH * bowl
         rim = (x**4 + z**4) ** 0.25 / (0.5 * LAND_SIZE)
         height = 12.0 + 0.6 * np.abs(self.ridge.grid(xs, zs))
         return h + height * _smoothstep(0.55, 0.95, rim) + 4.0 * _smoothstep(0.3, 0.6, rim)
@@ -148,26 +150,28 @@ def build_land(seed: int = 0, resolution: int = DEFAULT_RESOLUTION) -> Land:
     heights = LandHeights(seed)
 
     def build() -> dict[str, np.ndarray]:
-        made = terrain_from_function(heights, resolution, LAND_SIZE, (-half, -half))
+        made = terrain_from_function(
+            heights, resolution, LAND_SIZE, (-half, -half), layers=(TerrainLayer(),)
+        )
         blend = blend_map(made, heights.lake_level, seed)
         return {"heights": made.heights, "normals": made.normals, "blend": blend.pixels}
 
     # Heights, normals and blend map are the slow part of a start: cached on disk.
     land = cached_arrays(f"land-{seed}-{resolution}", (seed, resolution), build, _SOURCES)
+    path = cached_image(f"path-{seed}", lambda: path_texture(256, seed), _SOURCES)
     terrain = Terrain(
         heights=land["heights"],
         size=LAND_SIZE,
         origin=(-half, -half),
         normals=land["normals"],
         blend_map=ImageData(land["blend"], f"<demo blend map {seed}>"),
+        layers=(
+            TerrainLayer(models.texture("grass"), TILES[0]),
+            TerrainLayer(models.texture("dirt"), TILES[1]),
+            TerrainLayer(models.texture("rock"), TILES[2]),
+            TerrainLayer(path, TILES[3]),
+        ),
         chunk_cells=chunk_cells(resolution),
         lod_distance=LOD_DISTANCE,
-    )
-    path = cached_image(f"path-{seed}", lambda: path_texture(256, seed), _SOURCES)
-    terrain.layers = (
-        TerrainLayer(models.texture("grass"), TILES[0]),
-        TerrainLayer(models.texture("dirt"), TILES[1]),
-        TerrainLayer(models.texture("rock"), TILES[2]),
-        TerrainLayer(path, TILES[3]),
     )
     return Land(terrain, heights.lake_level)

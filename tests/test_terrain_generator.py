@@ -97,10 +97,12 @@ def test_cosine_interpolation_against_hand_values():
 def test_one_octave_interpolates_the_smoothed_lattice_by_cosine():
     seed, frequency = 9, 4.0
     gen = HeightGenerator(seed=seed, octaves=((frequency, 1.0),), amplitude=1.0)
-    # At lattice points (x = i * frequency) the height is the smoothed noise itself.
+    # At lattice points (x = i * frequency) the height is the smoothed noise itself (times
+    # the generator's gain, amplitude / relief_spread).
     for i, k in ((0, 0), (2, -1), (-3, 4)):
         x, z = i * frequency, k * frequency
-        assert float(gen.heights(x, z)) == pytest.approx(float(smooth_noise(seed, i, k)))
+        expected = gen.gain * float(smooth_noise(seed, i, k))
+        assert float(gen.heights(x, z)) == pytest.approx(expected)
     # Inside the cell (1, 2)-(2, 3), a quarter across x and half across z.
     v1, v2 = (float(smooth_noise(seed, i, 2)) for i in (1, 2))
     v3, v4 = (float(smooth_noise(seed, i, 3)) for i in (1, 2))
@@ -108,7 +110,9 @@ def test_one_octave_interpolates_the_smoothed_lattice_by_cosine():
     fz = 0.5
     i1, i2 = v1 * (1 - fx) + v2 * fx, v3 * (1 - fx) + v4 * fx
     expected = i1 * (1 - fz) + i2 * fz
-    assert float(gen.heights(1.25 * frequency, 2.5 * frequency)) == pytest.approx(expected)
+    assert float(gen.heights(1.25 * frequency, 2.5 * frequency)) == pytest.approx(
+        gen.gain * expected
+    )
 
 
 def test_octaves_are_summed_by_weight_with_the_seed_example_as_default():
@@ -120,8 +124,8 @@ def test_octaves_are_summed_by_weight_with_the_seed_example_as_default():
     expected = np.zeros((len(zs), len(xs)))
     for index, (frequency, weight) in enumerate(DEFAULT_OCTAVES):
         single = HeightGenerator(seed=gen._octave_seed(index), octaves=((frequency, 1.0),))
-        expected += weight * single.grid(xs, zs) / single.amplitude
-    np.testing.assert_allclose(gen.grid(xs, zs), 5.0 + 12.0 * expected, atol=1e-12)
+        expected += weight * single.grid(xs, zs) / single.gain
+    np.testing.assert_allclose(gen.grid(xs, zs), 5.0 + gen.gain * expected, atol=1e-12)
     assert np.abs(gen.grid(xs, zs) - 5.0).max() <= gen.max_offset
 
 
@@ -148,6 +152,7 @@ def test_scale_stretches_the_land_without_changing_it():
         ({"octaves": ((8.0, math.nan),)}, "weight"),
         ({"octaves": ((8.0, 1.0, 2.0),)}, "pairs"),
         ({"octaves": 5}, "pairs"),
+        ({"octaves": ((8.0, 0.0), (4.0, 0.0))}, "non-zero"),
         ({"amplitude": math.inf}, "amplitude"),
         ({"scale": 0.0}, "scale"),
         ({"seed": 1.5}, "seed"),
@@ -156,3 +161,64 @@ def test_scale_stretches_the_land_without_changing_it():
 def test_bad_parameters_are_refused_with_the_reason(kwargs, message):
     with pytest.raises(ValueError, match=message):
         HeightGenerator(**kwargs)
+
+
+def _wide(gen: HeightGenerator, n: int = 801) -> np.ndarray:
+    """Heights over a square ~200 times the largest hills' spacing, off the lattice."""
+    xs = np.linspace(0.0, 200.0 * 32.0 * gen.scale * 1.0137, n) + 0.123
+    return gen.grid(xs, xs)
+
+
+@pytest.mark.parametrize("octaves", [DEFAULT_OCTAVES, ((8.0, 1.0),), ((20.0, 0.3), (5.0, 0.9))])
+def test_amplitude_is_metres_above_and_below_base_whatever_the_octaves(octaves):
+    """About 99 % of the land lies within base +- amplitude, half within a third of it, the
+    mean is base, and nothing passes max_offset."""
+    gen = HeightGenerator(seed=4, octaves=octaves, amplitude=10.0, base=3.0)
+    h = _wide(gen) - 3.0
+    assert abs(h.mean()) < 0.15
+    assert 0.98 < np.mean(np.abs(h) <= 10.0) < 0.997
+    assert 0.5 < np.mean(np.abs(h) <= 10.0 / 3.0) < 0.7
+    assert h.std() == pytest.approx(10.0 / 2.5, rel=0.05)
+    assert np.abs(h).max() <= gen.max_offset
+    # As much land above base as below.
+    assert np.quantile(h, 0.99) == pytest.approx(-np.quantile(h, 0.01), rel=0.05)
+
+
+def test_amplitude_scales_heights_linearly_and_base_shifts_them():
+    xs = np.linspace(-50, 50, 21)
+    one = HeightGenerator(seed=6, amplitude=1.0).grid(xs, xs)
+    np.testing.assert_allclose(HeightGenerator(seed=6, amplitude=7.0).grid(xs, xs), 7.0 * one)
+    np.testing.assert_allclose(HeightGenerator(seed=6, amplitude=-2.0).grid(xs, xs), -2.0 * one)
+    np.testing.assert_allclose(
+        HeightGenerator(seed=6, amplitude=1.0, base=-4.0).grid(xs, xs), one - 4.0
+    )
+    assert np.all(HeightGenerator(seed=6, amplitude=0.0, base=2.5).grid(xs, xs) == 2.5)
+
+
+def test_octave_weights_share_the_amplitude_only_by_their_ratio():
+    xs = np.linspace(-90, 90, 31)
+    a = HeightGenerator(seed=8, octaves=((16.0, 0.6), (4.0, 0.2)), amplitude=5.0)
+    b = HeightGenerator(seed=8, octaves=((16.0, 3.0), (4.0, 1.0)), amplitude=5.0)
+    np.testing.assert_allclose(a.grid(xs, xs), b.grid(xs, xs), atol=1e-9)
+
+
+def test_scale_sets_how_far_apart_the_hills_are():
+    """A hill's spacing is scale * frequency: heights decorrelate over that distance."""
+    for scale in (1.0, 3.0):
+        gen = HeightGenerator(seed=2, octaves=((10.0, 1.0),), scale=scale)
+        xs = np.arange(0.0, 4000.0 * scale, 0.5 * scale) + 0.37
+        h = gen.heights(xs, 0.37 * scale)
+        lag = 20  # samples 0.5 * scale apart: one lattice spacing of 10 * scale
+        near = np.corrcoef(h[:-2], h[2:])[0, 1]
+        apart = np.corrcoef(h[: -2 * lag], h[2 * lag :])[0, 1]
+        assert near > 0.95 and abs(apart) < 0.5
+
+
+def test_centred_puts_a_small_terrains_relief_around_base():
+    gen = HeightGenerator(amplitude=10.0, scale=2.0)  # over 160 m: mostly below 0
+    xs = np.linspace(-80, 80, 129)
+    assert gen.grid(xs, xs).mean() < -2.0
+    centred = gen.centred((-80.0, -80.0), 160.0)
+    h = centred.grid(xs, xs)
+    assert abs(h.mean()) < 0.1 and h.min() < -3.0 and h.max() > 3.0
+    assert centred.amplitude == gen.amplitude and centred.seed == gen.seed

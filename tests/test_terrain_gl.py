@@ -39,6 +39,10 @@ pytestmark = pytest.mark.gl
 MAGENTA = (1.0, 0.0, 1.0)
 
 
+# Plain white layers: these tests look at shape and light, not at the engine's ground.
+WHITE = (TerrainLayer(),)
+
+
 def _layers(size: int = 64) -> tuple[TerrainLayer, ...]:
     return (
         TerrainLayer(grass_texture(size, 1), 4.0),
@@ -94,7 +98,7 @@ def test_heightmap_terrain_golden(ctx, golden, tmp_path):
 
 
 def _procedural(n=65, size=64.0, origin=(-32.0, -32.0)) -> Terrain:
-    gen = HeightGenerator(seed=5, octaves=((16.0, 0.7), (8.0, 0.2), (4.0, 0.1)), amplitude=40.0)
+    gen = HeightGenerator(seed=5, octaves=((16.0, 0.7), (8.0, 0.2), (4.0, 0.1)), amplitude=14.6)
     terrain = terrain_from_function(gen.grid, n, size, origin, layers=_layers(), chunk_cells=16)
     slope = slope_field(terrain, 128)
     line = smooth_path(np.array([(-30.0, 20.0), (-5.0, 5.0), (5.0, -10.0), (30.0, -25.0)]))
@@ -163,9 +167,11 @@ def _magenta(pixels: np.ndarray) -> np.ndarray:
 
 
 def test_no_cracks_between_chunks_at_different_detail_or_between_terrains(ctx, tmp_path):
-    gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=60.0)
+    gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=21.5)
     terrains = [
-        terrain_from_function(gen.grid, 65, 64.0, (x, z), chunk_cells=8, lod_distance=70.0)
+        terrain_from_function(
+            gen.grid, 65, 64.0, (x, z), chunk_cells=8, lod_distance=70.0, layers=WHITE
+        )
         for x in (-64.0, 0.0)
         for z in (-64.0, 0.0)
     ]
@@ -202,7 +208,9 @@ def test_clip_plane_cuts_the_terrain(ctx):
 
 
 def test_a_lamp_lights_the_chunks_it_reaches(ctx, tmp_path):
-    flat = Terrain(np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=8)
+    flat = Terrain(
+        np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=8, layers=WHITE
+    )
     world = _world(flat, (0.0, 10.0, 14.0), pitch=-40.0, sun=False)
     world.create_entity(DirectionalLight(color=(0.0, 0.0, 0.0)))  # night: only the lamp
     world.resource(Environment).ambient = 0.05
@@ -247,7 +255,9 @@ def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx, tmp_path):
     from engine.assets.shapes import box
     from engine.components import MeshRenderer
 
-    flat = Terrain(np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=16)
+    flat = Terrain(
+        np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=16, layers=WHITE
+    )
     world = _world(flat, (0.0, 12.0, 12.0), pitch=-45.0, sun=False, fog=0.0)
     world.create_entity(DirectionalLight(direction=(0.0, -1.0, 0.0)))  # straight down
     plain, _ = render(ctx, world)
@@ -265,7 +275,9 @@ def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx, tmp_path):
 def test_terrain_past_the_vertex_distance_receives_per_vertex(ctx):
     from engine.systems.shadow import ShadowSettings
 
-    flat = Terrain(np.zeros((65, 65)), size=128.0, origin=(-64.0, -128.0), chunk_cells=16)
+    flat = Terrain(
+        np.zeros((65, 65)), size=128.0, origin=(-64.0, -128.0), chunk_cells=16, layers=WHITE
+    )
     world = _world(flat, (0.0, 5.0, 0.0), pitch=-10.0, fog=0.0)
     world.set_resource(ShadowSettings(distance=100.0, vertex_distance=40.0))
     tick(world, TransformSystem())
@@ -296,8 +308,10 @@ def test_terrain_past_the_vertex_distance_receives_per_vertex(ctx):
 def test_terrain_drawn_in_pieces_by_shadow_variant_has_no_cracks(ctx, tmp_path):
     from engine.systems.shadow import ShadowSettings
 
-    gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=6.0)
-    terrain = terrain_from_function(gen.grid, 65, 64.0, (-32.0, -32.0), chunk_cells=32)
+    gen = HeightGenerator(seed=2, octaves=((8.0, 0.6), (3.0, 0.4)), amplitude=2.15)
+    terrain = terrain_from_function(
+        gen.grid, 65, 64.0, (-32.0, -32.0), chunk_cells=32, layers=WHITE
+    )
     world = _world(terrain, (0.0, 9.0, 0.0), pitch=-45.0, fog=0.0)
     world.resource(Environment).fog_color = MAGENTA
     # The vertex distance's sphere crosses the view: the camera's chunks are drawn in bands.

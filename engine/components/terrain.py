@@ -6,6 +6,13 @@ once over the square (image row 0 at the smallest z, like a heightmap): its red,
 choose ``layers[1:]`` and what is left (black) chooses ``layers[0]``, the background. Each layer
 tiles at its own scale in world units, so neighbouring terrains continue their textures.
 
+``layers`` takes one to four layers (a TerrainLayer, or an ImageData tiled every 4 m); fewer
+than four are padded with the background, so a blend-map channel with no layer of its own
+shows the background. Given no layers, a terrain is drawn with the engine's own ground
+(:mod:`engine.terrain.ground`: grass, dirt, rock), and given no blend map either, it gets one
+painted from its slopes at construction (dirt where the ground tilts, rock where it is steep).
+Layers assigned later (``terrain.layers = (...)``) are checked and padded the same way.
+
 Heights are read when the terrain's chunks are first built; after editing them in place, bump
 ``revision`` (or assign a new array) so the renderer rebuilds them.
 """
@@ -13,7 +20,7 @@ Heights are read when the terrain's chunks are first built; after editing them i
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,8 +43,46 @@ class TerrainLayer:
             raise ValueError(f"terrain layer tile must be positive and finite, got {self.tile}")
 
 
-def _default_layers() -> tuple[TerrainLayer, ...]:
-    return tuple(TerrainLayer() for _ in LAYER_NAMES)
+def _is_painted(image: ImageData) -> bool:
+    from engine.terrain.ground import PAINTED_SOURCE
+
+    return isinstance(image, ImageData) and image.source == PAINTED_SOURCE
+
+
+def checked_layers(layers: object) -> tuple[TerrainLayer, ...]:
+    """``layers`` as the four the renderer draws: one to four TerrainLayers (or ImageData,
+    tiled every 4 m), padded with the first; none (an empty sequence or None) gives the
+    engine's ground. Anything else is refused with what to pass."""
+    if layers is None:
+        layers = ()
+    if isinstance(layers, (TerrainLayer, ImageData)):
+        layers = (layers,)
+    try:
+        given = list(layers)  # type: ignore[call-overload]
+    except TypeError:
+        raise TypeError(
+            f"terrain layers must be a sequence of 1 to 4 TerrainLayer, got {layers!r}"
+        ) from None
+    if not given:
+        from engine.terrain.ground import ground_layers
+
+        given = list(ground_layers())
+    if len(given) > len(LAYER_NAMES):
+        raise ValueError(
+            f"a terrain takes 1 to {len(LAYER_NAMES)} layers {LAYER_NAMES}, got {len(given)}"
+        )
+    out = []
+    for index, layer in enumerate(given):
+        if isinstance(layer, ImageData):
+            layer = TerrainLayer(layer)
+        elif not isinstance(layer, TerrainLayer):
+            raise TypeError(
+                f"terrain layer {index} ({LAYER_NAMES[index]}) must be a TerrainLayer or an "
+                f"ImageData, got {type(layer).__name__}"
+            )
+        out.append(layer)
+    out += [out[0]] * (len(LAYER_NAMES) - len(out))
+    return tuple(out)
 
 
 @dataclass(eq=False, slots=True)
@@ -48,7 +93,7 @@ class Terrain:
     size: float = 100.0
     origin: tuple[float, float] = (0.0, 0.0)
     blend_map: ImageData | None = None
-    layers: tuple[TerrainLayer, ...] = field(default_factory=_default_layers)
+    layers: tuple[TerrainLayer, ...] = ()  # 1 to 4, padded; none: the engine's ground
     normals: np.ndarray | None = None  # (n, n, 3); derived from the heights when None
     chunk_cells: int = DEFAULT_CHUNK_CELLS
     max_lod: int = DEFAULT_MAX_LOD  # 0 draws every chunk at full detail
@@ -75,8 +120,16 @@ class Terrain:
         if len(origin) != 2 or not all(math.isfinite(v) for v in origin):
             raise ValueError(f"terrain origin must be finite (x, z), got {self.origin!r}")
         self.origin = origin  # type: ignore[assignment]
-        if len(self.layers) != len(LAYER_NAMES):
-            raise ValueError(f"terrain needs {len(LAYER_NAMES)} layers {LAYER_NAMES}")
+        if self.blend_map is not None and not isinstance(self.blend_map, ImageData):
+            raise TypeError(
+                f"terrain blend_map must be an ImageData (or None), got "
+                f"{type(self.blend_map).__name__}"
+            )
+        if self.blend_map is None:
+            from engine.terrain.ground import ground_layers, paint_ground
+
+            if self.layers[:3] == ground_layers():  # given no layers
+                self.blend_map = paint_ground(self)
         if int(self.chunk_cells) != self.chunk_cells or self.chunk_cells < 1:
             raise ValueError(f"chunk_cells must be a positive integer, got {self.chunk_cells}")
         if int(self.max_lod) != self.max_lod or not 0 <= self.max_lod <= 6:
@@ -92,6 +145,17 @@ class Terrain:
             if normals.shape != (*heights.shape, 3):
                 raise ValueError(f"normals must be {(*heights.shape, 3)}, got {normals.shape}")
             self.normals = normals
+
+    def __setattr__(self, name: str, value: object) -> None:
+        if name == "layers":
+            value = checked_layers(value)
+            painted = getattr(self, "blend_map", None)
+            if painted is not None and _is_painted(painted):
+                from engine.terrain.ground import ground_layers
+
+                if value[:3] != ground_layers():  # the painting was for the ground's layers
+                    object.__setattr__(self, "blend_map", None)
+        object.__setattr__(self, name, value)
 
     @property
     def resolution(self) -> int:

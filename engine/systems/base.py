@@ -45,7 +45,65 @@ FRAME_STAGES: tuple[str, ...] = (
 )
 
 
+class Stage:
+    """The stage a system runs in: where in the order it runs, named by a string.
+
+    Set it as a plain string class attribute (``stage = "animation"``); an instance reads it
+    back as that string (``system.stage == "animation"``), while ``help(MySystem.stage)``
+    shows this. A :class:`System` takes one of SIMULATION_STAGES, run in this order every
+    fixed step:
+
+    - ``"game"`` (the default): game scripts, first, so everything after sees what they did;
+    - ``"camera"``: the camera controllers (free-fly, orbit);
+    - ``"daynight"``: the sun, light, ambient and fog of the hour;
+    - ``"animation"``: skeletons' joint poses;
+    - ``"particle"``: emitters spawn, particles move and age;
+    - ``"transform"``: world matrices from positions, rotations, scales and parents.
+
+    An :class:`ExtractionSystem` takes one of FRAME_STAGES, run in this order once per
+    rendered frame: ``"input"`` (before the frame's fixed steps: GUI hit tests and typing),
+    then ``"view"``, ``"batches"`` (the default), ``"skinned"``, ``"terrain"``, ``"sky"``,
+    ``"particles"``, ``"shadow"``, ``"water"``, ``"gui"``. An unknown stage is refused when
+    the system is added.
+    """
+
+    def __init__(self, value: str) -> None:
+        self.value = value
+        self.__doc__ = f"{type(self).__doc__}\n    This one: {value!r}."  # what help() shows
+
+    def __get__(self, obj: object, owner: type | None = None) -> str | Stage:
+        if obj is None:
+            return self
+        return getattr(obj, "__dict__", {}).get("stage", self.value)
+
+    def __set__(self, obj: object, value: str) -> None:
+        """One system's own stage (``system.stage = "camera"``), before it is added."""
+        obj.__dict__["stage"] = value
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Stage):
+            return self.value == other.value
+        return self.value == other
+
+    def __hash__(self) -> int:
+        return hash(self.value)
+
+    def __str__(self) -> str:
+        return self.value
+
+    def __repr__(self) -> str:
+        return f"Stage({self.value!r})"
+
+
 class _Named:
+    def __init_subclass__(cls, **kwargs: object) -> None:
+        """A subclass's ``stage = "..."`` becomes a :class:`Stage`, so ``help()`` on it
+        explains stages instead of showing ``str``'s docstring."""
+        super().__init_subclass__(**kwargs)
+        stage = cls.__dict__.get("stage")
+        if isinstance(stage, str):
+            cls.stage = Stage(stage)  # type: ignore[assignment]
+
     @property
     def name(self) -> str:
         """What stats, errors and ``App.get_system`` call it: its class's name."""
@@ -53,15 +111,27 @@ class _Named:
 
 
 class System(_Named):
-    """A system does one thing to the world each fixed step (``dt`` seconds).
+    """A system does one thing to the world each fixed step: ``update(world, dt)``.
 
-    ``stage`` (a class attribute) is one of SIMULATION_STAGES: "game" (the default) for game
-    scripts, then "camera", "daynight", "animation", "particle", "transform".
+    Subclass it, set ``stage`` and write ``update``; ``app.add_system(MySystem())`` puts it
+    in its stage's place. ``dt`` is the fixed step in seconds (1/60 by default, the same
+    every step whatever the frame rate); ``world.resource(Clock).time`` is the simulated time
+    at the *start* of this step (0.0 in the first one), so after ``n`` steps a system has
+    seen times ``0, dt, ..., (n - 1) * dt`` and the clock reads ``n * dt``.
+
+    ``stage`` (a class attribute, a string) is one of ``SIMULATION_STAGES``, run in this
+    order every step: "game" (the default, for game scripts), "camera", "daynight",
+    "animation", "particle", "transform". A script that moves things stays in "game": the
+    "transform" stage, last, turns what it wrote into world matrices the same step.
+
+    A system that raises is reported once with its traceback and the game goes on without
+    that step of it; ``App(strict=True)`` (and ``engine.testing.tick``) re-raise instead.
     """
 
-    stage: ClassVar[str] = "game"
+    stage: ClassVar[str] = Stage("game")  # type: ignore[assignment]
 
     def update(self, world: World, dt: float) -> None:
+        """Do this system's work for one fixed step of ``dt`` seconds."""
         raise NotImplementedError
 
 
@@ -69,12 +139,16 @@ class ExtractionSystem(_Named):
     """A system run once per rendered frame: it reads the world and writes its section of
     the frame's queue through ``frame`` (a FrameBuilder), never touching the GPU.
 
-    ``stage`` (a class attribute) is one of FRAME_STAGES.
+    ``stage`` (a class attribute, a string) is one of ``FRAME_STAGES``, run in this order:
+    "input" (before the frame's fixed steps: GUI hit tests, focus and typing), then "view",
+    "batches" (the default), "skinned", "terrain", "sky", "particles", "shadow", "water",
+    "gui".
     """
 
-    stage: ClassVar[str] = "batches"
+    stage: ClassVar[str] = Stage("batches")  # type: ignore[assignment]
 
     def extract(self, world: World, frame: FrameBuilder) -> None:
+        """Write this system's sections of the frame's queue through ``frame``."""
         raise NotImplementedError
 
 

@@ -4,6 +4,7 @@ The component is :class:`engine.components.terrain.Terrain`; these modules make,
 dress it. Nothing here touches the GPU.
 """
 
+from engine.terrain.basin import Basin, carve_basin
 from engine.terrain.blend import (
     blend_map_image,
     height_field,
@@ -18,8 +19,10 @@ from engine.terrain.generator import (
     HeightGenerator,
     cosine_interpolate,
     lattice_noise,
+    relief_spread,
     smooth_noise,
 )
+from engine.terrain.ground import ground_layers, paint_ground
 from engine.terrain.queries import (
     blend_weights_at,
     contains,
@@ -28,25 +31,30 @@ from engine.terrain.queries import (
     normal_at,
     slope_at,
 )
-from engine.terrain.scatter import Scatter, ScatterRule, scatter, scatter_entities
-from engine.terrain.stitch import stitch
+from engine.terrain.scattering import Scatter, ScatterRule, scatter, scatter_entities
+from engine.terrain.stitching import stitch
 
 __all__ = [
     "DEFAULT_OCTAVES",
+    "Basin",
     "HeightGenerator",
     "Scatter",
     "ScatterRule",
     "blend_map_image",
     "blend_weights_at",
+    "carve_basin",
     "contains",
     "cosine_interpolate",
     "ground_height",
+    "ground_layers",
     "height_at",
     "height_field",
     "lattice_noise",
     "normal_at",
+    "paint_ground",
     "path_distance",
     "pixel_centres",
+    "relief_spread",
     "scatter",
     "scatter_entities",
     "slope_at",

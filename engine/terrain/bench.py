@@ -36,7 +36,7 @@ def _median_ms(work: Callable[[], object], repeats: int) -> float:
 
 def run(sizes: Sequence[int], repeats: int, seed: int = 0) -> list[dict]:
     """One row per size: milliseconds for heights, the whole terrain, and its chunks."""
-    generator = HeightGenerator(seed=seed, amplitude=40.0, scale=3.0)
+    generator = HeightGenerator(seed=seed, amplitude=14.6, scale=3.0)
     rows = []
     for n in sizes:
         xs = axis(-LAND / 2, LAND, n)

@@ -6,8 +6,33 @@
 4. Octaves: the lattice is stretched by a *frequency* (the number world coordinates are divided
    by; larger is smoother) and octaves are summed by weight. The seed's example, the default,
    is frequency 32 with weight 0.7, 16 with 0.2 and 8 with 0.1.
+5. The sum is normalised, so ``amplitude`` is in metres whatever the octaves: it is divided
+   by :func:`relief_spread` (2.5 standard deviations of the sum), so about 99 % of the land
+   lies within ``base +- amplitude``.
 
-``height = base + amplitude * sum(weight * interpolated(x / (scale * frequency), ...))``.
+``height = base + amplitude * sum(weight * interpolated(x / (scale * frequency), ...))
+/ relief_spread(octaves)``.
+
+What each parameter does to the heights:
+
+- ``base``: the mean level. Over an area several times the largest hills' spacing the heights
+  average to ``base``, as much above it as below. A smaller terrain sees only part of one
+  hill or valley, so its own heights may lie mostly on one side of ``base``:
+  :meth:`HeightGenerator.centred` gives the generator whose heights average to ``base`` over
+  a given square (still one function of (x, z), so terrains built from it still meet).
+- ``amplitude``: how far the land rises above and falls below ``base``, in metres. About 99 %
+  of heights lie within ``base +- amplitude`` and over half within a third of it (the
+  standard deviation is ``amplitude / 2.5``); the rarest peaks reach further, never past
+  :attr:`HeightGenerator.max_offset`. Heights scale
+  linearly with it (twice the amplitude, twice as high; 0 is flat at ``base``; negative
+  turns hills into valleys).
+- ``scale``: the horizontal stretch, in metres per lattice unit. Hills of an octave of
+  frequency ``f`` are about ``scale * f`` metres apart (the default's largest, 32 m at scale
+  1); doubling ``scale`` gives the same land twice as wide, not higher.
+- ``octaves``: (frequency, weight) pairs. Each octave adds detail ``scale * frequency``
+  metres across; the weights share out the amplitude between them (only their ratios count,
+  since the sum is normalised): more weight on a high frequency is a rougher land.
+- ``seed``: which land; the same seed gives the same heights everywhere, always.
 
 The height is a pure function of (seed, x, z): the same point gives the same value whatever was
 asked before it, so neighbouring terrains generated separately meet exactly at their edges.
@@ -18,6 +43,7 @@ lattice block, then blends along x and along z) and returns bit-for-bit what
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -28,6 +54,11 @@ from engine.assets.noise import hash_floats
 
 # Frequency (lattice stretch) and weight of each octave: the seed's example.
 DEFAULT_OCTAVES: tuple[tuple[float, float], ...] = ((32.0, 0.7), (16.0, 0.2), (8.0, 0.1))
+# The standard deviation of one octave (smoothed lattice noise, cosine-interpolated) over all
+# points (measured: 0.2165 at lattice points, 0.1985 over every point), and how many of them
+# ``amplitude`` stands for: 2.5 leaves about 1 % of the land beyond base +- amplitude.
+OCTAVE_STD = 0.1985
+SPREAD = 2.5
 _OCTAVE_SEED_STEP = 10007
 
 
@@ -99,14 +130,23 @@ def _cells(coords: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
     return cell.astype(np.int64), cosine_weight(scaled - cell)
 
 
+def relief_spread(octaves: Sequence[tuple[float, float]]) -> float:
+    """What the raw weighted sum of ``octaves`` spreads over: SPREAD standard deviations of
+    it (the octaves are independent, so their deviations add in quadrature). A generator's
+    heights are ``base + amplitude * sum / relief_spread(octaves)``."""
+    return SPREAD * OCTAVE_STD * math.sqrt(sum(w * w for _, w in octaves))
+
+
 @dataclass(frozen=True, slots=True)
 class HeightGenerator:
     """Deterministic procedural heights for world (x, z); every parameter is configurable.
 
-    ``octaves`` are (frequency, weight) pairs; ``scale`` is the world distance of one lattice
-    unit at frequency 1 (1.0 reproduces the seed, where coordinates are vertex indices), so a
-    terrain keeps its shape whatever its vertex count. Heights lie within
-    ``base +- amplitude * sum(|weight|)``.
+    ``amplitude`` metres above and below ``base`` hold about 99 % of the land; ``scale`` is
+    the world distance of one lattice unit at frequency 1, so hills of an octave
+    ``(frequency, weight)`` are about ``scale * frequency`` metres apart; the ``octaves``'
+    weights share the amplitude out between them. The module's docstring says what each
+    does to the heights. ``HeightGenerator(amplitude=10, scale=2)`` over 160 m: hills 64 m
+    apart, within about -10..+10 m of 0.
     """
 
     seed: int = 0
@@ -126,6 +166,8 @@ class HeightGenerator:
                 raise ValueError(f"octave frequency must be positive and finite, got {frequency}")
             if not math.isfinite(weight):
                 raise ValueError(f"octave weight must be finite, got {weight}")
+        if not any(w for _, w in octaves):
+            raise ValueError("at least one octave weight must be non-zero")
         object.__setattr__(self, "octaves", octaves)
         for name in ("amplitude", "base"):
             if not math.isfinite(getattr(self, name)):
@@ -134,9 +176,26 @@ class HeightGenerator:
             raise ValueError(f"scale must be positive and finite, got {self.scale}")
 
     @property
+    def gain(self) -> float:
+        """Metres per unit of the raw weighted octave sum: ``amplitude / relief_spread``."""
+        return self.amplitude / relief_spread(self.octaves)
+
+    @property
     def max_offset(self) -> float:
-        """The largest distance a height can lie from ``base``."""
-        return abs(self.amplitude) * sum(abs(w) for _, w in self.octaves)
+        """The farthest any height can lie from ``base`` (every lattice value at its extreme:
+        2.7 amplitudes for the default octaves; real land stays well inside, within about 1.8).
+        """
+        return abs(self.gain) * sum(abs(w) for _, w in self.octaves)
+
+    def centred(self, origin: tuple[float, float], size: float) -> HeightGenerator:
+        """This generator with ``base`` shifted so that its heights over the ``size`` x
+        ``size`` square at ``origin`` (x, z) average to this ``base``: a small terrain's
+        relief centred on ``base``, as much land above it as below."""
+        if not (math.isfinite(size) and size > 0):
+            raise ValueError(f"size must be positive and finite, got {size}")
+        samples = np.linspace(0.0, size, 65)
+        mean = float(self.grid(origin[0] + samples, origin[1] + samples).mean())
+        return dataclasses.replace(self, base=self.base - (mean - self.base))
 
     def _octave_seed(self, index: int) -> int:
         return int(self.seed) + index * _OCTAVE_SEED_STEP
@@ -151,7 +210,7 @@ class HeightGenerator:
             row0 = _mix(smooth_noise(seed, i, k), smooth_noise(seed, i + 1, k), fx)
             row1 = _mix(smooth_noise(seed, i, k + 1), smooth_noise(seed, i + 1, k + 1), fx)
             total += weight * _mix(row0, row1, fz)
-        return self.base + self.amplitude * total
+        return self.base + self.gain * total
 
     def grid(
         self, xs: Sequence[float] | np.ndarray, zs: Sequence[float] | np.ndarray
@@ -170,7 +229,7 @@ class HeightGenerator:
             ci, ck = i - i0, k - k0
             rows = _mix(table[:, ci], table[:, ci + 1], fx)  # (lattice rows, len(xs))
             total += weight * _mix(rows[ck], rows[ck + 1], fz[:, None])
-        return self.base + self.amplitude * total
+        return self.base + self.gain * total
 
 
 def _pairs(octaves: object) -> list[tuple[object, object]]:

@@ -5,7 +5,7 @@
   shows or hides it, and it shows itself for the first ``help_seconds`` of the game.
 - Top right: buttons saying and switching Shadows, Reflections and Particles on or off,
   the time of day with "-1 h" and "+1 h", and the "Seed" box: type a whole number and press
-  Enter for a new world from it (``game.interface.regenerate``); anything else says why
+  Enter for a new world from it (``game.interface.reseed``); anything else says why
   not, under the box and at the bottom of the window.
 - Bottom right: the player in a little window of its own, turning slowly (hidden while the
   window is too small to hold it beside the other panels).
@@ -25,7 +25,7 @@ from engine.components.gui import TextLabel
 from engine.resources import Clock
 from engine.world import World
 from game.interface.look import DIM, style
-from game.interface.regenerate import MAX_SEED, parse_seed, regenerate
+from game.interface.reseed import MAX_SEED, parse_seed, regenerate
 from game.interface.switches import Switches
 from game.interface.system import SEED_HINT, Interface, InterfaceSystem
 from game.interface.widgets import HELP, Actions, Widgets, build_widgets

@@ -30,10 +30,11 @@ from engine.components.gui import GuiButton, GuiNode, PreviewWindow, TextBox, Te
 from engine.gui.layout import Rect
 from engine.gui.text_layout import layout_text
 from engine.resources import Clock, Input, TimeOfDay, Viewport
+from engine.stats import Series
 from engine.systems.base import ExtractionSystem
 from engine.world import World
 from game.interface.look import DIM, WARN, style
-from game.interface.regenerate import MAX_SEED, parse_seed, regenerate
+from game.interface.reseed import MAX_SEED, parse_seed, regenerate
 from game.interface.switches import Switches
 from game.interface.widgets import Widgets
 from game.scene import Population
@@ -225,8 +226,8 @@ class InterfaceSystem(ExtractionSystem):
         if self._stats_at is not None and wall - self._stats_at < STATS_INTERVAL:
             return
         stats = getattr(self.app, "stats", None)
-        frame_ms = list(getattr(stats, "frame_ms", ()))
-        new = frame_ms[self._stats_frames :] if self._stats_at is not None else frame_ms[-30:]
+        frame_ms = getattr(stats, "frame_ms", None) or Series()  # kept: the last HISTORY
+        new = frame_ms.since(self._stats_frames) if self._stats_at is not None else frame_ms[-30:]
         ms = statistics.median(new) if new else 0.0  # one slow frame (a compile) is not it
         elapsed = wall - self._stats_at if self._stats_at is not None else 0.0
         fps = len(new) / elapsed if elapsed > 0 and new else (1000.0 / ms if ms > 0 else 0.0)
@@ -234,7 +235,7 @@ class InterfaceSystem(ExtractionSystem):
         fps_text = f"{fps:.0f} fps" if fps else "-- fps"
         text = f"{fps_text}   {ms:.1f} ms\n{draws} draw calls   {triangles:,} triangles"
         world.component(self.interface.widgets.stats_label, TextLabel).text = text
-        self._stats_at, self._stats_frames = wall, len(frame_ms)
+        self._stats_at, self._stats_frames = wall, frame_ms.total
 
 
 def _node(world: World, entity: int) -> GuiNode:
