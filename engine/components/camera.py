@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 
 @dataclass(slots=True)
@@ -19,6 +19,9 @@ class FreeFlyController:
     """WASD to move, mouse to look (while ``mouse_button`` is held, or always if None).
 
     Space/left_shift go up/down; left_ctrl runs. Angles are degrees; yaw 0 looks down -Z.
+    The controller writes its entity's rotation from ``yaw`` and ``pitch`` every step, and
+    follows a rotation written by anything else (``Transform.look_at``, a script, a
+    Transform made turned): it takes its yaw and pitch from it, so it flies on from there.
     """
 
     speed: float = 8.0
@@ -27,6 +30,10 @@ class FreeFlyController:
     pitch: float = 0.0
     mouse_button: str | None = "left"
     run_multiplier: float = 3.0
+    # The rotation it last wrote, to see one written by something else (None before).
+    written: tuple[float, float, float, float] | None = field(
+        default=None, init=False, repr=False, compare=False
+    )
 
 
 @dataclass(slots=True)

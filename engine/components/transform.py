@@ -91,6 +91,23 @@ class Transform:
         else:
             self._store.set_parent(self._row, entity)
 
+    def look_at(
+        self,
+        target: tuple[float, float, float] | np.ndarray,
+        up: tuple[float, float, float] = (0.0, 1.0, 0.0),
+    ) -> np.ndarray:
+        """Turn to face ``target``: sets ``rotation`` so the entity's -Z (where a Camera
+        looks) points from ``position`` at ``target``, its +Y leaning towards ``up``; returns
+        the new rotation. Both are in the parent's space (the world's, without a parent).
+
+        A camera's view follows from the next Transform step; a FreeFlyController takes its
+        yaw and pitch from the rotation, so it flies on from where it was aimed.
+        """
+        from engine.math.matrices import quat_look_at
+
+        self.rotation = quat_look_at(self.position, target, up)
+        return self.rotation
+
     @property
     def world_matrix(self) -> np.ndarray:
         """The 4x4 world matrix as of the last Transform system tick (identity before)."""

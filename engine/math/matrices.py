@@ -49,6 +49,64 @@ def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray | None = None) -
     return m.astype(np.float32)
 
 
+def quat_from_matrix(m: np.ndarray) -> np.ndarray:
+    """Quaternion (x, y, z, w) of the rotation matrix ``m`` (3x3, or the top-left of a 4x4),
+    with w >= 0."""
+    r = np.asarray(m, dtype=np.float64)[:3, :3]
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    if trace > 0:
+        s = 2.0 * math.sqrt(trace + 1.0)
+        q = [(r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, s / 4]
+    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
+        q = [s / 4, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s]
+    elif r[1, 1] > r[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
+        q = [(r[0, 1] + r[1, 0]) / s, s / 4, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s]
+    else:
+        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
+        q = [(r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, s / 4, (r[1, 0] - r[0, 1]) / s]
+    quat = np.array(q)
+    quat /= np.linalg.norm(quat)
+    return (quat if quat[3] >= 0 else -quat).astype(np.float32)
+
+
+def quat_look_at(
+    eye: np.ndarray, target: np.ndarray, up: tuple[float, float, float] = (0.0, 1.0, 0.0)
+) -> np.ndarray:
+    """Rotation (x, y, z, w) that turns an object at ``eye`` so its -Z (where a camera looks)
+    points at ``target`` and its +Y leans towards ``up``. Looking straight along ``up`` the
+    roll is taken from world +Z instead; ``eye == target`` is refused."""
+    forward = np.asarray(target, dtype=np.float64) - np.asarray(eye, dtype=np.float64)
+    length = np.linalg.norm(forward)
+    if not length > 1e-9:
+        raise ValueError(f"cannot look at {tuple(map(float, target))} from the same place")
+    forward /= length
+    up_v = np.asarray(up, dtype=np.float64)
+    if not np.linalg.norm(up_v) > 0:
+        raise ValueError(f"up must be a non-zero vector, got {up!r}")
+    up_v = up_v / np.linalg.norm(up_v)
+    if abs(float(np.dot(forward, up_v))) > 0.999:
+        up_v = np.array([0.0, 0.0, 1.0]) if abs(forward[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    right = np.cross(forward, up_v)
+    right /= np.linalg.norm(right)
+    true_up = np.cross(right, forward)
+    return quat_from_matrix(np.column_stack([right, true_up, -forward]))
+
+
+def yaw_pitch_from_quat(q: np.ndarray) -> tuple[float, float]:
+    """The yaw and pitch (degrees) whose :func:`quat_from_yaw_pitch` looks the way ``q``
+    does (its roll dropped): the inverse of :func:`forward_from_yaw_pitch`."""
+    x, y, z, w = (float(v) for v in q)
+    # The rotated -Z axis: the third column of the rotation matrix, negated.
+    fx = -(2.0 * (x * z + w * y))
+    fy = -(2.0 * (y * z - w * x))
+    fz = -(1.0 - 2.0 * (x * x + y * y))
+    pitch = math.degrees(math.asin(max(-1.0, min(1.0, fy))))
+    yaw = math.degrees(math.atan2(-fx, -fz))
+    return yaw, pitch
+
+
 def quat_from_axis_angle(axis: tuple[float, float, float], angle_deg: float) -> np.ndarray:
     """Quaternion (x, y, z, w) rotating by ``angle_deg`` about ``axis``."""
     a = np.asarray(axis, dtype=np.float64)

@@ -8,7 +8,11 @@ import numpy as np
 
 from engine.components.camera import FreeFlyController, OrbitController
 from engine.components.transform import Transform
-from engine.math.matrices import forward_from_yaw_pitch, quat_from_yaw_pitch
+from engine.math.matrices import (
+    forward_from_yaw_pitch,
+    quat_from_yaw_pitch,
+    yaw_pitch_from_quat,
+)
 from engine.resources import Input
 from engine.systems.base import System
 from engine.world import World
@@ -18,6 +22,20 @@ _PITCH_LIMIT = 89.0
 
 def _looking(inp: Input, button: str | None) -> bool:
     return button is None or button in inp.mouse_buttons
+
+
+def _follow_outside_turns(t: Transform, c: FreeFlyController) -> None:
+    """Take yaw and pitch from a rotation the controller did not write: one set since its
+    last step (``Transform.look_at``, a script), or, on its first step, one the Transform
+    started with (an unturned Transform leaves the controller's own angles)."""
+    rotation = t.rotation
+    if c.written is None:
+        outside = not np.allclose(rotation, (0.0, 0.0, 0.0, 1.0), atol=1e-6)
+    else:
+        outside = abs(float(np.dot(rotation, c.written))) < 1.0 - 1e-6
+    if outside:
+        c.yaw, c.pitch = yaw_pitch_from_quat(rotation)
+        c.pitch = float(np.clip(c.pitch, -_PITCH_LIMIT, _PITCH_LIMIT))
 
 
 class CameraSystem(System):
@@ -32,6 +50,7 @@ class CameraSystem(System):
 
     @staticmethod
     def _fly(t: Transform, c: FreeFlyController, inp: Input, dt: float) -> None:
+        _follow_outside_turns(t, c)
         if _looking(inp, c.mouse_button):
             c.yaw -= inp.mouse_dx * c.sensitivity
             c.pitch = float(
@@ -49,6 +68,7 @@ class CameraSystem(System):
             speed = c.speed * (c.run_multiplier if "left_ctrl" in keys else 1.0)
             t.position = t.position + move / length * speed * dt
         t.rotation = quat_from_yaw_pitch(c.yaw, c.pitch)
+        c.written = tuple(float(v) for v in t.rotation)
 
     @staticmethod
     def _orbit(world: World, t: Transform, c: OrbitController, inp: Input) -> None:
