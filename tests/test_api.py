@@ -112,3 +112,58 @@ def test_clock_time_inside_update_is_the_start_of_the_step():
     assert world.resource(Clock).time == 1.5
     doc = inspect.getdoc(Clock)
     assert "start" in doc and "0.0" in doc
+
+
+def test_a_mesh_renderer_wraps_a_mesh_and_refuses_what_it_cannot_draw():
+    from engine.assets.shapes import box
+
+    mesh = box(1, 1, 1)
+    renderer = ng.MeshRenderer(mesh)
+    assert isinstance(renderer.model, ng.Model) and renderer.model.parts[0].mesh is mesh
+    model = ng.Model.single(mesh)
+    assert ng.MeshRenderer(model).model is model
+    with pytest.raises(TypeError, match=r"load it first: ng.load_model\('tree.obj'\)"):
+        ng.MeshRenderer("tree.obj")
+    with pytest.raises(TypeError, match="MeshRenderer draws a Model, got int"):
+        ng.MeshRenderer(3)
+    with pytest.raises(TypeError, match="atlas_index"):
+        ng.MeshRenderer(model, atlas_index=1.5)
+    with pytest.raises(ValueError, match="atlas_index"):
+        ng.MeshRenderer(model, atlas_index=-1)
+    import numpy as np
+
+    assert ng.MeshRenderer(model, atlas_index=np.int64(2)).atlas_index == 2
+
+
+def test_a_mesh_renderer_of_a_mesh_is_drawn():
+    from engine.assets.shapes import box
+    from engine.testing import extract
+
+    world = make_world()
+    world.create_entity(ng.Transform(position=(0, 0, -5)), ng.MeshRenderer(box(1, 1, 1)))
+    tick(world, ng.TransformSystem())
+    assert extract(world).batches[0].instance_count == 1
+
+
+def test_no_camera_is_one_warning_not_a_silent_fog_coloured_frame(caplog):
+    from engine.testing import extract
+
+    world = make_world()
+    views = [ng.ViewSystem()]
+    with caplog.at_level("WARNING", logger="engine"):
+        for _ in range(3):
+            extract(world, views)
+    warned = [r for r in caplog.records if "no camera is active" in r.getMessage()]
+    assert len(warned) == 1 and "app.set_camera" in warned[0].getMessage()
+    caplog.clear()
+    cam = world.create_entity(ng.Transform(position=(0, 2, 8)), ng.Camera())
+    with caplog.at_level("WARNING", logger="engine"):
+        extract(world, views)  # the only camera: used, no warning
+    assert not caplog.records
+    world.resource(ng.ActiveCamera).entity = cam
+    world.delete_entity(cam)
+    with caplog.at_level("WARNING", logger="engine"):
+        extract(world, views)
+        extract(world, views)
+    lost = [r for r in caplog.records if f"entity {cam}" in r.getMessage()]
+    assert len(lost) == 1

@@ -2,14 +2,22 @@
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass
+from pathlib import Path
 
-from engine.assets.mesh import Model
+from engine.assets.mesh import MeshData, Model
 
 
 @dataclass(frozen=True, slots=True)
 class MeshRenderer:
     """Draws ``model``; frozen so a change is a replacement the render cache can see.
+
+    ``model`` is a Model (loaded, generated, or ``Model.single(mesh, material)``); a bare
+    MeshData is wrapped into a one-part Model of its own with the default material.
+    Entities draw in one instanced call only when they share one Model, so for many copies
+    of a mesh, make the Model once and pass it to each. Anything else is refused here, with
+    what to pass, rather than when the frame is drawn.
 
     ``atlas_index`` picks a sub-texture when the material is an atlas; ``cast_shadows`` is read
     by the shadow pass.
@@ -19,3 +27,28 @@ class MeshRenderer:
     atlas_index: int = 0
     cast_shadows: bool = True
     visible: bool = True
+
+    def __post_init__(self) -> None:
+        model = self.model
+        if isinstance(model, MeshData):
+            object.__setattr__(self, "model", Model.single(model))
+        elif not isinstance(model, Model):
+            hint = (
+                f"load it first: ng.load_model({str(model)!r}), or ng.spawn(world, model=...)"
+                if isinstance(model, (str, Path))
+                else "a Model (ng.load_model(path), Model.single(mesh, material)) or a MeshData"
+            )
+            raise TypeError(f"MeshRenderer draws a Model, got {type(model).__name__}: {hint}")
+        index = self.atlas_index
+        if type(index) is not int:
+            try:
+                index = operator.index(index)  # numpy integers too, not floats or bools
+            except TypeError:
+                index = None
+            if index is None or isinstance(self.atlas_index, bool):
+                raise TypeError(
+                    f"MeshRenderer atlas_index must be an integer >= 0, got {self.atlas_index!r}"
+                )
+            object.__setattr__(self, "atlas_index", index)
+        if index < 0:
+            raise ValueError(f"MeshRenderer atlas_index must be >= 0, got {index}")
