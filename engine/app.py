@@ -6,6 +6,7 @@ back and each advances the simulation by exactly one fixed step, so renders are 
 
 from __future__ import annotations
 
+import logging
 import os
 import time
 from pathlib import Path
@@ -26,6 +27,7 @@ from engine.systems.transform import TransformSystem
 from engine.world import World
 
 AnySystem = System | ExtractionSystem
+log = logging.getLogger("engine")
 
 
 def display_available() -> bool:
@@ -33,7 +35,13 @@ def display_available() -> bool:
 
 
 class App:
-    """Owns the world, the systems, the GL context and the loop."""
+    """Owns the world, the systems, the GL context and the loop.
+
+    A system that raises is reported once, with its traceback, and the game goes on without
+    it (a game should not die of one bad script mid-play); with ``strict=True`` the
+    exception propagates out of ``run``/``frame`` instead, as it does from
+    ``engine.testing.tick``, so a script or test fails where the fault is.
+    """
 
     def __init__(
         self,
@@ -43,11 +51,13 @@ class App:
         step: float = DEFAULT_STEP,
         max_steps: int = DEFAULT_MAX_STEPS,
         vsync: bool = True,
+        strict: bool = False,
     ) -> None:
         width, height = int(size[0]), int(size[1])
         if width <= 0 or height <= 0:
             raise ValueError(f"window size must be positive, got {width}x{height}")
         self.size = (width, height)
+        self.strict = strict
         self.headless = (not display_available()) if headless is None else headless
         self.world = World()
         self.input = Input()
@@ -71,12 +81,32 @@ class App:
         self.renderer = Renderer(self.ctx)
 
     def _open_context(self, title: str, vsync: bool) -> None:
-        if self.headless:
-            from engine.render.context import create_headless_context
+        if not self.headless:
+            try:
+                self._open_window(title, vsync)
+                return
+            except Exception as exc:  # no display, no GLX visual, an old driver...
+                self._close_window()
+                log.warning(
+                    "cannot open a window (%s: %s); running headless instead",
+                    type(exc).__name__,
+                    exc,
+                )
+                self.headless = True
+        from engine.render.context import create_headless_context
 
-            self.ctx = create_headless_context()
-            self._target = RenderTarget(self.ctx, self.size)
-            return
+        self.ctx = create_headless_context()
+        self._target = RenderTarget(self.ctx, self.size)
+
+    def _close_window(self) -> None:
+        window, self._window = self._window, None
+        if window is not None:
+            try:
+                window.close()
+            except Exception:  # half-open: whatever it made is gone with it
+                log.debug("closing a window that failed to open", exc_info=True)
+
+    def _open_window(self, title: str, vsync: bool) -> None:
         import pyglet
 
         from engine.render.context import attach_to_window
@@ -143,9 +173,10 @@ class App:
     def frame(self, frame_dt: float) -> None:
         """Simulate whole fixed steps for ``frame_dt`` seconds, then render once."""
         start, cpu_start = time.perf_counter(), time.thread_time()
-        self.extraction.run_input(self.world, self.stats, catch=True)
+        catch = not self.strict
+        self.extraction.run_input(self.world, self.stats, catch=catch)
         for _ in range(self.fixed.advance(frame_dt)):
-            self.scheduler.step(self.world, self.fixed.step, self.stats, catch=True)
+            self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
         self._render(self._target.fbo)
         if self._window is None:
             self.ctx.finish()
@@ -165,7 +196,7 @@ class App:
         self.ctx.copy_framebuffer(screen, self._target.color_only)
 
     def _render(self, target) -> None:
-        queue = self.extraction.run(self.world, self.stats, catch=True)
+        queue = self.extraction.run(self.world, self.stats, catch=not self.strict)
         draw = self.renderer.render(queue, target)
         self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
         self.stats.culled_batches = queue.culled_batches
@@ -202,10 +233,9 @@ class App:
         return self.stats
 
     def screenshot(self, path: str | Path) -> Path:
-        """Save the last frame as a PNG (rendering one first if none was drawn yet)."""
+        """Save the last frame as a PNG (rendering one first if none was drawn yet), written
+        atomically: a temporary file renamed into place, never a half-written PNG."""
         path = Path(path)
-        if path.parent and not path.parent.exists():
-            path.parent.mkdir(parents=True)
         if self.frames_done == 0:
             self._render(self._target.fbo)
         save_png(read_pixels(self._target.fbo), str(path))

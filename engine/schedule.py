@@ -62,10 +62,21 @@ class SystemList(Generic[S]):
         return stage_index(system, self.stages)
 
     def report(self, system: S, exc: Exception, stats: FrameStats | None) -> None:
-        """Log a failing system's traceback and note it in the stats, the first time only."""
+        """Log a failing system's full traceback (an error on the "engine" logger, which
+        reaches stderr even where logging was never set up) and note it in the stats, the
+        first time only: a system failing every step is reported once, not 60 times a
+        second."""
         if system.name in self._failed:
             return
-        log.exception("system %s failed; the game goes on", system.name)
+        log.error(
+            "system %s failed (%s: %s); the game goes on without it for this %s, and later "
+            "failures of it are not reported again. App(strict=True) raises instead.",
+            system.name,
+            type(exc).__name__,
+            exc,
+            "frame" if isinstance(system, ExtractionSystem) else "step",
+            exc_info=exc,
+        )
         self._failed.add(system.name)
         if stats is not None:
             stats.errors.append(f"{system.name}: {type(exc).__name__}: {exc}")

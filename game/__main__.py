@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from engine.app import App, display_available
+from engine.atomic import write_text_atomically
 from engine.cli import CliParser, float_between, non_negative_int, parse_size, run_cli
 from engine.systems.daynight import set_time
 from game.controls import TimeControls
@@ -113,8 +114,7 @@ def _record(app: App, folder: Path, frames: int) -> None:
 def _write_stats(app: App, path: Path) -> None:
     summary = app.stats.summary(app.size)
     summary["display"] = "window" if app.window is not None else "headless"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(summary, indent=2))
+    write_text_atomically(path, json.dumps(summary, indent=2))
     frame = summary["frame_ms"]
     print(
         f"stats: {path} ({summary['frames']} frames, median {frame['median']:.1f} ms, "

@@ -11,6 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from engine.atomic import write_text_atomically
 from engine.cli import parse_size, positive_int
 
 if TYPE_CHECKING:
@@ -41,9 +42,8 @@ def print_table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> None:
 
 
 def write_json(path: Path, value: object) -> None:
-    """Write results for scripts and CI to compare; creates the folder if needed."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(value, indent=2) + "\n")
+    """Write results for scripts and CI to compare (atomically); creates the folder if needed."""
+    write_text_atomically(path, json.dumps(value, indent=2) + "\n")
 
 
 def median_difference(a: list[float], b: list[float]) -> float:

@@ -18,7 +18,8 @@ def create_headless_context() -> moderngl.Context:
     except Exception as exc:  # moderngl/glcontext raise several types for a missing EGL
         raise ContextError(
             f"cannot create a headless OpenGL {REQUIRED_GL // 100}.{REQUIRED_GL % 100 // 10} "
-            f"context through EGL ({exc}); install Mesa's EGL (libegl1, libegl-mesa0)"
+            f"context through EGL ({exc}); install Mesa's EGL and GL drivers (on Debian and "
+            f"Ubuntu: apt install libegl1 libegl-mesa0 libgl1-mesa-dri)"
         ) from None
     GlObjects.of(ctx)
     return ctx

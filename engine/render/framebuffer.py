@@ -3,9 +3,13 @@ and scissor boxes of targets a fraction of another's size."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import moderngl
 import numpy as np
 from PIL import Image
+
+from engine.atomic import write_atomically
 
 
 class RenderTarget:
@@ -114,5 +118,7 @@ def read_pixels(fbo: moderngl.Framebuffer) -> np.ndarray:
 PNG_COMPRESSION = 1  # screenshots: ten times faster to write than the default, a little larger
 
 
-def save_png(pixels: np.ndarray, path: str) -> None:
-    Image.fromarray(pixels).save(path, compress_level=PNG_COMPRESSION)
+def save_png(pixels: np.ndarray, path: str | Path) -> None:
+    """Write ``pixels`` as a PNG, atomically (engine.atomic): never a half-written file."""
+    image = Image.fromarray(pixels)
+    write_atomically(path, lambda out: image.save(out, "PNG", compress_level=PNG_COMPRESSION))
