@@ -6,6 +6,10 @@ vec3 srgb_to_linear(vec3 c) {
     return pow(c, vec3(2.2));
 }
 
+// pow(c, 1 / 2.2) as a cubic in sqrt(c), within 1.5 of 255 of it: every pixel of every
+// pass goes through here, and on a CPU rasteriser the three pow() cost a third of a textured
+// full-screen pass (measured on llvmpipe: 7.5 ms a 1280x720 screen, against 2.5 for this).
 vec4 encode_output(vec3 linear_color, float alpha) {
-    return vec4(pow(max(linear_color, vec3(0.0)), vec3(1.0 / 2.2)), alpha);
+    vec3 s = sqrt(clamp(linear_color, 0.0, 1.0));
+    return vec4(s * (1.21834625 + s * (-0.37887597 + s * 0.16052972)), alpha);
 }

@@ -50,3 +50,17 @@ void phong(vec3 normal, vec3 to_eye, vec3 world_pos, float shine_damper, float r
            out vec3 diffuse, out vec3 specular) {
     phong_shadowed(normal, to_eye, world_pos, shine_damper, reflectivity, 1.0, diffuse, specular);
 }
+
+// The point lights' diffuse light alone: for matte ground lit by the sun elsewhere (per
+// vertex), where a highlight's pow per light per pixel would show as nothing.
+vec3 point_diffuse(vec3 n, vec3 world_pos) {
+    vec3 diffuse = vec3(0.0);
+    for (int i = 0; i < POINT_LIGHTS; ++i) {
+        vec3 to_light = u_point_position[i] - world_pos;
+        float dist = length(to_light);
+        vec3 att = u_point_attenuation[i];
+        float falloff = 1.0 / (att.x + att.y * dist + att.z * dist * dist);
+        diffuse += u_point_color[i] * (falloff * max(dot(n, to_light), 0.0) / max(dist, 1e-4));
+    }
+    return diffuse;
+}

@@ -4,7 +4,8 @@
 // pixel (the map and four layers), and only the background one without a blend map; chunks
 // within the shadow distance add the shadow map's taps.
 // Variants by define: BLEND_MAP (0/1), FAR (0/1: the coloured layers in their average
-// colour, for distant chunks), PIXEL_LIGHTING (0/1, see terrain.vert), POINT_LIGHTS,
+// colour, for distant chunks), PIXEL_LIGHTING (0/1: point lights per pixel, diffuse only, on
+// the sun's per-vertex light; see terrain.vert), POINT_LIGHTS,
 // SHADOW_CASCADES and SHADOW_TAPS (see shadows.glsl).
 #ifndef BLEND_MAP
 #define BLEND_MAP 1
@@ -26,16 +27,11 @@ in vec2 v_blend_uv;
 in float v_visibility;
 #if PIXEL_LIGHTING
 in vec3 v_normal;
-#endif
-#if PIXEL_LIGHTING
-uniform float u_shine_damper;
-uniform float u_reflectivity;
-uniform vec3 u_camera_position;
 #else
+uniform float u_ambient;  // lighting.glsl declares it in the PIXEL_LIGHTING variant
+#endif
 in vec3 v_diffuse;
 in vec3 v_specular;
-uniform float u_ambient;
-#endif
 
 uniform sampler2D u_blend_map;
 uniform sampler2D u_background;
@@ -69,20 +65,19 @@ vec3 albedo_at(vec2 xz) {
 void main() {
     vec3 albedo = albedo_at(v_world_pos.xz);
     float sun = sun_visibility();
-#if PIXEL_LIGHTING
-    vec3 to_eye = normalize(u_camera_position - v_world_pos);
-    vec3 diffuse;
-    vec3 specular;
-    phong_shadowed(v_normal, to_eye, v_world_pos, u_shine_damper, u_reflectivity, sun,
-                   diffuse, specular);
-    vec3 lit = albedo * diffuse + specular;
-#elif SHADOW_CASCADES > 0
-    // Lit per vertex; v_diffuse is the unblocked light over ambient (terrain.vert), which is
+#if SHADOW_CASCADES > 0
+    // The sun lit per vertex; v_diffuse is its light over ambient (terrain.vert), which is
     // all that shadow takes away.
-    vec3 lit = albedo * u_ambient + (albedo * v_diffuse + v_specular) * sun;
+    vec3 light = u_ambient + v_diffuse * sun;
+    vec3 specular = v_specular * sun;
 #else
-    vec3 lit = albedo * v_diffuse + v_specular;
+    vec3 light = v_diffuse;
+    vec3 specular = v_specular;
 #endif
+#if PIXEL_LIGHTING
+    light += point_diffuse(normalize(v_normal), v_world_pos);
+#endif
+    vec3 lit = albedo * light + specular;
     vec3 color = mix(u_fog_linear, lit, v_visibility);
     out_color = encode_output(color, 1.0);
 }

@@ -2,9 +2,10 @@
 // Terrain chunks. The vertex's place in the chunk comes from a buffer shared by every chunk of
 // its size; per chunk each vertex stores only its height and the x, z of its (upward) normal.
 // Skirt vertices hang below the rim, hiding gaps where neighbours differ in level of detail.
-// Variants by define: PIXEL_LIGHTING (0: the smooth ground is lit per vertex, which is all
-// the sun needs; 1: per fragment, for chunks a point light reaches), POINT_LIGHTS (0-4),
-// SHADOW_CASCADES (0-4: chunks within the shadow distance receive the sun's shadows).
+// Variants by define: PIXEL_LIGHTING (1: the point lights are added per fragment, for chunks
+// one reaches; the sun lights the smooth ground per vertex, which is all it needs),
+// POINT_LIGHTS (0-4), SHADOW_CASCADES (0-4: chunks within the shadow distance receive the
+// sun's shadows).
 #ifndef PIXEL_LIGHTING
 #define PIXEL_LIGHTING 0
 #endif
@@ -13,9 +14,11 @@
 #endif
 #include "fog.glsl"
 #include "shadow_coords.glsl"
-#if !PIXEL_LIGHTING
-#include "lighting.glsl"
+#if PIXEL_LIGHTING  // the fragments add the point lights; the vertices light the sun alone
+#undef POINT_LIGHTS
+#define POINT_LIGHTS 0
 #endif
+#include "lighting.glsl"
 
 in vec3 in_grid;     // column, row inside the chunk; 1 for a skirt vertex
 in vec3 in_surface;  // height, normal x, normal z
@@ -39,7 +42,6 @@ out float v_visibility;
 #if PIXEL_LIGHTING
 out vec3 v_normal;
 #endif
-#if !PIXEL_LIGHTING
 uniform vec3 u_camera_position;
 uniform float u_shine_damper;
 uniform float u_reflectivity;
@@ -49,7 +51,6 @@ uniform float u_reflectivity;
 // rasteriser).
 out vec3 v_diffuse;
 out vec3 v_specular;
-#endif
 
 void main() {
     // Whole numbers, so two chunks compute a shared edge vertex with the very same operations;
@@ -68,12 +69,11 @@ void main() {
     vec3 normal = vec3(nxz.x, sqrt(max(1.0 - dot(nxz, nxz), 0.0)), nxz.y);
 #if PIXEL_LIGHTING
     v_normal = normal;
-#else
+#endif
     vec3 to_eye = normalize(u_camera_position - world.xyz);
     phong(normal, to_eye, world.xyz, u_shine_damper, u_reflectivity, v_diffuse, v_specular);
 #if SHADOW_CASCADES > 0
     v_diffuse -= vec3(u_ambient);
-#endif
 #endif
     // The blend map stretches once over the terrain; image row 0 lies at the smallest z (and
     // textures are uploaded bottom row first, so that row is at v = 1).
