@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 from engine.extraction import default_extraction
+from engine.picking import RaycastHit
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
@@ -162,7 +163,17 @@ class App:
         return self.extraction if isinstance(system, ExtractionSystem) else self.scheduler
 
     def set_camera(self, entity: int) -> None:
+        """Draw the frame from ``entity``'s Camera (it needs a Transform and a Camera)."""
         self.world.resource(ActiveCamera).entity = entity
+
+    def pick(self, x: float, y: float, max_distance: float | None = None) -> RaycastHit | None:
+        """The entity or ground under pixel (``x``, ``y``) of the frame (x from the left, y
+        up from the bottom, framebuffer pixels, as ``Input.mouse_x`` and ``mouse_y`` give
+        them), seen from the active camera: a RaycastHit (``entity`` None for the ground),
+        or None over the sky. See :func:`engine.picking.pick`."""
+        from engine.picking import pick
+
+        return pick(self.world, x, y, max_distance)
 
     # the loop
 

@@ -11,13 +11,16 @@ import gc
 import itertools
 import operator
 from collections.abc import Iterable, Iterator, Sequence
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import esper
 import numpy as np
 
 from engine.components.transform import Transform
 from engine.transform_store import TransformStore, transform_arrays
+
+if TYPE_CHECKING:
+    from engine.picking import RaycastHit
 
 C = TypeVar("C")
 R = TypeVar("R")
@@ -197,6 +200,25 @@ class World:
     def entities(self) -> Iterator[int]:
         self._activate()
         return iter(list(esper.get_entities()))
+
+    # queries
+
+    def raycast(
+        self,
+        origin: Sequence[float] | np.ndarray,
+        direction: Sequence[float] | np.ndarray,
+        max_distance: float = 1000.0,
+        terrain: bool = True,
+        entities: bool = True,
+    ) -> RaycastHit | None:
+        """The nearest thing the ray from ``origin`` along ``direction`` meets within
+        ``max_distance``: a terrain's ground or an entity's mesh, as a
+        :class:`engine.picking.RaycastHit` (``entity`` None for the ground, ``point``,
+        ``distance``, ``normal``); None when nothing is hit. See :func:`engine.picking.raycast`.
+        """
+        from engine.picking import raycast
+
+        return raycast(self, origin, direction, max_distance, terrain, entities)
 
     # resources
 
