@@ -29,7 +29,9 @@ from engine.components import (
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.instances import place_instances
 from engine.particles.flicker import FlickerSystem
+from engine.picking import RaycastHit
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
+from engine.spawning import spawn
 from engine.systems.animation import AnimationSystem
 from engine.systems.base import (
     FRAME_STAGES,
@@ -92,6 +94,7 @@ __all__ = [
     "ParticleSystem",
     "PointLight",
     "PreviewSystem",
+    "RaycastHit",
     "RenderSystem",
     "ShaderError",
     "ShadowSettings",
@@ -118,6 +121,7 @@ __all__ = [
     "load_image",
     "load_model",
     "place_instances",
+    "spawn",
 ]
 
 _LAZY = {
