@@ -333,3 +333,50 @@ def test_the_help_stays_hidden_where_the_window_is_too_short_for_it(tmp_path):
     demo.world.resource(Viewport).height = 720
     demo.frame()
     assert demo.shown(w.help_panel)
+
+
+def _aim(demo, eye, target):
+    camera = demo.world.resource(ActiveCamera).entity
+    t = demo.world.component(camera, Transform)
+    t.position = eye
+    t.look_at(target)
+
+
+def _click_centre(demo, drag=0.0):
+    viewport = demo.world.resource(Viewport)
+    demo.input.mouse_x, demo.input.mouse_y = viewport.width / 2, viewport.height / 2
+    demo.input.mouse_buttons = {"left"}
+    demo.frame()
+    demo.input.mouse_x += drag
+    demo.input.mouse_buttons = set()
+    demo.frame()
+
+
+def test_clicking_a_tree_names_it_and_clicking_the_ground_marks_it(demo):
+    from engine.terrain import height_at
+    from game.interface.picking import ClickPicker
+
+    terrain = demo.world.get_component(Terrain)[0][1]
+    trees = [
+        (e, r) for e, r in demo.world.get_component(MeshRenderer) if "pine_tree" in r.model.source
+    ]
+    tree, _ = trees[0]
+    x, _, z = demo.world.component(tree, Transform).position
+    ground = height_at(terrain, x, z)
+    _aim(demo, (x + 8.0, ground + 2.0, z), (x, ground + 2.0, z))
+    _click_centre(demo)
+    assert demo.text(demo.ui.widgets.message_label).startswith("A pine tree, ")
+    picker = next(s for s in demo.schedule.systems if isinstance(s, ClickPicker))
+    assert picker.last.entity == tree
+    # A drag to look around is not a click.
+    demo.world.component(demo.ui.widgets.message_label, TextLabel).text = ""
+    _click_centre(demo, drag=40.0)
+    assert demo.text(demo.ui.widgets.message_label) == ""
+    # The lake bed: no trees there; the marker stands where the click met the ground.
+    lake_x, lake_z = -17.0, -36.0
+    _aim(demo, (lake_x + 0.5, 40.0, lake_z), (lake_x, 0.0, lake_z))
+    _click_centre(demo)
+    assert demo.text(demo.ui.widgets.message_label).startswith("Ground at x ")
+    marker = demo.world.component(picker.marker, Transform).position
+    assert abs(marker[0] - lake_x) < 1.0 and abs(marker[2] - lake_z) < 1.0
+    assert marker[1] > height_at(terrain, marker[0], marker[2])

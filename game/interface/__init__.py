@@ -10,6 +10,8 @@
 - Bottom right: the player in a little window of its own, turning slowly (hidden while the
   window is too small to hold it beside the other panels).
 - F12 saves a screenshot, ``out/screenshot-N.png``, and says so at the bottom.
+- A click on the world (``game.interface.picking``) names the tree, rock or bush under the
+  mouse at the bottom, or marks the ground there and says where it is.
 
 While the seed box has the focus, the keys go into it (all but F1-F12): typing an "h"
 there does not toggle the help, nor a "w" walk.
@@ -25,6 +27,7 @@ from engine.components.gui import TextLabel
 from engine.resources import Clock
 from engine.world import World
 from game.interface.look import DIM, style
+from game.interface.picking import ClickPicker
 from game.interface.reseed import MAX_SEED, parse_seed, regenerate
 from game.interface.switches import Switches
 from game.interface.system import SEED_HINT, Interface, InterfaceSystem
@@ -88,7 +91,9 @@ def add_interface(
     if help_seconds is not None and help_seconds > 0:
         interface.help_until = clock_time + help_seconds
     world.set_resource(interface)
-    app.add_system(InterfaceSystem(app, interface))
+    system = InterfaceSystem(app, interface)
+    app.add_system(system)
+    app.add_system(ClickPicker(system.message))  # after the GUI: no clicks on its buttons
     return interface
 
 
