@@ -136,6 +136,15 @@ class App:
             self._target = RenderTarget(self.ctx, size)
         self.ctx.viewport = (0, 0, *size)
 
+    def resize(self, width: int, height: int) -> None:
+        """Render at ``width`` x ``height`` from the next frame: the viewport and a new
+        off-screen target (the old one released). A window follows the size of its own
+        framebuffer instead, as it does when the player resizes it."""
+        if width <= 0 or height <= 0:
+            raise ValueError(f"size must be positive, got {width}x{height}")
+        self._on_resize(width, height)
+        self.size = self._target.size
+
     # building the game
 
     def add_system(self, system: AnySystem) -> AnySystem:

@@ -24,15 +24,17 @@ from engine.cli import CliParser, int_list, non_negative_int, positive_int, run_
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``scene``, ``shadows``, ``pass``, ``crowd``, ``particles``, ``startup`` and
-    ``ticks`` subcommands; bad flags become one-line usage errors. A pass's name is checked in
+    """The ``scene``, ``shadows``, ``pass``, ``crowd``, ``particles``, ``startup``, ``soak``
+    and ``ticks`` subcommands; bad flags become one-line usage errors. A pass's name is checked in
     :func:`main`, since listing the passes loads GL."""
     parser = CliParser(
         prog="python -m engine.bench",
         description="Benchmark the engine: render a fixed scene, or time systems per tick.",
     )
     commands = parser.add_subparsers(
-        dest="command", required=True, metavar="{scene,shadows,pass,crowd,particles,ticks,startup}"
+        dest="command",
+        required=True,
+        metavar="{scene,shadows,pass,crowd,particles,ticks,startup,soak}",
     )
     scene = commands.add_parser(
         "scene",
@@ -124,6 +126,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     startup.add_argument("--no-ursina", action="store_true", help="time only the demo")
     startup.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
+    soak = commands.add_parser(
+        "soak",
+        help="make and drop models, entities, water and targets for N frames: GL objects "
+        "and memory must stay flat",
+    )
+    soak.add_argument(
+        "--frames", type=positive_int, default=10_000, metavar="N", help="frames run (10000)"
+    )
+    soak.add_argument(
+        "--warmup",
+        type=positive_int,
+        default=1_000,
+        metavar="K",
+        help="frames before the first checkpoint, whole 100-frame cycles (1000)",
+    )
+    soak.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
     return parser
 
 
@@ -171,6 +189,16 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         result = run_particle_cost(args.size, args.count, args.pairs, scene_build(args))
         print_table(("metric", "value"), particle_rows(result))
+    elif args.command == "soak":
+        from engine.bench.soak import CYCLE, run_soak, soak_rows
+
+        if args.warmup % CYCLE or args.frames < args.warmup + CYCLE:
+            parser.error(
+                f"argument --warmup: whole cycles of {CYCLE} frames, at least one cycle "
+                "before --frames"
+            )
+        result = run_soak(args.frames, args.warmup)
+        print_table(("metric", "start", "end"), soak_rows(result))
     elif args.command == "startup":
         from engine.bench.startup import run_startup, startup_rows
 
@@ -184,7 +212,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(tick_footer())
     if args.json:
         write_json(args.json, result)
-    return 0
+    return 1 if args.command == "soak" and not result["flat"] else 0
 
 
 if __name__ == "__main__":

@@ -39,7 +39,6 @@ from engine.gui.text_layout import (
 from engine.world import World
 
 VALIGNS = ("top", "centre", "bottom")
-LAYOUT_CACHE_SIZE = 4096
 _WHITE = (1.0, 1.0, 1.0, 1.0)
 
 
@@ -224,24 +223,31 @@ def _intersect(clip, rect) -> tuple[float, float, float, float]:
 
 
 class GuiDrawer:
-    """Builds a frame's GuiFrame from the world's widgets (GuiRenderSystem's body); keeps a
-    cache of laid-out text across frames."""
+    """Builds a frame's GuiFrame from the world's widgets (GuiRenderSystem's body); keeps
+    laid-out text across frames.
+
+    The cache has two generations: what this frame laid out, and what the last one did.
+    Each build starts a new one, so a text drawn in neither is dropped: a label that changes
+    every frame (a clock, a frame counter) keeps two layouts, where a cache bounded by
+    entries alone filled with thousands of stale ones before it was cleared.
+    """
 
     def __init__(self, merge: bool = True, caret_blink: float = 0.5) -> None:
         self.merge = merge
         self.caret_blink = caret_blink
-        self._layouts: dict[tuple, tuple] = {}
+        self._layouts: dict[tuple, tuple] = {}  # laid out (or reused) this frame
+        self._last_frame: dict[tuple, tuple] = {}
 
     def layout(self, font, text, size_px, max_width=None, align="left", line_spacing=1.0):
         key = (font, text, float(size_px), max_width, align, float(line_spacing))
         found = self._layouts.get(key)
         if found is None:
-            if len(self._layouts) >= LAYOUT_CACHE_SIZE:
-                self._layouts.clear()
-            rects, uvs, pages, bounds = layout_text(
-                font, text, size_px, max_width, align, line_spacing
-            )
-            found = (bounds, glyph_runs(rects, uvs, pages))
+            found = self._last_frame.get(key)
+            if found is None:
+                rects, uvs, pages, bounds = layout_text(
+                    font, text, size_px, max_width, align, line_spacing
+                )
+                found = (bounds, glyph_runs(rects, uvs, pages))
             self._layouts[key] = found
         return found
 
@@ -253,6 +259,7 @@ class GuiDrawer:
         default_font: Font | None,
         time: float = 0.0,
     ) -> GuiFrame:
+        self._last_frame, self._layouts = self._layouts, {}
         kinds = {
             kind: dict(world.get_component(kind))
             for kind in (GuiPanel, GuiImage, GuiButton, TextBox, TextLabel, PreviewWindow)

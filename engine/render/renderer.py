@@ -10,6 +10,7 @@ import numpy as np
 
 from engine.assets.mesh import MeshData
 from engine.frame.queue import Batch, RenderQueue
+from engine.render.gl_objects import GlObjects
 from engine.render.gpu_mesh import GpuMesh, instance_data
 from engine.render.impostors import ImpostorCache
 from engine.render.outputs import FrameOutputs
@@ -45,10 +46,21 @@ class _InstanceBuffer:
 
 
 class Renderer:
-    """Owns everything on the GPU; created once per context."""
+    """Owns everything on the GPU; created once per context.
+
+    What it keeps goes when nothing uses it any more, each cache by the cheapest sure test:
+    instance buffers after every frame, against the batches the frame's queue kept alive
+    (``live_batch_ids``), and meshes with the last batch drawing them; textures and
+    impostor atlases once idle for some frames, since every pass fetches them through
+    ``get`` and a sweep against the queue would have to know what each pass samples; each
+    pass's own targets when its section of the queue is empty or changes size. Programs stay
+    for the Renderer's life: a bounded set of shader variants, which vertex arrays are keyed
+    by. ``release`` frees everything; ``gl_objects`` counts what is alive on the context.
+    """
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
+        self.gl_objects = GlObjects.of(ctx)  # counts from here if the context came from elsewhere
         self.shaders = ShaderLibrary(ctx)
         self.textures = TextureCache(ctx)
         self.impostors = ImpostorCache(ctx)  # far instances' baked views

@@ -78,7 +78,8 @@ class ShadowPass(RenderPass):
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         self.redrawn = self.moved = self.triangles = 0
         frame = queue.shadows
-        if frame is None:
+        if frame is None:  # shadows off (or no sun): the maps go, made again if they return
+            self.release()
             return
         ctx = renderer.ctx
         self._ensure_atlas(ctx, frame)

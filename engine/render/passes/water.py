@@ -60,6 +60,7 @@ class WaterPass(RenderPass):
         frame = queue.water  # last frame's queries were read in begin_frame
         if frame is None:
             self._visible.clear()
+            self._release_waves()  # no water in the world: its maps go
             return
         ctx = renderer.ctx
         outputs = renderer.outputs
@@ -181,6 +182,11 @@ class WaterPass(RenderPass):
         for key in [k for k in self._waves if k not in used]:
             self._waves.pop(key)[2].release()
 
+    def _release_waves(self) -> None:
+        for _, _, texture in self._waves.values():
+            texture.release()
+        self._waves.clear()
+
     def _vertex_array(self, ctx: moderngl.Context, program: moderngl.Program):
         if self._grid is None:
             positions, indices = grid_mesh(GRID_CELLS)
@@ -197,12 +203,20 @@ class WaterPass(RenderPass):
         return vao, self._grid[2]
 
     def _query(self, ctx: moderngl.Context, height: float) -> moderngl.Query:
+        """The occlusion query of a water height. moderngl cannot release a query, so a height
+        past MAX_QUERIES takes over the oldest one's query object instead of leaving it
+        alive and unreachable in the driver."""
         key = height_key(height)
         query = self._queries.get(key)
         if query is None:
-            if len(self._queries) >= MAX_QUERIES:  # heights that come and go: forget old ones
-                self._queries.pop(next(iter(self._queries)))
-            query = self._queries[key] = ctx.query(samples=True)
+            if len(self._queries) >= MAX_QUERIES:  # heights that come and go: reuse old ones
+                oldest = next(iter(self._queries))
+                query = self._queries.pop(oldest)
+                self._pending.discard(oldest)
+                self._visible.pop(oldest, None)
+            else:
+                query = ctx.query(samples=True)
+            self._queries[key] = query
         self._pending.add(key)
         return query
 
@@ -220,9 +234,7 @@ class WaterPass(RenderPass):
             self._grid[0].release()
             self._grid[1].release()
             self._grid = None
-        for _, _, texture in self._waves.values():
-            texture.release()
-        self._waves.clear()
+        self._release_waves()
         self._queries.clear()  # moderngl queries have no release; the context frees them
         self._visible.clear()
         self._pending.clear()

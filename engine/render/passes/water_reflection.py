@@ -27,8 +27,13 @@ class WaterReflectionPass(RenderPass):
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         frame = queue.water
-        if frame is None:
+        if frame is None:  # no water in the world: its targets go
+            self.release()
             return
+        for reflection in self._targets[len(frame.levels) :]:  # heights that left
+            if reflection is not None:
+                reflection.release()
+        del self._targets[len(frame.levels) :]
         outputs = renderer.outputs
         size = scaled(target_size(target), frame.reflection_scale)
         for index, level in enumerate(frame.levels):

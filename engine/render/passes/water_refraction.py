@@ -38,8 +38,13 @@ class WaterRefractionPass(RenderPass):
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         frame = queue.water
-        if frame is None:
+        if frame is None:  # no water in the world: its targets go
+            self.release()
             return
+        for drawn in self._drawn[len(frame.levels) :]:  # heights that left
+            if drawn is not None:
+                drawn.release()
+        del self._drawn[len(frame.levels) :]
         hidden = renderer.outputs.water_hidden
         shown = [
             i for i, level in enumerate(frame.levels) if height_key(level.height) not in hidden

@@ -1,0 +1,55 @@
+"""What a long run keeps, without GL: frame timings in fixed rings, and the GUI's text
+layouts only while a label shows them (see tests/test_soak.py for the GPU side)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from engine.components.gui import TextLabel
+from engine.gui import Place
+from engine.stats import HISTORY, FrameStats, Series
+from tests.test_gui import FONT, Gui
+
+
+def test_a_series_keeps_its_last_values_in_order_and_counts_them_all():
+    series = Series(capacity=4)
+    series.extend([1.0, 2.0, 3.0])
+    assert list(series) == [1.0, 2.0, 3.0] and len(series) == 3 and series[-1] == 3.0
+    series.extend([4.0, 5.0, 6.0])
+    assert list(series) == [3.0, 4.0, 5.0, 6.0] and series.total == 6
+    assert series[0] == 3.0 and series[-2:] == [5.0, 6.0]
+    assert series.since(4) == [5.0, 6.0] and series.since(0) == [3.0, 4.0, 5.0, 6.0]
+    assert float(np.median(series)) == 4.5
+
+
+def test_a_series_refuses_no_room():
+    with pytest.raises(ValueError, match="at least one"):
+        Series(capacity=0)
+
+
+def test_frame_stats_keep_the_last_history_frames_however_many_ran():
+    stats = FrameStats()
+    for _ in range(HISTORY + 500):
+        stats.frame_ms.append(2.0)
+        stats.systems_ms["RenderSystem"].append(2.0)
+    stats.frame_ms.append(4.0)
+    assert stats.frames == HISTORY + 501 and len(stats.frame_ms) == HISTORY
+    assert len(stats.systems_ms["RenderSystem"]) == HISTORY
+    assert stats.frame_ms.since(HISTORY + 500) == [4.0]
+    assert stats.summary((64, 64))["frame_ms"]["median"] == 2.0
+
+
+def test_the_gui_forgets_a_text_layout_two_frames_after_its_label_stops_showing_it():
+    gui = Gui()
+    label = gui.node(Place(0, 0, 200, 20), TextLabel("first", font=FONT))
+    gui.frame()
+    drawer = gui.render.drawer
+    shown = drawer.layout(FONT, "first", 16.0)
+    gui.frame()
+    assert drawer.layout(FONT, "first", 16.0) is shown  # kept while shown
+    for frame in range(3):
+        gui.world.component(label, TextLabel).text = f"frame {frame}"
+        gui.frame()
+    assert drawer.layout(FONT, "first", 16.0) is not shown  # dropped, laid out anew
+    assert drawer.layout(FONT, "frame 2", 16.0) is drawer.layout(FONT, "frame 2", 16.0)

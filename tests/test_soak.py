@@ -1,0 +1,69 @@
+"""GPU and memory lifetime (GL): the ledger of live GL objects, what closing an App leaves
+on the context, and a shortened soak whose later checkpoints must agree."""
+
+from __future__ import annotations
+
+import pytest
+
+from engine.bench.soak import CYCLE, Churn, build_soak, run_soak
+from engine.render.gl_objects import GlObjects
+from tests.conftest import require_gl
+
+pytestmark = pytest.mark.gl
+
+
+def test_the_ledger_counts_objects_until_they_are_released(ctx):
+    ledger = GlObjects.of(ctx)
+    assert GlObjects.of(ctx) is ledger
+    before = ledger.counts()
+    buffer = ctx.buffer(reserve=64)
+    texture = ctx.texture((4, 4), 4)
+    framebuffer = ctx.framebuffer([texture])
+    counts = ledger.counts()
+    for kind in ("buffer", "texture", "framebuffer"):
+        assert counts[kind] == before.get(kind, 0) + 1
+    dropped = id(buffer)
+    del buffer  # dropped unreleased: still alive on the GPU, so still counted
+    assert dropped in map(id, ledger.live("buffer"))
+    ledger.live("buffer")[-1].release()
+    framebuffer.release()
+    texture.release()
+    assert ledger.counts() == before
+
+
+def test_closing_an_app_releases_every_gl_object_it_made(tmp_path):
+    require_gl()
+    from engine.app import App
+
+    app = App(size=(160, 120), headless=True)
+    build_soak(app)
+    churn = Churn(app, tmp_path)
+    for frame in range(1, 31):  # boxes, a loaded .glb, water, an emitter, a label, a resize
+        churn.step(frame)
+        app.run(1)
+    ledger = GlObjects.of(app.ctx)
+    kinds = set(ledger.counts())
+    assert {"buffer", "texture", "framebuffer", "vertex_array", "program"} <= kinds
+    left: dict[str, int] = {}
+    release_context = app.ctx.release
+
+    def release():
+        left.update(ledger.counts())
+        release_context()
+
+    app.ctx.release = release
+    app.close()
+    # moderngl gives occlusion queries (the water's) no release: they go with the context.
+    assert set(left) <= {"query"}, left
+    assert app.stats.errors == []
+
+
+def test_a_short_soak_keeps_gl_objects_and_dropped_assets_flat(tmp_path):
+    require_gl()
+    result = run_soak(frames=3 * CYCLE, warmup=2 * CYCLE, every=CYCLE, folder=tmp_path)
+    start, end = result["checkpoints"][0], result["checkpoints"][-1]
+    assert (start["frame"], end["frame"]) == (2 * CYCLE, 3 * CYCLE)
+    assert start["gl"] == end["gl"] and start["gl_total"] > 0
+    assert start["objects"] == end["objects"]  # no dropped model, mesh or texture held
+    assert result["growth"]["traced_kib"] < 256  # a leak of a few hundred bytes a frame shows
+    assert result["errors"] == []
