@@ -2,7 +2,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: setup demo test golden screenshots lint format clean
+.PHONY: setup demo test fuzz golden screenshots lint format clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -32,6 +32,13 @@ format: $(STAMP)
 
 test: lint $(BYTECODE)
 	$(PY) -m pytest -q $(ARGS)
+
+# The loaders' fuzz tests with many random cases each (FUZZ_EXAMPLES, 2000 by default; a new
+# seed every run, printed so a failure can be replayed with --hypothesis-seed=SEED).
+FUZZ_EXAMPLES ?= 2000
+fuzz: $(STAMP) $(BYTECODE)
+	NATURA_FUZZ=fuzz NATURA_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PY) -m pytest -q -p no:cacheprovider \
+		--hypothesis-show-statistics --hypothesis-seed=$$(date +%s) tests/test_fuzz_*.py $(ARGS)
 
 # Rewrite the golden images from this checkout's renders (then look at them before committing).
 golden: $(STAMP) $(BYTECODE)

@@ -644,3 +644,12 @@ def test_the_shared_model_loads_with_a_stand_in_for_its_missing_texture():
     model = load_model(folder / "model.dae", missing_texture=stand_in)
     assert model.parts[0].material.texture is stand_in
     assert model.skeleton is not None and model.animations
+
+
+def test_a_node_transform_that_is_not_finite_is_refused(tmp_path):
+    geometry = _geometry("tri", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2])
+    node = '<node id="Far"><scale>1e20 1 1</scale><node id="Farther"><scale>1e20 1 1</scale>'
+    node += '<instance_geometry url="#tri"/></node></node>'
+    path = _write(tmp_path, _document(node, geometries=geometry))
+    with pytest.raises(AssetError, match="node 'Farther': its transform is not finite"):
+        load_collada(path)

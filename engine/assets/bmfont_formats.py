@@ -11,7 +11,7 @@ import xml.parsers.expat
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from engine.assets.xml_guard import refuse_doctype
+from engine.assets.xml_guard import parse
 from engine.errors import AssetError
 
 Value = str | int | tuple[int, ...]
@@ -70,7 +70,6 @@ def xml_records(data: bytes, source: str) -> list[Record]:
     records: list[Record] = []
     depth = [0]
     parser = xml.parsers.expat.ParserCreate()
-    refuse_doctype(parser, source)
 
     def start(tag: str, attrs: dict[str, str]) -> None:
         depth[0] += 1
@@ -85,13 +84,7 @@ def xml_records(data: bytes, source: str) -> list[Record]:
 
     parser.StartElementHandler = start
     parser.EndElementHandler = end
-    try:
-        parser.Parse(data, True)
-    except xml.parsers.expat.ExpatError as exc:
-        raise AssetError(
-            source,
-            f"line {exc.lineno}: malformed XML: {xml.parsers.expat.ErrorString(exc.code)}",
-        ) from None
+    parse(parser, data, source)
     return records[1:]  # the <font> element itself says nothing
 
 

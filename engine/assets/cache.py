@@ -50,7 +50,7 @@ def cache_path(name: str, params: object, sources: Iterable[ModuleType] = ()) ->
 
 def _read(path: Path) -> Arrays | None:
     try:
-        with np.load(path) as data:
+        with np.load(path, allow_pickle=False) as data:
             return {name: data[name] for name in data.files}
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
         return None

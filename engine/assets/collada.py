@@ -61,6 +61,7 @@ _TO_Y_UP = {
     "X_UP": np.array([[0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]], np.float64),
 }
 MAX_INFLUENCES = 4
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
 # pycollada reports broken documents with its own errors and, in corners it does not check,
 # whatever Python or numpy raised; all of them mean a malformed file.
 _ERRORS = (
@@ -126,6 +127,7 @@ class _Builder:
         self.axes = _TO_Y_UP[axis]
         self.nodes: list[_Node] = []
         self.node_ids: dict[str, list[int]] = {}
+        self.node_names: set[str] = set()
         self.skeleton_index: dict[int, int] = {}
         self.palette: dict[tuple[int, bytes], int] = {}
         self.palette_nodes: list[int] = []
@@ -183,16 +185,19 @@ class _Builder:
         xml = node.xmlnode
         stack = [(t.xmlnode, np.asarray(t.matrix, np.float64)) for t in node.transforms]
         local = np.eye(4)
-        for _, matrix in stack:
-            local = local @ matrix
-        local = self.convert(local)
-        world = local if parent < 0 else self.nodes[parent].world @ local
+        with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+            for _, matrix in stack:
+                local = local @ matrix
+            local = self.convert(local)
+            world = local if parent < 0 else self.nodes[parent].world @ local
         base = node.id or xml.get("name") or xml.get("sid") or f"node{len(self.nodes)}"
-        names = {n.name for n in self.nodes}
+        if not (np.abs(world) <= _FLOAT32_MAX).all():  # also false for NaN
+            raise AssetError(self.path, f"node {base!r}: its transform is not finite")
         name, copy = base, 1
-        while name in names:
+        while name in self.node_names:
             copy += 1
             name = f"{base}#{copy}"
+        self.node_names.add(name)
         index = len(self.nodes)
         self.nodes.append(_Node(name, xml, parent, local, world, stack))
         if node.id:
@@ -216,17 +221,15 @@ class _Builder:
                 raise AssetError(self.path, f"skin {skin.id!r}: skeleton root {ref!r} not found")
             roots += self.node_ids[ref]
         candidates = self._descendants(roots) if roots else range(len(self.nodes))
+        by_attribute: list[dict[str, int]] = []  # the first candidate of each sid, id, name
+        for attribute in ("sid", "id", "name"):
+            first: dict[str, int] = {}
+            for i in candidates:
+                first.setdefault(self.nodes[i].xml.get(attribute), i)
+            by_attribute.append(first)
         joints = []
         for name in _names(skin.sourcebyid[skin.joint_source].data):
-            found = next(
-                (
-                    i
-                    for attribute in ("sid", "id", "name")
-                    for i in candidates
-                    if self.nodes[i].xml.get(attribute) == name
-                ),
-                None,
-            )
+            found = next((found[name] for found in by_attribute if name in found), None)
             if found is None:
                 raise AssetError(
                     self.path, f"skin {skin.id!r}: joint {name!r} is not a node of the scene"

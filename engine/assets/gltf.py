@@ -36,6 +36,7 @@ from engine.errors import AssetError
 _TRIANGLES = 4
 _INDEX_TYPES = acc.UNSIGNED
 _JOINT_TYPES = frozenset({5121, 5123})
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
 def load_gltf(
@@ -176,7 +177,12 @@ class _Builder:
                 j = parent.get(j)
             matrix = np.eye(4) if j is None else world[j]
             for k in reversed(chain):
-                matrix = world[k] = matrix @ self._local_matrix(k)
+                with np.errstate(over="ignore", invalid="ignore"):
+                    matrix = world[k] = matrix @ self._local_matrix(k)
+                if not (np.abs(matrix) <= _FLOAT32_MAX).all():  # also false for NaN
+                    raise AssetError(
+                        self.path, f"node {k}'s world transform overflows 32-bit floats"
+                    )
         return [world[i] for i in range(count)]
 
     def _drawn_nodes(self) -> list[int]:

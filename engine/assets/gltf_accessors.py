@@ -203,11 +203,14 @@ class BinaryData:
         return memoryview(data)[offset : offset + length], stride
 
     def floats(self, index: Any, types: tuple[str, ...], what: str) -> np.ndarray:
-        """An accessor as float32, applying ``normalized`` to integer components."""
+        """An accessor as float32, applying ``normalized`` to integer components; NaN and
+        infinity are refused (no attribute, matrix or key may hold them)."""
         raw, accessor = self._read(index, types, what)
-        if raw.dtype.kind == "f":
-            return raw.astype(np.float32)
         values = raw.astype(np.float32)
+        if raw.dtype.kind == "f":
+            if not np.isfinite(values).all():
+                raise AssetError(self.path, f"accessor {index} ({what}) holds NaN or infinity")
+            return values
         if accessor.normalized:
             values = np.maximum(values / _NORM_SCALE[raw.dtype.str[1:]], -1.0)
         return values

@@ -45,10 +45,9 @@ _MAX_SLOTS = 65536  # joints are uint16
 
 
 def normalised_weights(weights: np.ndarray, path: Path, what: str) -> np.ndarray:
-    """WEIGHTS_0 rescaled to sum 1 per vertex; negative, non-finite or all-zero is refused."""
+    """WEIGHTS_0 (finite, as every float accessor is) rescaled to sum 1 per vertex; negative
+    or all-zero weights are refused."""
     weights = np.asarray(weights, dtype=np.float64)
-    if not np.isfinite(weights).all():
-        raise AssetError(path, f"{what} holds NaN or infinite weights")
     if (weights < 0.0).any():
         vertex = int(np.flatnonzero((weights < 0.0).any(axis=1))[0])
         raise AssetError(path, f"{what}: vertex {vertex} has a negative weight")
@@ -313,8 +312,6 @@ class Rig:
                 f"{where}: output has {len(values)} values, {interpolation} with {keys} key "
                 f"times needs {how}{keys}",
             )
-        if not np.isfinite(values).all():
-            raise AssetError(self.path, f"{where}: output holds NaN or infinite values")
         try:
             return Track(times, values, interpolation)
         except ValueError as exc:

@@ -61,7 +61,7 @@ def open_image(data: bytes, source: str) -> Iterator[Image.Image]:
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)
             img = Image.open(io.BytesIO(data))
         with img:
-            check_image_size(img.width, img.height, source)
+            check_image_size(img.width, img.height, source, len(data))
             yield img
     except UnidentifiedImageError:
         # Pillow also lands here for headers it rejects, such as a zero width or height.

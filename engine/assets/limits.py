@@ -22,11 +22,19 @@ class AssetLimits:
     """``max_elements``: numbers in one array a file declares (an accessor's count times its
     width, a font's page area); ``max_image_side`` and ``max_image_pixels``: an image's
     width or height, and width times height (Pillow's own decompression-bomb limit,
-    ``PIL.Image.MAX_IMAGE_PIXELS`` doubled, also applies and is reported the same way)."""
+    ``PIL.Image.MAX_IMAGE_PIXELS`` doubled, also applies and is reported the same way);
+    ``max_image_expansion``: decoded RGBA bytes per byte of the encoded image, past the first
+    ``SMALL_IMAGE_BYTES`` (no codec Pillow reads compresses a real image 4096 to 1, so a
+    small file declaring a big image is a truncated or hostile one, refused before its
+    pixels are allocated)."""
 
     max_elements: int = 10**8
     max_image_side: int = 16384
     max_image_pixels: int = 16384 * 16384
+    max_image_expansion: int = 4096
+
+
+SMALL_IMAGE_BYTES = 16 * 2**20
 
 
 _current = [AssetLimits()]
@@ -63,8 +71,11 @@ def check_elements(count: int, what: str, source: str | Path | None) -> None:
         raise AssetError(source, f"{what} declares {count} elements, over the limit of {limit}")
 
 
-def check_image_size(width: int, height: int, source: str | Path | None) -> None:
-    """Refuse an image whose declared width, height or area is over the limits."""
+def check_image_size(
+    width: int, height: int, source: str | Path | None, encoded_bytes: int | None = None
+) -> None:
+    """Refuse an image whose declared width, height or area is over the limits, or (given
+    the size of its encoded data) that could not have been encoded in so few bytes."""
     limits = current_limits()
     side = limits.max_image_side
     if width > side or height > side or width * height > limits.max_image_pixels:
@@ -72,4 +83,13 @@ def check_image_size(width: int, height: int, source: str | Path | None) -> None
             source,
             f"image is {width}x{height} pixels, over the limit of {side} a side and "
             f"{limits.max_image_pixels} pixels",
+        )
+    decoded = width * height * 4
+    if encoded_bytes is not None and decoded > max(
+        SMALL_IMAGE_BYTES, encoded_bytes * limits.max_image_expansion
+    ):
+        raise AssetError(
+            source,
+            f"image declares {width}x{height} pixels in only {encoded_bytes} bytes: "
+            "truncated, or not a real image",
         )

@@ -6,6 +6,7 @@ context and the renderer can cache GPU copies by identity (``eq=False`` keeps th
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -47,6 +48,11 @@ class Material:
     meshes whose triangles are a few pixels across (a tree's crown), where that looks the same
     and a CPU rasteriser, shading whole 4x4 blocks for every small triangle, saves most of
     the shadow's cost.
+
+    Light sources: ``emissive`` (sRGB, like ``base_color``) is light the surface gives off,
+    added on top of its lit colour and not dimmed by shadow: a lamp's glass glows at night.
+    ``unlit`` draws the texture times ``base_color`` as it is, with no lighting at all (a
+    screen, a sky card, a marker). Both are fogged like the rest and receive no shadows.
     """
 
     name: str = "default"
@@ -62,8 +68,17 @@ class Material:
     alpha_cutoff: float = 0.0
     fake_lighting: bool = False
     vertex_shadows: bool = False
+    emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    unlit: bool = False
 
     def __post_init__(self) -> None:
+        emissive = tuple(float(v) for v in self.emissive)
+        if len(emissive) != 3 or not all(math.isfinite(v) and v >= 0.0 for v in emissive):
+            raise ValueError(
+                f"material {self.name!r}: emissive must be three finite numbers >= 0 "
+                f"(an sRGB colour like base_color), got {self.emissive!r}"
+            )
+        self.emissive = emissive
         if self.specular_channel not in ("r", "g", "b", "a"):
             raise ValueError(f"material {self.name!r}: specular_channel must be r, g, b or a")
         if self.atlas_rows < 1:
@@ -102,13 +117,19 @@ class MeshData:
     has_uvs: bool = True
 
     def __post_init__(self) -> None:
-        self.positions = np.ascontiguousarray(self.positions, dtype=np.float32).reshape(-1, 3)
+        with np.errstate(over="ignore", invalid="ignore"):  # beyond float32: checked below
+            self.positions = np.ascontiguousarray(self.positions, dtype=np.float32).reshape(-1, 3)
+            self.normals = np.ascontiguousarray(self.normals, dtype=np.float32).reshape(-1, 3)
+            self.uvs = np.ascontiguousarray(self.uvs, dtype=np.float32).reshape(-1, 2)
         n = len(self.positions)
-        self.normals = np.ascontiguousarray(self.normals, dtype=np.float32).reshape(-1, 3)
-        self.uvs = np.ascontiguousarray(self.uvs, dtype=np.float32).reshape(-1, 2)
         self.indices = np.ascontiguousarray(self.indices, dtype=np.uint32).reshape(-1)
         if len(self.normals) != n or len(self.uvs) != n:
             raise AssetError(self.name, "normals/uvs count does not match positions")
+        for what, values in (("positions", self.positions), ("normals", self.normals)):
+            if not np.isfinite(values).all():
+                raise AssetError(self.name, f"{what} hold NaN, infinity or values beyond float32")
+        if not np.isfinite(self.uvs).all():
+            raise AssetError(self.name, "uvs hold NaN, infinity or values beyond float32")
         if len(self.indices) % 3:
             raise AssetError(self.name, "index count is not a multiple of 3")
         if len(self.indices) and int(self.indices.max()) >= n:
@@ -205,7 +226,8 @@ class Model:
 
 def compute_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     """Smooth vertex normals, area-weighted, for files that ship none."""
-    pos = np.asarray(positions, dtype=np.float32).reshape(-1, 3)
+    # float64 throughout: the cross products of far-apart float32 positions overflow float32.
+    pos = np.asarray(positions, dtype=np.float64).reshape(-1, 3)
     tri = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
     normals = np.zeros_like(pos)
     if len(tri):
@@ -214,5 +236,7 @@ def compute_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
         for k in range(3):
             np.add.at(normals, tri[:, k], face)
     length = np.linalg.norm(normals, axis=1, keepdims=True)
-    normals = np.where(length > 1e-12, normals / np.maximum(length, 1e-12), [0.0, 1.0, 0.0])
+    usable = (length > 1e-12) & np.isfinite(length)
+    with np.errstate(invalid="ignore"):
+        normals = np.where(usable, normals / np.where(usable, length, 1.0), [0.0, 1.0, 0.0])
     return normals.astype(np.float32)

@@ -16,7 +16,6 @@ texture and one warning; ``strict=True`` refuses them instead.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +27,7 @@ from engine.assets.paths import resolve_inside
 from engine.errors import AssetError
 
 _DEFAULT = "default"
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
 def load_obj(
@@ -66,8 +66,8 @@ def _floats(path: Path, lineno: int, fields: list[str], need: int, keep: int) ->
         values = [float(f) for f in fields[:keep]]
     except ValueError as exc:
         raise AssetError(path, f"line {lineno}: malformed number ({exc})") from None
-    if not all(map(math.isfinite, values)):
-        raise AssetError(path, f"line {lineno}: number is not finite")
+    if not all(abs(v) <= _FLOAT32_MAX for v in values):  # also false for NaN
+        raise AssetError(path, f"line {lineno}: number is not finite in 32-bit floats")
     return values
 
 

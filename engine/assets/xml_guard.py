@@ -26,12 +26,19 @@ def refuse_doctype(parser: xml.parsers.expat.XMLParserType, source: str) -> None
     parser.EntityDeclHandler = refuse
 
 
-def check_xml(data: bytes, source: str) -> None:
-    """Parse ``data`` once with expat: well-formed, and no DOCTYPE (see the module)."""
-    parser = xml.parsers.expat.ParserCreate()
+def parse(parser: xml.parsers.expat.XMLParserType, data: bytes, source: str) -> None:
+    """Feed ``data`` to ``parser`` (guarded by :func:`refuse_doctype`); malformed XML or an
+    encoding Python does not know is an AssetError naming ``source``."""
     refuse_doctype(parser, source)
     try:
         parser.Parse(data, True)
     except xml.parsers.expat.ExpatError as exc:
         message = xml.parsers.expat.ErrorString(exc.code)
         raise AssetError(source, f"line {exc.lineno}: malformed XML: {message}") from None
+    except LookupError as exc:  # the XML declaration names an unknown encoding
+        raise AssetError(source, f"malformed XML: {exc}") from None
+
+
+def check_xml(data: bytes, source: str) -> None:
+    """Parse ``data`` once with expat: well-formed, and no DOCTYPE (see the module)."""
+    parse(xml.parsers.expat.ParserCreate(), data, source)

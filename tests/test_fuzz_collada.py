@@ -1,0 +1,56 @@
+"""Fuzzing the COLLADA loader: a skinned, animated three-joint chain and a textured
+two-material model (the documents tests/test_collada.py builds), their XML mutated
+structurally (elements and attributes dropped, repeated or given odd values) and as text.
+Each case loads into a valid model or is an AssetError (see tests/fuzzing.py)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from hypothesis import given
+from hypothesis import strategies as st
+from PIL import Image
+
+from engine.assets.collada import load_collada
+from tests.fuzz_checks import check_model
+from tests.fuzzing import FUZZ, mutated_bytes, mutated_xml, outcome
+from tests.test_collada import _chain, _textured
+
+
+def _seeds(tmp_path_factory) -> tuple[Path, dict[str, str]]:
+    folder = tmp_path_factory.getbasetemp() / "fuzz-dae"
+    if not folder.is_dir():
+        folder.mkdir()
+        Image.new("RGB", (4, 2), (10, 20, 30)).save(folder / "skin.png")
+    seeds = {
+        "chain": _chain(folder).read_text(),
+        "textured": _textured(folder, "skin.png").read_text(),
+    }
+    return folder, seeds
+
+
+def test_the_seeds_load(tmp_path_factory) -> None:
+    folder, seeds = _seeds(tmp_path_factory)
+    for name, text in seeds.items():
+        (folder / f"{name}.dae").write_text(text)
+        check_model(load_collada(folder / f"{name}.dae", strict=True))
+
+
+@FUZZ
+@given(data=st.data())
+def test_mutated_collada_xml(tmp_path_factory, data: st.DataObject) -> None:
+    folder, seeds = _seeds(tmp_path_factory)
+    seed = seeds[data.draw(st.sampled_from(sorted(seeds)))]
+    path = folder / "case.dae"
+    path.write_bytes(data.draw(mutated_xml(seed)))
+    outcome(lambda: load_collada(path), check_model)
+
+
+@FUZZ
+@given(data=st.data())
+def test_mutated_collada_bytes(tmp_path_factory, data: st.DataObject) -> None:
+    folder, seeds = _seeds(tmp_path_factory)
+    seed = seeds[data.draw(st.sampled_from(sorted(seeds)))]
+    path = folder / "case.dae"
+    path.write_bytes(data.draw(mutated_bytes(seed.encode())))
+    outcome(lambda: load_collada(path), check_model)
