@@ -1,14 +1,19 @@
-"""What a long run keeps, without GL: frame timings in fixed rings, and the GUI's text
-layouts only while a label shows them (see tests/test_soak.py for the GPU side)."""
+"""What a long run keeps, without GL: frame timings in fixed rings, the GUI's text layouts
+only while a label shows them, batches only for the parts they draw (see tests/test_soak.py
+for the GPU side)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
+from engine.assets.mesh import Material, ModelPart
+from engine.components import MeshRenderer, Skeleton, Transform
 from engine.components.gui import TextLabel
 from engine.gui import Place
 from engine.stats import HISTORY, FrameStats, Series
+from engine.testing import extract, make_world
+from tests.test_animation import _bar_model
 from tests.test_gui import FONT, Gui
 
 
@@ -53,3 +58,18 @@ def test_the_gui_forgets_a_text_layout_two_frames_after_its_label_stops_showing_
         gui.frame()
     assert drawer.layout(FONT, "first", 16.0) is not shown  # dropped, laid out anew
     assert drawer.layout(FONT, "frame 2", 16.0) is drawer.layout(FONT, "frame 2", 16.0)
+
+
+def test_a_skinned_batch_follows_a_new_part_under_the_same_model_id():
+    """What a dropped model's id, reused by a new model, looks like to the SkinnedSystem:
+    the same key, another mesh. The batch must draw (and hold) the new one."""
+    world = make_world()
+    model = _bar_model()
+    world.create_entity(
+        Transform(position=(0, 0, -8)), MeshRenderer(model), Skeleton(model.skeleton)
+    )
+    old = extract(world).skinned[0]
+    model.parts[0] = ModelPart(_bar_model().parts[0].mesh, Material())
+    (batch,) = extract(world).skinned
+    assert batch.mesh is model.parts[0].mesh and batch is not old
+    assert batch.palettes is not None and batch.matrices.shape == (1, 4, 4)

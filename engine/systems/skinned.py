@@ -111,9 +111,8 @@ class SkinnedSystem(ExtractionSystem):
                 tuple(m[1].version for m in members),
                 int(store.changed_tick[rows].max()),
             )
-            batch = self._batches.get(key)
-            if batch is None or not np.array_equal(batch.rows, rows):
-                part = parts[key]
+            batch, part = self._batches.get(key), parts[key]
+            if not _same_members(batch, part, rows):
                 batch = Batch(
                     part.mesh,
                     part.material,
@@ -122,6 +121,7 @@ class SkinnedSystem(ExtractionSystem):
                     casts_shadows=key[2],
                     lod_mesh=part.lod_mesh,
                 )
+                self._state.pop(key, None)  # a new batch is built whatever the state
             if self._state.get(key) != state:
                 _rebuild(batch, store.world, members)
                 self._state[key] = state
@@ -129,6 +129,19 @@ class SkinnedSystem(ExtractionSystem):
         self._state = {k: v for k, v in self._state.items() if k in fresh}
         self._batches = fresh
         return list(fresh.values())
+
+
+def _same_members(batch: Batch | None, part, rows: np.ndarray) -> bool:
+    """Whether ``batch`` still draws ``part`` for these rows. Batches are keyed by id() of
+    the model, which a new model may reuse once the old one is dropped: without the identity
+    test the new model's characters drew the old mesh, and kept it alive."""
+    return (
+        batch is not None
+        and batch.mesh is part.mesh
+        and batch.material is part.material
+        and batch.lod_mesh is part.lod_mesh
+        and np.array_equal(batch.rows, rows)
+    )
 
 
 def _rebuild(batch: Batch, world_matrices: np.ndarray, members: list[tuple]) -> None:
