@@ -9,7 +9,7 @@ import pytest
 
 from engine.assets.mesh import Material, ModelPart
 from engine.components import MeshRenderer, Skeleton, Transform
-from engine.components.gui import TextLabel
+from engine.components.gui import TextBox, TextLabel
 from engine.gui import Place
 from engine.stats import HISTORY, FrameStats, Series
 from engine.testing import extract, make_world
@@ -73,3 +73,13 @@ def test_a_skinned_batch_follows_a_new_part_under_the_same_model_id():
     (batch,) = extract(world).skinned
     assert batch.mesh is model.parts[0].mesh and batch is not old
     assert batch.palettes is not None and batch.matrices.shape == (1, 4, 4)
+
+
+def test_the_gui_forgets_the_scroll_of_a_deleted_text_box():
+    gui = Gui()
+    box = gui.node(Place(10, 10, 40, 30), TextBox(text="a long line of text", font=FONT))
+    gui.frame()
+    assert box in gui.state.scroll
+    gui.world.delete_entity(box)
+    gui.frame()
+    assert box not in gui.state.scroll

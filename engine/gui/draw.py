@@ -307,6 +307,8 @@ class GuiDrawer:
             preview = kinds[PreviewWindow].get(entity)
             if preview is not None:
                 previews.append(self._preview(builder, entity, preview, rect, clip))
+        for gone in [e for e in state.scroll if e not in kinds[TextBox]]:
+            del state.scroll[gone]  # text boxes deleted (or taken off their entity)
         return GuiFrame(layers=builder.layers(), previews=list(previews))
 
     def _text(
