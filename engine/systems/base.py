@@ -68,13 +68,13 @@ class Stage:
     """
 
     def __init__(self, value: str) -> None:
-        self.value = value
+        self.name = value
         self.__doc__ = f"{type(self).__doc__}\n    This one: {value!r}."  # what help() shows
 
     def __get__(self, obj: object, owner: type | None = None) -> str | Stage:
         if obj is None:
             return self
-        return getattr(obj, "__dict__", {}).get("stage", self.value)
+        return getattr(obj, "__dict__", {}).get("stage", self.name)
 
     def __set__(self, obj: object, value: str) -> None:
         """One system's own stage (``system.stage = "camera"``), before it is added."""
@@ -82,17 +82,17 @@ class Stage:
 
     def __eq__(self, other: object) -> bool:
         if isinstance(other, Stage):
-            return self.value == other.value
-        return self.value == other
+            return self.name == other.name
+        return self.name == other
 
     def __hash__(self) -> int:
-        return hash(self.value)
+        return hash(self.name)
 
     def __str__(self) -> str:
-        return self.value
+        return self.name
 
     def __repr__(self) -> str:
-        return f"Stage({self.value!r})"
+        return f"Stage({self.name!r})"
 
 
 class _Named:
