@@ -71,6 +71,7 @@ class _Surface:
     relief: float = 0.0  # > 0: a normal map from the texture's own brightness, this strong
     glossy_highlights: bool = False  # the texture's brightness is also its specular map
     vertex_shadows: bool = False  # small triangles: shadows per vertex (see Material)
+    emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)  # light it gives off (sRGB)
 
 
 # Foliage, bark and soil are matte (reflectivity 0): their shader variant skips highlights.
@@ -83,7 +84,7 @@ _SURFACES: dict[str, _Surface] = {
     "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
     "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.6, relief=6.0, glossy_highlights=True),
     "wood": _Surface("wood", (1.0, 1.0, 1.0, 1.0), 10.0, 0.08),
-    "lantern": _Surface(None, (1.0, 0.94, 0.72, 1.0), 30.0, 1.0),
+    "lantern": _Surface(None, (1.0, 0.94, 0.72, 1.0), 30.0, 1.0, emissive=(0.95, 0.66, 0.32)),
 }
 
 _TEXTURES: dict[tuple[str, int], ImageData] = {}
@@ -119,6 +120,7 @@ def material(name: str, seed: int = 0) -> Material:
             normal_map=normal_map,
             specular_map=specular_map,
             vertex_shadows=s.vertex_shadows,
+            emissive=s.emissive,
         )
     return _MATERIALS[key]
 

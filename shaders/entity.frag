@@ -1,5 +1,6 @@
 #version 330 core
-// Variants by define: POINT_LIGHTS (0-4), NORMAL_MAP, SPECULAR_MAP, ALPHA_TEST, LOD_FADE.
+// Variants by define: POINT_LIGHTS (0-4), NORMAL_MAP, SPECULAR_MAP, ALPHA_TEST, LOD_FADE,
+// UNLIT (the albedo as it is), EMISSIVE (u_emissive added on top, unshadowed).
 // Each costs texture taps or a discard per pixel, so a material pays only for what it uses.
 #include "color.glsl"
 #include "lighting.glsl"
@@ -31,6 +32,9 @@ uniform float u_alpha_cutoff;
 uniform bool u_fake_lighting;
 uniform vec3 u_camera_position;
 uniform vec3 u_fog_linear;  // the fog colour in linear light
+#ifdef EMISSIVE
+uniform vec3 u_emissive;  // linear light the surface gives off
+#endif
 
 out vec4 out_color;
 
@@ -58,6 +62,9 @@ void main() {
         discard;
     }
 #endif
+#ifdef UNLIT
+    vec3 lit = albedo.rgb;
+#else
     float reflectivity = u_reflectivity;
 #ifdef SPECULAR_MAP
     reflectivity *= dot(texture(u_specular_map, v_uv), u_specular_mask);
@@ -69,6 +76,10 @@ void main() {
     float sun = sun_visibility();
     phong_shadowed(normal, to_eye, v_world_pos, u_shine_damper, reflectivity, sun, diffuse, specular);
     vec3 lit = albedo.rgb * diffuse + specular;
+#endif
+#ifdef EMISSIVE
+    lit += u_emissive;
+#endif
     vec3 color = mix(u_fog_linear, lit, v_visibility);
     out_color = encode_output(color, 1.0);
 }

@@ -46,7 +46,19 @@ def variant(material: Material, point_lights: int) -> dict[str, int]:
         defines["SPECULAR_MAP"] = 1
     if material.alpha_cutoff > 0.0:
         defines["ALPHA_TEST"] = 1
+    if material.unlit:
+        defines |= {"UNLIT": 1, "POINT_LIGHTS": 0, "SPECULAR": 0}
+        defines.pop("NORMAL_MAP", None)
+        defines.pop("SPECULAR_MAP", None)
+    if any(material.emissive):
+        defines["EMISSIVE"] = 1
     return defines
+
+
+def receives_shadows(material: Material) -> bool:
+    """Light sources take no shadow: an unlit surface has no light to shade, and an emissive
+    one (a lamp's glass) would show the shadow of its own lamp post."""
+    return not (material.unlit or any(material.emissive))
 
 
 def gap_to(batch: Batch, eye) -> float:
@@ -77,7 +89,11 @@ class EntityPass(RenderPass):
         eye = queue.camera.position
         for batch in (*queue.batches, *queue.skinned):
             gap = gap_to(batch, eye)
-            receiving = shadows.defines(gap, batch.material.vertex_shadows)
+            receiving = (
+                shadows.defines(gap, batch.material.vertex_shadows)
+                if receives_shadows(batch.material)
+                else {}
+            )
             defines = variant(batch.material, len(batch.lights)) | receiving
             defines |= lod_fade_defines(batch)
             program = renderer.shaders.get(self.program_name, **defines, **skinning_defines(batch))
@@ -104,6 +120,8 @@ class EntityPass(RenderPass):
         set_uniform(program, "u_atlas_rows", material.atlas_rows)
         set_uniform(program, "u_alpha_cutoff", material.alpha_cutoff)
         set_uniform(program, "u_fake_lighting", material.fake_lighting)
+        if any(material.emissive):
+            set_uniform(program, "u_emissive", srgb_to_linear(material.emissive))
         set_uniform(program, "u_texture", TEXTURE_UNIT)
         renderer.textures.get(material.texture).use(TEXTURE_UNIT)
         if material.normal_map is not None:
