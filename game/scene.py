@@ -57,6 +57,9 @@ class Population:
     rocks: int = 45
     bushes: int = 90
     ferns: int = 160
+    # The forest beyond the play area, out to the land's edge: pines and broadleaves far
+    # enough that most draw as stand-ins and impostors (engine.systems.detail).
+    far_trees: int = 4500
     variants: int = 3
 
 
@@ -74,9 +77,14 @@ def _rules(land: Land) -> dict[str, ScatterRule]:
 
     playable = within(CLEARING_RADIUS)
 
+    def beyond(x: np.ndarray, z: np.ndarray) -> np.ndarray:
+        dry = np.hypot(x - lake_x, z - lake_z) > land.lake_radius * 1.25
+        return (np.hypot(x, z) >= PLAY_RADIUS) & dry
+
     trees = ScatterRule(max_slope=22.0, avoid=("green", "blue"), where=playable)
     return {
         "tree": trees,
+        "far tree": ScatterRule(max_slope=22.0, avoid=("green", "blue"), where=beyond),
         "bush": ScatterRule(max_slope=28.0, avoid=("blue",), where=playable),
         "rock": ScatterRule(max_slope=40.0, avoid=("blue",), max_avoid_weight=0.2, where=playable),
         # Ferns grow right up to the start, so the first view shows the undergrowth.
@@ -143,9 +151,14 @@ def populate(
         (models.broadleaf_tree, pop.broadleaves, (0.8, 1.3), "tree"),
         (models.rock, pop.rocks, (0.5, 1.6), "rock"),
         (models.bush, pop.bushes, (0.7, 1.3), "bush"),
+        (models.pine_tree, pop.far_trees * 2 // 3, (0.8, 1.4), "far tree"),
+        (models.broadleaf_tree, pop.far_trees // 3, (0.8, 1.3), "far tree"),
     )
+    shapes: dict = {}  # the far forest shares the play area's tree models (and their draws)
     for index, (make, count, scale, rule) in enumerate(kinds):
-        variants = [make(seed * 31 + v) for v in range(pop.variants)]
+        if make not in shapes:
+            shapes[make] = [make(seed * 31 + v) for v in range(pop.variants)]
+        variants = shapes[make]
         terrain, kind_seed = land.terrain, seed * 101 + index
         scatter_entities(world, terrain, variants, count, kind_seed, rules[rule], scale, 0.05)
     _add_ferns(scene, land, rules["fern"], pop.ferns, seed)

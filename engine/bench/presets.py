@@ -43,7 +43,8 @@ from engine.components import (
     Transform,
 )
 from engine.gui.layout import Place
-from engine.math.matrices import quat_from_axis_angle, quat_from_yaw_pitch
+from engine.instances import place_instances
+from engine.math.matrices import quat_from_yaw_pitch
 from engine.resources import Clock, Environment
 from engine.sky import sky_cubemaps
 from engine.stats import FrameStats
@@ -318,8 +319,9 @@ def forest_path(turn: float = FOREST_TURN) -> CameraPath:
 
 
 def build_forest(app: App, entities: int = DEFAULT_ENTITIES) -> dict:
-    """``entities`` trees placed one by one over a FOREST_SIZE square of flat grass, a sun
-    with shadows and fog; the camera turns on the spot at the centre."""
+    """``entities`` trees placed over a FOREST_SIZE square of flat grass (in bulk, with
+    :func:`engine.instances.place_instances`), a sun with shadows and fog; the camera turns
+    on the spot at the centre."""
     from game import models
 
     world = app.world
@@ -342,16 +344,14 @@ def build_forest(app: App, entities: int = DEFAULT_ENTITIES) -> dict:
     yaws = rng.uniform(0.0, 360.0, entities)
     scales = rng.uniform(0.8, 1.3, entities)
     picks = rng.integers(0, FOREST_VARIANTS, entities)
+    half_turns = np.radians(yaws) / 2.0
+    rotations = np.zeros((entities, 4))
+    rotations[:, 1], rotations[:, 3] = np.sin(half_turns), np.cos(half_turns)  # about +Y
+    positions = np.column_stack([xz[:, 0], np.zeros(entities), xz[:, 1]])
     start = time.perf_counter()
-    for (x, z), yaw, scale, pick in zip(xz, yaws, scales, picks, strict=True):
-        world.create_entity(
-            Transform(
-                position=(float(x), 0.0, float(z)),
-                rotation=quat_from_axis_angle((0.0, 1.0, 0.0), float(yaw)),
-                scale=float(scale),
-            ),
-            MeshRenderer(variants[int(pick)]),
-        )
+    for v, variant in enumerate(variants):  # in bulk, as a script placing thousands should
+        mine = picks == v
+        place_instances(world, variant, positions[mine], rotations[mine], scales[mine])
     placed_s = time.perf_counter() - start
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
     add_path_camera(app, forest_path(), Camera(fov_y=65.0, near=0.1, far=450.0))
