@@ -67,3 +67,32 @@ def test_a_short_soak_keeps_gl_objects_and_dropped_assets_flat(tmp_path):
     assert start["objects"] == end["objects"]  # no dropped model, mesh or texture held
     assert result["growth"]["traced_kib"] < 256  # a leak of a few hundred bytes a frame shows
     assert result["errors"] == []
+
+
+def test_terrain_layer_images_swapped_out_are_not_held_by_the_terrain_pass(frames):
+    import numpy as np
+
+    from engine.assets.mesh import ImageData
+    from engine.components.terrain import TerrainLayer
+    from engine.terrain.build import terrain_from_function
+    from tests.test_terrain_gl import _world
+
+    def layers(seed: int) -> tuple[TerrainLayer, ...]:
+        return tuple(
+            TerrainLayer(ImageData(np.full((8, 8, 4), 40 * i + seed, np.uint8), f"swap-{seed}-{i}"))
+            for i in range(4)
+        )
+
+    terrain = terrain_from_function(
+        lambda x, z: np.zeros((len(z), len(x))), 17, 16.0, (-8.0, -8.0), layers=layers(0)
+    )
+    terrain.blend_map = ImageData(np.full((4, 4, 4), 128, np.uint8), "blend")
+    terrain.detail_distance = 0.0  # every chunk far: drawn with the layers' mean colours
+    view = frames(_world(terrain, (0.0, 6.0, 10.0)))
+    for seed in range(1, 6):
+        terrain.layers = layers(seed)
+        view.render()
+    terrain_pass = view.renderer.pass_named("terrain")
+    held = {entry[0].source for entry in terrain_pass._means.values() if entry[0] is not None}
+    held |= {e[0].source for e in terrain_pass._last_means.values() if e[0] is not None}
+    assert held and held <= {f"swap-{seed}-{i}" for seed in (4, 5) for i in range(4)}

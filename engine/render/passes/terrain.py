@@ -181,10 +181,15 @@ class TerrainPass(RenderPass):
     def __init__(self) -> None:
         self._shared: dict[tuple, moderngl.Buffer] = {}
         self._chunks: dict[int, _ChunkGpu] = {}
+        # Layer means by image, this draw's and the last one's: a layer image swapped out
+        # is dropped two draws later, where a cache kept until the terrain left held on to
+        # every image a living terrain ever had.
         self._means: dict[int, tuple[ImageData | None, tuple[float, float, float]]] = {}
+        self._last_means: dict[int, tuple[ImageData | None, tuple[float, float, float]]] = {}
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         draws = queue.terrain
+        self._last_means, self._means = self._means, {}
         if draws.chunks:
             ctx = renderer.ctx
             ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
@@ -259,9 +264,10 @@ class TerrainPass(RenderPass):
             renderer.textures.get(layer.texture, True, TERRAIN_FILTER).use(unit)
 
     def _mean(self, image: ImageData | None) -> tuple[float, float, float]:
-        entry = self._means.get(id(image))
+        entry = self._means.get(id(image)) or self._last_means.get(id(image))
         if entry is None or entry[0] is not image:
-            entry = self._means[id(image)] = (image, mean_linear_colour(image))
+            entry = (image, mean_linear_colour(image))
+        self._means[id(image)] = entry
         return entry[1]
 
     def _vertex_array(
@@ -307,6 +313,7 @@ class TerrainPass(RenderPass):
             buffer.release()
         self._shared.clear()
         self._means.clear()
+        self._last_means.clear()
 
     def release(self) -> None:
         for gpu in self._chunks.values():
