@@ -15,7 +15,7 @@ from engine.components.terrain import Terrain
 from engine.systems.transform import TransformSystem
 from engine.terrain import blend_weights_at, height_at, slope_at
 from engine.testing import FakeApp, tick
-from game.scene import CLEARING_RADIUS, build_scene
+from game.scene import CLEARING_RADIUS, Population, build_scene
 from game.terrain import PATH_POINTS, build_land
 
 
@@ -65,12 +65,12 @@ def test_the_scene_stands_on_the_terrain():
     assert world.has_component(camera, OnTerrain)
     cam_pos = world.component(camera, Transform).position
     assert cam_pos[1] > height_at(terrain, cam_pos[0], cam_pos[2]) + 1.0
-    trees, all_placed = 0, 0
+    trees, plants = 0, 0
     for _, (tr, renderer) in world.get_components(Transform, MeshRenderer):
         x, y, z = (float(v) for v in tr.position)
         ground = height_at(terrain, x, z)
         assert abs(y - ground) < 0.2, renderer.model.source  # stands on it (a small sink)
-        all_placed += 1
+        plants += "<procedural" in renderer.model.source and "lamp" not in renderer.model.source
         if "tree" in renderer.model.source:
             trees += 1
             assert slope_at(terrain, x, z) <= 22.0 + 1e-6
@@ -78,7 +78,9 @@ def test_the_scene_stands_on_the_terrain():
             assert blend_weights_at(terrain, x, z)[3] < 0.3  # not on the path
             lake = np.hypot(x - (-17.0), z - (-36.0))
             assert lake > 15.0 * 1.25  # not in the basin
-    assert trees == 140 + 70 and all_placed >= 340
+    pop = Population()
+    assert trees == pop.pines + pop.broadleaves + pop.far_trees
+    assert plants >= 5000  # the forest: trees, rocks, bushes and ferns
     tick(world, TransformSystem())
     assert world.get_components(Transform, Camera)
 
