@@ -55,6 +55,7 @@ class ExtractionSchedule(SystemList[ExtractionSystem]):
         frame = self._frame if self._frame is not None else FrameBuilder(self.view_ids)
         self._frame = None
         self._run(world, frame, stats, catch, only_input=False)
+        self.view_ids.end_frame()
         return frame.queue
 
     def _run(self, world, frame: FrameBuilder, stats, catch: bool, only_input: bool) -> None:

@@ -12,7 +12,7 @@ from engine.components import MeshRenderer, Skeleton, Transform
 from engine.components.gui import TextBox, TextLabel
 from engine.gui import Place
 from engine.stats import HISTORY, FrameStats, Series
-from engine.testing import extract, make_world
+from engine.testing import extract, make_world, tick
 from tests.test_animation import _bar_model
 from tests.test_gui import FONT, Gui
 
@@ -83,3 +83,37 @@ def test_the_gui_forgets_the_scroll_of_a_deleted_text_box():
     gui.world.delete_entity(box)
     gui.frame()
     assert box not in gui.state.scroll
+
+
+def test_views_of_a_rising_tide_are_forgotten_with_their_sub_batches():
+    """A water level whose height changes every frame asks for a new reflection view each
+    frame; views (and the culler's sub-batches for them) unused for STALE_VIEW_FRAMES go."""
+    from engine.components import Camera, DirectionalLight, WaterSurface
+    from engine.extraction import default_extraction
+    from engine.frame.builder import STALE_VIEW_FRAMES
+    from engine.resources import ActiveCamera
+    from engine.systems.render import RenderSystem
+    from engine.systems.transform import TransformSystem
+    from tests.gl_scene import add_boxes
+
+    world = make_world((640, 480))
+    crate = add_boxes(world, 1)
+    for i in range(300):  # a field of crates wider than the reflection sees
+        world.create_entity(
+            Transform(position=(i % 20 * 4.0 - 40, 0.5, 20 - i // 20 * 4.0)), MeshRenderer(crate)
+        )
+    camera = world.create_entity(Transform(position=(0, 3, 12)), Camera())
+    world.resource(ActiveCamera).entity = camera
+    world.create_entity(DirectionalLight(direction=(-0.4, -1.0, -0.3)))
+    water = world.create_entity(Transform(), WaterSurface(size=30.0))
+    tick(world, TransformSystem())
+    schedule = default_extraction()
+    render = schedule.get(RenderSystem)
+    levels = []
+    for frame in range(1, 2 * STALE_VIEW_FRAMES + 1):
+        world.component(water, WaterSurface).height = -0.01 * frame
+        extract(world, schedule)
+        levels.append(len({level for level, _ in render.culler.subsets}))
+    assert max(levels) > 20  # each height's reflection left sub-batches behind...
+    assert levels[-1] <= levels[STALE_VIEW_FRAMES] <= STALE_VIEW_FRAMES + 10  # ...for a while
+    assert len(schedule.view_ids) <= 4 * (STALE_VIEW_FRAMES + 2)

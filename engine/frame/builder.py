@@ -72,16 +72,41 @@ class Instances:
         return Instances([*self.batches, *batches], both)
 
 
+# A view not asked for in this many frames is forgotten (its id, and the culler's
+# sub-batches for it): a water level whose height changes every frame asks for a new
+# view each frame, and each used to stay for good.
+STALE_VIEW_FRAMES = 120
+
+
 class ViewIds:
     """Culler view ids by key (``("shadow", 0)``, ``("water", height_key)``): stable across
     frames, so a view's cached sub-batches survive, and distinct, so views never evict each
-    other's."""
+    other's. Ids are never reused: a key forgotten by :meth:`end_frame` and asked for
+    again gets a new one."""
 
     def __init__(self) -> None:
         self._ids: dict[Hashable, int] = {}
+        self._asked: dict[Hashable, int] = {}  # the frame each key was last asked for
+        self._next = 0
+        self._frame = 0
 
     def __call__(self, key: Hashable) -> int:
-        return self._ids.setdefault(key, len(self._ids))
+        self._asked[key] = self._frame
+        found = self._ids.get(key)
+        if found is None:
+            found = self._ids[key] = self._next
+            self._next += 1
+        return found
+
+    def __len__(self) -> int:
+        return len(self._ids)
+
+    def end_frame(self) -> None:
+        """Forget the keys not asked for in STALE_VIEW_FRAMES frames."""
+        self._frame += 1
+        stale = [k for k, f in self._asked.items() if self._frame - f > STALE_VIEW_FRAMES]
+        for key in stale:
+            del self._ids[key], self._asked[key]
 
 
 class FrameBuilder:
@@ -89,7 +114,7 @@ class FrameBuilder:
 
     def __init__(self, view_ids: ViewIds | None = None) -> None:
         self.queue = RenderQueue()
-        self.view_id = view_ids or ViewIds()
+        self.view_id = view_ids if view_ids is not None else ViewIds()
         self.instances: Instances | None = None
         self._providers: dict[str, ViewProvider] = {}
         self._owners: dict[str, str] = {}

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.assets.mesh import MeshData
+from engine.frame.builder import STALE_VIEW_FRAMES
 from engine.frame.queue import Batch
 from engine.math.frustum import spheres_visible
 
@@ -34,11 +35,14 @@ class _Spheres:
 class InstanceCuller:
     """Per-instance spheres of batches, and each view's sub-batches (a view is named by
     ``level``: an id from the frame builder's ViewIds, distinct per view). Owned by the
-    RenderSystem; secondary views cull through the frame builder."""
+    RenderSystem; secondary views cull through the frame builder. A view's sub-batches go
+    with their batch, or once the view has not culled for STALE_VIEW_FRAMES frames."""
 
     spheres: dict[int, _Spheres] = field(default_factory=dict)
     subsets: dict[tuple[int, int], tuple[int, bytes, Batch]] = field(default_factory=dict)
     mesh_bounds: dict[int, tuple[MeshData, np.ndarray, float]] = field(default_factory=dict)
+    frame: int = 0  # counted by retain
+    culled: dict[int, int] = field(default_factory=dict)  # the frame each level last culled
 
     def cull(
         self,
@@ -52,6 +56,7 @@ class InstanceCuller:
         """The batches (or sub-batches) whose instances lie inside ``planes`` and look at
         least ``min_pixels`` in radius from ``eye``; nearest first."""
         eye = np.asarray(eye, np.float64)
+        self.culled[level] = self.frame
         if not batches:
             return []
         coarse = spheres_visible(
@@ -92,11 +97,16 @@ class InstanceCuller:
         return [picked[i] for i in order.tolist()]
 
     def retain(self, batches: list[Batch]) -> None:
-        """Forget what batches that left the world held (call once a frame with all batches)."""
+        """Forget what batches that left the world held, and views that stopped culling
+        (call once a frame with all batches)."""
+        self.frame += 1
         live = {b.id for b in batches}
         for key in [k for k in self.spheres if k not in live]:
             del self.spheres[key]
-        for key in [k for k in self.subsets if k[1] not in live]:
+        stale = {v for v, f in self.culled.items() if self.frame - f > STALE_VIEW_FRAMES}
+        for level in stale:
+            del self.culled[level]
+        for key in [k for k in self.subsets if k[1] not in live or k[0] in stale]:
             del self.subsets[key]
         meshes = {id(b.mesh) for b in batches}
         for key in [k for k in self.mesh_bounds if k not in meshes]:
@@ -137,6 +147,7 @@ class InstanceCuller:
         """The sub-batch of ``batch``'s instances under ``mask``; when the same instances are
         picked again after the batch changed (a character moved), the same sub-batch is
         refreshed in place, so its GPU buffers are rewritten rather than made anew."""
+        self.culled[key[0]] = self.frame
         signature = np.packbits(mask).tobytes()
         cached = self.subsets.get(key)
         if cached is not None and cached[0] == batch.version and cached[1] == signature:
