@@ -472,6 +472,7 @@ def _chain_with(tmp_path: Path, old: str, new: str) -> Path:
         ('target="Mid/transform"', 'target="Mid/location"', "no transform 'location'"),
         (">0.0 1.0</float_array>", ">1.0 1.0</float_array>", "key times are not increasing"),
         ("<vcount>1 1 1 1</vcount>", "<vcount>1 1 1 0</vcount>", "does not match"),
+        ("<vcount>1 1 1 1</vcount>", f"<vcount>{10**20} 1 1 1</vcount>", "OverflowError"),
         ("Root Mid Tip</Name_array>", "Root Mid Toe</Name_array>", "joint 'Toe' is not a node"),
         ("<skeleton>#Root</skeleton>", "<skeleton>#Nowhere</skeleton>", "'Nowhere' not found"),
     ],

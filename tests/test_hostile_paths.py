@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import base64
 import json
+import re
 from collections.abc import Callable
 from pathlib import Path
 
@@ -167,3 +168,16 @@ def test_gltf_data_uris_are_the_only_scheme_read(tmp_path: Path):
     path = _gltf(tmp_path, None, "data:image/png;base64,")
     with pytest.raises(AssetError, match="image data is empty"):
         load_model(path)
+
+
+def test_nothing_an_asset_holds_is_evaluated_or_unpickled():
+    """No loader may hand file contents to eval/exec, pickle, or numpy's pickle path."""
+    sources = Path(__file__).resolve().parents[1] / "engine"
+    banned = re.compile(r"\b(eval|exec)\(|\bpickle\b|allow_pickle=True|yaml\.load|\bmarshal\b")
+    found = [
+        f"{path.name}: {match.group()}"
+        for path in sources.rglob("*.py")
+        for match in banned.finditer(path.read_text())
+    ]
+    assert found == []
+    assert "allow_pickle=False" in (sources / "assets" / "cache.py").read_text()

@@ -74,6 +74,7 @@ _ERRORS = (
     IndexError,
     AttributeError,
     RecursionError,
+    ArithmeticError,  # e.g. an integer too large for numpy's C long
 )
 
 
@@ -297,11 +298,14 @@ class _Builder:
     def _skinned_parts(self, inst: Any, joints: list[int]) -> list[ModelPart]:
         skin = inst.controller
         binds = np.asarray(skin.sourcebyid[skin.joint_matrix_source].data, np.float64)
+        shape = np.asarray(skin.bind_shape_matrix, np.float64).reshape(4, 4)
+        if not (np.abs(binds) <= _FLOAT32_MAX).all() or not np.isfinite(shape).all():
+            raise AssetError(self.path, f"skin {skin.id!r}: a bind matrix is not finite")
         binds = self.convert(binds.reshape(-1, 4, 4))
         slots = [self._slot(j, bind) for j, bind in zip(joints, binds, strict=True)]
         influences = _influences(skin, slots, self.path)
         placement = self.nodes[joints[0]].world @ binds[0]
-        shape = self.axes @ np.asarray(skin.bind_shape_matrix, np.float64).reshape(4, 4)
+        shape = self.axes @ shape
         reuse = (skin.id, *slots)  # the same skin on the same joints makes the same mesh
         influence = ("skin", influences)
         return self._parts(skin.geometry, inst.materials, shape, placement, influence, reuse)
