@@ -58,12 +58,19 @@ def impostor_draw(mesh: MeshData, material: Material, matrices: np.ndarray) -> I
 
 def impostor_draws(
     pieces: dict[tuple[MeshData, Material, float | None], list[np.ndarray]],
+    eye: np.ndarray | None = None,
 ) -> list[ImpostorDraw]:
     """One draw per (mesh, material, fade edge) of all its instances' matrices, gathered
-    from many batches (a forest's cells share a tree's atlas, so one draw takes them all)."""
+    from many batches (a forest's cells share a tree's atlas, so one draw takes them all),
+    nearest ``eye`` first: a quad hidden behind nearer ones is then rejected by the depth
+    test before it is shaded, which in a dense forest is most of them."""
     draws = []
-    for (mesh, material, fade_from), matrices in pieces.items():
-        draw = impostor_draw(mesh, material, np.concatenate(matrices))
+    for (mesh, material, fade_from), pieces_of in pieces.items():
+        matrices = np.concatenate(pieces_of)
+        if eye is not None:
+            order = np.argsort(np.einsum("ni,ni->n", d := matrices[:, :3, 3] - eye, d))
+            matrices = matrices[order]
+        draw = impostor_draw(mesh, material, matrices)
         draw.fade_from = fade_from
         draws.append(draw)
     return draws

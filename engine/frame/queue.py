@@ -36,6 +36,11 @@ IMPOSTOR_DISTANCE = 120.0
 # Metres of gap across which an instance at one of those distances is drawn at both levels,
 # each dithering away the other's pixels (shaders/lod_fade.glsl), so nothing pops.
 LOD_FADE_BAND = 10.0
+# Instances (of parts) in view drawn in full, and with stand-ins, at most: past them the
+# LOD and impostor distances come nearer (engine.systems.detail.budgeted_edges), so a
+# forest ten times as dense draws about as many meshes. Read at each use, like the above.
+FULL_DETAIL_BUDGET = 800
+STAND_IN_BUDGET = 2400
 _ENVIRONMENT = Environment()  # a frame whose view system did not run keeps the default fog
 _batch_ids = itertools.count(1)
 

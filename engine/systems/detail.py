@@ -17,11 +17,16 @@ import numpy as np
 from engine.frame import queue as frame_queue
 from engine.frame.impostors import ImpostorDraw, impostor_draws
 from engine.frame.queue import Batch
+from engine.math.frustum import spheres_visible
+from engine.systems.coverage import hidden_behind_nearer
 from engine.systems.instance_culling import InstanceCuller
 
 # Metres a fade band's instances reach past it: the shader measures the gap in float32.
 FADE_MARGIN = 0.25
+EDGE_STEP = 5.0  # metres: budgeted edges move in these steps (see budgeted_edges)
 Levels = list[tuple[np.ndarray, np.ndarray, tuple[float, float]]]
+# The main view's (view_projection, projection[1, 1], (width, height)): see coverage.py.
+Screen = tuple[np.ndarray, float, tuple[int, int]]
 
 
 def detail_levels(gap: np.ndarray, edges: list[float], band: float) -> Levels:
@@ -45,6 +50,8 @@ def split_by_detail(
     eye,
     view_id: Callable[[Hashable], int],
     lods: bool = True,
+    planes: np.ndarray | None = None,
+    screen: Screen | None = None,
 ) -> tuple[list[Batch], list[ImpostorDraw]]:
     """``visible`` (nearest first) with each batch split, instance by instance, into levels
     of detail: nearer than LOD_DISTANCE (drawn in full), past it (drawn with the part's
@@ -52,9 +59,13 @@ def split_by_detail(
     (impostors, static batches only), so a cell of forest round the camera draws its far
     trees coarse and its farthest as quads. An instance within half of LOD_FADE_BAND of a
     level's edge is drawn by both levels (``fade`` sub-batches), which dither against each
-    other. Sub-batches are kept (by ``view_id`` of their level) while the same instances
-    fall in each, so a camera turning on the spot uploads nothing; impostors are one draw
-    per model and band, across all batches."""
+    other. Where too many instances are in view, both distances come nearer
+    (:func:`budgeted_edges`). Sub-batches are kept (by ``view_id`` of their level) while
+    the same instances fall in each, so a camera turning on the spot uploads nothing;
+    impostors are one draw per model and band, across all batches, of the instances inside
+    the frustum ``planes`` (when given: batches are culled whole, impostors one by one, as
+    their rows are written every frame anyway), less those nearer instances almost surely
+    hide on the ``screen`` (engine.systems.coverage) when it is given."""
     lod_limit, impostor_limit = frame_queue.LOD_DISTANCE, frame_queue.IMPOSTOR_DISTANCE
     lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
     if not (lods or impostors):
@@ -69,15 +80,30 @@ def split_by_detail(
             kinds[coarse, quads].append(index)
     split: dict[int, list[Batch]] = {}
     far_pieces: dict[tuple, list[np.ndarray]] = defaultdict(list)
+    gaps = {kind: _gaps_of(culler, [visible[i] for i in kinds[kind]], eye) for kind in kinds}
+    seen = {
+        kind: None if planes is None else spheres_visible(planes, g[3], g[4])
+        for kind, g in gaps.items()
+    }
+    if screen is not None and gaps:
+        _drop_hidden(seen, gaps, screen)
+    lod_limit, impostor_limit = budgeted_edges(
+        np.concatenate([g[2] for g in gaps.values()]) if gaps else np.zeros(0),
+        lod_limit if lods else math.inf,
+        impostor_limit if impostors else math.inf,
+    )
     for (coarse, quads), indices in kinds.items():
         edges = [lod_limit] * coarse + [impostor_limit] * quads
         batches = [visible[i] for i in indices]
-        measured = _levels_of(culler, batches, eye, edges)
-        for index, (batch, levels) in zip(indices, measured, strict=True):
+        counts, starts, gap = gaps[coarse, quads][:3]
+        measured = _levels_of(batches, counts, starts, gap, edges, seen[coarse, quads])
+        for index, (batch, levels, inside) in zip(indices, measured, strict=True):
             if levels is None:
                 continue
             if quads:
                 (solid, fade, window), levels = levels[-1], levels[:-1]
+                if inside is not None:
+                    solid, fade = solid & inside, fade & inside
                 for mask, fade_from in ((solid, None), (fade, window[0])):
                     if mask.any():
                         far_pieces[batch.mesh, batch.material, fade_from].append(
@@ -85,29 +111,76 @@ def split_by_detail(
                         )
             split[index] = _sub_batches(culler, batch, levels, coarse, view_id)
     out = [sub for i, b in enumerate(visible) for sub in split.get(i, (b,))]
-    return out, impostor_draws(far_pieces)
+    return out, impostor_draws(far_pieces, eye)
 
 
-def _levels_of(
-    culler: InstanceCuller, batches: list[Batch], eye: np.ndarray, edges: list[float]
-) -> list[tuple[Batch, Levels | None]]:
-    """Each batch's :func:`detail_levels`, measured for all instances in one go; None for a
-    batch whose instances are all whole at the first level (drawn as it is)."""
+def _drop_hidden(seen: dict, gaps: dict, screen: Screen) -> None:
+    """Clear, in ``seen``, the instances nearer ones hide (all kinds' instances cover)."""
+    kinds = list(gaps)
+    columns = [np.concatenate([gaps[k][i] for k in kinds]) for i in (2, 3, 4)]
+    gap, centres, radii = columns
+    hidden = hidden_behind_nearer(centres, radii, gap, *screen)
+    start = 0
+    for kind in kinds:
+        end = start + len(gaps[kind][2])
+        shown = ~hidden[start:end]
+        seen[kind] = shown if seen[kind] is None else seen[kind] & shown
+        start = end
+
+
+def budgeted_edges(gap: np.ndarray, lod_limit: float, impostor_limit: float) -> tuple[float, float]:
+    """The LOD and impostor distances for this frame: the configured ones, drawn nearer
+    where more instances in view would fall inside them than FULL_DETAIL_BUDGET and
+    STAND_IN_BUDGET allow, so a forest ten times as dense costs about the same in meshes
+    (it hides what is past its nearest trees anyway). Rounded down to EDGE_STEP metres, so
+    a camera turning in an even forest keeps its sub-batches; infinite limits stay so."""
+    full, coarse = frame_queue.FULL_DETAIL_BUDGET, frame_queue.STAND_IN_BUDGET
+    band = frame_queue.LOD_FADE_BAND
+    if math.isfinite(lod_limit) and len(gap) > full:
+        kth = float(np.partition(gap, full)[full])
+        lod_limit = min(lod_limit, max(math.floor(kth / EDGE_STEP) * EDGE_STEP, band))
+    meshes = full + coarse if math.isfinite(lod_limit) else full
+    if math.isfinite(impostor_limit) and len(gap) > meshes:
+        kth = float(np.partition(gap, meshes)[meshes])
+        floor = lod_limit + band if math.isfinite(lod_limit) else band
+        impostor_limit = min(impostor_limit, max(math.floor(kth / EDGE_STEP) * EDGE_STEP, floor))
+    return lod_limit, impostor_limit
+
+
+def _gaps_of(
+    culler: InstanceCuller, batches: list[Batch], eye: np.ndarray
+) -> tuple[np.ndarray, ...]:
+    """Every instance's gap from the eye, all batches' in one array, and its bounds:
+    (counts, starts, gap, centres, radii)."""
     spheres = [culler.spheres_of(b) for b in batches]
     counts = np.array([len(s.radii) for s in spheres])
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     centres = np.concatenate([s.centres for s in spheres])
     radii = np.concatenate([s.radii for s in spheres])
-    gap = np.linalg.norm(centres - eye, axis=1) - radii
+    return counts, starts, np.linalg.norm(centres - eye, axis=1) - radii, centres, radii
+
+
+def _levels_of(
+    batches: list[Batch],
+    counts: np.ndarray,
+    starts: np.ndarray,
+    gap: np.ndarray,
+    edges: list[float],
+    inside: np.ndarray | None,
+) -> list[tuple[Batch, Levels | None, np.ndarray | None]]:
+    """Each batch's :func:`detail_levels` from its instances' slice of ``gap``, and its
+    slice of ``inside``; None for a batch whose instances are all whole at the first level
+    (drawn as it is)."""
     levels = detail_levels(gap, edges, frame_queue.LOD_FADE_BAND)
     near_whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
     out = []
     for i, batch in enumerate(batches):
         if near_whole[i]:
-            out.append((batch, None))
+            out.append((batch, None, None))
             continue
         part = slice(starts[i], starts[i] + counts[i])
-        out.append((batch, [(solid[part], fade[part], w) for solid, fade, w in levels]))
+        mine = [(solid[part], fade[part], w) for solid, fade, w in levels]
+        out.append((batch, mine, None if inside is None else inside[part]))
     return out
 
 

@@ -22,8 +22,9 @@ from engine.frame.builder import FrameBuilder, Instances, ViewRequest
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.queue import Batch, CameraView, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
+from engine.resources import Viewport
 from engine.systems.base import ExtractionSystem
-from engine.systems.detail import split_by_detail
+from engine.systems.detail import Screen, split_by_detail
 from engine.systems.instance_culling import InstanceCuller
 from engine.systems.lights import assign_lights
 from engine.systems.skinned import skinned_parts
@@ -58,7 +59,13 @@ class RenderSystem(ExtractionSystem):
             if batch.built_tick < 0 or store.changed_tick[batch.rows].max() > batch.built_tick:
                 _rebuild_instances(batch, store.world, store.tick)
         visible = _in_view(camera, batches)
-        visible, impostors = self._by_detail(visible, camera.position, frame)
+        planes = frustum_planes(camera.view_projection)
+        viewport = world.try_resource(Viewport) or Viewport()
+        size = (viewport.width, viewport.height)
+        screen = (camera.view_projection, float(camera.projection[1, 1]), size)
+        visible, impostors = self._by_detail(
+            visible, camera.position, frame, planes=planes, screen=screen
+        )
         assign_lights(visible, frame.queue.lights)
         self.culler.retain(batches)
         frame.write(
@@ -76,10 +83,18 @@ class RenderSystem(ExtractionSystem):
         frame: FrameBuilder,
         view: Hashable = "main",
         lods: bool = True,
+        planes: np.ndarray | None = None,
+        screen: Screen | None = None,
     ) -> tuple[list[Batch], list[ImpostorDraw]]:
         """:func:`engine.systems.detail.split_by_detail`, its sub-batches kept per view."""
         return split_by_detail(
-            self.culler, visible, eye, lambda level: frame.view_id(("detail", view, level)), lods
+            self.culler,
+            visible,
+            eye,
+            lambda level: frame.view_id(("detail", view, level)),
+            lods,
+            planes,
+            screen,
         )
 
     def _view_batches(
