@@ -30,7 +30,7 @@ def test_a_dense_view_draws_its_meshes_nearer_in_steps():
     lod, impostor = budgeted_edges(gap, 60.0, 120.0)
     assert lod < 60.0 and impostor < 120.0
     assert lod % EDGE_STEP == 0 and impostor % EDGE_STEP == 0
-    assert impostor >= lod + frame_queue.LOD_FADE_BAND
+    assert impostor >= lod + EDGE_STEP
     full = frame_queue.FULL_DETAIL_BUDGET
     assert np.sum(gap < lod) <= full  # about the budget, never more
     assert np.sum(gap < impostor) <= full + frame_queue.STAND_IN_BUDGET

@@ -467,12 +467,12 @@ def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
     assert fading[0].matrices.tobytes() == fading[1].matrices.tobytes()  # the same tree
 
 
-@pytest.mark.parametrize("band", [4.0, 10.0, 70.0])
-def test_detail_levels_draw_each_instance_whole_once_or_fading_at_two_neighbours(band):
+@pytest.mark.parametrize("fraction", [0.05, 1.0 / 6.0, 0.6])
+def test_detail_levels_draw_each_instance_whole_once_or_fading_at_two_neighbours(fraction):
     from engine.systems.detail import detail_levels
 
     gap = np.linspace(-5.0, 300.0, 4000)
-    levels = detail_levels(gap, [60.0, 120.0], band)
+    levels = detail_levels(gap, [60.0, 120.0], fraction)
     solid = np.stack([s for s, _, _ in levels]).astype(int)
     fade = np.stack([f for _, f, _ in levels]).astype(int)
     whole = solid.sum(axis=0) == 1
@@ -480,4 +480,5 @@ def test_detail_levels_draw_each_instance_whole_once_or_fading_at_two_neighbours
     assert not np.any(whole & (fade.sum(axis=0) > 0))
     for level, (_, f, (lower, upper)) in enumerate(levels):
         assert (lower, upper) == ((-math.inf, 60.0, 120.0)[level], (60.0, 120.0, math.inf)[level])
-        assert np.all((np.abs(gap[f] - lower) <= band) | (np.abs(gap[f] - upper) <= band))
+        near_lower = np.abs(gap[f] - lower) <= fraction * abs(lower)
+        assert np.all(near_lower | (np.abs(gap[f] - upper) <= fraction * abs(upper)))

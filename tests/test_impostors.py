@@ -33,7 +33,7 @@ def _row_of_boxes(depths):
 
 def test_instances_past_the_impostor_distance_become_impostors_and_come_back():
     limit = frame_queue.IMPOSTOR_DISTANCE
-    depths = [limit + 10.0, limit + 20.0, limit + 40.0]  # one cell: one batch
+    depths = [limit + 15.0, limit + 25.0, limit + 40.0]  # one cell: one batch, none fading
     world, camera = _row_of_boxes(depths)
     tick(world, TransformSystem())
     schedule = ExtractionSchedule([ViewSystem(), RenderSystem(cell_size=1000.0)])

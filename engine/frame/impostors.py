@@ -32,7 +32,7 @@ class ImpostorDraw:
     yaws: np.ndarray
     scales: np.ndarray
     # The gap from the eye across which these instances fade in over the mesh's stand-in
-    # (engine.frame.queue.LOD_FADE_BAND); None: drawn whole.
+    # (engine.frame.queue.LOD_FADE_FRACTION); None: drawn whole.
     fade_from: float | None = None
 
     @property

@@ -33,9 +33,10 @@ LOD_DISTANCE = 60.0
 # camera-facing quad each, from views of the mesh baked once (engine.frame.impostors). Read
 # at each use like LOD_DISTANCE; the full-detail reference sets it to inf too.
 IMPOSTOR_DISTANCE = 120.0
-# Metres of gap across which an instance at one of those distances is drawn at both levels,
-# each dithering away the other's pixels (shaders/lod_fade.glsl), so nothing pops.
-LOD_FADE_BAND = 10.0
+# Of a level's edge distance, the band of gap across which an instance there is drawn at
+# both levels, each dithering away the other's pixels (shaders/lod_fade.glsl), so nothing
+# pops: 10 m at the LOD distance, and narrower where a dense forest brings the edges near.
+LOD_FADE_FRACTION = 1.0 / 6.0
 # Instances (of parts) in view drawn in full, and with stand-ins, at most: past them the
 # LOD and impostor distances come nearer (engine.systems.detail.budgeted_edges), so a
 # forest ten times as dense draws about as many meshes. Read at each use, like the above.
@@ -105,7 +106,7 @@ class Batch:
     # Drawn with mesh, whatever the sub-batch's bounds: instances nearer than LOD_DISTANCE.
     near: bool = False
     # A sub-batch in a cross-fade band: the gaps (lower, upper; +-inf for none) across which
-    # it fades in and out, over LOD_FADE_BAND. None: drawn whole.
+    # it fades in and out (over LOD_FADE_FRACTION of each). None: drawn whole.
     fade: tuple[float, float] | None = None
     version: int = 0
     built_tick: int = -1

@@ -48,7 +48,8 @@ def hidden_behind_nearer(
     radius_px = radii * (0.5 * height * focal) / safe_w
     area = np.minimum(np.pi * radius_px**2 * SILHOUETTE, TILE_PIXELS * TILE_PIXELS)
     area = np.where(on_screen, area, 0.0)
-    order = np.lexsort((gap, tile))
+    # One sort by tile, then gap: the tile in the key's whole part, the gap in its fraction.
+    order = np.argsort(tile + np.clip(gap, 0.0, None) / (float(gap.max(initial=0.0)) + 1.0))
     sorted_tile, sorted_area = tile[order], area[order]
     running = np.cumsum(sorted_area) - sorted_area  # cover from the instances before each
     first = np.flatnonzero(np.r_[True, sorted_tile[1:] != sorted_tile[:-1]])

@@ -29,17 +29,19 @@ Levels = list[tuple[np.ndarray, np.ndarray, tuple[float, float]]]
 Screen = tuple[np.ndarray, float, tuple[int, int]]
 
 
-def detail_levels(gap: np.ndarray, edges: list[float], band: float) -> Levels:
+def detail_levels(gap: np.ndarray, edges: list[float], fraction: float) -> Levels:
     """Per level of detail (one more than ``edges``, the ascending gaps where one level
     gives way to the next): the mask of instances it draws whole, the mask of those it
-    draws fading (within half a ``band`` of one of its edges, and a little more, so the
-    shader's own measure of the gap lands inside), and its (lower, upper) edges."""
-    reach = 0.5 * band + FADE_MARGIN
+    draws fading (within ``fraction / 2`` of an edge's distance of one of its edges, and a
+    little more, so the shader's own measure of the gap lands inside), and its (lower,
+    upper) edges."""
     bounds = [-math.inf, *edges, math.inf]
+    reach = {e: 0.5 * fraction * abs(e) + FADE_MARGIN for e in bounds if math.isfinite(e)}
     out = []
     for lower, upper in itertools.pairwise(bounds):
-        solid = (gap >= lower + reach) & (gap < upper - reach)
-        fade = (np.abs(gap - lower) < reach) | (np.abs(gap - upper) < reach)
+        low, high = reach.get(lower, 0.0), reach.get(upper, 0.0)
+        solid = (gap >= lower + low) & (gap < upper - high)
+        fade = (np.abs(gap - lower) < low) | (np.abs(gap - upper) < high)
         out.append((solid, fade, (lower, upper)))
     return out
 
@@ -57,7 +59,7 @@ def split_by_detail(
     of detail: nearer than LOD_DISTANCE (drawn in full), past it (drawn with the part's
     stand-in, if it has one; not when ``lods`` is off) and past IMPOSTOR_DISTANCE
     (impostors, static batches only), so a cell of forest round the camera draws its far
-    trees coarse and its farthest as quads. An instance within half of LOD_FADE_BAND of a
+    trees coarse and its farthest as quads. An instance near (LOD_FADE_FRACTION) a
     level's edge is drawn by both levels (``fade`` sub-batches), which dither against each
     other. Where too many instances are in view, both distances come nearer
     (:func:`budgeted_edges`). Sub-batches are kept (by ``view_id`` of their level) while
@@ -115,16 +117,18 @@ def split_by_detail(
 
 
 def _drop_hidden(seen: dict, gaps: dict, screen: Screen) -> None:
-    """Clear, in ``seen``, the instances nearer ones hide (all kinds' instances cover)."""
+    """Clear, in ``seen``, the instances nearer ones hide (all kinds' instances in view
+    cover; those outside it are already cleared)."""
     kinds = list(gaps)
-    columns = [np.concatenate([gaps[k][i] for k in kinds]) for i in (2, 3, 4)]
-    gap, centres, radii = columns
-    hidden = hidden_behind_nearer(centres, radii, gap, *screen)
+    shown = np.concatenate(
+        [np.ones(len(gaps[k][2]), bool) if seen[k] is None else seen[k] for k in kinds]
+    )
+    gap, centres, radii = (np.concatenate([gaps[k][i] for k in kinds])[shown] for i in (2, 3, 4))
+    shown[shown] = ~hidden_behind_nearer(centres, radii, gap, *screen)
     start = 0
     for kind in kinds:
         end = start + len(gaps[kind][2])
-        shown = ~hidden[start:end]
-        seen[kind] = shown if seen[kind] is None else seen[kind] & shown
+        seen[kind] = shown[start:end]
         start = end
 
 
@@ -135,14 +139,13 @@ def budgeted_edges(gap: np.ndarray, lod_limit: float, impostor_limit: float) -> 
     (it hides what is past its nearest trees anyway). Rounded down to EDGE_STEP metres, so
     a camera turning in an even forest keeps its sub-batches; infinite limits stay so."""
     full, coarse = frame_queue.FULL_DETAIL_BUDGET, frame_queue.STAND_IN_BUDGET
-    band = frame_queue.LOD_FADE_BAND
     if math.isfinite(lod_limit) and len(gap) > full:
         kth = float(np.partition(gap, full)[full])
-        lod_limit = min(lod_limit, max(math.floor(kth / EDGE_STEP) * EDGE_STEP, band))
+        lod_limit = min(lod_limit, max(math.floor(kth / EDGE_STEP) * EDGE_STEP, EDGE_STEP))
     meshes = full + coarse if math.isfinite(lod_limit) else full
     if math.isfinite(impostor_limit) and len(gap) > meshes:
         kth = float(np.partition(gap, meshes)[meshes])
-        floor = lod_limit + band if math.isfinite(lod_limit) else band
+        floor = lod_limit + EDGE_STEP if math.isfinite(lod_limit) else EDGE_STEP
         impostor_limit = min(impostor_limit, max(math.floor(kth / EDGE_STEP) * EDGE_STEP, floor))
     return lod_limit, impostor_limit
 
@@ -171,7 +174,7 @@ def _levels_of(
     """Each batch's :func:`detail_levels` from its instances' slice of ``gap``, and its
     slice of ``inside``; None for a batch whose instances are all whole at the first level
     (drawn as it is)."""
-    levels = detail_levels(gap, edges, frame_queue.LOD_FADE_BAND)
+    levels = detail_levels(gap, edges, frame_queue.LOD_FADE_FRACTION)
     near_whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
     out = []
     for i, batch in enumerate(batches):

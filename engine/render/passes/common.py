@@ -193,7 +193,7 @@ def lod_fade_edges(lower: float, upper: float) -> tuple[float, float, float]:
     """``u_lod_edges`` for a level fading in past ``lower`` and out past ``upper`` (either
     infinite for none: sent as a gap no instance reaches)."""
     lower, upper = max(lower, -LOD_NEVER), min(upper, LOD_NEVER)
-    return (lower, upper, frame_queue.LOD_FADE_BAND)
+    return (lower, upper, frame_queue.LOD_FADE_FRACTION)
 
 
 def bind_lod_fade(renderer, program: moderngl.Program, batch: Batch) -> None:
