@@ -111,7 +111,7 @@ def split_by_detail(
                         far_pieces[batch.mesh, batch.material, fade_from].append(
                             batch.matrices[mask]
                         )
-            split[index] = _sub_batches(culler, batch, levels, coarse, view_id)
+            split[index] = _sub_batches(culler, batch, levels, coarse, view_id, eye)
     out = [sub for i, b in enumerate(visible) for sub in split.get(i, (b,))]
     return out, impostor_draws(far_pieces, eye)
 
@@ -193,14 +193,16 @@ def _sub_batches(
     levels: Levels,
     coarse: bool,
     view_id: Callable[[Hashable], int],
+    eye: np.ndarray,
 ) -> list[Batch]:
-    """The batch's mesh levels as sub-batches: each level's whole and fading instances."""
+    """The batch's mesh levels as sub-batches: each level's whole and fading instances,
+    nearest the eye first."""
     out = []
     for level, (solid, fade, window) in enumerate(levels):
         for kind, mask in (("solid", solid), ("fade", fade)):
             if not mask.any():
                 continue
-            sub = culler.subset((view_id((level, kind)), batch.id), batch, mask)
+            sub = culler.subset((view_id((level, kind)), batch.id), batch, mask, eye)
             sub.near, sub.far = coarse and level == 0, coarse and level == 1
             sub.fade = window if kind == "fade" else None
             out.append(sub)

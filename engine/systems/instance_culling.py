@@ -116,10 +116,12 @@ class InstanceCuller:
         """Each instance's bounding sphere (centres (N, 3), radii (N,)), kept per version."""
         return self._spheres(batch)
 
-    def subset(self, key: tuple[int, int], batch: Batch, mask: np.ndarray) -> Batch:
+    def subset(self, key: tuple[int, int], batch: Batch, mask: np.ndarray, eye=None) -> Batch:
         """The sub-batch of ``batch``'s instances under ``mask``, kept under ``key`` (a view
-        id and the batch's id) while the same instances are picked."""
-        return self._subset(key, batch, mask, self._spheres(batch))
+        id and the batch's id) while the same instances are picked; nearest ``eye`` (as it
+        was when they were picked) first, when given, so the depth test spares a dense
+        near field's hidden pixels their shading."""
+        return self._subset(key, batch, mask, self._spheres(batch), eye)
 
     def _spheres(self, batch: Batch) -> _Spheres:
         cached = self.spheres.get(batch.id)
@@ -143,7 +145,7 @@ class InstanceCuller:
             self.mesh_bounds[id(mesh)] = entry
         return entry[1], entry[2]
 
-    def _subset(self, key, batch: Batch, mask: np.ndarray, spheres: _Spheres) -> Batch:
+    def _subset(self, key, batch: Batch, mask: np.ndarray, spheres: _Spheres, eye=None) -> Batch:
         """The sub-batch of ``batch``'s instances under ``mask``; when the same instances are
         picked again after the batch changed (a character moved), the same sub-batch is
         refreshed in place, so its GPU buffers are rewritten rather than made anew."""
@@ -152,12 +154,17 @@ class InstanceCuller:
         cached = self.subsets.get(key)
         if cached is not None and cached[0] == batch.version and cached[1] == signature:
             return cached[2]
-        centres, radii = spheres.centres[mask], spheres.radii[mask]
+        picked = np.flatnonzero(mask)
+        if eye is not None:
+            offsets = spheres.centres[picked] - np.asarray(eye, dtype=np.float64)
+            picked = picked[np.argsort(np.einsum("ni,ni->n", offsets, offsets))]
+        centres, radii = spheres.centres[picked], spheres.radii[picked]
         centre = centres.mean(axis=0)
         fields = dict(
-            matrices=np.ascontiguousarray(batch.matrices[mask]),
-            atlas=batch.atlas[mask],
-            palettes=None if batch.palettes is None else batch.palettes[mask],
+            rows=batch.rows[picked],
+            matrices=np.ascontiguousarray(batch.matrices[picked]),
+            atlas=batch.atlas[picked],
+            palettes=None if batch.palettes is None else batch.palettes[picked],
             centre=centre.astype(np.float32),
             radius=float((np.linalg.norm(centres - centre, axis=1) + radii).max()),
             built_tick=batch.built_tick,
@@ -171,7 +178,7 @@ class InstanceCuller:
             sub = Batch(
                 batch.mesh,
                 batch.material,
-                batch.rows[mask],
+                fields.pop("rows"),
                 batch.part_matrix,
                 casts_shadows=False,
                 lod_mesh=batch.lod_mesh,
