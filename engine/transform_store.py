@@ -276,6 +276,8 @@ class TransformStore:
         self.tick += 1
         if self._hierarchy_dirty:
             self._rebuild_hierarchy()
+        if np.array_equal(self.local, self._prev):  # a still world: one pass, no temporaries
+            return 0
         local_changed = np.any(self.local != self._prev, axis=1)
         if not local_changed.any():
             return 0
