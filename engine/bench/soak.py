@@ -14,6 +14,8 @@ MEMORY_BOUND_KIB.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import gc
 import os
 import tempfile
@@ -73,6 +75,15 @@ class Checkpoint:
         return sum(self.gl.values())
 
 
+def trim_heap() -> None:
+    """Hand the C heap's free pages back to the system (glibc's ``malloc_trim``), so RSS
+    counts what is held rather than what the allocator keeps free: measured over a soak,
+    the heap's free space swung RSS by 2 MiB either way while what was in use stayed
+    within 0.1 MiB. Elsewhere a no-op."""
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+
+
 def rss_kib() -> float:
     """Resident memory of this process: /proc's current figure on Linux, else the peak."""
     try:
@@ -87,6 +98,7 @@ def rss_kib() -> float:
 
 def checkpoint(app: App, frame: int) -> Checkpoint:
     gc.collect()
+    trim_heap()
     counts = dict.fromkeys((t.__name__ for t in ASSET_TYPES), 0)
     for obj in gc.get_objects():
         if type(obj) in ASSET_TYPES:
