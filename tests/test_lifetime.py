@@ -117,3 +117,13 @@ def test_views_of_a_rising_tide_are_forgotten_with_their_sub_batches():
     assert max(levels) > 20  # each height's reflection left sub-batches behind...
     assert levels[-1] <= levels[STALE_VIEW_FRAMES] <= STALE_VIEW_FRAMES + 10  # ...for a while
     assert len(schedule.view_ids) <= 4 * (STALE_VIEW_FRAMES + 2)
+
+
+def test_soak_flags_off_its_cycles_are_usage_errors(capsys):
+    from engine.bench.__main__ import main
+    from engine.cli import run_cli
+
+    for args in (["soak", "--warmup", "150"], ["soak", "--frames", "1000", "--warmup", "1000"]):
+        assert run_cli(main, "bench", args) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("bench: error: argument --warmup") and "\n" not in err

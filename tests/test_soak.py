@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 
 from engine.bench.soak import CYCLE, Churn, build_soak, run_soak
+from engine.render.context import check_gl_error
 from engine.render.gl_objects import GlObjects
 from tests.conftest import require_gl
 
@@ -41,6 +42,7 @@ def test_closing_an_app_releases_every_gl_object_it_made(tmp_path):
     for frame in range(1, 31):  # boxes, a loaded .glb, water, an emitter, a label, a resize
         churn.step(frame)
         app.run(1)
+    check_gl_error(app.ctx, "after the frames")
     ledger = GlObjects.of(app.ctx)
     kinds = set(ledger.counts())
     assert {"buffer", "texture", "framebuffer", "vertex_array", "program"} <= kinds

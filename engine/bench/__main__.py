@@ -14,6 +14,9 @@ from engine.bench.core import (
     DEFAULT_COUNTS,
     DEFAULT_PAIRS,
     DEFAULT_REPEATS,
+    SOAK_CYCLE,
+    SOAK_FRAMES,
+    SOAK_WARMUP,
     add_scene_flags,
     check_scene_flags,
     print_table,
@@ -132,12 +135,12 @@ def build_parser() -> argparse.ArgumentParser:
         "and memory must stay flat",
     )
     soak.add_argument(
-        "--frames", type=positive_int, default=10_000, metavar="N", help="frames run (10000)"
+        "--frames", type=positive_int, default=SOAK_FRAMES, metavar="N", help="frames run (10000)"
     )
     soak.add_argument(
         "--warmup",
         type=positive_int,
-        default=1_000,
+        default=SOAK_WARMUP,
         metavar="K",
         help="frames before the first checkpoint, whole 100-frame cycles (1000)",
     )
@@ -190,13 +193,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = run_particle_cost(args.size, args.count, args.pairs, scene_build(args))
         print_table(("metric", "value"), particle_rows(result))
     elif args.command == "soak":
-        from engine.bench.soak import CYCLE, run_soak, soak_rows
-
-        if args.warmup % CYCLE or args.frames < args.warmup + CYCLE:
+        if args.warmup % SOAK_CYCLE or args.frames < args.warmup + SOAK_CYCLE:
             parser.error(
-                f"argument --warmup: whole cycles of {CYCLE} frames, at least one cycle "
+                f"argument --warmup: whole cycles of {SOAK_CYCLE} frames, at least one cycle "
                 "before --frames"
             )
+        from engine.bench.soak import run_soak, soak_rows
+
         result = run_soak(args.frames, args.warmup)
         print_table(("metric", "start", "end"), soak_rows(result))
     elif args.command == "startup":

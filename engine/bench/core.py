@@ -28,6 +28,9 @@ DEFAULT_PAIRS = 150  # pass: frame pairs, one with the pass and one without
 DEFAULT_COUNTS = (1000, 10000, 100000)  # ticks: entity counts
 DEFAULT_REPEATS = 7  # ticks: timed ticks
 PRESETS = ("thesis", "forest")  # scenes engine.bench.presets builds (--preset)
+SOAK_CYCLE = 100  # soak: frames after which its churn repeats (checkpoints fall on whole ones)
+SOAK_FRAMES = 10_000  # soak: frames run
+SOAK_WARMUP = 1_000  # soak: frames before the first checkpoint
 
 
 def print_table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> None:

@@ -30,6 +30,7 @@ from engine.assets.gltf_write import save_glb
 from engine.assets.loader import load_model
 from engine.assets.mesh import ImageData, Material, MeshData, Model
 from engine.assets.shapes import box
+from engine.bench.core import SOAK_CYCLE, SOAK_FRAMES, SOAK_WARMUP
 from engine.components import (
     Camera,
     DirectionalLight,
@@ -46,9 +47,7 @@ from engine.render.gl_objects import GlObjects
 from engine.systems.shadow import ShadowSettings
 from engine.world import World
 
-CYCLE = 100  # frames after which the churn repeats itself
-DEFAULT_FRAMES = 10_000
-DEFAULT_WARMUP = 1_000
+CYCLE = SOAK_CYCLE
 DEFAULT_SIZE = (320, 240)
 RESIZED = (288, 216)  # the other size the target takes each cycle
 ENTITIES_PER_FRAME = 20
@@ -207,8 +206,8 @@ def build_soak(app: App) -> None:
 
 
 def run_soak(
-    frames: int = DEFAULT_FRAMES,
-    warmup: int = DEFAULT_WARMUP,
+    frames: int = SOAK_FRAMES,
+    warmup: int = SOAK_WARMUP,
     every: int = 1000,
     folder: Path | None = None,
 ) -> dict:
