@@ -2,7 +2,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: setup demo test fuzz golden screenshots lint format clean
+.PHONY: setup demo test fuzz golden screenshots docs lint format clean
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -47,6 +47,10 @@ golden: $(STAMP) $(BYTECODE)
 # The README's pictures of the demo at four times of day, rendered headless into docs/.
 screenshots: $(STAMP) $(BYTECODE)
 	$(PY) -m game.screenshots docs
+
+# The API reference, from the docstrings, into build/docs (any pdoc warning fails it).
+docs: $(STAMP)
+	$(PY) docs/build_reference.py build/docs
 
 clean:
 	rm -rf $(VENV) build dist .pytest_cache .ruff_cache
