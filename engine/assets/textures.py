@@ -65,10 +65,14 @@ def _blade_dashes(size: int, seed: int, length: int = 6) -> np.ndarray:
 
 
 def grass_texture(size: int = 256, seed: int = 0) -> ImageData:
-    """Meadow grass: patchy greens, short blade strokes, dry patches and flecks."""
+    """Meadow grass: patchy greens, short blade strokes, dry patches and flecks.
+
+    The strokes run both ways across the tile (half along each axis), as a meadow seen from
+    above does: strokes all one way, seen along the ground, converge on the horizon as
+    streaks."""
     patches = _field(size, 4, seed, octaves=5)
-    blades = _field(size, (64, 4), seed + 1, octaves=2)
-    dashes = _blade_dashes(size, seed + 2)
+    blades = _field(size, 32, seed + 1, octaves=2)
+    dashes = 0.5 * (_blade_dashes(size, seed + 2) + _blade_dashes(size, seed + 5).T)
     t = np.clip(0.5 * patches + 0.25 * blades + 0.25 * dashes, 0.0, 1.0)
     rgb = _ramp(
         t,
