@@ -39,7 +39,7 @@ from game.terrain import DEFAULT_RESOLUTION, PATH_POINTS, Land, build_land
 PLAY_RADIUS = 95.0  # things are scattered within this distance of the start
 CLEARING_RADIUS = 9.0
 SKY_COLOR = (0.62, 0.74, 0.86)
-FOG_DENSITY = 0.009
+FOG_DENSITY = 0.0065  # the far hills (150-250 m) keep a third to a tenth of their shading
 PLAYER_START = (0.0, 2.0)  # facing -Z, into the clearing
 CAMPFIRE = (-2.6, -4.5)  # in the clearing, left of the path ahead of the player
 LEAVES_NEAR = (0.0, -16.0)  # the broadleaf nearest this drops its leaves

@@ -214,12 +214,13 @@ def build_thesis(app: App) -> dict:
     from game.campfire import add_campfire
     from game.hikers import add_hikers
     from game.lake import add_lake
+    from game.scene import FOG_DENSITY
     from game.terrain import PATH_POINTS, build_land
 
     world = app.world
     seed = THESIS_SEED
     env = world.resource(Environment)
-    env.fog_color, env.fog_density, env.ambient = (0.62, 0.74, 0.86), 0.009, 0.12
+    env.fog_color, env.fog_density, env.ambient = (0.62, 0.74, 0.86), FOG_DENSITY, 0.12
     land = build_land(seed, THESIS_TERRAIN)
     terrain = land.terrain
     world.create_entity(terrain)
