@@ -25,17 +25,18 @@ from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
 # Instances this far from the eye (beyond their bounds) draw their part's LOD stand-in:
-# past the shadow distance, where fog has begun and a lumpy crown's 120 triangles look like
-# its 480. Read at each use (as ``engine.frame.queue.LOD_DISTANCE``), so one assignment
-# changes it everywhere (the forest benchmark's full-detail reference does).
-LOD_DISTANCE = 60.0
+# where a lumpy crown's 140 triangles look like its 560 (side by side at 960x540, frames
+# with it at 45 m and at 60 m differ by no visible tree; the 10,000-tree forest draws in
+# 0.74 of the time). Read at each use (as ``engine.frame.queue.LOD_DISTANCE``), so one
+# assignment changes it everywhere (the forest benchmark's full-detail reference does).
+LOD_DISTANCE = 45.0
 # Static instances this far from the eye (beyond their bounds) draw as impostors: one
 # camera-facing quad each, from views of the mesh baked once (engine.frame.impostors). Read
 # at each use like LOD_DISTANCE; the full-detail reference sets it to inf too.
-IMPOSTOR_DISTANCE = 120.0
+IMPOSTOR_DISTANCE = 90.0
 # Of a level's edge distance, the band of gap across which an instance there is drawn at
 # both levels, each dithering away the other's pixels (shaders/lod_fade.glsl), so nothing
-# pops: 10 m at the LOD distance, and narrower where a dense forest brings the edges near.
+# pops: 7.5 m at the LOD distance, and narrower where a dense forest brings the edges near.
 LOD_FADE_FRACTION = 1.0 / 6.0
 # Instances (of parts) in view drawn in full, and with stand-ins, at most: past them the
 # LOD and impostor distances come nearer (engine.systems.detail.budgeted_edges), so a
