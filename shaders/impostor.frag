@@ -37,6 +37,6 @@ void main() {
     vec3 diffuse;
     vec3 specular;
     phong(normal, vec3(0.0, 1.0, 0.0), v_world_pos, 1.0, 0.0, diffuse, specular);
-    vec3 base = srgb_to_linear(albedo.rgb / albedo.a);
+    vec3 base = albedo.rgb / albedo.a;  // the sRGB atlas decodes as it is sampled
     out_color = encode_output(mix(u_fog_linear, base * diffuse, v_visibility), 1.0);
 }

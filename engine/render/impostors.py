@@ -20,11 +20,15 @@ from engine.color import srgb_to_linear
 from engine.math.matrices import look_at, orthographic
 from engine.render.gpu_mesh import GpuMesh
 from engine.render.passes.common import set_matrix, set_uniform
+from engine.render.textures import GL_SRGB8_ALPHA8
 
 VIEWS = 8
 CELL = 128  # pixels a side of each view
 MIP_LEVELS = 4  # coarser ones would bleed one view into the next
 IDLE_FRAMES = 600  # an atlas not drawn for this long is released
+# One mip level a tap: trilinear costs a CPU rasteriser twice as much, and a far tree's
+# quad shows no mip steps.
+IMPOSTOR_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
 
 
 @dataclass(slots=True)
@@ -91,7 +95,9 @@ class ImpostorCache:
     def _bake(self, renderer, mesh: MeshData, material: Material) -> Impostor:
         ctx = self.ctx
         size = (CELL * VIEWS, CELL)
-        albedo, normals = ctx.texture(size, 4), ctx.texture(size, 4)
+        # The albedo's sRGB texels decode to linear as they are sampled, for no pow a pixel.
+        albedo = ctx.texture(size, 4, internal_format=GL_SRGB8_ALPHA8)
+        normals = ctx.texture(size, 4)
         depth = ctx.depth_renderbuffer(size)
         fbo = ctx.framebuffer(color_attachments=[albedo, normals], depth_attachment=depth)
         centre, radius = mesh.bounds()
@@ -128,7 +134,7 @@ class ImpostorCache:
             depth.release()
         for texture in (albedo, normals):
             texture.build_mipmaps(0, MIP_LEVELS)
-            texture.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+            texture.filter = IMPOSTOR_FILTER
             texture.repeat_x = texture.repeat_y = False
         return Impostor(mesh, material, albedo, normals, centre.astype(np.float32), radius)
 
