@@ -2,6 +2,8 @@
 column-major matrices, skinned nodes at the root), and models read back by load_gltf as they
 were written: plain parts, skinned and rigid parts of an animated model, clips of every kind."""
 
+import base64
+import json
 import struct
 
 import numpy as np
@@ -12,9 +14,11 @@ from engine.animation.posing import pose_at
 from engine.animation.sampling import Track
 from engine.animation.skeleton import SkeletonData
 from engine.assets.gltf import load_gltf
+from engine.assets.gltf_accessors import split_glb
 from engine.assets.gltf_write import describe, save_glb
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
 from engine.assets.shapes import box, transform_matrix, uv_sphere
+from engine.errors import AssetError
 
 
 def _translate(x, y, z):
@@ -203,3 +207,32 @@ def test_a_part_naming_one_node_twice_is_refused(tmp_path):
     part = ModelPart(_skinned(box(1, 1, 1), [0, 1], [0.5, 0.5]), Material())
     with pytest.raises(ValueError, match="share a node"):
         save_glb(Model([part], skeleton=skeleton), tmp_path / "bad.glb")
+
+
+def test_emissive_and_unlit_materials_round_trip_as_gltf_has_them(tmp_path):
+    glow = Material(name="glass", emissive=(1.0, 0.6, 0.2))
+    flat = Material(name="sign", unlit=True)
+    model = Model([ModelPart(box(1, 1, 1), glow), ModelPart(box(1, 1, 1), flat)])
+    path = tmp_path / "lamp.glb"
+    save_glb(model, path)
+    text = json.loads(split_glb(path.read_bytes(), path)[0])
+    assert text["extensionsUsed"] == ["KHR_materials_unlit"]
+    # glTF's emissiveFactor is linear light; the engine's emissive is sRGB, like base_color.
+    np.testing.assert_allclose(text["materials"][0]["emissiveFactor"], [1.0, 0.6**2.2, 0.2**2.2])
+    loaded = {p.material.name: p.material for p in load_gltf(path).parts}
+    np.testing.assert_allclose(loaded["glass"].emissive, (1.0, 0.6, 0.2), atol=1e-6)
+    assert loaded["sign"].unlit and not loaded["glass"].unlit
+
+
+def test_a_negative_emissive_factor_is_refused_by_name(tmp_path):
+    model = Model([ModelPart(box(1, 1, 1), Material(name="glass", emissive=(1.0, 0.5, 0.5)))])
+    good = tmp_path / "bad.gltf"
+    save_glb(model, tmp_path / "lamp.glb")
+    chunk, binary = split_glb((tmp_path / "lamp.glb").read_bytes(), tmp_path / "lamp.glb")
+    text = json.loads(chunk)
+    text["materials"][0]["emissiveFactor"] = [1.0, -0.5, 0.0]
+    buffer = text["buffers"][0]
+    buffer["uri"] = "data:application/octet-stream;base64," + base64.b64encode(binary).decode()
+    good.write_text(json.dumps(text))
+    with pytest.raises(AssetError, match="emissiveFactor"):
+        load_gltf(good)

@@ -31,7 +31,10 @@ from engine.assets.gltf_animation import Rig, normalised_weights
 from engine.assets.image import image_from_bytes, read_asset_bytes
 from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
+from engine.color import GAMMA
 from engine.errors import AssetError
+
+UNLIT_EXTENSION = "KHR_materials_unlit"  # a material drawn as its colour, unlit
 
 _TRIANGLES = 4
 _INDEX_TYPES = acc.UNSIGNED
@@ -355,7 +358,20 @@ class _Builder:
             base_color=(r, g, b, a),
             texture=texture,
             double_sided=bool(material.doubleSided),
+            emissive=self._emissive(material, index),
+            unlit=UNLIT_EXTENSION in (material.extensions or {}),
         )
+
+    def _emissive(self, material: Any, index: int) -> tuple[float, float, float]:
+        """``emissiveFactor`` (linear in glTF) as the Material's sRGB ``emissive``; an
+        ``emissiveTexture`` is not read (the engine's emissive is one colour)."""
+        if material.emissiveFactor is None:
+            return (0.0, 0.0, 0.0)
+        factor = self._numbers(material.emissiveFactor, 3, f"material {index} emissiveFactor")
+        if (factor < 0.0).any():
+            raise AssetError(self.path, f"material {index} emissiveFactor is negative: {factor}")
+        r, g, b = (float(c) ** (1.0 / GAMMA) for c in factor)
+        return (r, g, b)
 
     def _texture(self, index: Any, owner: str) -> ImageData | None:
         """Decode a texture's image once; a texture without a source (extension-only) has none."""

@@ -27,7 +27,9 @@ from PIL import Image as PilImage
 
 from engine.animation.clip import AnimationClip
 from engine.animation.skeleton import SkeletonData
+from engine.assets.gltf import UNLIT_EXTENSION
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
+from engine.color import GAMMA
 
 _ARRAY_BUFFER = 34962
 _ELEMENT_ARRAY_BUFFER = 34963
@@ -254,6 +256,12 @@ class _Writer:
         )
         if material.alpha_cutoff > 0.0:
             out.alphaMode, out.alphaCutoff = "MASK", float(material.alpha_cutoff)
+        if any(material.emissive):  # glTF's factor is linear; the Material's is sRGB
+            out.emissiveFactor = [min(float(c) ** GAMMA, 1.0) for c in material.emissive]
+        if material.unlit:
+            out.extensions = {UNLIT_EXTENSION: {}}
+            if UNLIT_EXTENSION not in self.gltf.extensionsUsed:
+                self.gltf.extensionsUsed.append(UNLIT_EXTENSION)
         self.gltf.materials.append(out)
         self.materials[id(material)] = len(self.gltf.materials) - 1
         return self.materials[id(material)]
