@@ -20,6 +20,14 @@ def default_anisotropy(ctx: moderngl.Context) -> float:
 
 
 GL_SRGB8_ALPHA8 = 0x8C43
+# One mip level a tap, for textures drawn on a CPU rasteriser, where a trilinear tap costs
+# about twice as much and noisy natural textures hide the steps between levels.
+MIP_NEAREST = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+
+
+def default_filter(ctx: moderngl.Context) -> tuple[int, int] | None:
+    """Trilinear (None: as uploaded) on a GPU; MIP_NEAREST on a CPU rasteriser."""
+    return MIP_NEAREST if is_software_renderer(ctx) else None
 
 
 def upload_image(
@@ -62,6 +70,7 @@ class TextureCache:
     def __init__(self, ctx: moderngl.Context, anisotropy: float | None = None) -> None:
         self.ctx = ctx
         self.anisotropy = default_anisotropy(ctx) if anisotropy is None else anisotropy
+        self.filter = default_filter(ctx)  # what ``get`` filters with unless told otherwise
         self._textures: dict[tuple, tuple[ImageData, moderngl.Texture]] = {}
         self._last_used: dict[tuple, int] = {}
         self._frame = 0
@@ -73,11 +82,12 @@ class TextureCache:
     ) -> moderngl.Texture:
         """The GPU copy of ``image`` (white when None); ``srgb=False`` for data maps.
 
-        ``filter`` (min, mag) overrides trilinear filtering; each filter is its own copy, as
-        moderngl ties filtering to the texture.
+        ``filter`` (min, mag) overrides the cache's ``filter`` (see default_filter); each
+        filter is its own copy, as moderngl ties filtering to the texture.
         """
         if image is None:
             return self.white
+        filter = self.filter if filter is None else filter
         key = (id(image), srgb, filter)
         entry = self._textures.get(key)
         if entry is None or entry[0] is not image:
