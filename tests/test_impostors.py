@@ -182,3 +182,32 @@ def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx, monkeypatch):
     levels = _coverage_across_a_switch(ctx, monkeypatch, "IMPOSTOR_DISTANCE", forest_tree(0))
     # A quad's cut-out edge and the mesh's differ by a pixel here and there.
     _assert_dithered_between(levels, hole_tolerance=0.05)
+
+
+@pytest.mark.gl
+def test_a_bake_is_read_back_from_the_asset_cache(ctx, monkeypatch):
+    from engine.bench.presets import forest_tree
+    from engine.render.framebuffer import RenderTarget
+    from engine.render.impostors import ImpostorCache
+    from engine.render.renderer import Renderer
+
+    part = forest_tree(3).parts[1]
+    renderer = Renderer(ctx)
+    target = RenderTarget(ctx, (8, 8))
+    target.fbo.use()  # a bake binds its own framebuffer, then the one it found
+    try:
+        first = ImpostorCache(ctx).get(renderer, part.mesh, part.material)
+        baked = first.albedo.read()
+
+        def no_render(*args):
+            raise AssertionError("baked again: the cache was not read")
+
+        monkeypatch.setattr(ImpostorCache, "_render", no_render)
+        again = ImpostorCache(ctx).get(renderer, part.mesh, part.material)
+        assert again.albedo.read() == baked
+        assert again.normals.read() == first.normals.read()
+        first.release()
+        again.release()
+    finally:
+        renderer.release()
+        target.release()

@@ -1,5 +1,5 @@
-"""Impostor atlases: VIEWS side views of a mesh, baked once at first use and kept per
-(mesh, material) while drawn.
+"""Impostor atlases: VIEWS side views of a mesh, baked once at first use (or read back from
+the asset cache, engine.assets.cache) and kept per (mesh, material) while drawn.
 
 Each view looks horizontally at the mesh's bounds centre from an angle about +Y (view k from
 mesh-space direction (sin, 0, cos) of k / VIEWS turns), through an orthographic camera as
@@ -9,16 +9,21 @@ the coverage) and one of mesh-space normals, so the impostor pass relights them.
 
 from __future__ import annotations
 
+import hashlib
 import math
+import sys
 from dataclasses import dataclass
 
 import moderngl
 import numpy as np
 
+from engine.assets.cache import cached_arrays
 from engine.assets.mesh import Material, MeshData
 from engine.color import srgb_to_linear
 from engine.math.matrices import look_at, orthographic
+from engine.paths import SHADER_DIR
 from engine.render.gpu_mesh import GpuMesh
+from engine.render.mipmaps import mip_chain, upload_mipmaps
 from engine.render.passes.common import set_matrix, set_uniform
 from engine.render.textures import GL_SRGB8_ALPHA8
 
@@ -47,6 +52,31 @@ class Impostor:
     def release(self) -> None:
         self.albedo.release()
         self.normals.release()
+
+
+def bake_key(mesh: MeshData, material: Material) -> str:
+    """What a bake depends on, hashed: the mesh's arrays, what the bake reads of the material
+    (its texture's pixels among them) and the bake shaders' source."""
+    digest = hashlib.blake2b(digest_size=12)
+    for array in (mesh.positions, mesh.normals, mesh.uvs, mesh.indices):
+        digest.update(np.ascontiguousarray(array).tobytes())
+    fields = (material.base_color, material.alpha_cutoff, material.fake_lighting)
+    digest.update(repr((fields, material.double_sided, VIEWS, CELL)).encode())
+    if material.texture is not None:
+        digest.update(np.ascontiguousarray(material.texture.pixels).tobytes())
+    for stage in ("vert", "frag"):
+        digest.update((SHADER_DIR / f"impostor_bake.{stage}").read_bytes())
+    return digest.hexdigest()
+
+
+def _valid_bake(arrays: dict[str, np.ndarray]) -> bool:
+    """Both atlases, and their MIP_LEVELS levels, of the sizes this code bakes."""
+    for name in ("albedo", "normals"):
+        for k in range(MIP_LEVELS + 1):
+            key, shape = f"{name}{k or ''}", (CELL >> k, (CELL * VIEWS) >> k, 4)
+            if key not in arrays or arrays[key].shape != shape or arrays[key].dtype != np.uint8:
+                return False
+    return True
 
 
 def view_matrices(centre: np.ndarray, radius: float, views: int = VIEWS) -> list[np.ndarray]:
@@ -93,14 +123,43 @@ class ImpostorCache:
             self._entries.pop(key).release()
 
     def _bake(self, renderer, mesh: MeshData, material: Material) -> Impostor:
+        """The atlases, read from the asset cache when this mesh and material were baked
+        before (a start draws the demo's far forest without rendering 17 bakes anew)."""
         ctx = self.ctx
+        centre, radius = mesh.bounds()
+        key = bake_key(mesh, material)
+        arrays = cached_arrays(
+            f"impostor-{key}",
+            key,
+            lambda: self._render(renderer, mesh, material, centre, radius),
+            (sys.modules[__name__],),
+            valid=_valid_bake,
+        )
         size = (CELL * VIEWS, CELL)
         # The albedo's sRGB texels decode to linear as they are sampled, for no pow a pixel.
+        albedo = ctx.texture(size, 4, arrays["albedo"].tobytes(), internal_format=GL_SRGB8_ALPHA8)
+        normals = ctx.texture(size, 4, arrays["normals"].tobytes())
+        # Levels made on the CPU: GL's own generation costs llvmpipe about 12 ms an atlas.
+        for texture, name, internal in (
+            (albedo, "albedo", GL_SRGB8_ALPHA8),
+            (normals, "normals", None),
+        ):
+            levels = [arrays[f"{name}{k}"] for k in range(1, MIP_LEVELS + 1)]
+            upload_mipmaps(texture, arrays[name], internal, levels=levels)
+            texture.filter = IMPOSTOR_FILTER
+            texture.repeat_x = texture.repeat_y = False
+        return Impostor(mesh, material, albedo, normals, centre.astype(np.float32), radius)
+
+    def _render(
+        self, renderer, mesh: MeshData, material: Material, centre: np.ndarray, radius: float
+    ) -> dict[str, np.ndarray]:
+        """Render the views; their pixels (rows bottom first, as GL keeps them)."""
+        ctx = self.ctx
+        size = (CELL * VIEWS, CELL)
         albedo = ctx.texture(size, 4, internal_format=GL_SRGB8_ALPHA8)
         normals = ctx.texture(size, 4)
         depth = ctx.depth_renderbuffer(size)
         fbo = ctx.framebuffer(color_attachments=[albedo, normals], depth_attachment=depth)
-        centre, radius = mesh.bounds()
         program = renderer.shaders.get("impostor_bake")
         set_uniform(program, "u_base_color", srgb_to_linear(material.base_color))
         set_uniform(program, "u_alpha_cutoff", material.alpha_cutoff)
@@ -124,19 +183,21 @@ class ImpostorCache:
                 fbo.viewport = (k * CELL, 0, CELL, CELL)
                 set_matrix(program, "u_view_projection", matrix)
                 vao.render(moderngl.TRIANGLES)
+            shape = (CELL, CELL * VIEWS, 4)
+            baked = {}
+            for name, texture, srgb in (("albedo", albedo, True), ("normals", normals, False)):
+                pixels = np.frombuffer(texture.read(), np.uint8).reshape(shape).copy()
+                baked[name] = pixels
+                for k, level in enumerate(mip_chain(pixels, srgb)[:MIP_LEVELS], start=1):
+                    baked[f"{name}{k}"] = level
+            return baked
         finally:
             previous.use()  # never leave a released framebuffer bound
             ctx.scissor = scissor
             ctx.enable(moderngl.CULL_FACE)
-            vao.release()
+            for gl_object in (vao, fbo, depth, albedo, normals):
+                gl_object.release()
             gpu.release()
-            fbo.release()
-            depth.release()
-        for texture in (albedo, normals):
-            texture.build_mipmaps(0, MIP_LEVELS)
-            texture.filter = IMPOSTOR_FILTER
-            texture.repeat_x = texture.repeat_y = False
-        return Impostor(mesh, material, albedo, normals, centre.astype(np.float32), radius)
 
     def release(self) -> None:
         for entry in self._entries.values():

@@ -105,18 +105,28 @@ def _gl() -> ctypes.CDLL | None:
     return None
 
 
-def upload_mipmaps(texture: moderngl.Texture, pixels: np.ndarray, internal: int | None) -> None:
-    """Give ``texture`` (level 0 already holding ``pixels``) its full chain of levels."""
+def upload_mipmaps(
+    texture: moderngl.Texture,
+    pixels: np.ndarray,
+    internal: int | None,
+    max_levels: int | None = None,
+    levels: list[np.ndarray] | None = None,
+) -> None:
+    """Give ``texture`` (level 0 already holding ``pixels``) its chain of levels: all of
+    them, or the first ``max_levels`` past level 0; ``levels`` when they were made before
+    (:func:`mip_chain`), else made now."""
     gl = _gl()
     if gl is None:
-        texture.build_mipmaps()
+        texture.build_mipmaps(0, 1000 if max_levels is None else max_levels)
         return
     # Uploads happen mid-pass (textures load on first use): bind on a unit no pass samples,
     # so the textures a pass has already bound stay where they are.
     texture.use(SCRATCH_UNIT)
     gl.glPixelStorei(_GL_UNPACK_ALIGNMENT, 1)
     fmt = internal or _GL_RGBA8
-    levels = mip_chain(pixels, srgb=internal is not None)
+    if levels is None:
+        levels = mip_chain(pixels, srgb=internal is not None)
+    levels = levels[:max_levels]
     for number, level in enumerate(levels, start=1):
         h, w = level.shape[:2]
         gl.glTexImage2D(
