@@ -155,17 +155,21 @@ def populate(
         (models.broadleaf_tree, pop.far_trees // 3, (0.8, 1.3), "far tree"),
     )
     shapes: dict = {}  # the far forest shares the play area's tree models (and their draws)
+    placed: list[list[int]] = []
     for index, (make, count, scale, rule) in enumerate(kinds):
         if make not in shapes:
             shapes[make] = [make(seed * 31 + v) for v in range(pop.variants)]
         variants = shapes[make]
         terrain, kind_seed = land.terrain, seed * 101 + index
-        scatter_entities(world, terrain, variants, count, kind_seed, rules[rule], scale, 0.05)
+        rule_of = rules[rule]
+        placed.append(
+            scatter_entities(world, terrain, variants, count, kind_seed, rule_of, scale, 0.05)
+        )
     _add_ferns(scene, land, rules["fern"], pop.ferns, seed)
     _add_lamp(scene, land)
     x, z = CAMPFIRE
     add_campfire(scene, (x, height_at(land.terrain, x, z), z), seed)
-    _add_leaves(scene, seed)
+    _add_leaves(scene, seed, placed[1])  # the play area's broadleaves
     add_lake(scene, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
     start_y = height_at(land.terrain, 0.0, 6.0) + 2.2
@@ -203,13 +207,11 @@ def _add_ferns(app: App, land: Land, rule: ScatterRule, count: int, seed: int) -
         app.world.add_component(entity, MeshRenderer(fern, atlas_index=int(kind)))
 
 
-def _add_leaves(app: App, seed: int) -> None:
-    """Leaves falling from the broadleaf nearest the view ahead of the start."""
-    trees = [
-        (t, r)
-        for _, (t, r) in app.world.get_components(Transform, MeshRenderer)
-        if "broadleaf" in r.model.source
-    ]
+def _add_leaves(app: App, seed: int, broadleaves: list[int]) -> None:
+    """Leaves falling from the broadleaf (of ``broadleaves``) nearest the view ahead of the
+    start."""
+    world = app.world
+    trees = [(world.component(e, Transform), world.component(e, MeshRenderer)) for e in broadleaves]
     if not trees:
         return
     ahead = np.array(LEAVES_NEAR)
