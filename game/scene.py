@@ -84,7 +84,7 @@ def _rules(land: Land) -> dict[str, ScatterRule]:
     trees = ScatterRule(max_slope=22.0, avoid=("green", "blue"), where=playable)
     return {
         "tree": trees,
-        "far tree": ScatterRule(max_slope=22.0, avoid=("green", "blue"), where=beyond),
+        "far tree": ScatterRule(max_slope=22.0, avoid=("green", "blue"), margin=12.0, where=beyond),
         "bush": ScatterRule(max_slope=28.0, avoid=("blue",), where=playable),
         "rock": ScatterRule(max_slope=40.0, avoid=("blue",), max_avoid_weight=0.2, where=playable),
         # Ferns grow right up to the start, so the first view shows the undergrowth.
