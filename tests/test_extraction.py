@@ -422,19 +422,28 @@ def test_app_times_its_frame_systems_and_removes_or_replaces_them(app):
     assert app.stats.errors == []
 
 
-def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
+def _row_of_trees(depths):
+    """A camera at the origin looking down -Z at trees (a box with a stand-in) at ``depths``."""
     from engine.assets.mesh import Material, ModelPart
-    from engine.frame.queue import LOD_DISTANCE
 
     fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
     tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
     world = make_world()
     camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=500.0))
     world.resource(ActiveCamera).entity = camera
-    depths = [5.0, 20.0, LOD_DISTANCE + 10.0, LOD_DISTANCE + 20.0, LOD_DISTANCE + 25.0]
-    for z in depths:  # one cell (64 m), so one batch, straddling the distance
+    for z in depths:
         world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))
     tick(world, TransformSystem())
+    return world
+
+
+def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
+    from engine.frame.queue import LOD_DISTANCE
+
+    # One cell (64 m), so one batch, straddling the distance.
+    world = _row_of_trees(
+        [5.0, 20.0, LOD_DISTANCE + 10.0, LOD_DISTANCE + 20.0, LOD_DISTANCE + 25.0]
+    )
     schedule = ExtractionSchedule([ViewSystem(), RenderSystem()])
     first = extract(world, schedule).batches
     assert sorted((b.far, b.instance_count) for b in first) == [(False, 2), (True, 3)]
@@ -444,17 +453,9 @@ def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
 
 
 def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
-    from engine.assets.mesh import Material, ModelPart
     from engine.frame.queue import IMPOSTOR_DISTANCE, LOD_DISTANCE
 
-    fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
-    tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
-    world = make_world()
-    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=500.0))
-    world.resource(ActiveCamera).entity = camera
-    for z in (5.0, LOD_DISTANCE + 1.0, LOD_DISTANCE + 20.0):
-        world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))
-    tick(world, TransformSystem())
+    world = _row_of_trees([5.0, LOD_DISTANCE + 1.0, LOD_DISTANCE + 20.0])
     batches = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()])).batches
     drawn = sorted((b.near, b.far, b.fade or (), b.instance_count) for b in batches)
     assert drawn == [

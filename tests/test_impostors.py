@@ -20,6 +20,21 @@ from engine.systems.view import ViewSystem
 from engine.testing import extract, make_world, tick
 
 
+def _against_blue(camera_at: Transform, fov_y: float):
+    """A sunlit world with no fog or shadows and a blue sky, seen from ``camera_at``
+    through a narrow lens, so a far tree fills the view and its outline counts."""
+    from tests.gl_scene import SIZE
+
+    world = make_world(SIZE)
+    world.set_resource(ShadowSettings(enabled=False))
+    world.resource(Environment).fog_density = 0.0
+    world.resource(Environment).fog_color = (0.0, 0.0, 1.0)
+    world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4)))
+    camera = world.create_entity(camera_at, Camera(fov_y=fov_y, far=1000.0))
+    world.resource(ActiveCamera).entity = camera
+    return world
+
+
 def _row_of_boxes(depths):
     part = ModelPart(box(1.0, 2.0, 1.0), Material(name="post"), lod_mesh=box(1.0, 2.0, 1.0))
     world = make_world()
@@ -72,22 +87,15 @@ def test_impostor_draws_take_yaw_and_scale_from_the_instance_matrix():
 @pytest.mark.gl
 def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx, monkeypatch):
     from engine.bench.presets import forest_tree
-    from tests.gl_scene import SIZE, render
+    from tests.gl_scene import render
 
     tree = forest_tree(0)
     distance = frame_queue.IMPOSTOR_DISTANCE + 20.0
 
     def drawn():
-        world = make_world(SIZE)
-        world.set_resource(ShadowSettings(enabled=False))
-        world.resource(Environment).fog_density = 0.0
-        world.resource(Environment).fog_color = (0.0, 0.0, 1.0)
-        world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4)))
-        camera = world.create_entity(
-            Transform(position=(0.0, 3.0, distance), rotation=quat_from_yaw_pitch(0, 0)),
-            Camera(fov_y=4.0, far=1000.0),
+        world = _against_blue(
+            Transform(position=(0.0, 3.0, distance), rotation=quat_from_yaw_pitch(0, 0)), 4.0
         )
-        world.resource(ActiveCamera).entity = camera
         world.create_entity(
             Transform(position=(0.0, 0.0, 0.0), rotation=quat_from_yaw_pitch(30, 0)),
             MeshRenderer(tree),
@@ -121,21 +129,13 @@ def test_full_detail_switches_impostors_off_and_back():
 def _coverage_across_a_switch(ctx, monkeypatch, limit_name: str, model: Model) -> dict:
     """What covers the sky at the far level, the near level and half-way across the band
     where the first gives way to the second (``limit_name`` set to the instance's gap)."""
-    from tests.gl_scene import SIZE, render
+    from tests.gl_scene import render
 
     distance = 150.0
 
     def drawn(limit: float):
         monkeypatch.setattr(frame_queue, limit_name, limit)
-        world = make_world(SIZE)
-        world.set_resource(ShadowSettings(enabled=False))
-        world.resource(Environment).fog_density = 0.0
-        world.resource(Environment).fog_color = (0.0, 0.0, 1.0)
-        world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4)))
-        camera = world.create_entity(
-            Transform(position=(0.0, 1.0, distance)), Camera(fov_y=3.0, far=1000.0)
-        )
-        world.resource(ActiveCamera).entity = camera
+        world = _against_blue(Transform(position=(0.0, 1.0, distance)), 3.0)
         world.create_entity(Transform(position=(0.0, 1.0, 0.0)), MeshRenderer(model))
         pixels, stats = render(ctx, world)
         covered = np.abs(pixels.astype(int) - (0, 0, 255)).sum(axis=2) > 30

@@ -19,13 +19,12 @@ class ImpostorDraw:
     """Far instances of one mesh and material (from any number of batches), drawn as one
     instanced draw of quads.
 
-    ``model_key`` names what the atlas is baked from: the mesh and material (the mesh is
-    baked in its own space; the part matrix is inside each instance's matrix). Per instance:
+    The atlas is baked from the mesh and material (the mesh in its own space; the part
+    matrix is inside each instance's matrix). Per instance:
     ``positions`` (N, 3) the instance matrix's origin, ``yaws`` (N,) its turn about +Y in
     radians (the mesh's +X goes to (cos, 0, -sin)), ``scales`` (N,) its largest axis scale.
     """
 
-    model_key: tuple[int, int]
     mesh: MeshData
     material: Material
     positions: np.ndarray
@@ -47,7 +46,6 @@ def impostor_draw(mesh: MeshData, material: Material, matrices: np.ndarray) -> I
     scales = np.sqrt(np.einsum("nij,nij->nj", basis, basis).max(axis=1))
     yaws = np.arctan2(-m[:, 2, 0], m[:, 0, 0])
     return ImpostorDraw(
-        (id(mesh), id(material)),
         mesh,
         material,
         np.ascontiguousarray(m[:, :3, 3]),

@@ -25,15 +25,12 @@ from engine.paths import SHADER_DIR
 from engine.render.gpu_mesh import GpuMesh
 from engine.render.mipmaps import mip_chain, upload_mipmaps
 from engine.render.passes.common import set_matrix, set_uniform
-from engine.render.textures import GL_SRGB8_ALPHA8
+from engine.render.textures import GL_SRGB8_ALPHA8, MIP_NEAREST
 
 VIEWS = 8
 CELL = 128  # pixels a side of each view
 MIP_LEVELS = 4  # coarser ones would bleed one view into the next
 IDLE_FRAMES = 600  # an atlas not drawn for this long is released
-# One mip level a tap: trilinear costs a CPU rasteriser twice as much, and a far tree's
-# quad shows no mip steps.
-IMPOSTOR_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
 
 
 @dataclass(slots=True)
@@ -146,7 +143,7 @@ class ImpostorCache:
         ):
             levels = [arrays[f"{name}{k}"] for k in range(1, MIP_LEVELS + 1)]
             upload_mipmaps(texture, arrays[name], internal, levels=levels)
-            texture.filter = IMPOSTOR_FILTER
+            texture.filter = MIP_NEAREST  # a far tree's quad shows no mip steps, on any GPU
             texture.repeat_x = texture.repeat_y = False
         return Impostor(mesh, material, albedo, normals, centre.astype(np.float32), radius)
 

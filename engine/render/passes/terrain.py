@@ -22,15 +22,15 @@ from engine.frame.queue import RenderQueue
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import PassUniforms, set_uniform, write_bytes
 from engine.render.passes.shadow import SHADOW_UNIT, Receivers, receivers
+from engine.render.textures import MIP_NEAREST
 from engine.terrain.chunks import TerrainChunk
 from engine.terrain.mesh import chunk_grid, chunk_indices, surface_bands
 
 # Texture units: the blend map, then the four layers, all clear of the shadow map's unit.
 BLEND_UNIT, *LAYER_UNITS = (unit for unit in range(6) if unit != SHADOW_UNIT)
 _NO_LIGHTS = np.zeros(0, np.int64)
-# One mip level per tap: trilinear filtering measured about twice the cost on llvmpipe, and
-# the noisy ground textures hide the mip steps.
-TERRAIN_FILTER = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+# One mip level per tap, on any GPU: the noisy ground textures hide the mip steps.
+TERRAIN_FILTER = MIP_NEAREST
 _LAYER_UNIFORMS = tuple(f"u_{name}" for name in LAYER_NAMES)
 
 
