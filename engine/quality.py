@@ -1,0 +1,98 @@
+"""QualitySettings: the one resource holding every knob that trades looks for speed.
+
+Systems and the App read it each frame (``world.try_resource(QualitySettings)``, the
+defaults when there is none), so a game, a benchmark or a test changes a knob by writing
+the resource, never by assigning a module constant. Shadows and water keep resources of
+their own (``ShadowSettings``, ``WaterSettings``): each is read by one system that owns
+several knobs of one feature; this one holds what cuts across the frame. The README's
+quality table lists them all with what each costs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+AUTO = "auto"
+RenderScale = float | Literal["auto"]
+TextureFilter = Literal["auto", "trilinear", "mip_nearest"]
+MIN_RENDER_SCALE = 0.5
+MAX_RENDER_SCALE = 1.0
+
+
+@dataclass(slots=True)
+class QualitySettings:
+    """What the frame costs, and how it looks.
+
+    ``render_scale``: the 3D stages render at this fraction of the output size on each axis
+    and one upscale pass brings them to it (the GUI is drawn after, at output size);
+    ``"auto"`` holds ``frame_budget_ms`` by moving the scale within
+    [``min_render_scale``, 1] on a CPU rasteriser, and is 1.0 on a GPU. ``upscale``:
+    ``"sharpen"`` (bilinear with contrast-adaptive sharpening by ``sharpness``, 0-1) or
+    ``"bilinear"``.
+
+    Level of detail (metres from the eye, beyond an instance's bounds): past
+    ``lod_distance`` an instance draws its part's stand-in, past ``impostor_distance`` a
+    baked billboard; within ``lod_fade_fraction`` of either edge it is drawn at both
+    levels, dithered. Where more instances are in view than ``full_detail_budget`` and
+    ``stand_in_budget``, both distances come nearer for that frame.
+
+    ``texture_filter``: ``"auto"`` is one mip level a tap on a CPU rasteriser and
+    trilinear on a GPU. ``ground_sharpness``: the mip bias of the terrain's layers
+    (negative is sharper). ``water_reflections``: the mirrored view of the water.
+    """
+
+    render_scale: RenderScale = AUTO
+    frame_budget_ms: float = 1000.0 / 30.0
+    min_render_scale: float = MIN_RENDER_SCALE
+    upscale: Literal["sharpen", "bilinear"] = "sharpen"
+    sharpness: float = 0.5
+    lod_distance: float = 45.0
+    impostor_distance: float = 90.0
+    lod_fade_fraction: float = 1.0 / 6.0
+    full_detail_budget: int = 800
+    stand_in_budget: int = 2400
+    texture_filter: TextureFilter = AUTO
+    ground_sharpness: float = -0.75
+    water_reflections: bool = True
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise ValueError naming the knob that is out of range."""
+        scale = self.render_scale
+        if scale != AUTO and not (
+            isinstance(scale, int | float) and MIN_RENDER_SCALE / 4 <= scale <= MAX_RENDER_SCALE
+        ):
+            raise ValueError(f"render_scale must be 'auto' or in [0.125, 1], got {scale!r}")
+        if not MIN_RENDER_SCALE / 4 <= self.min_render_scale <= MAX_RENDER_SCALE:
+            raise ValueError(f"min_render_scale must be in [0.125, 1], got {self.min_render_scale}")
+        if not self.frame_budget_ms > 0:
+            raise ValueError(f"frame_budget_ms must be positive, got {self.frame_budget_ms}")
+        if self.upscale not in ("sharpen", "bilinear"):
+            raise ValueError(f"upscale must be 'sharpen' or 'bilinear', got {self.upscale!r}")
+        if not 0.0 <= self.sharpness <= 1.0:
+            raise ValueError(f"sharpness must be in [0, 1], got {self.sharpness}")
+        if self.texture_filter not in ("auto", "trilinear", "mip_nearest"):
+            raise ValueError(
+                f"texture_filter must be auto, trilinear or mip_nearest: {self.texture_filter!r}"
+            )
+        for name in ("lod_distance", "impostor_distance"):
+            if math.isnan(getattr(self, name)) or getattr(self, name) < 0:
+                raise ValueError(f"{name} must be >= 0 (inf: never), got {getattr(self, name)}")
+        if not 0.0 <= self.lod_fade_fraction < 1.0:
+            raise ValueError(f"lod_fade_fraction must be in [0, 1), got {self.lod_fade_fraction}")
+
+
+def parse_render_scale(text: str) -> RenderScale:
+    """A command line's ``--render-scale``: ``auto`` or a number in [0.125, 1]."""
+    if text.strip().lower() == AUTO:
+        return AUTO
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"--render-scale takes 'auto' or a number, got {text!r}") from None
+    QualitySettings(render_scale=value)  # the range check, with its message
+    return value
