@@ -219,6 +219,7 @@ class App:
         queue = self.extraction.run(self.world, self.stats, catch=not self.strict)
         draw = self.renderer.render(queue, target)
         self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
+        self.stats.vertices = draw.vertices
         self.stats.culled_batches = queue.culled_batches
         for name, ms in draw.passes_ms.items():
             self.stats.passes_ms[name].append(ms)

@@ -82,6 +82,7 @@ class FrameStats:
     passes_ms: dict[str, Series] = field(default_factory=lambda: defaultdict(Series))
     draw_calls: int = 0
     triangles: int = 0
+    vertices: int = 0
     culled_batches: int = 0
     errors: list[str] = field(default_factory=list)
 
@@ -105,6 +106,7 @@ class FrameStats:
             "cpu_ms": {"median": _median(self.cpu_ms)},
             "draw_calls": self.draw_calls,
             "triangles": self.triangles,
+            "vertices": self.vertices,
             "culled_batches": self.culled_batches,
             "systems_ms": {name: _median(v) for name, v in self.systems_ms.items()},
             "errors": list(self.errors),

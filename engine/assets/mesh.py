@@ -143,6 +143,10 @@ class MeshData:
     def triangle_count(self) -> int:
         return len(self.indices) // 3
 
+    @property
+    def vertex_count(self) -> int:
+        return len(self.positions)
+
     def bounds(self) -> tuple[np.ndarray, float]:
         """Bounding sphere (centre, radius) in model space, for frustum culling."""
         if not len(self.positions):

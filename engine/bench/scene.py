@@ -146,6 +146,7 @@ def scene_rows(summary: dict) -> list[tuple[str, str]]:
         ("cpu_ms median", f"{summary['cpu_ms']['median']:.2f}"),
         ("draw_calls", str(summary["draw_calls"])),
         ("triangles", str(summary["triangles"])),
+        ("vertices", str(summary.get("vertices", 0))),
     ]
     rows += _preset_rows(summary)
     rows += [(f"system {name} ms", f"{ms:.3f}") for name, ms in summary["systems_ms"].items()]

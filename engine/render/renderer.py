@@ -25,6 +25,7 @@ from engine.render.textures import TextureCache
 class DrawStats:
     draw_calls: int = 0
     triangles: int = 0
+    vertices: int = 0  # vertex shader runs submitted: a draw's mesh vertices x instances
     passes_ms: dict[str, float] = field(default_factory=dict)
 
 
@@ -127,10 +128,13 @@ class Renderer:
                 entry.version = batch.version
         return entry
 
-    def count_draw(self, triangles: int) -> None:
-        """Every pass counts each draw call here, with the triangles it drew."""
+    def count_draw(self, triangles: int, vertices: int | None = None) -> None:
+        """Every pass counts each draw call here, with the triangles it drew and the vertices
+        it submitted (on a CPU rasteriser each is shaded on the calling thread); a draw
+        that does not say submits three a triangle, as an unindexed one does."""
         self.stats.draw_calls += 1
         self.stats.triangles += triangles
+        self.stats.vertices += 3 * triangles if vertices is None else vertices
 
     def pass_named(self, name: str) -> RenderPass | None:
         """A pass by name, for tools and tests that switch one off; passes never look each

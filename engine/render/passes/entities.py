@@ -108,7 +108,9 @@ class EntityPass(RenderPass):
             mesh = lod_mesh_for(batch, gap)
             vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
-            renderer.count_draw(mesh.triangle_count * batch.instance_count)
+            renderer.count_draw(
+                mesh.triangle_count * batch.instance_count, mesh.vertex_count * batch.instance_count
+            )
             if batch.material.double_sided:
                 ctx.enable(moderngl.CULL_FACE)
 

@@ -75,7 +75,7 @@ class GuiPass(RenderPass):
         set_uniform(program, "u_viewport", (float(size[0]), float(size[1])))
         target.scissor = _scissor(layer.clip, size)
         self._quads.draw(renderer.ctx, program, rows)
-        renderer.count_draw(2 * len(rows))
+        renderer.count_draw(2 * len(rows), 4 * len(rows))
 
     def _text(self, renderer, layer: TextLayer) -> tuple[moderngl.Program, np.ndarray]:
         style, font = layer.style, layer.font

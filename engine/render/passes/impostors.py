@@ -57,7 +57,7 @@ class ImpostorPass(RenderPass):
                 impostor.albedo.use(ALBEDO_UNIT)
                 impostor.normals.use(NORMAL_UNIT)
                 self._quads.draw(ctx, program, instance_rows(draw))
-                renderer.count_draw(2 * draw.instance_count)
+                renderer.count_draw(2 * draw.instance_count, 4 * draw.instance_count)
         finally:
             ctx.enable(moderngl.CULL_FACE)
 

@@ -69,7 +69,7 @@ class ParticlePass(RenderPass):
         else:
             renderer.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         self._quads.draw(renderer.ctx, program, draw.instances)
-        renderer.count_draw(2 * draw.count)
+        renderer.count_draw(2 * draw.count, 4 * draw.count)
 
     def release(self) -> None:
         self._quads.release()

@@ -181,7 +181,9 @@ class ShadowPass(RenderPass):
             vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
             self.triangles += mesh.triangle_count * batch.instance_count
-            renderer.count_draw(mesh.triangle_count * batch.instance_count)
+            renderer.count_draw(
+                mesh.triangle_count * batch.instance_count, mesh.vertex_count * batch.instance_count
+            )
         fbo.scissor = None
 
     def bind(self, program: moderngl.Program, frame: ShadowFrame) -> None:
