@@ -2,23 +2,23 @@
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
-from engine.assets.collada import read_collada
-from engine.assets.gltf import read_gltf
 from engine.assets.image import load_image
 from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, Model
-from engine.assets.obj import read_obj
 from engine.errors import AssetError
 
-_READERS: dict[str, Callable[[Path, LoadContext], Model]] = {
-    ".obj": read_obj,
-    ".gltf": read_gltf,
-    ".glb": read_gltf,
-    ".dae": read_collada,
+# (module, function) per extension, imported on first use: pygltflib and pycollada take
+# ~0.1 s to import, which a program that loads no such file should not pay at start-up.
+_READERS: dict[str, tuple[str, str]] = {
+    ".obj": ("engine.assets.obj", "read_obj"),
+    ".gltf": ("engine.assets.gltf", "read_gltf"),
+    ".glb": ("engine.assets.gltf", "read_gltf"),
+    ".dae": ("engine.assets.collada", "read_collada"),
 }
 _WHITE = (1.0, 1.0, 1.0)
 
@@ -42,14 +42,17 @@ def load_model(
     paths out of the model's folder and sizes over the limits are errors either way.
     """
     path = Path(path)
-    reader = _READERS.get(path.suffix.lower())
-    if reader is None:
+    where = _READERS.get(path.suffix.lower())
+    if where is None:
         known = ", ".join(sorted(_READERS))
         raise AssetError(path, f"unknown model format {path.suffix or '(none)'!r}; use {known}")
     if not path.is_file():
         raise AssetError(path, "model file not found")
     image = texture if isinstance(texture, ImageData) or texture is None else load_image(texture)
     context = LoadContext(path, strict, missing_texture or image)
+    reader: Callable[[Path, LoadContext], Model] = getattr(
+        importlib.import_module(where[0]), where[1]
+    )
     model = reader(path, context)
     if image is not None:
         _give_texture(model, image)

@@ -14,7 +14,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from engine.assets.gltf_write import save_glb
 from engine.assets.mesh import Material, Model, ModelPart
 from engine.cli import CliParser
 from game.character.body import LOD_DETAIL, build_mesh
@@ -70,5 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parser.add_argument("output", type=Path, help="the .glb file to write")
     args = parser.parse_args(argv)
+    from engine.assets.gltf_write import save_glb  # pygltflib: only when writing one
+
     print(save_glb(build_character(), args.output))
     return 0
