@@ -44,27 +44,27 @@ uniform vec3 u_fog_linear;     // the fog colour, already decoded to linear ligh
 
 out vec4 out_color;
 
-// Layers a little sharper than their mip level: with no anisotropic filtering (a CPU
-// rasteriser's cost), ground seen at a grazing angle takes the mip its long axis needs and
-// blurs across; three quarters of a level back keeps it crisp, the noisy textures hiding
-// what aliasing that lets in.
-const float LAYER_BIAS = -0.75;
+// Layers a little sharper than their mip level (QualitySettings.ground_sharpness, -0.75 by
+// default): with no anisotropic filtering (a CPU rasteriser's cost), ground seen at a
+// grazing angle takes the mip its long axis needs and blurs across; three quarters of a
+// level back keeps it crisp, the noisy textures hiding what aliasing that lets in.
+uniform float u_layer_bias;
 
 vec3 albedo_at(vec2 xz) {
 #if BLEND_MAP
     vec3 weights = texture(u_blend_map, v_blend_uv).rgb;
     float background = clamp(1.0 - weights.r - weights.g - weights.b, 0.0, 1.0);
-    vec3 albedo = texture(u_background, xz * u_tile_inverse.x, LAYER_BIAS).rgb * background;
+    vec3 albedo = texture(u_background, xz * u_tile_inverse.x, u_layer_bias).rgb * background;
 #if FAR
     albedo += mat3(u_layer_mean[0], u_layer_mean[1], u_layer_mean[2]) * weights;
 #else
-    albedo += texture(u_red, xz * u_tile_inverse.y, LAYER_BIAS).rgb * weights.r
-            + texture(u_green, xz * u_tile_inverse.z, LAYER_BIAS).rgb * weights.g
-            + texture(u_blue, xz * u_tile_inverse.w, LAYER_BIAS).rgb * weights.b;
+    albedo += texture(u_red, xz * u_tile_inverse.y, u_layer_bias).rgb * weights.r
+            + texture(u_green, xz * u_tile_inverse.z, u_layer_bias).rgb * weights.g
+            + texture(u_blue, xz * u_tile_inverse.w, u_layer_bias).rgb * weights.b;
 #endif
     return albedo;
 #else
-    return texture(u_background, xz * u_tile_inverse.x, LAYER_BIAS).rgb;
+    return texture(u_background, xz * u_tile_inverse.x, u_layer_bias).rgb;
 #endif
 }
 

@@ -345,26 +345,33 @@ def test_forest_preset_measures_the_naive_reference_in_the_same_run(tmp_path, gl
 
 def test_full_detail_switches_every_level_of_detail_off_and_back():
     from engine.bench.presets import FOREST_TREE_VERTICES, forest_tree, full_detail, model_vertices
-    from engine.frame import queue
+    from engine.frame.detail import DetailSettings
     from engine.frame.queue import Batch
+    from engine.quality import QualitySettings
     from engine.render.passes import entities, shadow
+    from engine.testing import make_world
 
     assert model_vertices(forest_tree(0)) == FOREST_TREE_VERTICES
     part = forest_tree(0).parts[1]
     assert part.lod_mesh is not None  # the crown has a stand-in: the comparison means something
     rows = np.zeros(1, np.int64)
     batch = Batch(part.mesh, part.material, rows, part.matrix, lod_mesh=part.lod_mesh)
-    far = queue.LOD_DISTANCE + 1.0
+    far = QualitySettings().lod_distance + 1.0
     marked = Batch(part.mesh, part.material, rows, part.matrix, lod_mesh=part.lod_mesh, far=True)
-    assert entities.lod_mesh_for(batch, far) is part.lod_mesh
-    assert entities.lod_mesh_for(marked, 0.0) is part.lod_mesh  # split off by the extraction
-    assert shadow.caster_mesh(batch, 1) is part.lod_mesh
-    with full_detail():
-        assert entities.lod_mesh_for(batch, far) is part.mesh
-        assert entities.lod_mesh_for(marked, 0.0) is part.mesh
-        assert shadow.caster_mesh(batch, 1) is part.mesh
-    assert entities.lod_mesh_for(batch, far) is part.lod_mesh
-    assert shadow.caster_mesh(batch, 1) is part.lod_mesh
+    world = make_world()
+
+    def detail() -> DetailSettings:
+        return DetailSettings.of(world.try_resource(QualitySettings) or QualitySettings())
+
+    assert entities.lod_mesh_for(batch, far, detail()) is part.lod_mesh
+    assert entities.lod_mesh_for(marked, 0.0, detail()) is part.lod_mesh  # split off
+    assert shadow.caster_mesh(batch, 1, detail().stand_ins) is part.lod_mesh
+    with full_detail(world):
+        assert entities.lod_mesh_for(batch, far, detail()) is part.mesh
+        assert entities.lod_mesh_for(marked, 0.0, detail()) is part.mesh
+        assert shadow.caster_mesh(batch, 1, detail().stand_ins) is part.mesh
+    assert entities.lod_mesh_for(batch, far, detail()) is part.lod_mesh
+    assert shadow.caster_mesh(batch, 1, detail().stand_ins) is part.lod_mesh
 
 
 def test_preset_flags_are_usage_errors_where_they_do_not_fit(capsys):

@@ -4,12 +4,13 @@ import math
 
 import numpy as np
 
-from engine.frame import queue as frame_queue
 from engine.math.matrices import look_at, perspective
+from engine.quality import QualitySettings
 from engine.systems.coverage import COVERAGE_LAYERS, hidden_behind_nearer
 from engine.systems.detail import EDGE_STEP, budgeted_edges
 
 SIZE = (320, 180)
+FULL, COARSE = QualitySettings().full_detail_budget, QualitySettings().stand_in_budget
 
 
 def _screen():
@@ -19,21 +20,20 @@ def _screen():
 
 
 def test_a_sparse_view_keeps_the_configured_distances():
-    gap = np.linspace(0.0, 300.0, frame_queue.FULL_DETAIL_BUDGET // 2)
-    assert budgeted_edges(gap, 60.0, 120.0) == (60.0, 120.0)
-    assert budgeted_edges(gap, math.inf, math.inf) == (math.inf, math.inf)
+    gap = np.linspace(0.0, 300.0, FULL // 2)
+    assert budgeted_edges(gap, 60.0, 120.0, FULL, COARSE) == (60.0, 120.0)
+    assert budgeted_edges(gap, math.inf, math.inf, FULL, COARSE) == (math.inf, math.inf)
 
 
 def test_a_dense_view_draws_its_meshes_nearer_in_steps():
     rng = np.random.default_rng(1)
     gap = np.sqrt(rng.uniform(0.0, 300.0**2, 200_000))  # even over a disc: dense near
-    lod, impostor = budgeted_edges(gap, 60.0, 120.0)
+    lod, impostor = budgeted_edges(gap, 60.0, 120.0, FULL, COARSE)
     assert lod < 60.0 and impostor < 120.0
     assert lod % EDGE_STEP == 0 and impostor % EDGE_STEP == 0
     assert impostor >= lod + EDGE_STEP
-    full = frame_queue.FULL_DETAIL_BUDGET
-    assert np.sum(gap < lod) <= full  # about the budget, never more
-    assert np.sum(gap < impostor) <= full + frame_queue.STAND_IN_BUDGET
+    assert np.sum(gap < lod) <= FULL  # about the budget, never more
+    assert np.sum(gap < impostor) <= FULL + COARSE
 
 
 def test_instances_behind_a_wall_of_nearer_ones_are_hidden_and_the_first_rows_are_not():

@@ -29,6 +29,7 @@ from engine.extraction import ExtractionSchedule, default_extraction
 from engine.frame.builder import FrameBuilder
 from engine.frame.queue import RenderQueue
 from engine.math.matrices import quat_from_yaw_pitch, view_from_world
+from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem, System
@@ -438,12 +439,9 @@ def _row_of_trees(depths):
 
 
 def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
-    from engine.frame.queue import LOD_DISTANCE
-
+    lod = QualitySettings().lod_distance
     # One cell (64 m), so one batch, straddling the distance.
-    world = _row_of_trees(
-        [5.0, 20.0, LOD_DISTANCE + 10.0, LOD_DISTANCE + 20.0, LOD_DISTANCE + 25.0]
-    )
+    world = _row_of_trees([5.0, 20.0, lod + 10.0, lod + 20.0, lod + 25.0])
     schedule = ExtractionSchedule([ViewSystem(), RenderSystem()])
     first = extract(world, schedule).batches
     assert sorted((b.far, b.instance_count) for b in first) == [(False, 2), (True, 3)]
@@ -453,16 +451,15 @@ def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
 
 
 def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
-    from engine.frame.queue import IMPOSTOR_DISTANCE, LOD_DISTANCE
-
-    world = _row_of_trees([5.0, LOD_DISTANCE + 1.0, LOD_DISTANCE + 20.0])
+    lod, impostor = QualitySettings().lod_distance, QualitySettings().impostor_distance
+    world = _row_of_trees([5.0, lod + 1.0, lod + 20.0])
     batches = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()])).batches
     drawn = sorted((b.near, b.far, b.fade or (), b.instance_count) for b in batches)
     assert drawn == [
         (False, False, (), 1),  # the near tree's cell, drawn whole
         (False, True, (), 1),
-        (False, True, (LOD_DISTANCE, IMPOSTOR_DISTANCE), 1),
-        (True, False, (-math.inf, LOD_DISTANCE), 1),
+        (False, True, (lod, impostor), 1),
+        (True, False, (-math.inf, lod), 1),
     ]
     fading = [b for b in batches if b.fade is not None]
     assert fading[0].matrices.tobytes() == fading[1].matrices.tobytes()  # the same tree

@@ -9,9 +9,9 @@ from engine.assets.mesh import Material, Model, ModelPart
 from engine.assets.shapes import box, transform_matrix
 from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
 from engine.extraction import ExtractionSchedule
-from engine.frame import queue as frame_queue
 from engine.frame.impostors import impostor_draw
 from engine.math.matrices import quat_from_yaw_pitch
+from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment
 from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowSettings
@@ -19,13 +19,16 @@ from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.testing import extract, make_world, tick
 
+IMPOSTOR_DISTANCE = QualitySettings().impostor_distance
 
-def _against_blue(camera_at: Transform, fov_y: float):
+
+def _against_blue(camera_at: Transform, fov_y: float, quality: QualitySettings):
     """A sunlit world with no fog or shadows and a blue sky, seen from ``camera_at``
     through a narrow lens, so a far tree fills the view and its outline counts."""
     from tests.gl_scene import SIZE
 
     world = make_world(SIZE)
+    world.set_resource(quality)
     world.set_resource(ShadowSettings(enabled=False))
     world.resource(Environment).fog_density = 0.0
     world.resource(Environment).fog_color = (0.0, 0.0, 1.0)
@@ -47,7 +50,7 @@ def _row_of_boxes(depths):
 
 
 def test_instances_past_the_impostor_distance_become_impostors_and_come_back():
-    limit = frame_queue.IMPOSTOR_DISTANCE
+    limit = IMPOSTOR_DISTANCE
     depths = [limit + 15.0, limit + 25.0, limit + 40.0]  # one cell: one batch, none fading
     world, camera = _row_of_boxes(depths)
     tick(world, TransformSystem())
@@ -65,9 +68,9 @@ def test_instances_past_the_impostor_distance_become_impostors_and_come_back():
     assert sum(b.instance_count for b in queue.batches) == 3
 
 
-def test_the_full_detail_switch_keeps_every_instance_a_batch(monkeypatch):
-    monkeypatch.setattr(frame_queue, "IMPOSTOR_DISTANCE", math.inf)
+def test_no_impostor_distance_keeps_every_instance_a_batch():
     world, _ = _row_of_boxes([500.0])
+    world.set_resource(QualitySettings(impostor_distance=math.inf))
     tick(world, TransformSystem())
     queue = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()]))
     assert queue.impostors == [] and len(queue.batches) == 1
@@ -85,27 +88,25 @@ def test_impostor_draws_take_yaw_and_scale_from_the_instance_matrix():
 
 
 @pytest.mark.gl
-def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx, monkeypatch):
+def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx):
     from engine.bench.presets import forest_tree
     from tests.gl_scene import render
 
     tree = forest_tree(0)
-    distance = frame_queue.IMPOSTOR_DISTANCE + 20.0
+    distance = IMPOSTOR_DISTANCE + 20.0
 
-    def drawn():
-        world = _against_blue(
-            Transform(position=(0.0, 3.0, distance), rotation=quat_from_yaw_pitch(0, 0)), 4.0
-        )
+    def drawn(quality: QualitySettings):
+        at = Transform(position=(0.0, 3.0, distance), rotation=quat_from_yaw_pitch(0, 0))
+        world = _against_blue(at, 4.0, quality)
         world.create_entity(
             Transform(position=(0.0, 0.0, 0.0), rotation=quat_from_yaw_pitch(30, 0)),
             MeshRenderer(tree),
         )
         return render(ctx, world)
 
-    impostor, stats = drawn()
+    impostor, stats = drawn(QualitySettings())
     assert stats.triangles == 2 * len(tree.parts)  # a quad a part
-    monkeypatch.setattr(frame_queue, "IMPOSTOR_DISTANCE", math.inf)
-    mesh, _ = drawn()
+    mesh, _ = drawn(QualitySettings(impostor_distance=math.inf))
     sky = np.array([0, 0, 255])
     covered = [np.abs(p.astype(int) - sky).sum(axis=2) > 30 for p in (impostor, mesh)]
     union, both = covered[0] | covered[1], covered[0] & covered[1]
@@ -120,22 +121,27 @@ def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx, monkeypatch):
 def test_full_detail_switches_impostors_off_and_back():
     from engine.bench.presets import full_detail
 
-    limit = frame_queue.IMPOSTOR_DISTANCE
-    with full_detail():
-        assert math.isinf(frame_queue.IMPOSTOR_DISTANCE)
-    assert limit == frame_queue.IMPOSTOR_DISTANCE
+    world = make_world()
+    held = QualitySettings(full_detail_budget=10)
+    world.set_resource(held)
+    with full_detail(world):
+        quality = world.resource(QualitySettings)
+        assert math.isinf(quality.impostor_distance) and math.isinf(quality.lod_distance)
+        assert quality.full_detail_budget == 10  # the other knobs as they were
+    assert world.resource(QualitySettings) is held
 
 
-def _coverage_across_a_switch(ctx, monkeypatch, limit_name: str, model: Model) -> dict:
+def _coverage_across_a_switch(ctx, limit_name: str, model: Model, **fixed: float) -> dict:
     """What covers the sky at the far level, the near level and half-way across the band
-    where the first gives way to the second (``limit_name`` set to the instance's gap)."""
+    where the first gives way to the second (``limit_name`` set to the instance's gap, the
+    ``fixed`` settings as given)."""
     from tests.gl_scene import render
 
     distance = 150.0
 
     def drawn(limit: float):
-        monkeypatch.setattr(frame_queue, limit_name, limit)
-        world = _against_blue(Transform(position=(0.0, 1.0, distance)), 3.0)
+        quality = QualitySettings(**{limit_name: limit, **fixed})
+        world = _against_blue(Transform(position=(0.0, 1.0, distance)), 3.0, quality)
         world.create_entity(Transform(position=(0.0, 1.0, 0.0)), MeshRenderer(model))
         pixels, stats = render(ctx, world)
         covered = np.abs(pixels.astype(int) - (0, 0, 255)).sum(axis=2) > 30
@@ -162,24 +168,21 @@ def _assert_dithered_between(levels: dict, hole_tolerance: float) -> None:
 
 
 @pytest.mark.gl
-def test_a_mesh_and_its_stand_in_dither_into_each_other_across_the_lod_distance(ctx, monkeypatch):
+def test_a_mesh_and_its_stand_in_dither_into_each_other_across_the_lod_distance(ctx):
     from engine.assets.shapes import uv_sphere
 
     ball = Model(
         [ModelPart(uv_sphere(1.0, 32, 16), Material(name="ball"), lod_mesh=uv_sphere(1.0, 5, 3))]
     )
-    monkeypatch.setattr(frame_queue, "IMPOSTOR_DISTANCE", math.inf)
-    _assert_dithered_between(
-        _coverage_across_a_switch(ctx, monkeypatch, "LOD_DISTANCE", ball), hole_tolerance=0.0
-    )
+    levels = _coverage_across_a_switch(ctx, "lod_distance", ball, impostor_distance=math.inf)
+    _assert_dithered_between(levels, hole_tolerance=0.0)
 
 
 @pytest.mark.gl
-def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx, monkeypatch):
+def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx):
     from engine.bench.presets import forest_tree
 
-    monkeypatch.setattr(frame_queue, "LOD_DISTANCE", 1.0)
-    levels = _coverage_across_a_switch(ctx, monkeypatch, "IMPOSTOR_DISTANCE", forest_tree(0))
+    levels = _coverage_across_a_switch(ctx, "impostor_distance", forest_tree(0), lod_distance=1.0)
     # A quad's cut-out edge and the mesh's differ by a pixel here and there.
     _assert_dithered_between(levels, hole_tolerance=0.05)
 

@@ -6,8 +6,6 @@ saves a screenshot; a small window keeps only the buttons."""
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 import pytest
 
@@ -15,8 +13,10 @@ from engine.components import MeshRenderer, Transform
 from engine.components.gui import GuiButton, GuiNode, PreviewWindow, TextBox, TextLabel
 from engine.components.particles import Emitter
 from engine.components.terrain import Terrain
+from engine.components.water import WaterSurface
 from engine.extraction import ExtractionSchedule
 from engine.gui.state import GuiState
+from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Input, TimeOfDay, Viewport
 from engine.stats import FrameStats
 from engine.systems.base import ExtractionSystem
@@ -33,17 +33,12 @@ HELP_SECONDS = 5.0
 
 
 class Demo:
-    """The demo's scene and interface in a fake app (1280x720, a fake renderer with a
-    reflection pass, frame stats); ``frame`` runs the input stage as the App does and ends
-    the frame's Input as a fixed step would."""
+    """The demo's scene and interface in a fake app (1280x720, frame stats); ``frame`` runs
+    the input stage as the App does and ends the frame's Input as a fixed step would."""
 
     def __init__(self, size=(1280, 720), tmp_path=None) -> None:
         self.app = FakeApp(size)
         self.app.stats = FrameStats()
-        self.reflection = SimpleNamespace(name="water_reflection", enabled=True)
-        self.app.renderer = SimpleNamespace(
-            pass_named=lambda name: self.reflection if name == "water_reflection" else None
-        )
         self.shots = []
         if tmp_path is not None:
             self.app.screenshot = self._shoot
@@ -121,16 +116,18 @@ def test_the_shadows_button_switches_the_shadow_settings(demo):
     assert demo.button("shadows").label == "Shadows: on"
 
 
-def test_the_reflections_button_switches_the_reflection_pass(demo):
+def test_the_reflections_button_switches_the_quality_setting(demo):
     demo.click(demo.ui.widgets.buttons["reflections"])
-    assert demo.reflection.enabled is False
+    assert demo.world.resource(QualitySettings).water_reflections is False
     assert demo.button("reflections").label == "Reflections: off"
     demo.click(demo.ui.widgets.buttons["reflections"])
-    assert demo.reflection.enabled is True and demo.button("reflections").label.endswith("on")
+    assert demo.world.resource(QualitySettings).water_reflections is True
+    assert demo.button("reflections").label.endswith("on")
 
 
-def test_without_a_renderer_the_reflections_button_is_disabled(demo):
-    demo.app.renderer = None
+def test_without_water_the_reflections_button_is_disabled(demo):
+    for entity, _ in demo.world.get_component(WaterSurface):
+        demo.world.remove_component(entity, WaterSurface)
     demo.frame()
     button = demo.button("reflections")
     assert not button.enabled and button.label == "Reflections: n/a"

@@ -121,7 +121,7 @@ def test_far_batches_draw_their_lod_stand_in(ctx):
     from engine.assets.mesh import Material, Model, ModelPart
     from engine.assets.shapes import uv_sphere
     from engine.components import MeshRenderer, Transform
-    from engine.frame.queue import LOD_DISTANCE
+    from engine.quality import QualitySettings
 
     fine, coarse = uv_sphere(1.0, 32, 16), uv_sphere(1.0, 8, 4)
     ball = Model([ModelPart(fine, Material(name="ball"), lod_mesh=coarse)])
@@ -132,5 +132,5 @@ def test_far_batches_draw_their_lod_stand_in(ctx):
         world.create_entity(Transform(position=(0.0, 1.0, -distance)), MeshRenderer(ball))
         return render(ctx, world)[1].triangles
 
-    near, far = drawn(5.0), drawn(LOD_DISTANCE + 20.0)
+    near, far = drawn(5.0), drawn(QualitySettings().lod_distance + 20.0)
     assert near - far == fine.triangle_count - coarse.triangle_count

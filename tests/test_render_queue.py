@@ -101,11 +101,11 @@ def test_invisible_renderers_are_skipped():
     assert extract(world).batches[0].instance_count == 1
 
 
-def test_each_batch_gets_the_nearest_point_lights_that_reach_it(monkeypatch):
-    from engine.frame import queue as frame_queue
+def test_each_batch_gets_the_nearest_point_lights_that_reach_it():
+    from engine.quality import QualitySettings
 
-    monkeypatch.setattr(frame_queue, "IMPOSTOR_DISTANCE", math.inf)  # the far one stays a batch
     world, model, _, _ = _scene(1)  # one triangle at (0, 0, -10)
+    world.set_resource(QualitySettings(impostor_distance=math.inf))  # the far one stays a batch
     world.create_entity(Transform(position=(0, 0, -310)), MeshRenderer(model))
     world.create_entity(DirectionalLight(direction=(0, -2, 0), color=(1, 0.5, 0.5)))
     for i in range(6):

@@ -45,6 +45,7 @@ from engine.components import (
 from engine.gui.layout import Place
 from engine.instances import place_instances
 from engine.math.matrices import quat_from_yaw_pitch
+from engine.quality import QualitySettings
 from engine.resources import Clock, Environment
 from engine.sky import sky_cubemaps
 from engine.stats import FrameStats
@@ -366,29 +367,26 @@ def build_forest(app: App, entities: int = DEFAULT_ENTITIES) -> dict:
 
 
 @contextlib.contextmanager
-def full_detail() -> Iterator[None]:
+def full_detail(world: World) -> Iterator[None]:
     """The naive reference's drawing: every visible instance at full detail, in the main
-    view, the reflections and every shadow cascade (today's path without level of detail).
+    view, the reflections and every shadow cascade (today's path without level of detail),
+    through the world's QualitySettings (an infinite LOD distance also keeps stand-ins out
+    of the shadow maps).
 
     Whatever level of detail the engine gains must be switched off here too, or the
     forest's ratio stops meaning "against drawing everything at full detail"."""
-    from engine.frame import queue
-    from engine.render.passes import shadow
-
-    distance, impostors, caster = queue.LOD_DISTANCE, queue.IMPOSTOR_DISTANCE, shadow.caster_mesh
-    queue.LOD_DISTANCE = queue.IMPOSTOR_DISTANCE = math.inf
-    shadow.caster_mesh = lambda batch, cascade: batch.mesh
+    held = world.try_resource(QualitySettings) or QualitySettings()
+    world.set_resource(replace(held, lod_distance=math.inf, impostor_distance=math.inf))
     try:
         yield
     finally:
-        queue.LOD_DISTANCE, queue.IMPOSTOR_DISTANCE = distance, impostors
-        shadow.caster_mesh = caster
+        world.set_resource(held)
 
 
 def _block(app: App, stats: FrameStats, frames: int, naive: bool) -> None:
     """One unmeasured frame (the switch's: shadow maps redrawn with this side's casters),
     then ``frames`` measured into ``stats``."""
-    with full_detail() if naive else contextlib.nullcontext():
+    with full_detail(app.world) if naive else contextlib.nullcontext():
         app.renderer.pass_named("shadow").invalidate()
         app.stats = FrameStats()
         app.run(1)
@@ -410,7 +408,7 @@ def run_forest(
         built = build_forest(app, entities)
         app.renderer.profile = passes
         for naive in (False, True):
-            with full_detail() if naive else contextlib.nullcontext():
+            with full_detail(app.world) if naive else contextlib.nullcontext():
                 app.run(max(warmup, 1))  # both sides' meshes uploaded, programs compiled
         stats = {False: FrameStats(), True: FrameStats()}
         done, block = 0, 0

@@ -2,7 +2,7 @@
 of their mesh baked once (``engine.render.impostors``), stands in for the mesh.
 
 The extraction (``engine.systems.render``) moves the instances of a static batch beyond
-``engine.frame.queue.IMPOSTOR_DISTANCE`` here; the impostor pass draws them. No GL here.
+``QualitySettings.impostor_distance`` here; the impostor pass draws them. No GL here.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ class ImpostorDraw:
     yaws: np.ndarray
     scales: np.ndarray
     # The gap from the eye across which these instances fade in over the mesh's stand-in
-    # (engine.frame.queue.LOD_FADE_FRACTION); None: drawn whole.
+    # (the detail section's lod_fade_fraction); None: drawn whole.
     fade_from: float | None = None
 
     @property

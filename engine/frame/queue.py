@@ -16,6 +16,7 @@ import numpy as np
 
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
+from engine.frame.detail import DetailSettings
 from engine.frame.gui import GuiFrame, PreviewView
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.particles import ParticleDraw
@@ -24,25 +25,6 @@ from engine.resources import Environment
 from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
-# Instances this far from the eye (beyond their bounds) draw their part's LOD stand-in:
-# where a lumpy crown's 140 triangles look like its 560 (side by side at 960x540, frames
-# with it at 45 m and at 60 m differ by no visible tree; the 10,000-tree forest draws in
-# 0.74 of the time). Read at each use (as ``engine.frame.queue.LOD_DISTANCE``), so one
-# assignment changes it everywhere (the forest benchmark's full-detail reference does).
-LOD_DISTANCE = 45.0
-# Static instances this far from the eye (beyond their bounds) draw as impostors: one
-# camera-facing quad each, from views of the mesh baked once (engine.frame.impostors). Read
-# at each use like LOD_DISTANCE; the full-detail reference sets it to inf too.
-IMPOSTOR_DISTANCE = 90.0
-# Of a level's edge distance, the band of gap across which an instance there is drawn at
-# both levels, each dithering away the other's pixels (shaders/lod_fade.glsl), so nothing
-# pops: 7.5 m at the LOD distance, and narrower where a dense forest brings the edges near.
-LOD_FADE_FRACTION = 1.0 / 6.0
-# Instances (of parts) in view drawn in full, and with stand-ins, at most: past them the
-# LOD and impostor distances come nearer (engine.systems.detail.budgeted_edges), so a
-# forest ten times as dense draws about as many meshes. Read at each use, like the above.
-FULL_DETAIL_BUDGET = 800
-STAND_IN_BUDGET = 2400
 _ENVIRONMENT = Environment()  # a frame whose view system did not run keeps the default fog
 _batch_ids = itertools.count(1)
 
@@ -102,12 +84,12 @@ class Batch:
     # Skinned batches: each instance's skin palette (N, P, 3, 4), the top three rows of its
     # joint matrices in model space; the mesh's joints index P. None for static batches.
     palettes: np.ndarray | None = None
-    # Drawn with lod_mesh: a main-view sub-batch of the instances past LOD_DISTANCE.
+    # Drawn with lod_mesh: a main-view sub-batch of the instances past the LOD distance.
     far: bool = False
-    # Drawn with mesh, whatever the sub-batch's bounds: instances nearer than LOD_DISTANCE.
+    # Drawn with mesh, whatever the sub-batch's bounds: instances nearer than the LOD distance.
     near: bool = False
     # A sub-batch in a cross-fade band: the gaps (lower, upper; +-inf for none) across which
-    # it fades in and out (over LOD_FADE_FRACTION of each). None: drawn whole.
+    # it fades in and out (over the detail section's lod_fade_fraction of each). None: whole.
     fade: tuple[float, float] | None = None
     version: int = 0
     built_tick: int = -1
@@ -182,13 +164,15 @@ class RenderQueue:
     fog_color: tuple[float, float, float] = _ENVIRONMENT.fog_color
     fog_density: float = _ENVIRONMENT.fog_density
     fog_gradient: float = _ENVIRONMENT.fog_gradient
+    # The quality knobs the passes read (see engine.frame.detail; written by the view).
+    detail: DetailSettings = field(default_factory=DetailSettings)
     # Entity batches in the camera's frustum, nearest first (see engine.systems.render).
     batches: list[Batch] = field(default_factory=list)
     # Every batch whose GPU buffers must stay: all of the world's, and the sub-batches that
     # secondary views (shadow cascades, reflections) draw this frame.
     live_batch_ids: set[int] = field(default_factory=set)
     culled_batches: int = 0
-    # Static instances past IMPOSTOR_DISTANCE, one draw per batch (see engine.systems.render).
+    # Static instances past the impostor distance, one draw per model (see engine.systems.render).
     impostors: list[ImpostorDraw] = field(default_factory=list)
     # Skinned (animated) batches in view, nearest first (see engine.systems.skinned).
     skinned: list[Batch] = field(default_factory=list)

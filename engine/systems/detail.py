@@ -14,10 +14,10 @@ from collections.abc import Callable, Hashable
 
 import numpy as np
 
-from engine.frame import queue as frame_queue
 from engine.frame.impostors import ImpostorDraw, impostor_draws
 from engine.frame.queue import Batch
 from engine.math.frustum import spheres_visible
+from engine.quality import QualitySettings
 from engine.systems.coverage import hidden_behind_nearer
 from engine.systems.instance_culling import InstanceCuller
 
@@ -51,24 +51,26 @@ def split_by_detail(
     visible: list[Batch],
     eye,
     view_id: Callable[[Hashable], int],
+    quality: QualitySettings,
     lods: bool = True,
     planes: np.ndarray | None = None,
     screen: Screen | None = None,
 ) -> tuple[list[Batch], list[ImpostorDraw]]:
     """``visible`` (nearest first) with each batch split, instance by instance, into levels
-    of detail: nearer than LOD_DISTANCE (drawn in full), past it (drawn with the part's
-    stand-in, if it has one; not when ``lods`` is off) and past IMPOSTOR_DISTANCE
-    (impostors, static batches only), so a cell of forest round the camera draws its far
-    trees coarse and its farthest as quads. An instance near (LOD_FADE_FRACTION) a
-    level's edge is drawn by both levels (``fade`` sub-batches), which dither against each
-    other. Where too many instances are in view, both distances come nearer
-    (:func:`budgeted_edges`). Sub-batches are kept (by ``view_id`` of their level) while
-    the same instances fall in each, so a camera turning on the spot uploads nothing;
-    impostors are one draw per model and band, across all batches, of the instances inside
-    the frustum ``planes`` (when given: batches are culled whole, impostors one by one, as
-    their rows are written every frame anyway), less those nearer instances almost surely
-    hide on the ``screen`` (engine.systems.coverage) when it is given."""
-    lod_limit, impostor_limit = frame_queue.LOD_DISTANCE, frame_queue.IMPOSTOR_DISTANCE
+    of detail: nearer than ``quality.lod_distance`` (drawn in full), past it (drawn with
+    the part's stand-in, if it has one; not when ``lods`` is off) and past
+    ``quality.impostor_distance`` (impostors, static batches only), so a cell of forest
+    round the camera draws its far trees coarse and its farthest as quads. An instance
+    near (``quality.lod_fade_fraction``) a level's edge is drawn by both levels (``fade``
+    sub-batches), which dither against each other. Where too many instances are in view,
+    both distances come nearer (:func:`budgeted_edges`, by the settings' budgets).
+    Sub-batches are kept (by ``view_id`` of their level) while the same instances fall in
+    each, so a camera turning on the spot uploads nothing; impostors are one draw per model
+    and band, across all batches, of the instances inside the frustum ``planes`` (when
+    given: batches are culled whole, impostors one by one, as their rows are written every
+    frame anyway), less those nearer instances almost surely hide on the ``screen``
+    (engine.systems.coverage) when it is given."""
+    lod_limit, impostor_limit = quality.lod_distance, quality.impostor_distance
     lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
     if not (lods or impostors):
         return visible, []
@@ -93,12 +95,16 @@ def split_by_detail(
         np.concatenate([g[2] for g in gaps.values()]) if gaps else np.zeros(0),
         lod_limit if lods else math.inf,
         impostor_limit if impostors else math.inf,
+        quality.full_detail_budget,
+        quality.stand_in_budget,
     )
     for (coarse, quads), indices in kinds.items():
         edges = [lod_limit] * coarse + [impostor_limit] * quads
         batches = [visible[i] for i in indices]
         counts, starts, gap = gaps[coarse, quads][:3]
-        measured = _levels_of(batches, counts, starts, gap, edges, seen[coarse, quads])
+        measured = _levels_of(
+            batches, counts, starts, gap, edges, seen[coarse, quads], quality.lod_fade_fraction
+        )
         for index, (batch, levels, inside) in zip(indices, measured, strict=True):
             if levels is None:
                 continue
@@ -132,13 +138,14 @@ def _drop_hidden(seen: dict, gaps: dict, screen: Screen) -> None:
         start = end
 
 
-def budgeted_edges(gap: np.ndarray, lod_limit: float, impostor_limit: float) -> tuple[float, float]:
+def budgeted_edges(
+    gap: np.ndarray, lod_limit: float, impostor_limit: float, full: int, coarse: int
+) -> tuple[float, float]:
     """The LOD and impostor distances for this frame: the configured ones, drawn nearer
-    where more instances in view would fall inside them than FULL_DETAIL_BUDGET and
-    STAND_IN_BUDGET allow, so a forest ten times as dense costs about the same in meshes
+    where more instances in view would fall inside them than the ``full`` and ``coarse``
+    (stand-in) budgets allow, so a forest ten times as dense costs about the same in meshes
     (it hides what is past its nearest trees anyway). Rounded down to EDGE_STEP metres, so
     a camera turning in an even forest keeps its sub-batches; infinite limits stay so."""
-    full, coarse = frame_queue.FULL_DETAIL_BUDGET, frame_queue.STAND_IN_BUDGET
     if math.isfinite(lod_limit) and len(gap) > full:
         kth = float(np.partition(gap, full)[full])
         lod_limit = min(lod_limit, max(math.floor(kth / EDGE_STEP) * EDGE_STEP, EDGE_STEP))
@@ -170,11 +177,12 @@ def _levels_of(
     gap: np.ndarray,
     edges: list[float],
     inside: np.ndarray | None,
+    fraction: float,
 ) -> list[tuple[Batch, Levels | None, np.ndarray | None]]:
     """Each batch's :func:`detail_levels` from its instances' slice of ``gap``, and its
     slice of ``inside``; None for a batch whose instances are all whole at the first level
     (drawn as it is)."""
-    levels = detail_levels(gap, edges, frame_queue.LOD_FADE_FRACTION)
+    levels = detail_levels(gap, edges, fraction)
     near_whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
     out = []
     for i, batch in enumerate(batches):

@@ -22,6 +22,7 @@ from engine.frame.builder import FrameBuilder, Instances, ViewRequest
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.queue import Batch, CameraView, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
+from engine.quality import QualitySettings
 from engine.resources import Viewport
 from engine.systems.base import ExtractionSystem
 from engine.systems.detail import Screen, split_by_detail
@@ -64,7 +65,7 @@ class RenderSystem(ExtractionSystem):
         size = (viewport.width, viewport.height)
         screen = (camera.view_projection, float(camera.projection[1, 1]), size)
         visible, impostors = self._by_detail(
-            visible, camera.position, frame, planes=planes, screen=screen
+            visible, camera.position, frame, world, planes=planes, screen=screen
         )
         assign_lights(visible, frame.queue.lights)
         self.culler.retain(batches)
@@ -74,13 +75,16 @@ class RenderSystem(ExtractionSystem):
         frame.keep(batches)
         frame.keep(visible)
         frame.share_instances(Instances(batches, self.culler.cull))
-        frame.provide_view("batches", lambda view, main: self._view_batches(view, main, frame))
+        frame.provide_view(
+            "batches", lambda view, main: self._view_batches(view, main, frame, world)
+        )
 
     def _by_detail(
         self,
         visible: list[Batch],
         eye,
         frame: FrameBuilder,
+        world: World,
         view: Hashable = "main",
         lods: bool = True,
         planes: np.ndarray | None = None,
@@ -92,17 +96,18 @@ class RenderSystem(ExtractionSystem):
             visible,
             eye,
             lambda level: frame.view_id(("detail", view, level)),
+            world.try_resource(QualitySettings) or QualitySettings(),
             lods,
             planes,
             screen,
         )
 
     def _view_batches(
-        self, view: ViewRequest, main: RenderQueue, frame: FrameBuilder
+        self, view: ViewRequest, main: RenderQueue, frame: FrameBuilder, world: World
     ) -> dict[str, object]:
         """What a secondary view sees: its instances one by one (a reflection's narrow
         frustum would take whole forests through a batch's wide sphere), those past
-        IMPOSTOR_DISTANCE from its eye as impostors (the rest keep their whole-batch LOD)."""
+        the impostor distance from its eye as impostors (the rest keep their whole-batch LOD)."""
         batches = list(self._batches.values())
         seen = self.culler.cull(
             view.id,
@@ -112,7 +117,7 @@ class RenderSystem(ExtractionSystem):
             view.pixels_per_radian,
             view.min_pixels,
         )
-        seen, impostors = self._impostors_of(seen, view.camera.position, frame, view.id)
+        seen, impostors = self._impostors_of(seen, view.camera.position, frame, world, view.id)
         lit = {b.id for b in main.batches}
         assign_lights([b for b in seen if b.id not in lit], main.lights)
         return {
@@ -122,10 +127,10 @@ class RenderSystem(ExtractionSystem):
         }
 
     def _impostors_of(
-        self, seen: list[Batch], eye, frame: FrameBuilder, view: Hashable
+        self, seen: list[Batch], eye, frame: FrameBuilder, world: World, view: Hashable
     ) -> tuple[list[Batch], list[ImpostorDraw]]:
         """:meth:`_by_detail` with the impostor band alone."""
-        return self._by_detail(seen, eye, frame, view, lods=False)
+        return self._by_detail(seen, eye, frame, world, view, lods=False)
 
     def _refresh_membership(self, world: World) -> None:
         generations = (

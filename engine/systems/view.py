@@ -1,5 +1,5 @@
-"""The view system: the frame's camera, its lights and its fog, which every other section
-is seen from (so it runs first of the frame's extraction)."""
+"""The view system: the frame's camera, its lights, its fog and the quality knobs the passes
+read, which every other section is seen from (so it runs first of the frame's extraction)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,10 @@ import numpy as np
 from engine.components.camera import Camera
 from engine.components.transform import Transform
 from engine.frame.builder import FrameBuilder
+from engine.frame.detail import DetailSettings
 from engine.frame.queue import CameraView
 from engine.math.matrices import perspective, view_from_world
+from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment, Viewport
 from engine.systems.base import ExtractionSystem
 from engine.systems.lights import gather_lights
@@ -21,7 +23,8 @@ log = logging.getLogger("engine")
 
 
 class ViewSystem(ExtractionSystem):
-    """Writes the view section: ``camera``, ``lights`` and the fog.
+    """Writes the view section: ``camera``, ``lights``, the fog and ``detail`` (from the
+    world's QualitySettings, read each frame).
 
     With no camera to draw from it warns once (and again each time a camera is lost after
     one was found), rather than drawing a silent fog-coloured frame.
@@ -46,6 +49,7 @@ class ViewSystem(ExtractionSystem):
             fog_color=env.fog_color,
             fog_density=env.fog_density,
             fog_gradient=env.fog_gradient,
+            detail=DetailSettings.of(world.try_resource(QualitySettings) or QualitySettings()),
         )
 
 

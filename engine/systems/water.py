@@ -20,6 +20,7 @@ from engine.frame.builder import FrameBuilder
 from engine.frame.queue import CameraView, RenderQueue
 from engine.frame.water import WaterFrame, WaterLevel, height_key
 from engine.math.frustum import boxes_visible, frustum_planes
+from engine.quality import QualitySettings
 from engine.resources import Clock, Viewport
 from engine.systems.base import ExtractionSystem
 from engine.world import World
@@ -190,7 +191,9 @@ def _union(rects: list[tuple[float, ...]], pad: float) -> tuple[float, float, fl
 class WaterSystem(ExtractionSystem):
     """The water section: visible tiles by height, and each height's reflection, a
     secondary view asked of the frame builder (the batches and terrain that the mirrored
-    camera sees above the surface); None when no water is in view, so no water pass works."""
+    camera sees above the surface; none where ``QualitySettings.water_reflections`` is off,
+    and the water is shaded without); None when no water is in view, so no water pass
+    works."""
 
     stage = "water"
 
@@ -207,6 +210,7 @@ class WaterSystem(ExtractionSystem):
         planes = frustum_planes(view_projection)
         clock = world.try_resource(Clock)
         time = clock.time if clock is not None else 0.0
+        quality = world.try_resource(QualitySettings) or QualitySettings()
         levels = []
         for height, members in group_by_height(tiles):
             seen, rects = [], []
@@ -224,7 +228,7 @@ class WaterSystem(ExtractionSystem):
                 screen_rect=_union(rects, pad),
                 wave_offset=np.array([wave_offset(t.wave_speed, time) for t in seen], np.float32),
             )
-            if queue.camera.position[1] > height:
+            if quality.water_reflections and queue.camera.position[1] > height:
                 level.reflection = reflection_queue(world, frame, level, settings)
             # Drawn in "pass" mode, or where the main target's depth cannot be copied.
             level.refraction = replace(queue, clip_plane=refraction_clip_plane(height))

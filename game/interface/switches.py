@@ -1,10 +1,10 @@
 """What the interface's buttons switch: shadows, water reflections, particles, the hour.
 
 - Shadows: the ``ShadowSettings`` resource's ``enabled`` (made when the world has none).
-- Reflections: the renderer's ``water_reflection`` pass. The engine has no setting for the
-  reflection alone (``WaterSettings.enabled`` takes the whole lake away), so the pass is
-  switched: the water is then shaded without a reflection. An app without a renderer (a
-  test's FakeApp) has nothing to switch, and the button is disabled.
+- Reflections: the ``QualitySettings`` resource's ``water_reflections`` (made when the world
+  has none): off, the WaterSystem asks for no mirrored view and the water is shaded without
+  a reflection (``WaterSettings.enabled`` would take the whole lake away). A world with no
+  water has nothing to reflect, and the button is disabled.
 - Particles: off takes every ``Emitter`` component off its entity and keeps it aside, so
   neither the ParticleSystem nor the ParticleRenderSystem sees it (nothing simulated,
   nothing drawn); on puts them back with no particles alive, to grow again. Emitters that
@@ -16,16 +16,15 @@
 from __future__ import annotations
 
 from engine.components.particles import Emitter
+from engine.components.water import WaterSurface
+from engine.quality import QualitySettings
 from engine.resources import TimeOfDay
 from engine.systems.daynight import set_time
 from engine.systems.shadow import ShadowSettings
 
-REFLECTION_PASS = "water_reflection"
-
 
 class Switches:
-    """The interface's switches for one app (an App, or anything with a ``world`` and,
-    for reflections, a ``renderer``)."""
+    """The interface's switches for one app (an App, or anything with a ``world``)."""
 
     def __init__(self, app) -> None:
         self.app = app
@@ -53,26 +52,24 @@ class Switches:
 
     # reflections
 
-    def _reflection_pass(self):
-        renderer = getattr(self.app, "renderer", None)
-        find = getattr(renderer, "pass_named", None)
-        return find(REFLECTION_PASS) if find is not None else None
-
     @property
     def can_reflect(self) -> bool:
-        return self._reflection_pass() is not None
+        return bool(self.world.get_component(WaterSurface))
 
     @property
     def reflections(self) -> bool:
-        found = self._reflection_pass()
-        return found is not None and bool(found.enabled)
+        settings = self.world.try_resource(QualitySettings)
+        return self.can_reflect and (settings is None or settings.water_reflections)
 
     def toggle_reflections(self) -> bool:
-        found = self._reflection_pass()
-        if found is None:
+        if not self.can_reflect:
             return False
-        found.enabled = not found.enabled
-        return found.enabled
+        settings = self.world.try_resource(QualitySettings)
+        if settings is None:
+            settings = QualitySettings()
+            self.world.set_resource(settings)
+        settings.water_reflections = not settings.water_reflections
+        return settings.water_reflections
 
     # particles
 

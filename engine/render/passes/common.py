@@ -8,7 +8,6 @@ import moderngl
 import numpy as np
 
 from engine.color import srgb_to_linear
-from engine.frame import queue as frame_queue
 from engine.frame.queue import MAX_POINT_LIGHTS, Batch, Lights, RenderQueue
 
 GL_CLIP_DISTANCE0 = 0x3000
@@ -189,18 +188,18 @@ def lod_fade_defines(batch: Batch) -> dict[str, int]:
     return {"LOD_FADE": 1} if batch.fade is not None else {}
 
 
-def lod_fade_edges(lower: float, upper: float) -> tuple[float, float, float]:
+def lod_fade_edges(lower: float, upper: float, fraction: float) -> tuple[float, float, float]:
     """``u_lod_edges`` for a level fading in past ``lower`` and out past ``upper`` (either
-    infinite for none: sent as a gap no instance reaches)."""
+    infinite for none: sent as a gap no instance reaches) over ``fraction`` of each."""
     lower, upper = max(lower, -LOD_NEVER), min(upper, LOD_NEVER)
-    return (lower, upper, frame_queue.LOD_FADE_FRACTION)
+    return (lower, upper, fraction)
 
 
-def bind_lod_fade(renderer, program: moderngl.Program, batch: Batch) -> None:
+def bind_lod_fade(renderer, program: moderngl.Program, batch: Batch, fraction: float) -> None:
     """Give a LOD_FADE program the batch's edges and its full mesh's bounds sphere (both
     levels of an instance measure its gap from the same sphere, so they dither apart)."""
     if batch.fade is None:
         return
-    set_uniform(program, "u_lod_edges", lod_fade_edges(*batch.fade))
+    set_uniform(program, "u_lod_edges", lod_fade_edges(*batch.fade, fraction))
     centre, radius = renderer.gpu_mesh(batch.mesh).bounds
     set_uniform(program, "u_bounds", (*(float(v) for v in centre), float(radius)))

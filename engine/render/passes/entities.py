@@ -6,14 +6,12 @@ alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern 
 
 from __future__ import annotations
 
-import math
-
 import moderngl
 import numpy as np
 
 from engine.assets.mesh import Material, MeshData
 from engine.color import srgb_to_linear
-from engine.frame import queue as frame_queue
+from engine.frame.detail import DetailSettings
 from engine.frame.queue import Batch, RenderQueue
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import (
@@ -66,14 +64,13 @@ def gap_to(batch: Batch, eye) -> float:
     return float(np.linalg.norm(np.asarray(batch.centre) - np.asarray(eye))) - batch.radius
 
 
-def lod_mesh_for(batch: Batch, gap: float) -> MeshData:
-    """The batch's stand-in when the extraction marked it ``far`` or all of it is
-    LOD_DISTANCE from the eye (``gap``, from :func:`gap_to`; views whose batches were not
-    split), else its mesh."""
-    limit = frame_queue.LOD_DISTANCE
-    if batch.lod_mesh is None or batch.near or not math.isfinite(limit):
+def lod_mesh_for(batch: Batch, gap: float, detail: DetailSettings) -> MeshData:
+    """The batch's stand-in when the extraction marked it ``far`` or all of it is the LOD
+    distance from the eye (``gap``, from :func:`gap_to`; views whose batches were not
+    split), else its mesh; always its mesh where stand-ins are off."""
+    if batch.lod_mesh is None or batch.near or not detail.stand_ins:
         return batch.mesh
-    return batch.lod_mesh if batch.far or gap > limit else batch.mesh
+    return batch.lod_mesh if batch.far or gap > detail.lod_distance else batch.mesh
 
 
 class EntityPass(RenderPass):
@@ -102,10 +99,10 @@ class EntityPass(RenderPass):
             uniforms.point_lights(program, batch.lights)
             self._bind_material(renderer, program, batch.material)
             bind_palette(renderer, program, batch)
-            bind_lod_fade(renderer, program, batch)
+            bind_lod_fade(renderer, program, batch, queue.detail.lod_fade_fraction)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
-            mesh = lod_mesh_for(batch, gap)
+            mesh = lod_mesh_for(batch, gap, queue.detail)
             vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
             renderer.count_draw(

@@ -12,6 +12,7 @@ import math
 import moderngl
 import numpy as np
 
+from engine.frame.detail import DetailSettings
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.queue import RenderQueue
 from engine.render.passes.base import RenderPass
@@ -50,7 +51,7 @@ class ImpostorPass(RenderPass):
         uniforms = PassUniforms(queue)
         try:
             for draw, impostor in zip(queue.impostors, baked, strict=True):
-                program = self._program(renderer, uniforms, draw.fade_from)
+                program = self._program(renderer, uniforms, draw.fade_from, queue.detail)
                 set_uniform(program, "u_centre", tuple(float(v) for v in impostor.centre))
                 set_uniform(program, "u_radius", float(impostor.radius))
                 set_uniform(program, "u_views", float(impostor.views))
@@ -62,7 +63,9 @@ class ImpostorPass(RenderPass):
             ctx.enable(moderngl.CULL_FACE)
 
     @staticmethod
-    def _program(renderer, uniforms: PassUniforms, fade_from: float | None) -> moderngl.Program:
+    def _program(
+        renderer, uniforms: PassUniforms, fade_from: float | None, detail: DetailSettings
+    ) -> moderngl.Program:
         """The impostor shader, dithered in past ``fade_from`` for a band's instances."""
         fading = {"LOD_FADE": 1} if fade_from is not None else {}
         program = renderer.shaders.get("impostor", POINT_LIGHTS=0, SPECULAR=0, **fading)
@@ -71,7 +74,8 @@ class ImpostorPass(RenderPass):
             set_uniform(program, "u_albedo", ALBEDO_UNIT)
             set_uniform(program, "u_normals", NORMAL_UNIT)
         if fade_from is not None:
-            set_uniform(program, "u_lod_edges", lod_fade_edges(fade_from, math.inf))
+            edges = lod_fade_edges(fade_from, math.inf, detail.lod_fade_fraction)
+            set_uniform(program, "u_lod_edges", edges)
         return program
 
     def release(self) -> None:

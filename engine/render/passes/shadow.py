@@ -86,15 +86,16 @@ class ShadowPass(RenderPass):
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.polygon_offset = POLYGON_OFFSET
+        stand_ins = queue.detail.stand_ins
         signatures = [
-            (_signature(cascade, cascade.casters), _versions(cascade.movers))
+            ((_signature(cascade, cascade.casters), stand_ins), _versions(cascade.movers))
             for cascade in frame.cascades
         ]
         if signatures != self._signatures:
             if self._movers_drawn or any(c.movers for c in frame.cascades):
-                self._draw_with_movers(renderer, frame, [s[0] for s in signatures])
+                self._draw_with_movers(renderer, frame, [s[0] for s in signatures], stand_ins)
             else:
-                self._draw_still(renderer, frame, signatures)
+                self._draw_still(renderer, frame, signatures, stand_ins)
             self._signatures = signatures
         ctx.polygon_offset = (0.0, 0.0)
         ctx.enable(moderngl.CULL_FACE)
@@ -107,15 +108,21 @@ class ShadowPass(RenderPass):
         self._signatures = [None] * len(self._signatures)
         self._still_held = [None] * len(self._still_held)
 
-    def _draw_still(self, renderer, frame: ShadowFrame, signatures: list[tuple]) -> None:
+    def _draw_still(
+        self, renderer, frame: ShadowFrame, signatures: list[tuple], stand_ins: bool
+    ) -> None:
         """No movers: each changed cascade's casters straight into the map."""
         for index, cascade in enumerate(frame.cascades):
             if self._signatures[index] != signatures[index]:
-                self._draw_tile(renderer, self._fbo, index, cascade, cascade.casters)
+                self._draw_tile(
+                    renderer, self._fbo, index, cascade, cascade.casters, stand_ins=stand_ins
+                )
                 self._still_held[index] = None
                 self.redrawn += 1
 
-    def _draw_with_movers(self, renderer, frame: ShadowFrame, still: list[tuple]) -> None:
+    def _draw_with_movers(
+        self, renderer, frame: ShadowFrame, still: list[tuple], stand_ins: bool
+    ) -> None:
         """The still casters into the second atlas (the cascades where they changed), that
         atlas copied whole into the map, and every cascade's movers drawn over it. A whole
         copy, not a tile's: llvmpipe blits a scissored region ten times slower than all of
@@ -126,7 +133,9 @@ class ShadowPass(RenderPass):
             self._still_fbo = _depth_framebuffer(ctx, self._still_map)
         for index, cascade in enumerate(frame.cascades):
             if self._still_held[index] != still[index]:
-                self._draw_tile(renderer, self._still_fbo, index, cascade, cascade.casters)
+                self._draw_tile(
+                    renderer, self._still_fbo, index, cascade, cascade.casters, stand_ins=stand_ins
+                )
                 self._still_held[index] = still[index]
                 self.redrawn += 1
         self._fbo.scissor = None
@@ -134,7 +143,9 @@ class ShadowPass(RenderPass):
         ctx.copy_framebuffer(self._fbo, self._still_fbo)
         for index, cascade in enumerate(frame.cascades):
             if cascade.movers:
-                self._draw_tile(renderer, self._fbo, index, cascade, cascade.movers, clear=False)
+                self._draw_tile(
+                    renderer, self._fbo, index, cascade, cascade.movers, False, stand_ins
+                )
                 self.moved += 1
         self._movers_drawn = any(c.movers for c in frame.cascades)
 
@@ -157,9 +168,17 @@ class ShadowPass(RenderPass):
         return ((index % columns) * size, (index // columns) * size, size, size)
 
     def _draw_tile(
-        self, renderer, fbo, index: int, cascade, batches: list[Batch], clear: bool = True
+        self,
+        renderer,
+        fbo,
+        index: int,
+        cascade,
+        batches: list[Batch],
+        clear: bool = True,
+        stand_ins: bool = True,
     ) -> None:
-        """Draw ``batches`` into cascade ``index``'s tile of ``fbo`` (cleared first)."""
+        """Draw ``batches`` into cascade ``index``'s tile of ``fbo`` (cleared first), with
+        stand-ins past the first cascade where ``stand_ins``."""
         viewport = self._viewport(index)
         fbo.viewport = viewport
         fbo.scissor = viewport
@@ -177,7 +196,7 @@ class ShadowPass(RenderPass):
                 set_uniform(program, "u_alpha_cutoff", batch.material.alpha_cutoff)
                 set_uniform(program, "u_texture", 0)
                 renderer.textures.get(batch.material.texture).use(0)
-            mesh = caster_mesh(batch, index)
+            mesh = caster_mesh(batch, index, stand_ins)
             vao = renderer.batch_vertex_array(batch, program, mesh)
             vao.render(moderngl.TRIANGLES, instances=batch.instance_count)
             self.triangles += mesh.triangle_count * batch.instance_count
@@ -254,10 +273,16 @@ class ShadowPass(RenderPass):
         self._written.clear()
 
 
-def caster_mesh(batch: Batch, cascade: int) -> MeshData:
+def caster_mesh(batch: Batch, cascade: int, stand_ins: bool = True) -> MeshData:
     """What a caster draws into cascade ``cascade``: past the first, whose texels are a few
-    centimetres, its LOD stand-in where it has one (cut-outs keep their exact outline)."""
-    if cascade > 0 and batch.lod_mesh is not None and batch.material.alpha_cutoff <= 0.0:
+    centimetres, its LOD stand-in where it has one and ``stand_ins`` (the detail section's:
+    off where the LOD distance is infinite); cut-outs keep their exact outline."""
+    if (
+        stand_ins
+        and cascade > 0
+        and batch.lod_mesh is not None
+        and batch.material.alpha_cutoff <= 0.0
+    ):
         return batch.lod_mesh
     return batch.mesh
 

@@ -212,6 +212,7 @@ class TerrainPass(RenderPass):
                         renderer.outputs.shadows.bind(program, queue.shadows)
                     if holds.get(id(program)) is not terrain:
                         self._terrain_uniforms(program, terrain)
+                        set_uniform(program, "u_layer_bias", queue.detail.ground_sharpness)
                         holds[id(program)] = terrain
                     if textured is not terrain:
                         self._bind_textures(renderer, terrain)
