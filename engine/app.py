@@ -13,8 +13,11 @@ from pathlib import Path
 
 from engine.extraction import default_extraction
 from engine.picking import RaycastHit
+from engine.quality import FrameQuality, QualitySettings
+from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.renderer import Renderer
+from engine.resolution import DynamicResolution
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.schedule import Which
 from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Scheduler
@@ -80,6 +83,8 @@ class App:
         self._target: RenderTarget
         self._open_context(title, vsync)
         self.renderer = Renderer(self.ctx)
+        self.software = is_software_renderer(self.ctx)
+        self.resolution = DynamicResolution()
 
     def _open_context(self, title: str, vsync: bool) -> None:
         if not self.headless:
@@ -204,8 +209,25 @@ class App:
             self._present()
         self.clock.frame += 1
         self.frames_done += 1
+        frame_ms = (time.perf_counter() - start) * 1000
         self.stats.cpu_ms.append((time.thread_time() - cpu_start) * 1000)
-        self.stats.frame_ms.append((time.perf_counter() - start) * 1000)
+        self.stats.frame_ms.append(frame_ms)
+        self.resolution.observe(frame_ms, self.quality, self.software)
+
+    @property
+    def quality(self) -> QualitySettings:
+        """The world's QualitySettings (made with the defaults if it has none)."""
+        settings = self.world.try_resource(QualitySettings)
+        if settings is None:
+            settings = QualitySettings()
+            self.world.set_resource(settings)
+        return settings
+
+    @property
+    def render_scale(self) -> float:
+        """The scale the next frame's 3D stages draw at (``QualitySettings.render_scale``,
+        or what ``auto`` chose)."""
+        return self.resolution.scale(self.quality, self.software)
 
     def _present(self) -> None:
         """Copy the frame's colour to the window. Rendering off-screen in a window too keeps
@@ -217,7 +239,9 @@ class App:
 
     def _render(self, target) -> None:
         queue = self.extraction.run(self.world, self.stats, catch=not self.strict)
-        draw = self.renderer.render(queue, target)
+        scale = self.render_scale
+        self.stats.render_scale.append(scale)
+        draw = self.renderer.render(queue, target, FrameQuality.of(self.quality, scale))
         self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
         self.stats.vertices = draw.vertices
         self.stats.culled_batches = queue.culled_batches

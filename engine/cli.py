@@ -39,6 +39,16 @@ def parse_size(text: str) -> tuple[int, int]:
     raise argparse.ArgumentTypeError(f"bad size {text!r}: expected WIDTHxHEIGHT, e.g. 1280x720")
 
 
+def render_scale(text: str) -> float | str:
+    """``--render-scale``: ``auto`` or a number in [0.125, 1], as an argparse ``type=``."""
+    from engine.quality import parse_render_scale
+
+    try:
+        return parse_render_scale(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def _int_at_least(minimum: int) -> Callable[[str], int]:
     """An argparse ``type=`` for whole numbers >= ``minimum`` with a readable refusal."""
 

@@ -86,6 +86,26 @@ class QualitySettings:
             raise ValueError(f"lod_fade_fraction must be in [0, 1), got {self.lod_fade_fraction}")
 
 
+@dataclass(frozen=True, slots=True)
+class FrameQuality:
+    """What the Renderer is told of the settings for one frame (it never reads the world):
+    the 3D stages at ``scale`` of the output size, brought to it sharpened (by
+    ``sharpness``) or plain bilinear, and the texture filter."""
+
+    scale: float = 1.0
+    sharpen: bool = True
+    sharpness: float = 0.5
+    texture_filter: TextureFilter = AUTO
+
+    @classmethod
+    def of(cls, settings: QualitySettings, scale: float) -> FrameQuality:
+        sharpen = settings.upscale == "sharpen"
+        return cls(scale, sharpen, settings.sharpness, settings.texture_filter)
+
+
+NATIVE = FrameQuality()
+
+
 def parse_render_scale(text: str) -> RenderScale:
     """A command line's ``--render-scale``: ``auto`` or a number in [0.125, 1]."""
     if text.strip().lower() == AUTO:

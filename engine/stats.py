@@ -78,6 +78,7 @@ def _median(values: Series) -> float:
 class FrameStats:
     frame_ms: Series = field(default_factory=Series)
     cpu_ms: Series = field(default_factory=Series)
+    render_scale: Series = field(default_factory=Series)  # of each frame's 3D stages
     systems_ms: dict[str, Series] = field(default_factory=lambda: defaultdict(Series))
     passes_ms: dict[str, Series] = field(default_factory=lambda: defaultdict(Series))
     draw_calls: int = 0
@@ -104,6 +105,10 @@ class FrameStats:
             },
             "fps": 1000.0 / frame_median if frame_median > 0 else 0.0,
             "cpu_ms": {"median": _median(self.cpu_ms)},
+            "render_scale": {
+                "median": _median(self.render_scale),
+                "last": self.render_scale[-1] if len(self.render_scale) else 1.0,
+            },
             "draw_calls": self.draw_calls,
             "triangles": self.triangles,
             "vertices": self.vertices,

@@ -37,7 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(
         dest="command",
         required=True,
-        metavar="{scene,shadows,pass,crowd,particles,ticks,startup,soak}",
+        metavar="{scene,shadows,pass,crowd,particles,ticks,startup,soak,compare}",
     )
     scene = commands.add_parser(
         "scene",
@@ -51,6 +51,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--warmup", type=non_negative_int, default=10, metavar="K", help="frames before (10)"
     )
     scene.add_argument("--passes", action="store_true", help="time each render pass (GL sync)")
+    scene.add_argument(
+        "--screenshot", type=Path, metavar="PATH", help="write the last measured frame here"
+    )
     shadows = commands.add_parser(
         "shadows",
         help="what shadows cost a frame: off, on, one cascade and naive, A/B in one run",
@@ -129,6 +132,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     startup.add_argument("--no-ursina", action="store_true", help="time only the demo")
     startup.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
+    compare = commands.add_parser(
+        "compare", help="SSIM of two frames' luminance (e.g. two --screenshot PNGs)"
+    )
+    compare.add_argument("first", type=Path, metavar="A.png")
+    compare.add_argument("second", type=Path, metavar="B.png")
+    compare.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
     soak = commands.add_parser(
         "soak",
         help="make and drop models, entities, water and targets for N frames: GL objects "
@@ -164,7 +173,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             result: object = run_forest(args.size, entities, args.frames, args.warmup, args.passes)
         else:
             build = scene_build(args)
-            result = run_scene(args.size, args.frames, args.warmup, args.passes, build, args.moving)
+            result = run_scene(
+                args.size, args.frames, args.warmup, args.passes, build, args.moving,
+                args.screenshot,
+            )  # fmt: skip
         print_table(("metric", "value"), scene_rows(result))
     elif args.command == "shadows":
         from engine.bench.shadows import SHADOW_COLUMNS, run_shadows, shadow_rows
@@ -202,6 +214,14 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         result = run_soak(args.frames, args.warmup)
         print_table(("metric", "start", "end"), soak_rows(result))
+    elif args.command == "compare":
+        from engine.bench.compare import compare_files, compare_rows
+
+        for path in (args.first, args.second):
+            if not path.is_file():
+                parser.error(f"argument {path}: no such file")
+        result = compare_files(args.first, args.second)
+        print_table(("metric", "value"), compare_rows(result))
     elif args.command == "startup":
         from engine.bench.startup import run_startup, startup_rows
 

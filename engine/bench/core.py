@@ -4,6 +4,7 @@ and the command line's defaults. No GL at import, so ``ticks`` and the parser lo
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib
 import json
 import statistics
@@ -12,7 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from engine.atomic import write_text_atomically
-from engine.cli import parse_size, positive_int
+from engine.cli import parse_size, positive_int, render_scale
 
 if TYPE_CHECKING:
     from engine.app import App
@@ -103,6 +104,13 @@ def add_scene_flags(command: argparse.ArgumentParser) -> None:
         metavar="N",
         help="--preset forest: trees (1000)",
     )
+    command.add_argument(
+        "--render-scale",
+        type=render_scale,
+        default=None,
+        metavar="S|auto",
+        help="the 3D stages' scale of the output size (the default: auto on a CPU rasteriser)",
+    )
     command.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
 
 
@@ -119,10 +127,22 @@ def scene_build(args: argparse.Namespace) -> Callable[[App], object] | None:
     """The ``build`` a subcommand runs: ``--scene``'s function, ``--preset``'s builder, or
     None (the built-in scene)."""
     if args.preset is None:
-        return args.scene
-    from engine.bench.presets import preset_builder
+        build = args.scene
+    else:
+        from engine.bench.presets import preset_builder
 
-    return preset_builder(args.preset, args.entities)
+        build = preset_builder(args.preset, args.entities)
+    scale = getattr(args, "render_scale", None)
+    return build if scale is None else functools.partial(_build_at_scale, build, scale)
+
+
+def _build_at_scale(build: Callable[[App], object] | None, scale: float | str, app: App):
+    """``build`` (the built-in scene when None), then the scene's render scale set."""
+    from engine.bench.scene import build_bench_scene
+
+    built = (build or build_bench_scene)(app)
+    app.quality.render_scale = scale
+    return built
 
 
 def alternating_frames(app: App, pairs: int, switch: Callable[[bool], None]) -> dict:

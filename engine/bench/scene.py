@@ -4,6 +4,7 @@ in, and the frame stats of a plain run."""
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -119,16 +120,19 @@ def run_scene(
     passes: bool,
     build: Callable[[App], object] | None = None,
     moving: bool = False,
+    screenshot: Path | None = None,
 ) -> dict:
     """Warm up (shader compiles, uploads), then measure ``frames`` frames; the stats summary,
     with what the builder said of its scene when it returned a dict (a preset's vertex
-    count)."""
+    count). ``screenshot``: where to write the last measured frame, as the player saw it."""
     app, built = built_scene_app(size, build, moving)
     try:
         app.renderer.profile = passes
         app.run(warmup)
         app.stats = FrameStats()
         app.run(frames)
+        if screenshot is not None:
+            app.screenshot(screenshot)
         summary = app.stats.summary(app.size)
         if isinstance(built, dict):
             summary.update(built)
@@ -143,6 +147,8 @@ def scene_rows(summary: dict) -> list[tuple[str, str]]:
         ("frame_ms median", f"{summary['frame_ms']['median']:.2f}"),
         ("frame_ms p95", f"{summary['frame_ms']['p95']:.2f}"),
         ("fps", f"{summary['fps']:.1f}"),
+        ("render_scale median", f"{summary['render_scale']['median']:.3f}"),
+        ("render_scale last", f"{summary['render_scale']['last']:.3f}"),
         ("cpu_ms median", f"{summary['cpu_ms']['median']:.2f}"),
         ("draw_calls", str(summary["draw_calls"])),
         ("triangles", str(summary["triangles"])),

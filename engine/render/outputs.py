@@ -14,6 +14,7 @@ if TYPE_CHECKING:
     import moderngl
 
     from engine.frame.queue import ShadowFrame
+    from engine.quality import FrameQuality
 
 
 class ShadowMaps(Protocol):
@@ -36,3 +37,7 @@ class FrameOutputs:
     refractions: dict[int, tuple[moderngl.Texture, moderngl.Texture]] = field(default_factory=dict)
     # Preview windows' images by id() of the GUI layer that shows each (this frame's).
     previews: dict[int, moderngl.Texture] = field(default_factory=dict)
+    # The 3D stages' colour when they drew below the output size, and how to bring it up
+    # (the post stage's upscale); None when they drew into the output itself.
+    scene: moderngl.Texture | None = None
+    upscale: FrameQuality | None = None

@@ -10,6 +10,8 @@ import numpy as np
 
 from engine.assets.mesh import MeshData
 from engine.frame.queue import Batch, RenderQueue
+from engine.quality import NATIVE, FrameQuality
+from engine.render.framebuffer import RenderTarget, scaled, target_size
 from engine.render.gl_objects import GlObjects
 from engine.render.gpu_mesh import GpuMesh, instance_data
 from engine.render.impostors import ImpostorCache
@@ -18,7 +20,7 @@ from engine.render.passes import default_passes
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import GL_CLIP_DISTANCE0
 from engine.render.shaders import ShaderLibrary
-from engine.render.textures import TextureCache
+from engine.render.textures import MIP_NEAREST, TextureCache
 
 
 @dataclass(slots=True)
@@ -64,6 +66,7 @@ class Renderer:
         self.gl_objects = GlObjects.of(ctx)  # counts from here if the context came from elsewhere
         self.shaders = ShaderLibrary(ctx)
         self.textures = TextureCache(ctx)
+        self._default_filter = self.textures.filter  # the context's: see default_filter
         self.impostors = ImpostorCache(ctx)  # far instances' baked views
         self.passes: dict[str, list[RenderPass]] = default_passes()
         self._meshes: dict[int, tuple[MeshData, GpuMesh]] = {}
@@ -71,6 +74,7 @@ class Renderer:
         self.profile = False
         self.stats = DrawStats()
         self.outputs = FrameOutputs()
+        self._scene_target: RenderTarget | None = None  # the 3D stages below output size
 
     def gpu_mesh(self, mesh: MeshData) -> GpuMesh:
         entry = self._meshes.get(id(mesh))
@@ -168,29 +172,67 @@ class Renderer:
                 self._timed(f"{label}.{render_pass.name}", render_pass.draw, queue, target)
         self.ctx.disable_direct(GL_CLIP_DISTANCE0)
 
-    def render(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
-        """Pre passes, the scene, post passes, transparent passes, overlay passes; with
-        ``profile`` on, each is
-        timed by finishing the GL queue around it (timer queries return nothing useful on
-        llvmpipe). ``outputs`` starts empty: what a pass hands another is this frame's."""
+    def render(
+        self, queue: RenderQueue, target: moderngl.Framebuffer, quality: FrameQuality = NATIVE
+    ) -> DrawStats:
+        """Pre passes, the scene, surface and transparent passes, all at ``quality.scale`` of
+        ``target``'s size; then post passes (the upscale first) and overlay passes at its
+        size. With ``profile`` on, each is timed by finishing the GL queue around it (timer
+        queries return nothing useful on llvmpipe). ``outputs`` starts empty: what a pass
+        hands another is this frame's."""
         self.stats = DrawStats()
         self.outputs = FrameOutputs()
+        self.textures.filter = self._texture_filter(quality.texture_filter)
+        scene = self._scene_framebuffer(target, quality.scale)
+        if scene is not target:
+            self.outputs.scene, self.outputs.upscale = self._scene_target.color, quality
         for render_pass in (p for ps in self.passes.values() for p in ps if p.enabled):
             render_pass.begin_frame(self)
         for render_pass in self.passes["pre"]:
             if render_pass.enabled:
-                self._timed(render_pass.name, render_pass.draw, queue, target)
-        self._timed("main", self._draw_main, queue, target)
-        after = ("post", "transparent", "overlay")
-        for render_pass in (p for stage in after for p in self.passes[stage]):
-            if not render_pass.enabled:
-                continue
-            target.use()
-            self._timed(render_pass.name, render_pass.draw, queue, target)
+                self._timed(render_pass.name, render_pass.draw, queue, scene)
+        self._timed("main", self._draw_main, queue, scene)
+        for stage, into in (("surface", scene), ("transparent", scene), ("post", target)):
+            self._draw_stage(stage, queue, into)
+        self._draw_stage("overlay", queue, target)
         self._evict(queue.live_batch_ids)
         self.textures.end_frame()
         self.impostors.end_frame()
         return self.stats
+
+    def _draw_stage(self, stage: str, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
+        for render_pass in self.passes[stage]:
+            if render_pass.enabled:
+                target.use()
+                self._timed(render_pass.name, render_pass.draw, queue, target)
+
+    def _texture_filter(self, name: str) -> tuple[int, int] | None:
+        if name == "trilinear":
+            return None  # as uploaded
+        if name == "mip_nearest":
+            return MIP_NEAREST
+        return self._default_filter
+
+    def _scene_framebuffer(
+        self, target: moderngl.Framebuffer, scale: float
+    ) -> moderngl.Framebuffer:
+        """Where the 3D stages draw: ``target`` itself at scale 1, else a target of ours at
+        the scaled size (kept while the size holds: the scale moves in a few steps)."""
+        size = target_size(target)
+        small = scaled(size, scale)
+        if small == size:
+            self._release_scene_target()
+            return target
+        if self._scene_target is None or self._scene_target.size != small:
+            self._release_scene_target()
+            self._scene_target = RenderTarget(self.ctx, small)
+            self._scene_target.color.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        return self._scene_target.fbo
+
+    def _release_scene_target(self) -> None:
+        if self._scene_target is not None:
+            self._scene_target.release()
+            self._scene_target = None
 
     def _draw_main(self, _renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         self.draw_scene(queue, target, "main", transparent=False)
@@ -222,6 +264,7 @@ class Renderer:
         for render_pass in (p for ps in self.passes.values() for p in ps):
             render_pass.release()
         self._evict(set())
+        self._release_scene_target()
         for _, mesh in self._meshes.values():
             mesh.release()
         self._meshes.clear()

@@ -3,10 +3,12 @@
 ``pre`` passes draw what the main view needs first (shadow maps, water reflection and
 refraction) and may call ``Renderer.draw_scene`` with their own camera and clip plane;
 ``scene`` passes draw the lit world into the main target front to back, sky last (reflections
-reuse them); ``post`` passes draw over it (water surface); ``transparent`` passes draw
-blended things that write no depth (particles) after the water, and inside reflections
-after the scene passes; ``overlay`` passes draw the interface on top (GUI, text last),
-after everything else and never inside ``draw_scene``, so no reflection holds them.
+reuse them); ``surface`` passes draw over it (water refraction and surface); ``transparent``
+passes draw blended things that write no depth (particles) after the water, and inside
+reflections after the scene passes. All of these draw at the render scale. ``post`` passes
+work on the finished 3D frame at the output size (first the upscale from the render scale);
+``overlay`` passes draw the interface on top (GUI, text last), after everything else and
+never inside ``draw_scene``, so no reflection holds them.
 """
 
 from __future__ import annotations
@@ -20,11 +22,12 @@ from engine.render.passes.previews import PreviewPass
 from engine.render.passes.shadow import ShadowPass
 from engine.render.passes.sky import SkyPass
 from engine.render.passes.terrain import TerrainPass
+from engine.render.passes.upscale import UpscalePass
 from engine.render.passes.water import WaterPass
 from engine.render.passes.water_reflection import WaterReflectionPass
 from engine.render.passes.water_refraction import WaterRefractionPass
 
-STAGES = ("pre", "scene", "post", "transparent", "overlay")
+STAGES = ("pre", "scene", "surface", "transparent", "post", "overlay")
 
 
 def default_passes() -> dict[str, list[RenderPass]]:
@@ -32,7 +35,8 @@ def default_passes() -> dict[str, list[RenderPass]]:
     return {
         "pre": [ShadowPass(), WaterReflectionPass(), PreviewPass()],
         "scene": [EntityPass(), ImpostorPass(), TerrainPass(), SkyPass()],
-        "post": [WaterRefractionPass(), WaterPass()],
+        "surface": [WaterRefractionPass(), WaterPass()],
         "transparent": [ParticlePass()],
+        "post": [UpscalePass()],
         "overlay": [GuiPass()],
     }
