@@ -31,7 +31,14 @@ from engine.app import App
 from engine.assets.bmfont import load_font
 from engine.assets.loader import load_model
 from engine.assets.mesh import Material, Model
-from engine.cli import CliParser, float_between, parse_size, positive_int, run_cli
+from engine.cli import (
+    CliParser,
+    float_between,
+    parse_size,
+    positive_int,
+    render_scale,
+    run_cli,
+)
 from engine.components import (
     Animator,
     Camera,
@@ -150,6 +157,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--headless", action="store_true", help="render off-screen, no window")
     parser.add_argument(
+        "--render-scale",
+        type=render_scale,
+        metavar="S|auto",
+        help="the 3D view's scale of the window (auto: holds 30 fps on a CPU rasteriser)",
+    )
+    parser.add_argument(
         "--size", type=parse_size, default=(1024, 768), metavar="WxH", help="(1024x768)"
     )
     parser.add_argument(
@@ -233,6 +246,8 @@ def _show(args: argparse.Namespace, title: str, build) -> int:
     app = App(size=args.size, title=title, headless=args.headless or None)
     try:
         build(app)
+        if args.render_scale is not None:
+            app.quality.render_scale = args.render_scale
         headless = app.window is None
         app.run(args.frames if args.frames is not None else (1 if headless else None))
         screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)

@@ -10,7 +10,14 @@ from pathlib import Path
 
 from engine.app import App, display_available
 from engine.atomic import write_text_atomically
-from engine.cli import CliParser, float_between, non_negative_int, parse_size, run_cli
+from engine.cli import (
+    CliParser,
+    float_between,
+    non_negative_int,
+    parse_size,
+    render_scale,
+    run_cli,
+)
 from engine.systems.daynight import set_time
 from game.controls import TimeControls
 from game.interface import add_interface
@@ -49,6 +56,12 @@ def _parser() -> CliParser:
         f"({DEFAULT_RESOLUTION}); the land's extent stays the same",
     )
     parser.add_argument(
+        "--render-scale",
+        type=render_scale,
+        metavar="S|auto",
+        help="the 3D scene's scale of the window (auto: holds 30 fps on a CPU rasteriser)",
+    )
+    parser.add_argument(
         "--time-of-day",
         type=float_between(0.0, 24.0),
         metavar="H",
@@ -80,6 +93,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         build_scene(app, seed=args.seed, terrain_size=args.terrain_size)
         if args.time_of_day is not None:
             set_time(app.world, args.time_of_day)
+        if args.render_scale is not None:
+            app.quality.render_scale = args.render_scale
         app.add_system(TimeControls())
         add_interface(app, seed=args.seed, terrain_size=args.terrain_size)
         if args.record is not None:

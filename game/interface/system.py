@@ -233,7 +233,11 @@ class InterfaceSystem(ExtractionSystem):
         fps = len(new) / elapsed if elapsed > 0 and new else (1000.0 / ms if ms > 0 else 0.0)
         draws, triangles = _draws(self.app, stats)
         fps_text = f"{fps:.0f} fps" if fps else "-- fps"
-        text = f"{fps_text}   {ms:.1f} ms\n{draws} draw calls   {triangles:,} triangles"
+        scale = getattr(self.app, "render_scale", 1.0)
+        text = (
+            f"{fps_text}   {ms:.1f} ms   scale {scale:.2f}\n"
+            f"{draws} draw calls   {triangles:,} triangles"
+        )
         world.component(self.interface.widgets.stats_label, TextLabel).text = text
         self._stats_at, self._stats_frames = wall, frame_ms.total
 
