@@ -28,6 +28,7 @@ from game.character.clips import (
 )
 from game.character.gait import RUN_PERIOD, RUN_SPEED, WALK_PERIOD, WALK_SPEED
 from game.character.skeleton import HEIGHT, JOINT_NAMES, build_skeleton
+from game.character.store import cached_parts
 from game.character.texture import build_texture
 
 __all__ = [
@@ -54,11 +55,12 @@ def build_character() -> Model:
     stand-in (``build_mesh(LOD_DETAIL)``) for distance and the far shadow cascades, its
     skeleton and the idle, walk and run clips. Faces +Z, feet at y = 0, about 1.82 m tall."""
     material = Material("hiker", texture=build_texture(), shine_damper=8.0, reflectivity=0.04)
+    (mesh, lod), clips = cached_parts(lambda: [build_mesh(), build_mesh(LOD_DETAIL)], build_clips)
     return Model(
-        [ModelPart(build_mesh(), material, lod_mesh=build_mesh(LOD_DETAIL))],
+        [ModelPart(mesh, material, lod_mesh=lod)],
         source="<procedural hiker>",
         skeleton=build_skeleton(),
-        animations=build_clips(),
+        animations=clips,
     )
 
 
