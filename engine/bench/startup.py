@@ -2,7 +2,8 @@
 next to Ursina's first frame of a 128 x 128 terrain and 100 trees, timed in the same run.
 
 Each side is a fresh process, timed wall to wall (``time.perf_counter`` around
-``subprocess.run``): one warm-up run, then the median of ``runs``. Ursina is never a project
+``subprocess.run``): one warm-up run (it fills the asset cache and writes the bytecode), then
+the median of ``runs``. Ursina is never a project
 dependency: it is installed into a throwaway venv (``python3 -m venv`` + ``pip install
 ursina``), a temporary one unless ``--ursina-venv DIR`` names one to keep and reuse.
 """
@@ -103,11 +104,23 @@ def ours_command(tmp: Path) -> list[str]:
     ]  # fmt: skip
 
 
-def run_ours(runs: int, tmp: Path) -> dict:
+def ours_env(tmp: Path) -> dict[str, str]:
+    """The demo's environment: the project on the path, and its bytecode compiled by the
+    warm-up into ``tmp`` (PYTHONPYCACHEPREFIX), as an install compiles it (the Ursina side
+    runs from pip's compiled packages). Where a shell sets PYTHONDONTWRITEBYTECODE, every
+    timed run would otherwise compile the sources again (~0.2 s); nothing is written into
+    the checkout either way."""
     env = {
         **os.environ,
         "PYTHONPATH": os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
+        "PYTHONPYCACHEPREFIX": str(tmp / "pycache"),
     }
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
+def run_ours(runs: int, tmp: Path) -> dict:
+    env = ours_env(tmp)
     cmd = ours_command(tmp)
     times = time_command(
         cmd, runs, cwd=ROOT, env=env, what="python -m game", check=tmp / "ours.png"
