@@ -134,8 +134,11 @@ def _distance_in_alpha(image: ImageData) -> ImageData:
 @functools.lru_cache(maxsize=1)
 def default_font() -> Font:
     """The engine's own font: DejaVu Sans as a signed distance field (printable ASCII and
-    some Latin-1), made by :mod:`engine.assets.fontgen`. One shared object: don't modify."""
-    return load_font(DEFAULT_FONT)
+    some Latin-1), made by :mod:`engine.assets.fontgen`. One shared object: don't modify.
+    Read back from the asset cache on a warm start (:mod:`engine.assets.font_cache`)."""
+    from engine.assets.font_cache import cached_font  # it builds on this module
+
+    return cached_font(DEFAULT_FONT)
 
 
 def parse_bmfont(path: str | Path) -> FontFile:
