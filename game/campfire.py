@@ -9,10 +9,15 @@ can call them wherever it stands a fire or a tree.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
 
+from engine.assets import mesh as mesh_module
+from engine.assets import noise as noise_module
+from engine.assets import shapes as shapes_module
+from engine.assets.cache import cached_arrays
 from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.assets.noise import fbm3
 from engine.assets.shapes import cylinder, disk, displace, icosphere, merge, transform_matrix
@@ -60,6 +65,9 @@ def _stone(seed: int) -> MeshData:
 
 
 _MODELS: dict[int, Model] = {}
+_NAMES = ("campfire_stones", "campfire_logs", "campfire_ash")
+_FIELDS = ("positions", "normals", "uvs", "indices")
+_SOURCES = (sys.modules[__name__], noise_module, shapes_module, mesh_module)
 _ASH: list[Material] = []
 
 
@@ -83,6 +91,35 @@ def campfire_model(seed: int = 0) -> Model:
     about 1.3 m across with its foot at the origin; shared per seed."""
     if seed in _MODELS:
         return _MODELS[seed]
+    stones, logs, ash = _campfire_meshes(seed)
+    model = Model(
+        [
+            ModelPart(stones, models.material("rock")),
+            ModelPart(logs, models.material("bark")),
+            ModelPart(ash, _ash()),
+        ],
+        source=f"<procedural campfire {seed}>",
+    )
+    _MODELS[seed] = model
+    return model
+
+
+def _campfire_meshes(seed: int) -> list[MeshData]:
+    """The stones, logs and ash, read back from the asset cache on a warm start (the noisy
+    pebbles take ~50 ms to make); editing this module or its shape makers invalidates it."""
+    made: list[list[MeshData]] = []
+
+    def build() -> dict[str, np.ndarray]:
+        made.append(_make_meshes(seed))
+        return {f"{i}.{f}": getattr(m, f) for i, m in enumerate(made[-1]) for f in _FIELDS}
+
+    arrays = cached_arrays(f"campfire-{seed}", seed, build, _SOURCES)
+    if made:
+        return made[0]
+    return [MeshData(*(arrays[f"{i}.{f}"] for f in _FIELDS), name=n) for i, n in enumerate(_NAMES)]
+
+
+def _make_meshes(seed: int) -> list[MeshData]:
     rng = np.random.default_rng([seed, 17])
     stones = []
     for k in range(STONES):
@@ -100,17 +137,8 @@ def campfire_model(seed: int = 0) -> Model:
         lean = _tilt_x(-np.radians(rng.uniform(58.0, 66.0)))  # top towards the centre
         place = transform_matrix((np.sin(angle) * foot, radius, np.cos(angle) * foot), angle)
         logs.append((cylinder(radius, radius * 0.85, length, 8), place @ lean))
-    ash = merge([(disk(0.5, 14), transform_matrix((0.0, 0.012, 0.0)))], "campfire_ash")
-    model = Model(
-        [
-            ModelPart(merge(stones, "campfire_stones"), models.material("rock")),
-            ModelPart(merge(logs, "campfire_logs"), models.material("bark")),
-            ModelPart(ash, _ash()),
-        ],
-        source=f"<procedural campfire {seed}>",
-    )
-    _MODELS[seed] = model
-    return model
+    ash = [(disk(0.5, 14), transform_matrix((0.0, 0.012, 0.0)))]
+    return [merge(parts, name) for parts, name in zip((stones, logs, ash), _NAMES, strict=True)]
 
 
 def _ensure_system(app, kind: type) -> None:
