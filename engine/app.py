@@ -2,6 +2,11 @@
 
 pyglet's clock and event loop own the scheduling in a window; headless, frames run back to
 back and each advances the simulation by exactly one fixed step, so renders are reproducible.
+
+On a CPU rasteriser the frame's pixels are drawn by the rasteriser's threads after the main
+thread has queued the draws. So a frame waits for the last one's pixels only once its own
+simulation and extraction are done (showing it, in a window), and those run while the
+rasteriser is still at work on the last frame: the two overlap instead of taking turns.
 """
 
 from __future__ import annotations
@@ -13,7 +18,7 @@ from pathlib import Path
 
 from engine.extraction import default_extraction
 from engine.picking import RaycastHit
-from engine.quality import FrameQuality, QualitySettings
+from engine.quality import FrameQuality, QualitySettings, default_quality
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.renderer import Renderer
@@ -202,11 +207,9 @@ class App:
         self.extraction.run_input(self.world, self.stats, catch=catch)
         for _ in range(self.fixed.advance(frame_dt)):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
-        self._render(self._target.fbo)
-        if self._window is None:
-            self.ctx.finish()
-        else:
-            self._present()
+        queue = self.extraction.run(self.world, self.stats, catch=catch)
+        self._finish_last_frame()
+        self._draw(queue, self._target.fbo)
         self.clock.frame += 1
         self.frames_done += 1
         frame_ms = (time.perf_counter() - start) * 1000
@@ -219,7 +222,7 @@ class App:
         """The world's QualitySettings (made with the defaults if it has none)."""
         settings = self.world.try_resource(QualitySettings)
         if settings is None:
-            settings = QualitySettings()
+            settings = default_quality()
             self.world.set_resource(settings)
         return settings
 
@@ -229,16 +232,30 @@ class App:
         or what ``auto`` chose)."""
         return self.resolution.scale(self.quality, self.software)
 
+    def _finish_last_frame(self) -> None:
+        """Before this frame's draws are queued: show the last frame in a window (which waits
+        for its pixels), or wait for them headless, so the GL queue never holds more than
+        one frame."""
+        if self.frames_done == 0:
+            return
+        if self._window is None:
+            self.ctx.finish()
+        else:
+            self._present()
+
     def _present(self) -> None:
-        """Copy the frame's colour to the window. Rendering off-screen in a window too keeps
-        one path for both modes: passes can copy the target's depth (water refraction), and a
-        screenshot is the frame the player saw."""
+        """Copy the last frame's colour to the window and show it. Rendering off-screen in a
+        window too keeps one path for both modes: passes can read the target's depth (water
+        refraction), and a screenshot is the frame the player saw."""
         screen = self.ctx.screen
         screen.use()
         self.ctx.copy_framebuffer(screen, self._target.color_only)
+        self._window.flip()
 
     def _render(self, target) -> None:
-        queue = self.extraction.run(self.world, self.stats, catch=not self.strict)
+        self._draw(self.extraction.run(self.world, self.stats, catch=not self.strict), target)
+
+    def _draw(self, queue, target) -> None:
         scale = self.render_scale
         self.stats.render_scale.append(scale)
         draw = self.renderer.render(queue, target, FrameQuality.of(self.quality, scale))
@@ -265,16 +282,24 @@ class App:
             return self.stats
         self.fixed.accumulator = self.fixed.step
         last = [time.perf_counter()]
+        window = self._window
 
-        def on_draw() -> None:
+        def tick(_dt: float) -> None:
             now = time.perf_counter()
+            window.switch_to()
             self.frame(now - last[0])
             last[0] = now
             if frames is not None and self.frames_done >= frames:
+                self._present()  # the last frame, which no later one will show
                 pyglet.app.exit()
 
-        self._window.on_draw = on_draw
-        pyglet.app.run(0)
+        # The App draws and shows frames itself (frame, _present), as often as it can:
+        # pyglet's own redraw would flip the window again after each.
+        pyglet.clock.schedule(tick)
+        try:
+            pyglet.app.run(None)
+        finally:
+            pyglet.clock.unschedule(tick)
         return self.stats
 
     def screenshot(self, path: str | Path) -> Path:

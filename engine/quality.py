@@ -11,6 +11,7 @@ quality table lists them all with what each costs.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from typing import Literal
 
@@ -104,6 +105,21 @@ class FrameQuality:
 
 
 NATIVE = FrameQuality()
+
+
+RENDER_SCALE_ENV = "NATURA_RENDER_SCALE"
+
+
+def default_quality() -> QualitySettings:
+    """The settings an App makes when its world has none: the defaults, with the render
+    scale from ``$NATURA_RENDER_SCALE`` where it is set (the test suite pins 1 that way)."""
+    text = os.environ.get(RENDER_SCALE_ENV)
+    if not text:
+        return QualitySettings()
+    try:
+        return QualitySettings(render_scale=parse_render_scale(text))
+    except ValueError as exc:
+        raise ValueError(f"${RENDER_SCALE_ENV}: {exc}") from None
 
 
 def parse_render_scale(text: str) -> RenderScale:

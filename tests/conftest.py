@@ -25,6 +25,9 @@ def pytest_configure(config: pytest.Config) -> None:
         import tempfile
 
         os.environ["NATURA_CACHE_DIR"] = tempfile.mkdtemp(prefix="natura-test-cache-")
+    # Every App (subprocesses too) draws at scale 1 unless a test sets QualitySettings: what
+    # a frame holds must not hang on how fast this machine is today.
+    os.environ["NATURA_RENDER_SCALE"] = "1"
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

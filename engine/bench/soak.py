@@ -227,6 +227,9 @@ def run_soak(
     if not tracing:
         tracemalloc.start()
     app = App(size=DEFAULT_SIZE, headless=True)
+    # Scale 1: a checkpoint's GL objects must not hang on whether the auto scale had its own
+    # target at that moment.
+    app.quality.render_scale = 1.0
     checkpoints: list[Checkpoint] = []
     try:
         build_soak(app)

@@ -19,6 +19,9 @@ class RenderTarget:
         self.size = size
         self.color = ctx.texture(size, 4, samples=samples)
         self.depth = ctx.depth_texture(size, samples=samples)
+        if not samples:  # sampled as numbers (the water's refraction copy), never compared
+            self.depth.compare_func = ""
+            self.depth.filter = (moderngl.NEAREST, moderngl.NEAREST)
         self.fbo = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
         # The same colour without depth: a blit source whose depth format cannot clash with
         # the destination's (a window's depth bits are the driver's choice).
