@@ -157,9 +157,11 @@ def test_render_system_writes_batches_in_view_nearest_first_and_keeps_every_batc
     view, render = ViewSystem(), RenderSystem(cell_size=4.0)  # one batch per crate
     before = extract(world, [view])
     queue = extract(world, [view, render])
-    assert [round(float(b.centre[2])) for b in queue.batches] == [-10, -20, -30]
+    [drawn] = queue.batches  # the three in view, merged into one draw...
+    assert [round(float(z)) for z in drawn.matrices[:, 2, 3]] == [-10, -20, -30]  # nearest first
     assert queue.culled_batches == 1  # the one behind the camera
-    assert len(queue.live_batch_ids) == 4 and {b.id for b in queue.batches} < queue.live_batch_ids
+    assert len(render._batches) == 4 and len(queue.live_batch_ids) == 5  # ...and the merged one
+    assert drawn.id in queue.live_batch_ids
     assert _changed(queue, before) == {"batches", "culled_batches", "live_batch_ids"}
 
 

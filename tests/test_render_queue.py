@@ -92,7 +92,11 @@ def test_different_models_make_different_batches_and_cells_split_far_groups():
     world.create_entity(Transform(position=(0, 1, -10)), MeshRenderer(other))
     tick(world, TransformSystem())
     assert extract(world).draw_calls == 2
-    assert extract(world, [ViewSystem(), RenderSystem(cell_size=2.0)]).draw_calls == 5
+    cells = RenderSystem(cell_size=2.0)
+    queue = extract(world, [ViewSystem(), cells])
+    assert len(cells._batches) == 5  # culled per cell...
+    assert queue.draw_calls == 2  # ...and drawn merged, a draw per model in view
+    assert sorted(b.instance_count for b in queue.batches) == [1, 4]
 
 
 def test_invisible_renderers_are_skipped():

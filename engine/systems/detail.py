@@ -2,7 +2,7 @@
 the eye into full meshes, stand-ins and impostors, with cross-fade bands between them.
 
 Vectorised over every instance of every batch at once (a forest in view is a few hundred
-batches of tens of trees), so the per-batch Python is only the sub-batches it hands out.
+batches of tens of trees), so the per-batch Python is only the pieces it hands out.
 """
 
 from __future__ import annotations
@@ -10,7 +10,6 @@ from __future__ import annotations
 import itertools
 import math
 from collections import defaultdict
-from collections.abc import Callable, Hashable
 
 import numpy as np
 
@@ -20,6 +19,7 @@ from engine.math.frustum import spheres_visible
 from engine.quality import QualitySettings
 from engine.systems.coverage import hidden_behind_nearer
 from engine.systems.instance_culling import InstanceCuller
+from engine.systems.merge import Piece
 
 # Metres a fade band's instances reach past it: the shader measures the gap in float32.
 FADE_MARGIN = 0.25
@@ -50,30 +50,28 @@ def split_by_detail(
     culler: InstanceCuller,
     visible: list[Batch],
     eye,
-    view_id: Callable[[Hashable], int],
     quality: QualitySettings,
     lods: bool = True,
     planes: np.ndarray | None = None,
     screen: Screen | None = None,
-) -> tuple[list[Batch], list[ImpostorDraw]]:
-    """``visible`` (nearest first) with each batch split, instance by instance, into levels
-    of detail: nearer than ``quality.lod_distance`` (drawn in full), past it (drawn with
-    the part's stand-in, if it has one; not when ``lods`` is off) and past
-    ``quality.impostor_distance`` (impostors, static batches only), so a cell of forest
-    round the camera draws its far trees coarse and its farthest as quads. An instance
-    near (``quality.lod_fade_fraction``) a level's edge is drawn by both levels (``fade``
-    sub-batches), which dither against each other. Where too many instances are in view,
-    both distances come nearer (:func:`budgeted_edges`, by the settings' budgets).
-    Sub-batches are kept (by ``view_id`` of their level) while the same instances fall in
-    each, so a camera turning on the spot uploads nothing; impostors are one draw per model
-    and band, across all batches, of the instances inside the frustum ``planes`` (when
-    given: batches are culled whole, impostors one by one, as their rows are written every
-    frame anyway), less those nearer instances almost surely hide on the ``screen``
-    (engine.systems.coverage) when it is given."""
+) -> tuple[list[Piece], list[ImpostorDraw]]:
+    """``visible`` (nearest first) as pieces (engine.systems.merge), each batch split,
+    instance by instance, into levels of detail: nearer than ``quality.lod_distance`` (drawn
+    in full), past it (drawn with the part's stand-in, if it has one; not when ``lods`` is
+    off) and past ``quality.impostor_distance`` (impostors, static batches only), so a cell
+    of forest round the camera draws its far trees coarse and its farthest as quads. An
+    instance near (``quality.lod_fade_fraction``) a level's edge is drawn by both levels
+    (``fade`` pieces), which dither against each other. Where too many instances are in
+    view, both distances come nearer (:func:`budgeted_edges`, by the settings' budgets).
+    Impostors are one draw per model and band, across all batches, of the instances inside
+    the frustum ``planes`` (when given: batches are culled whole, impostors one by one, as
+    their rows are written every frame anyway), less those nearer instances almost surely
+    hide on the ``screen`` (engine.systems.coverage) when it is given. Vectorised over every
+    instance of every batch: the Python per batch is only the pieces it hands out."""
     lod_limit, impostor_limit = quality.lod_distance, quality.impostor_distance
     lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
     if not (lods or impostors):
-        return visible, []
+        return [Piece(b) for b in visible], []
     eye = np.asarray(eye, dtype=np.float64)
     kinds: dict[tuple[bool, bool], list[int]] = defaultdict(list)
     for index, batch in enumerate(visible):
@@ -82,7 +80,7 @@ def split_by_detail(
         quads = impostors and batch.palettes is None and batch.material.atlas_rows == 1
         if coarse or quads:
             kinds[coarse, quads].append(index)
-    split: dict[int, list[Batch]] = {}
+    split: dict[int, list[Piece]] = {}
     far_pieces: dict[tuple, list[np.ndarray]] = defaultdict(list)
     gaps = {kind: _gaps_of(culler, [visible[i] for i in kinds[kind]], eye) for kind in kinds}
     seen = {
@@ -100,26 +98,51 @@ def split_by_detail(
     )
     for (coarse, quads), indices in kinds.items():
         edges = [lod_limit] * coarse + [impostor_limit] * quads
-        batches = [visible[i] for i in indices]
         counts, starts, gap = gaps[coarse, quads][:3]
-        measured = _levels_of(
-            batches, counts, starts, gap, edges, seen[coarse, quads], quality.lod_fade_fraction
-        )
-        for index, (batch, levels, inside) in zip(indices, measured, strict=True):
-            if levels is None:
-                continue
-            if quads:
-                (solid, fade, window), levels = levels[-1], levels[:-1]
-                if inside is not None:
-                    solid, fade = solid & inside, fade & inside
-                for mask, fade_from in ((solid, None), (fade, window[0])):
-                    if mask.any():
-                        far_pieces[batch.mesh, batch.material, fade_from].append(
-                            batch.matrices[mask]
-                        )
-            split[index] = _sub_batches(culler, batch, levels, coarse, view_id, eye)
-    out = [sub for i, b in enumerate(visible) for sub in split.get(i, (b,))]
+        levels = detail_levels(gap, edges, quality.lod_fade_fraction)
+        whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
+        if quads:
+            _impostor_pieces(
+                visible, indices, levels.pop(), seen[coarse, quads], starts, far_pieces
+            )
+        bands = []  # per mesh level and kind: its mask, marks and each batch's nearest gap
+        for level, (solid, fade, window) in enumerate(levels):
+            for mask, band in ((solid, None), (fade, window)):
+                near, far = coarse and level == 0, coarse and level == 1
+                nearest = np.minimum.reduceat(np.where(mask, gap, np.inf), starts).tolist()
+                bands.append((mask, near, far, band, nearest))
+        ends = (starts + counts).tolist()
+        for j in np.flatnonzero(~whole).tolist():
+            index, start, end = indices[j], starts[j], ends[j]
+            split[index] = [
+                Piece(visible[index], mask[start:end], near, far, band, nearest[j])
+                for mask, near, far, band, nearest in bands
+                if nearest[j] < math.inf
+            ]
+    out = [piece for i, b in enumerate(visible) for piece in split.get(i, (Piece(b),))]
     return out, impostor_draws(far_pieces, eye)
+
+
+def _impostor_pieces(
+    visible: list[Batch],
+    indices: list[int],
+    level: tuple[np.ndarray, np.ndarray, tuple[float, float]],
+    inside: np.ndarray | None,
+    starts: list[int],
+    far_pieces: dict[tuple, list[np.ndarray]],
+) -> None:
+    """Add to ``far_pieces`` the matrices of each batch's instances at the impostor level
+    (and inside the view, where ``inside`` is given), by model and fade edge."""
+    solid, fade, window = level
+    if inside is not None:
+        solid, fade = solid & inside, fade & inside
+    ends = [*starts[1:], len(solid)]
+    for mask, fade_from in ((solid, None), (fade, window[0])):
+        for j in np.flatnonzero(np.add.reduceat(mask.astype(np.int32), starts)).tolist():
+            batch = visible[indices[j]]
+            far_pieces[batch.mesh, batch.material, fade_from].append(
+                batch.matrices[mask[starts[j] : ends[j]]]
+            )
 
 
 def _drop_hidden(seen: dict, gaps: dict, screen: Screen) -> None:
@@ -167,51 +190,4 @@ def _gaps_of(
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     centres = np.concatenate([s.centres for s in spheres])
     radii = np.concatenate([s.radii for s in spheres])
-    return counts, starts, np.linalg.norm(centres - eye, axis=1) - radii, centres, radii
-
-
-def _levels_of(
-    batches: list[Batch],
-    counts: np.ndarray,
-    starts: np.ndarray,
-    gap: np.ndarray,
-    edges: list[float],
-    inside: np.ndarray | None,
-    fraction: float,
-) -> list[tuple[Batch, Levels | None, np.ndarray | None]]:
-    """Each batch's :func:`detail_levels` from its instances' slice of ``gap``, and its
-    slice of ``inside``; None for a batch whose instances are all whole at the first level
-    (drawn as it is)."""
-    levels = detail_levels(gap, edges, fraction)
-    near_whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
-    out = []
-    for i, batch in enumerate(batches):
-        if near_whole[i]:
-            out.append((batch, None, None))
-            continue
-        part = slice(starts[i], starts[i] + counts[i])
-        mine = [(solid[part], fade[part], w) for solid, fade, w in levels]
-        out.append((batch, mine, None if inside is None else inside[part]))
-    return out
-
-
-def _sub_batches(
-    culler: InstanceCuller,
-    batch: Batch,
-    levels: Levels,
-    coarse: bool,
-    view_id: Callable[[Hashable], int],
-    eye: np.ndarray,
-) -> list[Batch]:
-    """The batch's mesh levels as sub-batches: each level's whole and fading instances,
-    nearest the eye first."""
-    out = []
-    for level, (solid, fade, window) in enumerate(levels):
-        for kind, mask in (("solid", solid), ("fade", fade)):
-            if not mask.any():
-                continue
-            sub = culler.subset((view_id((level, kind)), batch.id), batch, mask, eye)
-            sub.near, sub.far = coarse and level == 0, coarse and level == 1
-            sub.fade = window if kind == "fade" else None
-            out.append(sub)
-    return out
+    return counts, starts.tolist(), np.linalg.norm(centres - eye, axis=1) - radii, centres, radii

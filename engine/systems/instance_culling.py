@@ -116,13 +116,6 @@ class InstanceCuller:
         """Each instance's bounding sphere (centres (N, 3), radii (N,)), kept per version."""
         return self._spheres(batch)
 
-    def subset(self, key: tuple[int, int], batch: Batch, mask: np.ndarray, eye=None) -> Batch:
-        """The sub-batch of ``batch``'s instances under ``mask``, kept under ``key`` (a view
-        id and the batch's id) while the same instances are picked; nearest ``eye`` (as it
-        was when they were picked) first, when given, so the depth test spares a dense
-        near field's hidden pixels their shading."""
-        return self._subset(key, batch, mask, self._spheres(batch), eye)
-
     def _spheres(self, batch: Batch) -> _Spheres:
         cached = self.spheres.get(batch.id)
         if cached is not None and cached.version == batch.version:

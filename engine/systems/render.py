@@ -8,6 +8,7 @@ a forest spread over the map still culls by region while sharing a draw call per
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
 from collections.abc import Hashable
 
@@ -18,16 +19,17 @@ from engine.assets.simplify import stand_in_for
 from engine.components.animation import Skeleton
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
-from engine.frame.builder import FrameBuilder, Instances, ViewRequest
-from engine.frame.impostors import ImpostorDraw
+from engine.frame.builder import STALE_VIEW_FRAMES, FrameBuilder, Instances, ViewRequest
 from engine.frame.queue import Batch, CameraView, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
 from engine.quality import QualitySettings
 from engine.resources import Viewport
 from engine.systems.base import ExtractionSystem
-from engine.systems.detail import Screen, split_by_detail
+from engine.systems.detail import split_by_detail
 from engine.systems.instance_culling import InstanceCuller
 from engine.systems.lights import assign_lights
+from engine.systems.merge import DrawMerger, Piece
+from engine.systems.shadow import ShadowSettings
 from engine.systems.skinned import skinned_parts
 from engine.world import World
 
@@ -50,87 +52,89 @@ class RenderSystem(ExtractionSystem):
         self.culler = InstanceCuller()
         self._batches: dict[tuple, Batch] = {}
         self._generations: tuple[int, int] = (-1, -1)
+        self._mergers: dict[Hashable, tuple[DrawMerger, int]] = {}  # view -> (merger, frame)
+        self._rows: tuple[np.ndarray, np.ndarray] | None = None  # every batch's rows, starts
+        self._lit: set[int] = set()  # ids of the batches the main view gave lights this frame
 
     def extract(self, world: World, frame: FrameBuilder) -> None:
         camera = frame.queue.camera
         self._refresh_membership(world)
         store = world.transforms
         batches = list(self._batches.values())
-        for batch in batches:
-            if batch.built_tick < 0 or store.changed_tick[batch.rows].max() > batch.built_tick:
-                _rebuild_instances(batch, store.world, store.tick)
+        for batch in self._moved(batches, store.changed_tick):
+            _rebuild_instances(batch, store.world, store.tick)
         visible = _in_view(camera, batches)
         planes = frustum_planes(camera.view_projection)
         viewport = world.try_resource(Viewport) or Viewport()
         size = (viewport.width, viewport.height)
         screen = (camera.view_projection, float(camera.projection[1, 1]), size)
-        visible, impostors = self._by_detail(
-            visible, camera.position, frame, world, planes=planes, screen=screen
+        quality = world.try_resource(QualitySettings) or QualitySettings()
+        pieces, impostors = split_by_detail(
+            self.culler, visible, camera.position, quality, planes=planes, screen=screen
         )
         assign_lights(visible, frame.queue.lights)
+        self._lit = {b.id for b in visible}
+        lights = len(frame.queue.lights.point_positions)
+        drawn = self._merged("main", pieces, camera.position, world, lights)
         self.culler.retain(batches)
-        frame.write(
-            batches=visible, impostors=impostors, culled_batches=len(batches) - len(visible)
-        )
+        frame.write(batches=drawn, impostors=impostors, culled_batches=len(batches) - len(visible))
         frame.keep(batches)
-        frame.keep(visible)
+        frame.keep(drawn)
         frame.share_instances(Instances(batches, self.culler.cull))
-        frame.provide_view(
-            "batches", lambda view, main: self._view_batches(view, main, frame, world)
-        )
-
-    def _by_detail(
-        self,
-        visible: list[Batch],
-        eye,
-        frame: FrameBuilder,
-        world: World,
-        view: Hashable = "main",
-        lods: bool = True,
-        planes: np.ndarray | None = None,
-        screen: Screen | None = None,
-    ) -> tuple[list[Batch], list[ImpostorDraw]]:
-        """:func:`engine.systems.detail.split_by_detail`, its sub-batches kept per view."""
-        return split_by_detail(
-            self.culler,
-            visible,
-            eye,
-            lambda level: frame.view_id(("detail", view, level)),
-            world.try_resource(QualitySettings) or QualitySettings(),
-            lods,
-            planes,
-            screen,
-        )
+        frame.provide_view("batches", lambda view, main: self._view_batches(view, main, world))
 
     def _view_batches(
-        self, view: ViewRequest, main: RenderQueue, frame: FrameBuilder, world: World
+        self, view: ViewRequest, main: RenderQueue, world: World
     ) -> dict[str, object]:
         """What a secondary view sees: its instances one by one (a reflection's narrow
-        frustum would take whole forests through a batch's wide sphere), those past
-        the impostor distance from its eye as impostors (the rest keep their whole-batch LOD)."""
+        frustum would take whole forests through a batch's wide sphere), those past the
+        impostor distance from its eye as impostors, the rest merged, with stand-ins where
+        the pieces are past the LOD distance."""
         batches = list(self._batches.values())
+        eye = view.camera.position
         seen = self.culler.cull(
-            view.id,
-            view.planes,
-            batches,
-            view.camera.position,
-            view.pixels_per_radian,
-            view.min_pixels,
+            view.id, view.planes, batches, eye, view.pixels_per_radian, view.min_pixels
         )
-        seen, impostors = self._impostors_of(seen, view.camera.position, frame, world, view.id)
-        lit = {b.id for b in main.batches}
-        assign_lights([b for b in seen if b.id not in lit], main.lights)
+        assign_lights([b for b in seen if b.id not in self._lit], main.lights)
+        quality = world.try_resource(QualitySettings) or QualitySettings()
+        pieces, impostors = split_by_detail(self.culler, seen, eye, quality, lods=False)
+        for piece in pieces:
+            if piece.batch.lod_mesh is not None and piece.batch.palettes is None:
+                piece.gap = piece.gap if piece.gap is not None else _gap(piece.batch, eye)
+                piece.far = piece.gap > quality.lod_distance
         return {
-            "batches": seen,
+            "batches": self._merged(view.id, pieces, eye, world, len(main.lights.point_positions)),
             "impostors": impostors,
             "culled_batches": len(batches) - len(seen),
         }
 
-    def _impostors_of(
-        self, seen: list[Batch], eye, frame: FrameBuilder, world: World, view: Hashable
-    ) -> tuple[list[Batch], list[ImpostorDraw]]:
-        """:meth:`_by_detail` with the impostor band alone."""
-        return self._by_detail(seen, eye, frame, world, view, lods=False)
+    def _merged(
+        self, view: Hashable, pieces: list[Piece], eye, world: World, lights: int
+    ) -> list[Batch]:
+        """What the view draws of ``pieces``, merged (engine.systems.merge) by its own
+        merger (``lights``: the scene's point lights); mergers of views not seen for a while
+        go."""
+        frame = self.culler.frame
+        merger = self._mergers.get(view, (DrawMerger(), frame))[0]
+        self._mergers[view] = (merger, frame)
+        for key in [k for k, (_, f) in self._mergers.items() if frame - f > STALE_VIEW_FRAMES]:
+            del self._mergers[key]
+        settings = world.try_resource(ShadowSettings) or ShadowSettings()
+        return merger.merge(self.culler, pieces, eye, settings.vertex_distance, lights)
+
+    def _moved(self, batches: list[Batch], changed_tick: np.ndarray) -> list[Batch]:
+        """The batches never built or with a member moved since they were: one gather and
+        one reduction over every batch's rows (kept until membership changes)."""
+        if not batches:
+            return []
+        if self._rows is None:
+            counts = [len(b.rows) for b in batches]
+            starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+            self._rows = (np.concatenate([b.rows for b in batches]), starts)
+        rows, starts = self._rows
+        latest = np.maximum.reduceat(changed_tick[rows], starts)
+        built = np.fromiter((b.built_tick for b in batches), np.int64, len(batches))
+        return [batches[i] for i in np.flatnonzero((built < 0) | (latest > built)).tolist()]
 
     def _refresh_membership(self, world: World) -> None:
         generations = (
@@ -141,6 +145,7 @@ class RenderSystem(ExtractionSystem):
         if generations == self._generations:
             return
         self._generations = generations
+        self._rows = None
         fresh: dict[tuple, Batch] = {}
         for key, (part, rows, atlas) in _groups(world, self.cell_size).items():
             old = self._batches.get(key)
@@ -251,9 +256,15 @@ def _in_view(camera: CameraView, batches: list[Batch]) -> list[Batch]:
     centres = np.array([b.centre for b in batches])
     radii = np.array([b.radius for b in batches])
     mask = spheres_visible(frustum_planes(camera.view_projection), centres, radii)
-    visible = [b for b, v in zip(batches, mask, strict=True) if v]
-    visible.sort(key=lambda b: float(np.sum((b.centre - camera.position) ** 2)))
-    return visible
+    offsets = centres - np.asarray(camera.position, centres.dtype)
+    distance = np.einsum("ni,ni->n", offsets, offsets)
+    picked = np.flatnonzero(mask)
+    return [batches[i] for i in picked[np.argsort(distance[picked], kind="stable")].tolist()]
+
+
+def _gap(batch: Batch, eye) -> float:
+    """How far the nearest of the batch's bounds is from ``eye``."""
+    return math.dist(batch.centre.tolist(), np.asarray(eye).tolist()) - batch.radius
 
 
 def _same_batch(old: Batch | None, part, lod, rows: np.ndarray, atlas: np.ndarray) -> bool:

@@ -6,6 +6,8 @@ alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern 
 
 from __future__ import annotations
 
+import math
+
 import moderngl
 import numpy as np
 
@@ -61,7 +63,7 @@ def receives_shadows(material: Material) -> bool:
 
 def gap_to(batch: Batch, eye) -> float:
     """How far the nearest of the batch's bounds is from the eye (0 or less inside them)."""
-    return float(np.linalg.norm(np.asarray(batch.centre) - np.asarray(eye))) - batch.radius
+    return math.dist(batch.centre.tolist(), np.asarray(eye).tolist()) - batch.radius
 
 
 def lod_mesh_for(batch: Batch, gap: float, detail: DetailSettings) -> MeshData:
@@ -83,7 +85,9 @@ class EntityPass(RenderPass):
         ctx.disable(moderngl.BLEND)
         uniforms = PassUniforms(queue)
         shadows = receivers(renderer, queue)
-        eye = queue.camera.position
+        eye = queue.camera.position.tolist()
+        holds: dict[int, Material] = {}  # program -> the material whose uniforms it has
+        textured: Material | None = None  # whose textures are on the units
         for batch in (*queue.batches, *queue.skinned):
             gap = gap_to(batch, eye)
             receiving = (
@@ -97,7 +101,12 @@ class EntityPass(RenderPass):
             if uniforms.first_use(program) and receiving:
                 renderer.outputs.shadows.bind(program, queue.shadows)
             uniforms.point_lights(program, batch.lights)
-            self._bind_material(renderer, program, batch.material)
+            if holds.get(id(program)) is not batch.material:
+                self._material_uniforms(program, batch.material)
+                holds[id(program)] = batch.material
+            if textured is not batch.material:
+                self._bind_textures(renderer, batch.material)
+                textured = batch.material
             bind_palette(renderer, program, batch)
             bind_lod_fade(renderer, program, batch, queue.detail.lod_fade_fraction)
             if batch.material.double_sided:
@@ -112,7 +121,8 @@ class EntityPass(RenderPass):
                 ctx.enable(moderngl.CULL_FACE)
 
     @staticmethod
-    def _bind_material(renderer, program: moderngl.Program, material: Material) -> None:
+    def _material_uniforms(program: moderngl.Program, material: Material) -> None:
+        """The material's values, written when a program last drew another material."""
         set_uniform(program, "u_base_color", srgb_to_linear(material.base_color))
         set_uniform(program, "u_shine_damper", material.shine_damper)
         set_uniform(program, "u_reflectivity", material.reflectivity)
@@ -122,11 +132,17 @@ class EntityPass(RenderPass):
         if any(material.emissive):
             set_uniform(program, "u_emissive", srgb_to_linear(material.emissive))
         set_uniform(program, "u_texture", TEXTURE_UNIT)
-        renderer.textures.get(material.texture).use(TEXTURE_UNIT)
         if material.normal_map is not None:
             set_uniform(program, "u_normal_map", NORMAL_UNIT)
-            renderer.textures.get(material.normal_map, srgb=False).use(NORMAL_UNIT)
         if material.specular_map is not None:
             set_uniform(program, "u_specular_map", SPECULAR_UNIT)
             set_uniform(program, "u_specular_mask", _CHANNEL_MASKS[material.specular_channel])
+
+    @staticmethod
+    def _bind_textures(renderer, material: Material) -> None:
+        """The material's textures on their units, when the last draw's were another's."""
+        renderer.textures.get(material.texture).use(TEXTURE_UNIT)
+        if material.normal_map is not None:
+            renderer.textures.get(material.normal_map, srgb=False).use(NORMAL_UNIT)
+        if material.specular_map is not None:
             renderer.textures.get(material.specular_map, srgb=False).use(SPECULAR_UNIT)
