@@ -244,8 +244,11 @@ def test_water_system_asks_the_builder_for_its_reflection():
     assert _changed(alone, extract(world, [ViewSystem()])) == {"water"}
     full = extract(world, [ViewSystem(), RenderSystem(), TerrainSystem(), WaterSystem()])
     reflection = full.water.levels[0].reflection
-    assert reflection.batches and reflection.terrain.chunks
-    assert {b.id for b in reflection.batches} <= full.live_batch_ids
+    assert reflection.terrain.chunks
+    # The crate, 30 m off: an impostor in a quarter-size reflection (past a quarter of the
+    # impostor distance), a mesh in the main view.
+    assert reflection.batches == [] and len(reflection.impostors) == 1
+    assert len(full.batches) == 1 and full.impostors == []
     assert reflection.shadows is None and reflection.water is None
 
 

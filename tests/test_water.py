@@ -16,6 +16,7 @@ from engine.errors import AssetError
 from engine.extraction import default_extraction
 from engine.frame.queue import CameraView
 from engine.math.matrices import perspective, quat_from_yaw_pitch, view_from_world
+from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock
 from engine.systems.transform import TransformSystem
 from engine.systems.water import (
@@ -242,8 +243,12 @@ def _crate() -> Model:
     return Model([ModelPart(box(1, 1, 1), Material())])
 
 
-def _lake_world(camera_y=3.0, pitch=-15.0, tiles=((0.0, -15.0),), height=0.0):
+def _lake_world(camera_y=3.0, pitch=-15.0, tiles=((0.0, -15.0),), height=0.0, impostors=True):
+    """A lake ahead of the camera; with ``impostors`` off, things past a quarter of the
+    impostor distance stay meshes in the quarter-size reflection."""
     world = make_world((1280, 720))
+    if not impostors:
+        world.set_resource(QualitySettings(impostor_distance=math.inf))
     for x, z in tiles:
         world.create_entity(WaterSurface(size=10.0, height=height, centre=(x, z)))
     cam = world.create_entity(
@@ -269,7 +274,8 @@ def test_extraction_gives_each_height_a_mirrored_reflection_queue():
     np.testing.assert_allclose(reflection.clip_plane, reflection_clip_plane(0.0))
     assert reflection.shadows is None and reflection.water is None
     centres = [tuple(np.round(b.centre)) for b in reflection.batches]
-    assert centres == [(0.0, 2.0, -30.0)]  # the one the water can mirror
+    centres += [tuple(np.round(p)) for d in reflection.impostors for p in d.positions]
+    assert centres == [(0.0, 2.0, -30.0)]  # the one the water can mirror (as an impostor)
     assert queue.water.reflection_scale == WaterSettings().reflection_scale
 
 
@@ -312,7 +318,7 @@ def test_refraction_pass_mode_adds_a_clipped_main_view():
 
 
 def test_reflection_draws_only_the_instances_it_can_see_and_keeps_them_batched():
-    world, _ = _lake_world()
+    world, _ = _lake_world(impostors=False)
     crate = _crate()
     # One batch (same model, same cell): a row of crates, only some beyond the lake.
     for x in range(-30, 31, 3):
@@ -328,7 +334,7 @@ def test_reflection_draws_only_the_instances_it_can_see_and_keeps_them_batched()
 
 
 def test_instances_too_small_to_see_are_left_out_of_the_reflection():
-    world, _ = _lake_world()
+    world, _ = _lake_world(impostors=False)
     pebble = Model([ModelPart(box(0.02, 0.02, 0.02), Material())])
     world.create_entity(Transform(position=(0, 1, -28)), MeshRenderer(pebble))
     world.create_entity(Transform(position=(0, 1, -28)), MeshRenderer(_crate()))
@@ -343,7 +349,7 @@ def test_reflection_and_shadow_cascades_never_share_a_culler_view():
     # A lake at y = 1.0 m and the near cascade once collided (keys 1000 and 1000 + 0): each
     # evicted the other's sub-batches, and a walking camera rebuilt the reflection's on
     # frames where nothing it holds had changed.
-    world, cam = _lake_world(height=1.0, camera_y=4.0)
+    world, cam = _lake_world(height=1.0, camera_y=4.0, impostors=False)
     world.create_entity(DirectionalLight(direction=(-0.4, -1.0, -0.3)))
     crate = _crate()
     for x in range(-30, 31, 3):

@@ -20,55 +20,67 @@ class ImpostorDraw:
     instanced draw of quads.
 
     The atlas is baked from the mesh and material (the mesh in its own space; the part
-    matrix is inside each instance's matrix). Per instance:
-    ``positions`` (N, 3) the instance matrix's origin, ``yaws`` (N,) its turn about +Y in
-    radians (the mesh's +X goes to (cos, 0, -sin)), ``scales`` (N,) its largest axis scale.
+    matrix is inside each instance's matrix). ``rows`` (N, 5) float32, one an instance, as
+    the impostor pass uploads them: the instance matrix's origin (``positions``), its turn
+    about +Y in radians (``yaws``: the mesh's +X goes to (cos, 0, -sin)) and its largest
+    axis scale (``scales``).
     """
 
     mesh: MeshData
     material: Material
-    positions: np.ndarray
-    yaws: np.ndarray
-    scales: np.ndarray
+    rows: np.ndarray
     # The gap from the eye across which these instances fade in over the mesh's stand-in
     # (the detail section's lod_fade_fraction); None: drawn whole.
     fade_from: float | None = None
 
     @property
+    def positions(self) -> np.ndarray:
+        return self.rows[:, :3]
+
+    @property
+    def yaws(self) -> np.ndarray:
+        return self.rows[:, 3]
+
+    @property
+    def scales(self) -> np.ndarray:
+        return self.rows[:, 4]
+
+    @property
     def instance_count(self) -> int:
-        return len(self.positions)
+        return len(self.rows)
+
+
+def impostor_rows(matrices: np.ndarray) -> np.ndarray:
+    """The (N, 5) rows of instances with these (N, 4, 4) matrices (world @ part): what a
+    batch's far instances draw with, worked out once a batch version."""
+    m = np.asarray(matrices, dtype=np.float32)
+    rows = np.empty((len(m), 5), dtype=np.float32)
+    rows[:, :3] = m[:, :3, 3]
+    rows[:, 3] = np.arctan2(-m[:, 2, 0], m[:, 0, 0])
+    basis = m[:, :3, :3]
+    rows[:, 4] = np.sqrt(np.einsum("nij,nij->nj", basis, basis).max(axis=1))
+    return rows
 
 
 def impostor_draw(mesh: MeshData, material: Material, matrices: np.ndarray) -> ImpostorDraw:
     """The draw of instances with these (N, 4, 4) matrices (world @ part)."""
-    m = np.asarray(matrices, dtype=np.float32)
-    basis = m[:, :3, :3]
-    scales = np.sqrt(np.einsum("nij,nij->nj", basis, basis).max(axis=1))
-    yaws = np.arctan2(-m[:, 2, 0], m[:, 0, 0])
-    return ImpostorDraw(
-        mesh,
-        material,
-        np.ascontiguousarray(m[:, :3, 3]),
-        yaws.astype(np.float32),
-        scales.astype(np.float32),
-    )
+    return ImpostorDraw(mesh, material, impostor_rows(matrices))
 
 
 def impostor_draws(
     pieces: dict[tuple[MeshData, Material, float | None], list[np.ndarray]],
     eye: np.ndarray | None = None,
 ) -> list[ImpostorDraw]:
-    """One draw per (mesh, material, fade edge) of all its instances' matrices, gathered
-    from many batches (a forest's cells share a tree's atlas, so one draw takes them all),
-    nearest ``eye`` first: a quad hidden behind nearer ones is then rejected by the depth
-    test before it is shaded, which in a dense forest is most of them."""
+    """One draw per (mesh, material, fade edge) of all its instances' rows (see
+    :func:`impostor_rows`), gathered from many batches (a forest's cells share a tree's
+    atlas, so one draw takes them all), nearest ``eye`` first: a quad hidden behind nearer
+    ones is then rejected by the depth test before it is shaded, which in a dense forest is
+    most of them."""
     draws = []
     for (mesh, material, fade_from), pieces_of in pieces.items():
-        matrices = np.concatenate(pieces_of)
+        rows = np.concatenate(pieces_of)
         if eye is not None:
-            order = np.argsort(np.einsum("ni,ni->n", d := matrices[:, :3, 3] - eye, d))
-            matrices = matrices[order]
-        draw = impostor_draw(mesh, material, matrices)
-        draw.fade_from = fade_from
-        draws.append(draw)
+            offsets = rows[:, :3] - np.asarray(eye, np.float32)
+            rows = rows[np.argsort(np.einsum("ni,ni->n", offsets, offsets))]
+        draws.append(ImpostorDraw(mesh, material, rows, fade_from))
     return draws

@@ -102,9 +102,8 @@ def split_by_detail(
         levels = detail_levels(gap, edges, quality.lod_fade_fraction)
         whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
         if quads:
-            _impostor_pieces(
-                visible, indices, levels.pop(), seen[coarse, quads], starts, far_pieces
-            )
+            inside = seen[coarse, quads]
+            _impostor_pieces(culler, visible, indices, levels.pop(), inside, starts, far_pieces)
         bands = []  # per mesh level and kind: its mask, marks and each batch's nearest gap
         for level, (solid, fade, window) in enumerate(levels):
             for mask, band in ((solid, None), (fade, window)):
@@ -124,6 +123,7 @@ def split_by_detail(
 
 
 def _impostor_pieces(
+    culler: InstanceCuller,
     visible: list[Batch],
     indices: list[int],
     level: tuple[np.ndarray, np.ndarray, tuple[float, float]],
@@ -131,8 +131,8 @@ def _impostor_pieces(
     starts: list[int],
     far_pieces: dict[tuple, list[np.ndarray]],
 ) -> None:
-    """Add to ``far_pieces`` the matrices of each batch's instances at the impostor level
-    (and inside the view, where ``inside`` is given), by model and fade edge."""
+    """Add to ``far_pieces`` the impostor rows of each batch's instances at the impostor
+    level (and inside the view, where ``inside`` is given), by model and fade edge."""
     solid, fade, window = level
     if inside is not None:
         solid, fade = solid & inside, fade & inside
@@ -141,7 +141,7 @@ def _impostor_pieces(
         for j in np.flatnonzero(np.add.reduceat(mask.astype(np.int32), starts)).tolist():
             batch = visible[indices[j]]
             far_pieces[batch.mesh, batch.material, fade_from].append(
-                batch.matrices[mask[starts[j] : ends[j]]]
+                culler.impostor_rows_of(batch)[mask[starts[j] : ends[j]]]
             )
 
 

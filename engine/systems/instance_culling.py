@@ -17,6 +17,7 @@ import numpy as np
 
 from engine.assets.mesh import MeshData
 from engine.frame.builder import STALE_VIEW_FRAMES
+from engine.frame.impostors import impostor_rows
 from engine.frame.queue import Batch
 from engine.math.frustum import spheres_visible
 
@@ -43,6 +44,8 @@ class InstanceCuller:
     mesh_bounds: dict[int, tuple[MeshData, np.ndarray, float]] = field(default_factory=dict)
     frame: int = 0  # counted by retain
     culled: dict[int, int] = field(default_factory=dict)  # the frame each level last culled
+    # Each batch's impostor rows (engine.frame.impostors.impostor_rows), kept per version.
+    impostor_rows: dict[int, tuple[int, np.ndarray]] = field(default_factory=dict)
 
     def cull(
         self,
@@ -103,6 +106,8 @@ class InstanceCuller:
         live = {b.id for b in batches}
         for key in [k for k in self.spheres if k not in live]:
             del self.spheres[key]
+        for key in [k for k in self.impostor_rows if k not in live]:
+            del self.impostor_rows[key]
         stale = {v for v, f in self.culled.items() if self.frame - f > STALE_VIEW_FRAMES}
         for level in stale:
             del self.culled[level]
@@ -111,6 +116,14 @@ class InstanceCuller:
         meshes = {id(b.mesh) for b in batches}
         for key in [k for k in self.mesh_bounds if k not in meshes]:
             del self.mesh_bounds[key]
+
+    def impostor_rows_of(self, batch: Batch) -> np.ndarray:
+        """The batch's instances as impostor rows, (N, 5), made once a batch version."""
+        cached = self.impostor_rows.get(batch.id)
+        if cached is None or cached[0] != batch.version:
+            cached = (batch.version, impostor_rows(batch.matrices))
+            self.impostor_rows[batch.id] = cached
+        return cached[1]
 
     def spheres_of(self, batch: Batch) -> _Spheres:
         """Each instance's bounding sphere (centres (N, 3), radii (N,)), kept per version."""

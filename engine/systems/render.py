@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from collections.abc import Hashable
+from dataclasses import replace
 
 import numpy as np
 
@@ -89,7 +90,10 @@ class RenderSystem(ExtractionSystem):
         """What a secondary view sees: its instances one by one (a reflection's narrow
         frustum would take whole forests through a batch's wide sphere), those past the
         impostor distance from its eye as impostors, the rest merged, with stand-ins where
-        the pieces are past the LOD distance."""
+        the pieces are past the LOD distance. Both distances shrink with the view's pixels
+        against the main view's (a thing in a quarter-size reflection looks as big as it
+        would four times as far away), and nothing cross-fades (dithering a view that small
+        shows as noise, and each fading instance would be drawn twice)."""
         batches = list(self._batches.values())
         eye = view.camera.position
         seen = self.culler.cull(
@@ -97,6 +101,15 @@ class RenderSystem(ExtractionSystem):
         )
         assign_lights([b for b in seen if b.id not in self._lit], main.lights)
         quality = world.try_resource(QualitySettings) or QualitySettings()
+        viewport = world.try_resource(Viewport) or Viewport()
+        main_pixels = 0.5 * float(main.camera.projection[1, 1]) * viewport.height
+        ratio = min(view.pixels_per_radian / main_pixels, 1.0) if view.pixels_per_radian else 1.0
+        quality = replace(
+            quality,
+            lod_distance=quality.lod_distance * ratio,
+            impostor_distance=quality.impostor_distance * ratio,
+            lod_fade_fraction=0.0,
+        )
         pieces, impostors = split_by_detail(self.culler, seen, eye, quality, lods=False)
         for piece in pieces:
             if piece.batch.lod_mesh is not None and piece.batch.palettes is None:

@@ -13,7 +13,6 @@ import moderngl
 import numpy as np
 
 from engine.frame.detail import DetailSettings
-from engine.frame.impostors import ImpostorDraw
 from engine.frame.queue import RenderQueue
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import PassUniforms, lod_fade_edges, set_uniform
@@ -23,15 +22,6 @@ ALBEDO_UNIT, NORMAL_UNIT = 0, 1
 PUSH = 0.5  # of the bounds radius each quad is moved towards the eye (a trunk behind a crown)
 _CORNERS = np.array([[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]], dtype=np.float32)
 _INSTANCE_NAMES = ("in_origin", "in_yaw", "in_scale")
-
-
-def instance_rows(draw: ImpostorDraw) -> np.ndarray:
-    """(N, 5) rows: origin, yaw, scale."""
-    rows = np.empty((draw.instance_count, 5), dtype=np.float32)
-    rows[:, :3] = draw.positions
-    rows[:, 3] = draw.yaws
-    rows[:, 4] = draw.scales
-    return rows
 
 
 class ImpostorPass(RenderPass):
@@ -57,7 +47,7 @@ class ImpostorPass(RenderPass):
                 set_uniform(program, "u_views", float(impostor.views))
                 impostor.albedo.use(ALBEDO_UNIT)
                 impostor.normals.use(NORMAL_UNIT)
-                self._quads.draw(ctx, program, instance_rows(draw))
+                self._quads.draw(ctx, program, draw.rows)
                 renderer.count_draw(2 * draw.instance_count, 4 * draw.instance_count)
         finally:
             ctx.enable(moderngl.CULL_FACE)
