@@ -54,6 +54,7 @@ def split_by_detail(
     lods: bool = True,
     planes: np.ndarray | None = None,
     screen: Screen | None = None,
+    one_by_one: tuple[float, float] | None = None,
 ) -> tuple[list[Piece], list[ImpostorDraw]]:
     """``visible`` (nearest first) as pieces (engine.systems.merge), each batch split,
     instance by instance, into levels of detail: nearer than ``quality.lod_distance`` (drawn
@@ -66,11 +67,14 @@ def split_by_detail(
     Impostors are one draw per model and band, across all batches, of the instances inside
     the frustum ``planes`` (when given: batches are culled whole, impostors one by one, as
     their rows are written every frame anyway), less those nearer instances almost surely
-    hide on the ``screen`` (engine.systems.coverage) when it is given. Vectorised over every
-    instance of every batch: the Python per batch is only the pieces it hands out."""
+    hide on the ``screen`` (engine.systems.coverage) when it is given. With ``one_by_one``
+    (pixels per radian, min pixels: a secondary view's narrow frustum) every level's
+    instances are culled one by one against ``planes``, and those spanning under min pixels
+    left out. Vectorised over every instance of every batch: the Python per batch is only
+    the pieces it hands out."""
     lod_limit, impostor_limit = quality.lod_distance, quality.impostor_distance
     lods, impostors = lods and math.isfinite(lod_limit), math.isfinite(impostor_limit)
-    if not (lods or impostors):
+    if not (lods or impostors or one_by_one):
         return [Piece(b) for b in visible], []
     eye = np.asarray(eye, dtype=np.float64)
     kinds: dict[tuple[bool, bool], list[int]] = defaultdict(list)
@@ -78,7 +82,7 @@ def split_by_detail(
         coarse = lods and batch.lod_mesh is not None
         # Skinned batches pose every frame; atlas cells would each need their own bake.
         quads = impostors and batch.palettes is None and batch.material.atlas_rows == 1
-        if coarse or quads:
+        if coarse or quads or one_by_one:
             kinds[coarse, quads].append(index)
     split: dict[int, list[Piece]] = {}
     far_pieces: dict[tuple, list[np.ndarray]] = defaultdict(list)
@@ -87,6 +91,11 @@ def split_by_detail(
         kind: None if planes is None else spheres_visible(planes, g[3], g[4])
         for kind, g in gaps.items()
     }
+    if one_by_one is not None:
+        pixels_per_radian, min_pixels = one_by_one
+        for kind, (_, _, _, centres, radii) in gaps.items():
+            far = np.linalg.norm(centres - eye, axis=1)
+            seen[kind] &= radii / np.maximum(far, 1e-6) * pixels_per_radian >= min_pixels
     if screen is not None and gaps:
         _drop_hidden(seen, gaps, screen)
     lod_limit, impostor_limit = budgeted_edges(
@@ -100,10 +109,12 @@ def split_by_detail(
         edges = [lod_limit] * coarse + [impostor_limit] * quads
         counts, starts, gap = gaps[coarse, quads][:3]
         levels = detail_levels(gap, edges, quality.lod_fade_fraction)
-        whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
+        inside = seen[coarse, quads]
         if quads:
-            inside = seen[coarse, quads]
             _impostor_pieces(culler, visible, indices, levels.pop(), inside, starts, far_pieces)
+        if one_by_one is not None:
+            levels = [(solid & inside, fade & inside, window) for solid, fade, window in levels]
+        whole = np.add.reduceat(levels[0][0].astype(np.int32), starts) == counts
         bands = []  # per mesh level and kind: its mask, marks and each batch's nearest gap
         for level, (solid, fade, window) in enumerate(levels):
             for mask, band in ((solid, None), (fade, window)):

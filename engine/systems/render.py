@@ -21,7 +21,7 @@ from engine.components.animation import Skeleton
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
 from engine.frame.builder import STALE_VIEW_FRAMES, FrameBuilder, Instances, ViewRequest
-from engine.frame.queue import Batch, CameraView, RenderQueue
+from engine.frame.queue import Batch, RenderQueue
 from engine.math.frustum import frustum_planes, spheres_visible
 from engine.quality import QualitySettings
 from engine.resources import Viewport
@@ -64,7 +64,7 @@ class RenderSystem(ExtractionSystem):
         batches = list(self._batches.values())
         for batch in self._moved(batches, store.changed_tick):
             _rebuild_instances(batch, store.world, store.tick)
-        visible = _in_view(camera, batches)
+        visible = _in_view(frustum_planes(camera.view_projection), camera.position, batches)
         planes = frustum_planes(camera.view_projection)
         viewport = world.try_resource(Viewport) or Viewport()
         size = (viewport.width, viewport.height)
@@ -96,10 +96,8 @@ class RenderSystem(ExtractionSystem):
         shows as noise, and each fading instance would be drawn twice)."""
         batches = list(self._batches.values())
         eye = view.camera.position
-        seen = self.culler.cull(
-            view.id, view.planes, batches, eye, view.pixels_per_radian, view.min_pixels
-        )
-        assign_lights([b for b in seen if b.id not in self._lit], main.lights)
+        near = _in_view(view.planes, eye, batches)
+        assign_lights([b for b in near if b.id not in self._lit], main.lights)
         quality = world.try_resource(QualitySettings) or QualitySettings()
         viewport = world.try_resource(Viewport) or Viewport()
         main_pixels = 0.5 * float(main.camera.projection[1, 1]) * viewport.height
@@ -110,7 +108,15 @@ class RenderSystem(ExtractionSystem):
             impostor_distance=quality.impostor_distance * ratio,
             lod_fade_fraction=0.0,
         )
-        pieces, impostors = split_by_detail(self.culler, seen, eye, quality, lods=False)
+        pieces, impostors = split_by_detail(
+            self.culler,
+            near,
+            eye,
+            quality,
+            lods=False,
+            planes=view.planes,
+            one_by_one=(view.pixels_per_radian, view.min_pixels),
+        )
         for piece in pieces:
             if piece.batch.lod_mesh is not None and piece.batch.palettes is None:
                 piece.gap = piece.gap if piece.gap is not None else _gap(piece.batch, eye)
@@ -118,7 +124,7 @@ class RenderSystem(ExtractionSystem):
         return {
             "batches": self._merged(view.id, pieces, eye, world, len(main.lights.point_positions)),
             "impostors": impostors,
-            "culled_batches": len(batches) - len(seen),
+            "culled_batches": len(batches) - len(near),
         }
 
     def _merged(
@@ -262,14 +268,14 @@ def _groups(world: World, cell_size: float) -> dict[tuple, tuple[object, np.ndar
     return out
 
 
-def _in_view(camera: CameraView, batches: list[Batch]) -> list[Batch]:
-    """The batches whose sphere meets the camera's frustum, nearest first."""
+def _in_view(planes: np.ndarray, eye, batches: list[Batch]) -> list[Batch]:
+    """The batches whose sphere meets ``planes`` (a frustum), nearest ``eye`` first."""
     if not batches:
         return []
     centres = np.array([b.centre for b in batches])
     radii = np.array([b.radius for b in batches])
-    mask = spheres_visible(frustum_planes(camera.view_projection), centres, radii)
-    offsets = centres - np.asarray(camera.position, centres.dtype)
+    mask = spheres_visible(planes, centres, radii)
+    offsets = centres - np.asarray(eye, centres.dtype)
     distance = np.einsum("ni,ni->n", offsets, offsets)
     picked = np.flatnonzero(mask)
     return [batches[i] for i in picked[np.argsort(distance[picked], kind="stable")].tolist()]
