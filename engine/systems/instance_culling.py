@@ -1,5 +1,5 @@
-"""Which instances a secondary view draws (a water reflection, a shadow cascade): culled
-one by one, not batch by batch.
+"""Which instances a secondary view draws (a shadow cascade; the water reflection culls
+the same way inside engine.systems.detail): culled one by one, not batch by batch.
 
 Batches group a model's instances per map cell, so a batch's bounding sphere is tens of
 metres wide and a narrow view (a lake's reflection, the near shadow cascade) would draw
@@ -151,7 +151,7 @@ class InstanceCuller:
             self.mesh_bounds[id(mesh)] = entry
         return entry[1], entry[2]
 
-    def _subset(self, key, batch: Batch, mask: np.ndarray, spheres: _Spheres, eye=None) -> Batch:
+    def _subset(self, key, batch: Batch, mask: np.ndarray, spheres: _Spheres) -> Batch:
         """The sub-batch of ``batch``'s instances under ``mask``; when the same instances are
         picked again after the batch changed (a character moved), the same sub-batch is
         refreshed in place, so its GPU buffers are rewritten rather than made anew."""
@@ -161,9 +161,6 @@ class InstanceCuller:
         if cached is not None and cached[0] == batch.version and cached[1] == signature:
             return cached[2]
         picked = np.flatnonzero(mask)
-        if eye is not None:
-            offsets = spheres.centres[picked] - np.asarray(eye, dtype=np.float64)
-            picked = picked[np.argsort(np.einsum("ni,ni->n", offsets, offsets))]
         centres, radii = spheres.centres[picked], spheres.radii[picked]
         centre = centres.mean(axis=0)
         fields = dict(
