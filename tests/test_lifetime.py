@@ -85,9 +85,10 @@ def test_the_gui_forgets_the_scroll_of_a_deleted_text_box():
     assert box not in gui.state.scroll
 
 
-def test_views_of_a_rising_tide_are_forgotten_with_their_sub_batches():
+def test_views_of_a_rising_tide_are_forgotten_with_their_merged_draws():
     """A water level whose height changes every frame asks for a new reflection view each
-    frame; views (and the culler's sub-batches for them) unused for STALE_VIEW_FRAMES go."""
+    frame; views (and the RenderSystem's merged draws for them) unused for
+    STALE_VIEW_FRAMES go."""
     from engine.components import Camera, DirectionalLight, WaterSurface
     from engine.extraction import default_extraction
     from engine.frame.builder import STALE_VIEW_FRAMES
@@ -113,8 +114,8 @@ def test_views_of_a_rising_tide_are_forgotten_with_their_sub_batches():
     for frame in range(1, 2 * STALE_VIEW_FRAMES + 1):
         world.component(water, WaterSurface).height = -0.01 * frame
         extract(world, schedule)
-        levels.append(len({level for level, _ in render.culler.subsets}))
-    assert max(levels) > 20  # each height's reflection left sub-batches behind...
+        levels.append(len(render._mergers))  # its merged draws, one merger a view
+    assert max(levels) > 20  # each height's reflection left its merged draws behind...
     assert levels[-1] <= levels[STALE_VIEW_FRAMES] <= STALE_VIEW_FRAMES + 10  # ...for a while
     assert len(schedule.view_ids) <= 4 * (STALE_VIEW_FRAMES + 2)
 
