@@ -23,9 +23,6 @@ import numpy as np
 from engine.frame.queue import MAX_POINT_LIGHTS, Batch
 from engine.systems.instance_culling import InstanceCuller
 
-# Merged batches not drawn for this many frames are forgotten.
-STALE_FRAMES = 120
-
 
 @dataclass(slots=True)
 class Piece:
@@ -62,7 +59,8 @@ def shadow_band(gap: float, vertex_distance: float) -> int:
 
 class DrawMerger:
     """Merges one view's pieces (see the module docstring); one per view, kept by its
-    owner, so each view's merged batches keep their ids and instance buffers."""
+    owner, so each view's merged batches keep their ids and instance buffers while they are
+    drawn frame after frame."""
 
     def __init__(self) -> None:
         self._held: dict[Hashable, _Held] = {}
@@ -118,9 +116,9 @@ class DrawMerger:
                 out.append(members[0].batch)
             else:
                 out.append(self._merged(culler, entry, members, eye))
-        stale = [k for k, h in self._held.items() if self._frame - h.frame > STALE_FRAMES]
-        for key in stale:
-            del self._held[key]
+        # What this frame did not draw goes (the renderer lets its buffers go too), so a
+        # regenerated world's meshes and materials are not held past its last frame.
+        self._held = {k: h for k, h in self._held.items() if h.frame == self._frame}
         return out
 
     def _merged(
