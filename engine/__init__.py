@@ -30,6 +30,7 @@ from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.instances import place_instances
 from engine.particles.flicker import FlickerSystem
 from engine.picking import RaycastHit
+from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.spawning import spawn
 from engine.systems.animation import AnimationSystem
@@ -94,6 +95,7 @@ __all__ = [
     "ParticleSystem",
     "PointLight",
     "PreviewSystem",
+    "QualitySettings",
     "RaycastHit",
     "RenderSystem",
     "ShaderError",

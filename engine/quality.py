@@ -20,6 +20,7 @@ RenderScale = float | Literal["auto"]
 TextureFilter = Literal["auto", "trilinear", "mip_nearest"]
 MIN_RENDER_SCALE = 0.5
 MAX_RENDER_SCALE = 1.0
+MIN_FIXED_SCALE = 0.125  # the least a fixed render_scale may be
 
 
 @dataclass(slots=True)
@@ -65,10 +66,10 @@ class QualitySettings:
         """Raise ValueError naming the knob that is out of range."""
         scale = self.render_scale
         if scale != AUTO and not (
-            isinstance(scale, int | float) and MIN_RENDER_SCALE / 4 <= scale <= MAX_RENDER_SCALE
+            isinstance(scale, int | float) and MIN_FIXED_SCALE <= scale <= MAX_RENDER_SCALE
         ):
             raise ValueError(f"render_scale must be 'auto' or in [0.125, 1], got {scale!r}")
-        if not MIN_RENDER_SCALE / 4 <= self.min_render_scale <= MAX_RENDER_SCALE:
+        if not MIN_FIXED_SCALE <= self.min_render_scale <= MAX_RENDER_SCALE:
             raise ValueError(f"min_render_scale must be in [0.125, 1], got {self.min_render_scale}")
         if not self.frame_budget_ms > 0:
             raise ValueError(f"frame_budget_ms must be positive, got {self.frame_budget_ms}")

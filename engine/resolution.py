@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from engine.quality import AUTO, MAX_RENDER_SCALE, QualitySettings
+from engine.quality import AUTO, MAX_RENDER_SCALE, MIN_FIXED_SCALE, QualitySettings
 
 SCALE_STEP = 0.125
 COOLDOWN = 6  # frames measured at a scale before judging it
@@ -40,8 +40,8 @@ class DynamicResolution:
     def scale(self, settings: QualitySettings, software: bool) -> float:
         """The scale to draw the next frame at: a fixed ``render_scale`` as it is; ``auto``
         1.0 on a GPU and the controller's on a CPU rasteriser."""
-        if settings.render_scale != AUTO:
-            return float(settings.render_scale)
+        if settings.render_scale != AUTO:  # clamped: a value set after validation holds
+            return min(max(float(settings.render_scale), MIN_FIXED_SCALE), MAX_RENDER_SCALE)
         if not software:
             return MAX_RENDER_SCALE
         low = _step_floor(settings.min_render_scale)
