@@ -144,6 +144,10 @@ class FrameBuilder:
         view but still in the world)."""
         self._pending_live.update(b.id for b in batches)
 
+    def keep_ids(self, ids: frozenset[int] | set[int]) -> None:
+        """:meth:`keep` by the batches' ids (a writer that holds them as a set already)."""
+        self._pending_live.update(ids)
+
     def provide_view(self, section: str, provider: ViewProvider) -> None:
         """Answer secondary views' requests with ``section`` (see :meth:`secondary_view`)."""
         self._pending_providers[section] = provider

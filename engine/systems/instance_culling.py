@@ -99,18 +99,21 @@ class InstanceCuller:
         order = np.argsort(np.einsum("ij,ij->i", offsets, offsets), kind="stable")
         return [picked[i] for i in order.tolist()]
 
-    def retain(self, batches: list[Batch]) -> None:
+    def retain(self, batches: list[Batch], changed: bool = True) -> None:
         """Forget what batches that left the world held, and views that stopped culling
-        (call once a frame with all batches)."""
+        (call once a frame with all batches; ``changed`` False: the same batches as last
+        time, so only stale views are looked for)."""
         self.frame += 1
+        stale = {v for v, f in self.culled.items() if self.frame - f > STALE_VIEW_FRAMES}
+        for level in stale:
+            del self.culled[level]
+        if not (changed or stale):
+            return
         live = {b.id for b in batches}
         for key in [k for k in self.spheres if k not in live]:
             del self.spheres[key]
         for key in [k for k in self.impostor_rows if k not in live]:
             del self.impostor_rows[key]
-        stale = {v for v, f in self.culled.items() if self.frame - f > STALE_VIEW_FRAMES}
-        for level in stale:
-            del self.culled[level]
         for key in [k for k in self.subsets if k[1] not in live or k[0] in stale]:
             del self.subsets[key]
         meshes = {id(b.mesh) for b in batches}

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from collections.abc import Hashable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -54,7 +54,8 @@ class RenderSystem(ExtractionSystem):
         self._batches: dict[tuple, Batch] = {}
         self._generations: tuple[int, int] = (-1, -1)
         self._mergers: dict[Hashable, tuple[DrawMerger, int]] = {}  # view -> (merger, frame)
-        self._rows: tuple[np.ndarray, np.ndarray] | None = None  # every batch's rows, starts
+        self._flat: _Flat | None = None  # every batch's rows and bounds, per membership
+        self._joined = True  # membership changed since the culler last retained
         self._lit: set[int] = set()  # ids of the batches the main view gave lights this frame
 
     def extract(self, world: World, frame: FrameBuilder) -> None:
@@ -62,10 +63,9 @@ class RenderSystem(ExtractionSystem):
         self._refresh_membership(world)
         store = world.transforms
         batches = list(self._batches.values())
-        for batch in self._moved(batches, store.changed_tick):
-            _rebuild_instances(batch, store.world, store.tick)
-        visible = _in_view(frustum_planes(camera.view_projection), camera.position, batches)
+        flat = self._rebuilt(batches, store)
         planes = frustum_planes(camera.view_projection)
+        visible = _in_view(planes, camera.position, batches, flat)
         viewport = world.try_resource(Viewport) or Viewport()
         size = (viewport.width, viewport.height)
         screen = (camera.view_projection, float(camera.projection[1, 1]), size)
@@ -77,9 +77,10 @@ class RenderSystem(ExtractionSystem):
         self._lit = {b.id for b in visible}
         lights = len(frame.queue.lights.point_positions)
         drawn = self._merged("main", pieces, camera.position, world, lights)
-        self.culler.retain(batches)
+        self.culler.retain(batches, changed=self._joined)
+        self._joined = False
         frame.write(batches=drawn, impostors=impostors, culled_batches=len(batches) - len(visible))
-        frame.keep(batches)
+        frame.keep_ids(flat.ids)
         frame.keep(drawn)
         frame.share_instances(Instances(batches, self.culler.cull))
         frame.provide_view("batches", lambda view, main: self._view_batches(view, main, world))
@@ -96,7 +97,7 @@ class RenderSystem(ExtractionSystem):
         shows as noise, and each fading instance would be drawn twice)."""
         batches = list(self._batches.values())
         eye = view.camera.position
-        near = _in_view(view.planes, eye, batches)
+        near = _in_view(view.planes, eye, batches, self._flat)
         assign_lights([b for b in near if b.id not in self._lit], main.lights)
         quality = world.try_resource(QualitySettings) or QualitySettings()
         viewport = world.try_resource(Viewport) or Viewport()
@@ -141,19 +142,24 @@ class RenderSystem(ExtractionSystem):
         settings = world.try_resource(ShadowSettings) or ShadowSettings()
         return merger.merge(self.culler, pieces, eye, settings.vertex_distance, lights)
 
-    def _moved(self, batches: list[Batch], changed_tick: np.ndarray) -> list[Batch]:
-        """The batches never built or with a member moved since they were: one gather and
-        one reduction over every batch's rows (kept until membership changes)."""
-        if not batches:
-            return []
-        if self._rows is None:
-            counts = [len(b.rows) for b in batches]
-            starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
-            self._rows = (np.concatenate([b.rows for b in batches]), starts)
-        rows, starts = self._rows
-        latest = np.maximum.reduceat(changed_tick[rows], starts)
-        built = np.fromiter((b.built_tick for b in batches), np.int64, len(batches))
-        return [batches[i] for i in np.flatnonzero((built < 0) | (latest > built)).tolist()]
+    def _rebuilt(self, batches: list[Batch], store) -> _Flat:
+        """Every batch's arrays, with the instances of those never built or with a member
+        moved since they were rebuilt: one gather and one reduction over every batch's rows
+        find them."""
+        flat = self._flat
+        if flat is None:
+            flat = self._flat = _Flat.of(batches)
+        if batches:
+            latest = np.maximum.reduceat(store.changed_tick[flat.rows], flat.starts)
+            for i in np.flatnonzero((flat.built < 0) | (latest > flat.built)).tolist():
+                batch = batches[i]
+                _rebuild_instances(batch, store.world, store.tick)
+                flat.built[i], flat.centres[i], flat.radii[i] = (
+                    batch.built_tick,
+                    batch.centre,
+                    batch.radius,
+                )
+        return flat
 
     def _refresh_membership(self, world: World) -> None:
         generations = (
@@ -164,7 +170,8 @@ class RenderSystem(ExtractionSystem):
         if generations == self._generations:
             return
         self._generations = generations
-        self._rows = None
+        self._flat = None
+        self._joined = True
         fresh: dict[tuple, Batch] = {}
         for key, (part, rows, atlas) in _groups(world, self.cell_size).items():
             old = self._batches.get(key)
@@ -268,14 +275,38 @@ def _groups(world: World, cell_size: float) -> dict[tuple, tuple[object, np.ndar
     return out
 
 
-def _in_view(planes: np.ndarray, eye, batches: list[Batch]) -> list[Batch]:
+@dataclass(slots=True)
+class _Flat:
+    """Every batch's rows (with each batch's start), built tick and bounding sphere as
+    arrays, and their ids: made when membership changes, updated where a batch is rebuilt,
+    so a frame's tests over hundreds of batches are numpy, not Python a batch."""
+
+    rows: np.ndarray
+    starts: np.ndarray
+    built: np.ndarray
+    centres: np.ndarray
+    radii: np.ndarray
+    ids: frozenset[int]
+
+    @classmethod
+    def of(cls, batches: list[Batch]) -> _Flat:
+        counts = [len(b.rows) for b in batches]
+        return cls(
+            rows=np.concatenate([b.rows for b in batches]) if batches else np.zeros(0, np.int64),
+            starts=np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64),
+            built=np.array([b.built_tick for b in batches], np.int64),
+            centres=np.array([b.centre for b in batches], np.float64).reshape(-1, 3),
+            radii=np.array([b.radius for b in batches], np.float64),
+            ids=frozenset(b.id for b in batches),
+        )
+
+
+def _in_view(planes: np.ndarray, eye, batches: list[Batch], flat: _Flat) -> list[Batch]:
     """The batches whose sphere meets ``planes`` (a frustum), nearest ``eye`` first."""
     if not batches:
         return []
-    centres = np.array([b.centre for b in batches])
-    radii = np.array([b.radius for b in batches])
-    mask = spheres_visible(planes, centres, radii)
-    offsets = centres - np.asarray(eye, centres.dtype)
+    mask = spheres_visible(planes, flat.centres, flat.radii)
+    offsets = flat.centres - np.asarray(eye, np.float64)
     distance = np.einsum("ni,ni->n", offsets, offsets)
     picked = np.flatnonzero(mask)
     return [batches[i] for i in picked[np.argsort(distance[picked], kind="stable")].tolist()]
