@@ -170,7 +170,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             from engine.bench.presets import DEFAULT_ENTITIES, run_forest
 
             entities = args.entities or DEFAULT_ENTITIES
-            result: object = run_forest(args.size, entities, args.frames, args.warmup, args.passes)
+            result: object = run_forest(
+                args.size, entities, args.frames, args.warmup, args.passes, args.render_scale
+            )
         else:
             build = scene_build(args)
             result = run_scene(

@@ -395,18 +395,31 @@ def _block(app: App, stats: FrameStats, frames: int, naive: bool) -> None:
 
 
 def run_forest(
-    size: tuple[int, int], entities: int, frames: int, warmup: int, passes: bool
+    size: tuple[int, int],
+    entities: int,
+    frames: int,
+    warmup: int,
+    passes: bool,
+    render_scale: float | str | None = None,
 ) -> dict:
     """The forest with the engine's level of detail and, in the same App, the naive
     reference: ``frames`` measured frames each, in blocks of FOREST_BLOCK ordered ABBA so a
     drifting host speed touches both alike. The engine side's stats summary, its vertex
-    count, and the naive side's frame times, draws and triangles with the ratio."""
+    count, and the naive side's frame times, draws and triangles with the ratio. Both sides
+    draw at one render scale: ``render_scale``, or where the engine side's auto scale
+    settled (then held, so the naive side's frames do not move it)."""
     from engine.bench.core import ab_summary
+    from engine.bench.scene import settle_render_scale
 
     app = App(size=size, headless=True)
     try:
         built = build_forest(app, entities)
+        if render_scale is not None:
+            app.quality.render_scale = render_scale
         app.renderer.profile = passes
+        app.run(max(warmup, 1))
+        settle_render_scale(app)
+        app.quality.render_scale = app.render_scale
         for naive in (False, True):
             with full_detail(app.world) if naive else contextlib.nullcontext():
                 app.run(max(warmup, 1))  # both sides' meshes uploaded, programs compiled

@@ -113,6 +113,25 @@ def built_scene_app(
     return app, built
 
 
+SETTLE_FRAMES = 60  # at most, for the auto render scale to find its step before measuring
+SETTLED_AFTER = 12  # frames without a move that count as settled
+
+
+def settle_render_scale(app: App) -> None:
+    """With the auto render scale on a CPU rasteriser, run frames until the scale has held
+    for SETTLED_AFTER frames (at most SETTLE_FRAMES), so a benchmark measures the scale a
+    player sees after the first second or two, not the controller's way down to it."""
+    if app.quality.render_scale != "auto" or not app.software:
+        return
+    held, last = 0, app.render_scale
+    for _ in range(SETTLE_FRAMES):
+        app.run(1)
+        held = held + 1 if app.render_scale == last else 0
+        last = app.render_scale
+        if held >= SETTLED_AFTER:
+            return
+
+
 def run_scene(
     size: tuple[int, int],
     frames: int,
@@ -129,6 +148,7 @@ def run_scene(
     try:
         app.renderer.profile = passes
         app.run(warmup)
+        settle_render_scale(app)
         app.stats = FrameStats()
         app.run(frames)
         if screenshot is not None:
