@@ -37,7 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(
         dest="command",
         required=True,
-        metavar="{scene,shadows,pass,crowd,particles,ticks,startup,soak,compare}",
+        metavar="{scene,shadows,pass,crowd,particles,quality,ticks,startup,soak,compare}",
     )
     scene = commands.add_parser(
         "scene",
@@ -132,6 +132,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     startup.add_argument("--no-ursina", action="store_true", help="time only the demo")
     startup.add_argument("--json", type=Path, metavar="PATH", help="also write the result here")
+    quality = commands.add_parser(
+        "quality", help="what each quality knob costs a frame: variant and defaults, A/B"
+    )
+    add_scene_flags(quality)
+    quality.add_argument(
+        "--blocks",
+        type=positive_int,
+        default=6,
+        metavar="N",
+        help="alternating blocks of 4 measured frames per variant and side (6)",
+    )
     compare = commands.add_parser(
         "compare", help="SSIM of two frames' luminance (e.g. two --screenshot PNGs)"
     )
@@ -216,6 +227,12 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         result = run_soak(args.frames, args.warmup)
         print_table(("metric", "start", "end"), soak_rows(result))
+    elif args.command == "quality":
+        from engine.bench.quality import QUALITY_COLUMNS, quality_rows, run_quality
+
+        scale = args.render_scale if isinstance(args.render_scale, float) else 1.0
+        result = run_quality(args.size, args.blocks, scene_build(args), scale)
+        print_table(QUALITY_COLUMNS, quality_rows(result))
     elif args.command == "compare":
         from engine.bench.compare import compare_files, compare_rows
 
