@@ -93,3 +93,30 @@ def test_render_scales_parse():
     assert parse_render_scale("0.5") == 0.5
     with pytest.raises(ValueError, match=r"render.scale"):
         QualitySettings(render_scale=2.0)
+
+
+def test_the_command_lines_take_a_render_scale_and_refuse_a_bad_one():
+    import argparse
+
+    from engine.bench.__main__ import build_parser
+    from engine.cli import render_scale
+
+    assert render_scale("AUTO") == "auto"
+    with pytest.raises(argparse.ArgumentTypeError, match="render_scale"):
+        render_scale("3")
+    args = build_parser().parse_args(["scene", "--render-scale", "0.75", "--screenshot", "x.png"])
+    assert args.render_scale == 0.75 and str(args.screenshot) == "x.png"
+
+
+def test_the_environment_sets_the_default_render_scale(monkeypatch):
+    from engine.quality import RENDER_SCALE_ENV, default_quality
+
+    monkeypatch.setenv(RENDER_SCALE_ENV, "0.625")
+    assert default_quality().render_scale == 0.625
+    monkeypatch.setenv(RENDER_SCALE_ENV, "auto")
+    assert default_quality().render_scale == "auto"
+    monkeypatch.setenv(RENDER_SCALE_ENV, "huge")
+    with pytest.raises(ValueError, match=RENDER_SCALE_ENV):
+        default_quality()
+    monkeypatch.delenv(RENDER_SCALE_ENV)
+    assert default_quality() == QualitySettings()
