@@ -97,3 +97,25 @@ def test_the_scaled_target_goes_when_the_scale_returns_to_one(ctx):
     finally:
         target.release()
         renderer.release()
+
+
+def test_the_app_draws_at_the_auto_scale_and_screenshots_at_output_size(tmp_path):
+    from PIL import Image
+
+    from engine.app import App
+    from engine.quality import QualitySettings
+
+    app = App(size=SIZE, headless=True)
+    try:
+        world = app.world
+        world.set_resource(QualitySettings(render_scale="auto"))
+        app.resolution.current = 0.5  # as if the controller had come down to it
+        expected = 0.5 if app.software else 1.0
+        assert app.render_scale == expected
+        app.run(2)
+        assert list(app.stats.render_scale) == [expected, expected]
+        shot = Image.open(app.screenshot(tmp_path / "frame.png"))
+        assert shot.size == SIZE
+        assert app.stats.summary(app.size)["render_scale"]["median"] == expected
+    finally:
+        app.close()
