@@ -21,11 +21,11 @@ def test_round_trip_recovery_and_pruning(tmp_path, monkeypatch):
     again = cached_arrays("thing", (1,), _builder(calls))
     assert calls == [1.0] and np.array_equal(first["a"], again["a"])
     assert not list(tmp_path.glob("*.tmp"))
-    cache_path("thing", (1,)).write_bytes(b"not a zip")
+    cache_path("thing", (1,)).write_bytes(b"not an entry")
     cached_arrays("thing", (1,), _builder(calls))
     assert calls == [1.0, 1.0]  # a broken entry is rebuilt
     cached_arrays("thing", (2,), _builder(calls, 2.0))
-    assert len(list(tmp_path.glob("thing-*.npz"))) == 1  # the older entry is pruned
+    assert len(list(tmp_path.glob("thing-*.arrays"))) == 1  # the older entry is pruned
 
 
 def test_entries_that_fail_validation_are_rebuilt(tmp_path, monkeypatch):
@@ -63,3 +63,41 @@ def test_disabled_cache_always_builds(tmp_path, monkeypatch):
     cached_arrays("d", (), _builder(calls), enabled=False)
     cached_arrays("d", (), _builder(calls), enabled=False)
     assert len(calls) == 2 and not list(tmp_path.iterdir())
+
+
+def test_entries_keep_every_dtype_and_shape_and_stay_writable(tmp_path, monkeypatch):
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    made = {
+        "scalar": np.array(3.5),
+        "empty": np.zeros((0, 4), np.uint16),
+        "text": np.array(["ash", "log"]),
+        "flags": np.array([True, False, True]),
+        "strided": np.arange(24, dtype=np.int64).reshape(4, 6)[:, ::2],
+        "big_endian": np.arange(5, dtype=">f8"),
+    }
+    cached_arrays("kinds", (), lambda: made)
+    back = cached_arrays("kinds", (), lambda: {})
+    assert back.keys() == made.keys()
+    for name, array in made.items():
+        assert back[name].dtype == array.dtype and np.array_equal(back[name], array), name
+    back["strided"][0, 0] = 99  # np.load gave writable arrays; so does the cache
+
+
+def test_a_truncated_entry_is_rebuilt(tmp_path, monkeypatch):
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    calls = []
+    cached_arrays("cut", (), _builder(calls))
+    entry = cache_path("cut", ())
+    entry.write_bytes(entry.read_bytes()[:-60])  # into the last array's bytes
+    assert cached_arrays("cut", (), _builder(calls))["a"].shape == (2, 2)
+    assert calls == [1.0, 1.0]
+
+
+def test_entries_of_the_former_npz_format_are_pruned(tmp_path, monkeypatch):
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    (tmp_path / "old-0123abcd.npz").write_bytes(b"")
+    (tmp_path / "old-extra-0123abcd.npz").write_bytes(b"")  # another name's entry stays
+    cached_arrays("old", (), _builder([]))
+    assert sorted(p.name for p in tmp_path.iterdir() if p.suffix == ".npz") == [
+        "old-extra-0123abcd.npz"
+    ]

@@ -179,7 +179,7 @@ def test_generation_is_deterministic_and_seeded():
 def test_sky_maps_are_read_back_from_the_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
     first = sky_cubemaps(8, seed=4)
-    assert len(list(tmp_path.glob("sky-8-4-*.npz"))) == 1
+    assert len(list(tmp_path.glob("sky-8-4-*.arrays"))) == 1
     calls = []
     monkeypatch.setattr(generate, "generate_sky_maps", lambda *a: calls.append(a) or first)
     again = sky_cubemaps(8, seed=4)

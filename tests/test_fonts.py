@@ -385,7 +385,7 @@ def test_fontgen_makes_bitmap_fonts_and_refuses_what_is_no_font(tmp_path: Path, 
 def test_generated_fonts_come_back_from_the_cache(tmp_path: Path, monkeypatch):
     monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
     first = generate_font(_dejavu(), 16, chars="AV")
-    assert list(tmp_path.glob("font-dejavusans-16-*.npz"))
+    assert list(tmp_path.glob("font-dejavusans-16-*.arrays"))
     second = generate_font(_dejavu(), 16, chars="AV")
     assert second.glyphs == first.glyphs and second.kerning == first.kerning
     assert np.array_equal(second.pages[0].pixels, first.pages[0].pixels)

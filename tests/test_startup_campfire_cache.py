@@ -11,7 +11,7 @@ from game import campfire
 def test_a_warm_start_reads_the_same_campfire_back(tmp_path, monkeypatch):
     monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
     made = campfire._campfire_meshes(5)
-    assert list(cache_dir().glob("campfire-5-*.npz")), "the first build writes the entry"
+    assert list(cache_dir().glob("campfire-5-*.arrays")), "the first build writes the entry"
     read = campfire._campfire_meshes(5)
     for fresh, cached in zip(campfire._make_meshes(5), read, strict=True):
         assert cached.name == fresh.name

@@ -47,14 +47,14 @@ def _same_model(a, b) -> None:
 
 def test_a_warm_start_reads_the_same_hiker_back(fresh_cache):
     built = character.build_character()
-    assert list(cache_dir().glob("hiker-*.npz")), "the first build writes the entry"
+    assert list(cache_dir().glob("hiker-*.arrays")), "the first build writes the entry"
     _same_model(character.build_character(), built)
 
 
 def test_a_broken_entry_is_rebuilt(fresh_cache):
     built = character.build_character()
-    (entry,) = cache_dir().glob("hiker-*.npz")
-    entry.write_bytes(b"not a zip")
+    (entry,) = cache_dir().glob("hiker-*.arrays")
+    entry.write_bytes(b"not an entry")
     _same_model(character.build_character(), built)
 
 

@@ -4,15 +4,21 @@ Procedural textures, terrain and sky maps are deterministic, so a warm start rea
 instead of generating them again. The key hashes the caller's parameters and the source files
 of the generator modules, so editing a generator invalidates its entries by itself.
 A broken or unreadable entry is rebuilt; a cache that cannot be written is only logged.
+
+An entry is one file: a magic line, a JSON table of (name, dtype, shape, offset) and the
+arrays' raw bytes, 64-byte aligned. A warm start reads ~50 entries; as ``.npz`` (a zip of
+``.npy`` members) each array cost a zip member lookup and a header parse, ~0.6 ms apiece and
+0.14 s in all; here an entry is one read and a ``frombuffer`` per array.
 """
 
 from __future__ import annotations
 
 import hashlib
+import json
 import logging
 import os
+import struct
 import tempfile
-import zipfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from types import ModuleType
@@ -45,14 +51,62 @@ def _fingerprint(modules: Iterable[ModuleType]) -> str:
 def cache_path(name: str, params: object, sources: Iterable[ModuleType] = ()) -> Path:
     """Where the entry for ``name`` made with ``params`` by ``sources`` lives."""
     key = hashlib.sha1(repr(params).encode() + _fingerprint(sources).encode()).hexdigest()[:16]
-    return cache_dir() / f"{name}-{key}.npz"
+    return cache_dir() / f"{name}-{key}{SUFFIX}"
+
+
+SUFFIX = ".arrays"
+_MAGIC = b"NATURA-ARRAYS-1\n"
+_LENGTH = struct.Struct("<I")  # the JSON table's byte length, after the magic
+_ALIGN = 64
+
+
+def _aligned(offset: int) -> int:
+    return -(-offset // _ALIGN) * _ALIGN
+
+
+def _encode(arrays: Arrays) -> tuple[bytes, list[np.ndarray]]:
+    """The entry's head (magic, table, padding) and its arrays in order, C-contiguous."""
+    table, parts, offset = [], [], 0
+    for name, array in arrays.items():
+        part = np.asarray(array, order="C")  # ascontiguousarray would make a 0-d array 1-d
+        if part.dtype.hasobject:
+            raise ValueError(f"cannot cache object array {name!r}")
+        table.append([name, part.dtype.str, list(part.shape), offset])
+        parts.append(part)
+        offset = _aligned(offset + part.nbytes)
+    text = json.dumps(table).encode()
+    head = _MAGIC + _LENGTH.pack(len(text)) + text
+    return head + bytes(_aligned(len(head)) - len(head)), parts
+
+
+def _decode(buffer: bytearray) -> Arrays:
+    """The arrays of an entry read into ``buffer`` (writable views of it, as ``np.load`` gave
+    writable arrays); ValueError when it is not a whole entry."""
+    if not buffer.startswith(_MAGIC):
+        raise ValueError("not an asset cache entry")
+    start = len(_MAGIC) + _LENGTH.size
+    (length,) = _LENGTH.unpack_from(buffer, len(_MAGIC))
+    table = json.loads(bytes(buffer[start : start + length]))
+    base = _aligned(start + length)
+    arrays = {}
+    for name, dtype_text, shape, offset in table:
+        dtype = np.dtype(dtype_text)
+        count = int(np.prod(shape, dtype=np.int64))
+        if dtype.hasobject or base + offset + count * dtype.itemsize > len(buffer):
+            raise ValueError(f"entry array {name!r} is broken")
+        flat = np.frombuffer(buffer, dtype, count, base + offset)
+        arrays[str(name)] = flat.reshape(tuple(shape))
+    return arrays
 
 
 def _read(path: Path) -> Arrays | None:
     try:
-        with np.load(path, allow_pickle=False) as data:
-            return {name: data[name] for name in data.files}
-    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+        with open(path, "rb") as handle:
+            buffer = bytearray(os.fstat(handle.fileno()).st_size)
+            if handle.readinto(buffer) != len(buffer):
+                return None
+        return _decode(buffer)
+    except (OSError, KeyError, ValueError, TypeError, struct.error, UnicodeDecodeError):
         return None
 
 
@@ -62,8 +116,12 @@ def _write(path: Path, arrays: Arrays) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         handle, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
+        head, parts = _encode(arrays)
         with os.fdopen(handle, "wb") as out:
-            np.savez(out, **arrays)
+            out.write(head)
+            for part in parts:
+                out.write(part.data)
+                out.write(bytes(_aligned(part.nbytes) - part.nbytes))
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
         tmp = None
@@ -99,10 +157,12 @@ def cached_arrays(
 
 
 def _prune(keep: Path, name: str) -> None:
-    """Remove entries of the same name left by older parameters or generator code."""
-    for stale in keep.parent.glob(f"{name}-*.npz"):
-        if stale != keep and stale.stem[len(name) + 1 :].isalnum():
-            stale.unlink(missing_ok=True)
+    """Remove entries of the same name left by older parameters or generator code, and by the
+    cache's former ``.npz`` format."""
+    for suffix in (SUFFIX, ".npz"):
+        for stale in keep.parent.glob(f"{name}-*{suffix}"):
+            if stale != keep and stale.stem[len(name) + 1 :].isalnum():
+                stale.unlink(missing_ok=True)
 
 
 def cached_image(
