@@ -42,19 +42,32 @@ class FlickerLight:
             raise ValueError("flicker intensity and speed must be >= 0, redden within [0, 1]")
 
 
-def flicker_signal(time: float | np.ndarray, seed: int = 0, speed: float = 1.0) -> np.ndarray:
-    """The flicker in [-1, 1] at ``time`` seconds (scalar or array)."""
+def flicker_signal(
+    time: float | np.ndarray, seed: int | np.ndarray = 0, speed: float | np.ndarray = 1.0
+) -> np.ndarray:
+    """The flicker in [-1, 1] at ``time`` seconds (scalar or array; ``seed`` and ``speed``
+    broadcast against it, so many lights' flickers are one noise call: the noise's numpy
+    overhead, not its arithmetic, is what a handful of lights costs)."""
     t = np.asarray(time, dtype=np.float64)
-    total = np.zeros_like(t)
-    for k, (frequency, weight) in enumerate(_OCTAVES):
-        row = np.full_like(t, float(seed * len(_OCTAVES) + k))
-        total += weight * value_noise2(t * frequency * speed, row, seed=9173)
+    seeds = np.asarray(seed, dtype=np.float64)
+    speeds = np.asarray(speed, dtype=np.float64)
+    count = len(_OCTAVES)
+    frequency = np.array([f for f, _ in _OCTAVES])
+    x = t[..., None] * frequency * speeds[..., None]
+    row = seeds[..., None] * count + np.arange(count, dtype=np.float64)
+    x, row = np.broadcast_arrays(x, row)
+    noise = value_noise2(x, row, seed=9173)
+    total = np.zeros(noise.shape[:-1])
+    for k, (_, weight) in enumerate(_OCTAVES):
+        total += weight * noise[..., k]
     return np.clip(total * 1.4, -1.0, 1.0)
 
 
-def flicker_light(flicker: FlickerLight, light: PointLight) -> None:
-    """Set ``light`` from ``flicker`` at its present time."""
-    signal = float(flicker_signal(flicker.time, flicker.seed, flicker.speed))
+def flicker_light(flicker: FlickerLight, light: PointLight, signal: float | None = None) -> None:
+    """Set ``light`` from ``flicker`` at its present time (``signal``: its flicker there,
+    where the caller worked it out with others')."""
+    if signal is None:
+        signal = float(flicker_signal(flicker.time, flicker.seed, flicker.speed))
     light.intensity = flicker.intensity * (1.0 + flicker.amount * signal)
     dip = flicker.redden * max(-signal, 0.0)
     r, g, b = flicker.color
@@ -67,6 +80,16 @@ class FlickerSystem(System):
     stage = "game"
 
     def update(self, world: World, dt: float) -> None:
-        for _, (flicker, light) in world.get_components(FlickerLight, PointLight):
+        pairs = world.get_components(FlickerLight, PointLight)
+        if not pairs:
+            return
+        for _, (flicker, _) in pairs:
             flicker.time += dt
-            flicker_light(flicker, light)
+        flickers = [flicker for _, (flicker, _) in pairs]
+        signals = flicker_signal(
+            np.array([f.time for f in flickers]),
+            np.array([f.seed for f in flickers]),
+            np.array([f.speed for f in flickers]),
+        )
+        for (_, (flicker, light)), signal in zip(pairs, signals.tolist(), strict=True):
+            flicker_light(flicker, light, signal)
