@@ -276,10 +276,13 @@ class ShadowPass(RenderPass):
 def caster_mesh(batch: Batch, cascade: int, stand_ins: bool = True) -> MeshData:
     """What a caster draws into cascade ``cascade``: past the first, whose texels are a few
     centimetres, its LOD stand-in where it has one and ``stand_ins`` (the detail section's:
-    off where the LOD distance is infinite); cut-outs keep their exact outline."""
+    off where the LOD distance is infinite); cut-outs keep their exact outline. A skinned
+    caster takes its stand-in in the first cascade too: it is drawn again every frame it
+    walks, each vertex skinned on the CPU rasteriser's main thread, and its shadow on the
+    ground keeps the outline of the coarser mesh."""
     if (
         stand_ins
-        and cascade > 0
+        and (cascade > 0 or batch.palettes is not None)
         and batch.lod_mesh is not None
         and batch.material.alpha_cutoff <= 0.0
     ):
