@@ -115,6 +115,8 @@ class MeshData:
     weights: np.ndarray | None = None
     tangents: np.ndarray | None = None
     has_uvs: bool = True
+    _bounds: tuple[np.ndarray, float] | None = field(default=None, init=False, repr=False)
+    _bounds_of: np.ndarray | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         with np.errstate(over="ignore", invalid="ignore"):  # beyond float32: checked below
@@ -148,13 +150,27 @@ class MeshData:
         return len(self.positions)
 
     def bounds(self) -> tuple[np.ndarray, float]:
-        """Bounding sphere (centre, radius) in model space, for frustum culling."""
-        if not len(self.positions):
-            return np.zeros(3, np.float32), 0.0
-        lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
-        centre = (lo + hi) * 0.5
-        radius = float(np.linalg.norm(self.positions - centre, axis=1).max())
-        return centre.astype(np.float32), radius
+        """Bounding sphere (centre, radius) in model space, for frustum culling.
+
+        Worked out once per ``positions`` array (nothing edits one in place; assigning a new
+        one works it out again): the demo's first frame asked 733 times, 25 ms. The centre is
+        read-only, as it is shared between callers.
+        """
+        if self._bounds is None or self._bounds_of is not self.positions:
+            self._bounds, self._bounds_of = _sphere(self.positions), self.positions
+        return self._bounds
+
+
+def _sphere(positions: np.ndarray) -> tuple[np.ndarray, float]:
+    """The sphere around the box of ``positions``, its centre read-only."""
+    if not len(positions):
+        centre, radius = np.zeros(3, np.float32), 0.0
+    else:
+        lo, hi = positions.min(axis=0), positions.max(axis=0)
+        centre = ((lo + hi) * 0.5).astype(np.float32)
+        radius = float(np.linalg.norm(positions - centre, axis=1).max())
+    centre.flags.writeable = False
+    return centre, radius
 
 
 @dataclass(eq=False, slots=True)
