@@ -101,3 +101,13 @@ def test_entries_of_the_former_npz_format_are_pruned(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir() if p.suffix == ".npz") == [
         "old-extra-0123abcd.npz"
     ]
+
+
+def test_an_entry_naming_an_object_dtype_is_rebuilt(tmp_path, monkeypatch):
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    calls = []
+    cached_arrays("obj", (), _builder(calls))
+    entry = cache_path("obj", ())
+    entry.write_bytes(entry.read_bytes().replace(b'"<f4"', b'"|O" '))
+    assert cached_arrays("obj", (), _builder(calls))["a"].dtype == np.float32
+    assert calls == [1.0, 1.0]

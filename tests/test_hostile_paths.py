@@ -180,4 +180,5 @@ def test_nothing_an_asset_holds_is_evaluated_or_unpickled():
         for match in banned.finditer(path.read_text())
     ]
     assert found == []
-    assert "allow_pickle=False" in (sources / "assets" / "cache.py").read_text()
+    # The asset cache's entries are raw bytes under a JSON table: object dtypes are refused.
+    assert "dtype.hasobject" in (sources / "assets" / "cache.py").read_text()
