@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
 from engine.app import App, display_available
 from engine.atomic import write_text_atomically
@@ -138,5 +140,13 @@ def _write_stats(app: App, path: Path) -> None:
     )
 
 
+def _exit(status: int) -> NoReturn:
+    """End the program. The interpreter's finalization then collects garbage over every object
+    the run made, all still alive: 90-150 ms after a one-frame run (2 cores). Frozen, they are
+    skipped; nothing runs after this to want them collected."""
+    gc.freeze()
+    sys.exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(run_cli(main, "game"))
+    _exit(run_cli(main, "game"))
