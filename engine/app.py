@@ -4,9 +4,11 @@ pyglet's clock and event loop own the scheduling in a window; headless, frames r
 back and each advances the simulation by exactly one fixed step, so renders are reproducible.
 
 On a CPU rasteriser the frame's pixels are drawn by the rasteriser's threads after the main
-thread has queued the draws. So a frame waits for the last one's pixels only once its own
-simulation and extraction are done (showing it, in a window), and those run while the
-rasteriser is still at work on the last frame: the two overlap instead of taking turns.
+thread has queued the draws, and a pass that samples what an earlier one drew (the water's
+refraction, the upscale) waits for it. So a frame is drawn in two parts: the shadow maps,
+reflections and the opaque scene are queued, then the next frame is simulated and extracted
+while the rasteriser draws them, and only then are the water, particles, upscale and GUI
+queued and the frame shown. The two overlap instead of taking turns.
 """
 
 from __future__ import annotations
@@ -84,6 +86,7 @@ class App:
         self.extraction = default_extraction()
         self.stats = FrameStats()
         self.frames_done = 0
+        self._pending: tuple | None = None  # (queue, target) of the frame begun, not finished
         self._window = None
         self._target: RenderTarget
         self._open_context(title, vsync)
@@ -142,6 +145,7 @@ class App:
         viewport.width, viewport.height = max(fb_w, 1), max(fb_h, 1)
         size = (viewport.width, viewport.height)
         if self._target.size != size:
+            self.complete_frame()  # into the target it began in, before that goes
             self._target.release()
             self._target = RenderTarget(self.ctx, size)
         self.ctx.viewport = (0, 0, *size)
@@ -208,8 +212,8 @@ class App:
         for _ in range(self.fixed.advance(frame_dt)):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
         queue = self.extraction.run(self.world, self.stats, catch=catch)
-        self._finish_last_frame()
-        self._draw(queue, self._target.fbo)
+        self.complete_frame()
+        self._begin_draw(queue, self._target.fbo)
         self.clock.frame += 1
         self.frames_done += 1
         frame_ms = (time.perf_counter() - start) * 1000
@@ -232,15 +236,21 @@ class App:
         or what ``auto`` chose)."""
         return self.resolution.scale(self.quality, self.software)
 
-    def _finish_last_frame(self) -> None:
-        """Before this frame's draws are queued: show the last frame in a window (which waits
-        for its pixels), or wait for them headless, so the GL queue never holds more than
-        one frame."""
-        if self.frames_done == 0:
+    def complete_frame(self) -> None:
+        """Draw the rest of the frame begun last (water, particles, upscale, GUI) and, in a
+        window, show it. ``frame`` does this once the next frame is extracted; ``run``,
+        ``screenshot`` and a resize do it so what they leave or read is whole."""
+        pending, self._pending = self._pending, None
+        if pending is None:
             return
-        if self._window is None:
-            self.ctx.finish()
-        else:
+        queue, target = pending
+        draw = self.renderer.draw_rest(queue, target)
+        self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
+        self.stats.vertices = draw.vertices
+        self.stats.culled_batches = queue.culled_batches
+        for name, ms in draw.passes_ms.items():
+            self.stats.passes_ms[name].append(ms)
+        if self._window is not None:
             self._present()
 
     def _present(self) -> None:
@@ -253,17 +263,14 @@ class App:
         self._window.flip()
 
     def _render(self, target) -> None:
-        self._draw(self.extraction.run(self.world, self.stats, catch=not self.strict), target)
+        self._begin_draw(self.extraction.run(self.world, self.stats, catch=not self.strict), target)
+        self.complete_frame()
 
-    def _draw(self, queue, target) -> None:
+    def _begin_draw(self, queue, target) -> None:
         scale = self.render_scale
         self.stats.render_scale.append(scale)
-        draw = self.renderer.render(queue, target, FrameQuality.of(self.quality, scale))
-        self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
-        self.stats.vertices = draw.vertices
-        self.stats.culled_batches = queue.culled_batches
-        for name, ms in draw.passes_ms.items():
-            self.stats.passes_ms[name].append(ms)
+        self.renderer.draw_opaque(queue, target, FrameQuality.of(self.quality, scale))
+        self._pending = (queue, target)
 
     def run(self, frames: int | None = None) -> FrameStats:
         """Run until the window closes, or for ``frames`` frames (always, headless)."""
@@ -272,6 +279,7 @@ class App:
         if self._window is None:
             for _ in range(1 if frames is None else frames):
                 self.frame(self.fixed.step)
+            self.complete_frame()
             return self.stats
         return self._run_window(frames)
 
@@ -290,7 +298,7 @@ class App:
             self.frame(now - last[0])
             last[0] = now
             if frames is not None and self.frames_done >= frames:
-                self._present()  # the last frame, which no later one will show
+                self.complete_frame()  # the last frame, which no later one will show
                 pyglet.app.exit()
 
         # The App draws and shows frames itself (frame, _present), as often as it can:
@@ -306,12 +314,14 @@ class App:
         """Save the last frame as a PNG (rendering one first if none was drawn yet), written
         atomically: a temporary file renamed into place, never a half-written PNG."""
         path = Path(path)
+        self.complete_frame()
         if self.frames_done == 0:
             self._render(self._target.fbo)
         save_png(read_pixels(self._target.fbo), str(path))
         return path
 
     def close(self) -> None:
+        self._pending = None  # a begun frame no one will see
         self.renderer.release()
         self._target.release()
         if self._window is not None:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import ctypes
+from collections.abc import Callable
+
 import moderngl
 
 from engine.errors import ContextError
@@ -50,3 +53,30 @@ def is_software_renderer(ctx: moderngl.Context) -> bool:
     """True on a CPU rasteriser (Mesa llvmpipe), where fill rate decides the defaults."""
     renderer = str(ctx.info.get("GL_RENDERER", "")).lower()
     return any(name in renderer for name in _SOFTWARE_RENDERERS)
+
+
+# Where glFlush lives, by platform: moderngl offers only finish(), which also waits.
+_GL_LIBRARIES = ("libGL.so.1", "libGL.so", "libOpenGL.so.0", "opengl32")
+
+
+def flusher(ctx: moderngl.Context) -> Callable[[], None]:
+    """A function that hands what the main thread has queued so far to the rasteriser
+    without waiting for it (glFlush), on a CPU rasteriser; elsewhere, or where no GL library
+    can be found, one that does nothing.
+
+    llvmpipe rasterises a target's draws only once they are flushed, which otherwise
+    happens when the next pass binds another target: flushing after each pass of the main
+    view lets its threads draw the entities while the main thread queues the terrain.
+    """
+    if not is_software_renderer(ctx):
+        return _nothing
+    for name in _GL_LIBRARIES:
+        try:
+            return ctypes.CDLL(name).glFlush
+        except (OSError, AttributeError):
+            continue
+    return _nothing
+
+
+def _nothing() -> None:
+    return None

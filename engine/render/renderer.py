@@ -11,6 +11,7 @@ import numpy as np
 from engine.assets.mesh import MeshData
 from engine.frame.queue import Batch, RenderQueue
 from engine.quality import NATIVE, FrameQuality
+from engine.render.context import flusher
 from engine.render.framebuffer import RenderTarget, scaled, target_size
 from engine.render.gl_objects import GlObjects
 from engine.render.gpu_mesh import GpuMesh, instance_data
@@ -75,6 +76,8 @@ class Renderer:
         self.stats = DrawStats()
         self.outputs = FrameOutputs()
         self._scene_target: RenderTarget | None = None  # the 3D stages below output size
+        self._frame_scene: moderngl.Framebuffer | None = None  # where a begun frame draws
+        self._flush = flusher(ctx)
 
     def gpu_mesh(self, mesh: MeshData) -> GpuMesh:
         entry = self._meshes.get(id(mesh))
@@ -170,6 +173,7 @@ class Renderer:
                 render_pass.draw(self, queue, target)
             else:
                 self._timed(f"{label}.{render_pass.name}", render_pass.draw, queue, target)
+            self._flush()  # the rasteriser starts on this pass while the next is queued
         self.ctx.disable_direct(GL_CLIP_DISTANCE0)
 
     def render(
@@ -180,10 +184,21 @@ class Renderer:
         size. With ``profile`` on, each is timed by finishing the GL queue around it (timer
         queries return nothing useful on llvmpipe). ``outputs`` starts empty: what a pass
         hands another is this frame's."""
+        self.draw_opaque(queue, target, quality)
+        return self.draw_rest(queue, target)
+
+    def draw_opaque(
+        self, queue: RenderQueue, target: moderngl.Framebuffer, quality: FrameQuality = NATIVE
+    ) -> None:
+        """The first part of :meth:`render`: the pre passes and the main view's scene passes.
+        :meth:`draw_rest` with the same queue and target finishes the frame; in between, a
+        CPU rasteriser's threads draw what was queued while the main thread does other work
+        (the App simulates and extracts the next frame there)."""
         self.stats = DrawStats()
         self.outputs = FrameOutputs()
         self.textures.filter = self._texture_filter(quality.texture_filter)
         scene = self._scene_framebuffer(target, quality.scale)
+        self._frame_scene = scene
         if scene is not target:
             self.outputs.scene, self.outputs.upscale = self._scene_target.color, quality
         for render_pass in (p for ps in self.passes.values() for p in ps if p.enabled):
@@ -192,6 +207,13 @@ class Renderer:
             if render_pass.enabled:
                 self._timed(render_pass.name, render_pass.draw, queue, scene)
         self._timed("main", self._draw_main, queue, scene)
+
+    def draw_rest(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
+        """The rest of the frame :meth:`draw_opaque` began: the surface and transparent
+        passes, post and overlay; then what the frame's queue no longer holds is released."""
+        scene, self._frame_scene = self._frame_scene, None
+        if scene is None:
+            raise RuntimeError("draw_rest without draw_opaque: no frame was begun")
         for stage, into in (("surface", scene), ("transparent", scene), ("post", target)):
             self._draw_stage(stage, queue, into)
         self._draw_stage("overlay", queue, target)
