@@ -23,6 +23,11 @@ from engine.render.passes.common import GL_CLIP_DISTANCE0
 from engine.render.shaders import ShaderLibrary
 from engine.render.textures import MIP_NEAREST, TextureCache
 
+# Draws queued between flushes on a CPU rasteriser: the 1280x720 thesis preset and demo drew
+# 5-7% faster flushing every 16 draws besides every scene pass, 10-20% faster flushing every
+# pass than never (each flush costs the rasteriser a store and load of the target's tiles).
+FLUSH_DRAWS = 16
+
 
 @dataclass(slots=True)
 class DrawStats:
@@ -78,6 +83,7 @@ class Renderer:
         self._scene_target: RenderTarget | None = None  # the 3D stages below output size
         self._frame_scene: moderngl.Framebuffer | None = None  # where a begun frame draws
         self._flush = flusher(ctx)
+        self._unflushed = 0  # draws queued since the last flush
 
     def gpu_mesh(self, mesh: MeshData) -> GpuMesh:
         entry = self._meshes.get(id(mesh))
@@ -142,6 +148,15 @@ class Renderer:
         self.stats.draw_calls += 1
         self.stats.triangles += triangles
         self.stats.vertices += 3 * triangles if vertices is None else vertices
+        self._unflushed += 1
+        if self._unflushed >= FLUSH_DRAWS:
+            self.flush()
+
+    def flush(self) -> None:
+        """Hand the draws queued so far to a CPU rasteriser's threads (engine.render.context
+        .flusher): they draw while the main thread queues the next ones."""
+        self._flush()
+        self._unflushed = 0
 
     def pass_named(self, name: str) -> RenderPass | None:
         """A pass by name, for tools and tests that switch one off; passes never look each
@@ -173,7 +188,7 @@ class Renderer:
                 render_pass.draw(self, queue, target)
             else:
                 self._timed(f"{label}.{render_pass.name}", render_pass.draw, queue, target)
-            self._flush()  # the rasteriser starts on this pass while the next is queued
+            self.flush()  # the rasteriser starts on this pass while the next is queued
         self.ctx.disable_direct(GL_CLIP_DISTANCE0)
 
     def render(
