@@ -252,6 +252,11 @@ class App:
             self.stats.passes_ms[name].append(ms)
         if self._window is not None:
             self._present()
+        else:
+            # As showing it in a window does, wait until the frame is drawn: no more than a
+            # frame is ever in the GL queue, and a frame's time is its own, not a share of a
+            # backlog the rasteriser is still working through.
+            self.ctx.finish()
 
     def _present(self) -> None:
         """Copy the last frame's colour to the window and show it. Rendering off-screen in a
