@@ -205,7 +205,9 @@ class App:
         return self._window
 
     def frame(self, frame_dt: float) -> None:
-        """Simulate whole fixed steps for ``frame_dt`` seconds, then render once."""
+        """Simulate whole fixed steps for ``frame_dt`` seconds, then render once: finish the
+        last frame (see :meth:`complete_frame`) and queue this one's opaque scene, whose
+        rest the next call (or ``run``, ``screenshot``, ``complete_frame``) draws."""
         start, cpu_start = time.perf_counter(), time.thread_time()
         catch = not self.strict
         self.extraction.run_input(self.world, self.stats, catch=catch)
