@@ -91,6 +91,7 @@ class App:
         self._target: RenderTarget
         self._open_context(title, vsync)
         self.renderer = Renderer(self.ctx)
+        self.renderer.strict = strict
         self.software = is_software_renderer(self.ctx)
         self.resolution = DynamicResolution()
 
@@ -250,6 +251,7 @@ class App:
         self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
         self.stats.vertices = draw.vertices
         self.stats.culled_batches = queue.culled_batches
+        self.stats.errors.extend(draw.errors)  # a failing pass's first error, as a system's
         for name, ms in draw.passes_ms.items():
             self.stats.passes_ms[name].append(ms)
         if self._window is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass, field
 
@@ -27,6 +28,7 @@ from engine.render.textures import MIP_NEAREST, TextureCache
 # 5-7% faster flushing every 16 draws besides every scene pass, 10-20% faster flushing every
 # pass than never (each flush costs the rasteriser a store and load of the target's tiles).
 FLUSH_DRAWS = 16
+log = logging.getLogger("engine")
 
 
 @dataclass(slots=True)
@@ -34,6 +36,7 @@ class DrawStats:
     draw_calls: int = 0
     triangles: int = 0
     vertices: int = 0  # vertex shader runs submitted: a draw's mesh vertices x instances
+    errors: list[str] = field(default_factory=list)  # passes that failed for the first time
     passes_ms: dict[str, float] = field(default_factory=dict)
 
 
@@ -78,6 +81,8 @@ class Renderer:
         self._meshes: dict[int, tuple[MeshData, GpuMesh]] = {}
         self._instances: dict[int, _InstanceBuffer] = {}
         self.profile = False
+        self.strict = False  # a failing pass raises (App(strict=True)) instead of being reported
+        self._failed_passes: set[str] = set()
         self.stats = DrawStats()
         self.outputs = FrameOutputs()
         self._scene_target: RenderTarget | None = None  # the 3D stages below output size
@@ -184,10 +189,8 @@ class Renderer:
         for render_pass in (p for stage in stages for p in self.passes[stage]):
             if not render_pass.enabled:
                 continue
-            if label is None:
-                render_pass.draw(self, queue, target)
-            else:
-                self._timed(f"{label}.{render_pass.name}", render_pass.draw, queue, target)
+            timed = None if label is None else f"{label}.{render_pass.name}"
+            self._draw_pass(render_pass, queue, target, timed)
             self.flush()  # the rasteriser starts on this pass while the next is queued
         self.ctx.disable_direct(GL_CLIP_DISTANCE0)
 
@@ -220,7 +223,7 @@ class Renderer:
             render_pass.begin_frame(self)
         for render_pass in self.passes["pre"]:
             if render_pass.enabled:
-                self._timed(render_pass.name, render_pass.draw, queue, scene)
+                self._draw_pass(render_pass, queue, scene, render_pass.name)
         self._timed("main", self._draw_main, queue, scene)
 
     def draw_rest(self, queue: RenderQueue, target: moderngl.Framebuffer) -> DrawStats:
@@ -241,7 +244,7 @@ class Renderer:
         for render_pass in self.passes[stage]:
             if render_pass.enabled:
                 target.use()
-                self._timed(render_pass.name, render_pass.draw, queue, target)
+                self._draw_pass(render_pass, queue, target, render_pass.name)
 
     def _texture_filter(self, name: str) -> tuple[int, int] | None:
         if name == "trilinear":
@@ -273,6 +276,37 @@ class Renderer:
 
     def _draw_main(self, _renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         self.draw_scene(queue, target, "main", transparent=False)
+
+    def _draw_pass(
+        self,
+        render_pass: RenderPass,
+        queue: RenderQueue,
+        target: moderngl.Framebuffer,
+        timed: str | None,
+    ) -> None:
+        """One pass's draw (timed under ``timed`` when profiling). A pass that raises is
+        reported once, with its traceback, and the frame goes on without it, as it does
+        without a failing system; with ``strict`` the exception propagates."""
+        try:
+            if timed is None:
+                render_pass.draw(self, queue, target)
+            else:
+                self._timed(timed, render_pass.draw, queue, target)
+        except Exception as exc:
+            if self.strict:
+                raise
+            if render_pass.name not in self._failed_passes:
+                self._failed_passes.add(render_pass.name)
+                self.stats.errors.append(f"pass {render_pass.name}: {type(exc).__name__}: {exc}")
+                log.error(
+                    "render pass %s failed (%s: %s); frames go on without what it draws, "
+                    "and later failures of it are not reported again. App(strict=True) "
+                    "raises instead.",
+                    render_pass.name,
+                    type(exc).__name__,
+                    exc,
+                    exc_info=exc,
+                )
 
     def _timed(self, name: str, draw, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         if not self.profile:
