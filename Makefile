@@ -22,16 +22,18 @@ setup: $(STAMP) $(BYTECODE)
 demo: $(STAMP) $(BYTECODE)
 	$(PY) -m game $(ARGS)
 
+# No caches left in the checkout: ruff's and pytest's off, hypothesis' in a temporary folder
+# (tests/conftest.py).
 lint: $(STAMP)
-	$(VENV)/bin/ruff check .
-	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/ruff check --no-cache .
+	$(VENV)/bin/ruff format --no-cache --check .
 
 format: $(STAMP)
 	$(VENV)/bin/ruff format .
 	$(VENV)/bin/ruff check --fix .
 
 test: lint $(BYTECODE)
-	$(PY) -m pytest -q $(ARGS)
+	$(PY) -m pytest -q -p no:cacheprovider $(ARGS)
 
 # The loaders' fuzz tests with many random cases each (FUZZ_EXAMPLES, 2000 by default; a new
 # seed every run, printed so a failure can be replayed with --hypothesis-seed=SEED).

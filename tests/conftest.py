@@ -21,10 +21,15 @@ ON_CI = os.environ.get("CI", "").lower() == "true"
 def pytest_configure(config: pytest.Config) -> None:
     """Generated assets go to a cache of this run's own (shared with subprocesses), so tests
     neither read a user's stale entries nor fill their home folder."""
-    if "NATURA_CACHE_DIR" not in os.environ:
-        import tempfile
+    import tempfile
 
+    if "NATURA_CACHE_DIR" not in os.environ:
         os.environ["NATURA_CACHE_DIR"] = tempfile.mkdtemp(prefix="natura-test-cache-")
+    # Hypothesis keeps its files (its constants cache, even with no example database) in a
+    # folder of this run's, not .hypothesis/ in the checkout: tests leave no file behind.
+    from hypothesis.configuration import set_hypothesis_home_dir
+
+    set_hypothesis_home_dir(tempfile.mkdtemp(prefix="natura-test-hypothesis-"))
     # Every App (subprocesses too) draws at scale 1 unless a test sets QualitySettings: what
     # a frame holds must not hang on how fast this machine is today.
     os.environ["NATURA_RENDER_SCALE"] = "1"
