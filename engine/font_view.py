@@ -11,6 +11,7 @@ from engine.assets.font import Font
 from engine.components import GuiNode, GuiPanel, TextLabel
 from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.text_layout import font_scale
 from engine.resources import Environment
 
 BACKGROUND = (0.16, 0.18, 0.22)
@@ -39,7 +40,7 @@ def build_font_scene(app, font: Font, text: str) -> None:
     y = MARGIN
     caption = TextStyle(color=(0.6, 0.65, 0.7, 1.0))
     for size, style, note in font_lines(font, text):
-        height = size * font.line_height / font.size
+        height = font_scale(font, size) * font.line_height  # a size=0 font is legal
         world.create_entity(
             GuiNode(Place(MARGIN, y, "100%-96", height)),
             TextLabel(text, font=font, size_px=size, style=style),

@@ -409,3 +409,24 @@ def test_the_default_font_has_every_printable_ascii_glyph():
     assert font.glyph("\u4e2d") == font.glyphs[ord("?")]  # what the font lacks falls back
     assert font.kern("A", "V") < 0
     assert (DEFAULT_FONT.parent / "DejaVu-LICENSE.txt").is_file()
+
+
+@pytest.mark.parametrize("size", [0, -16])
+def test_a_font_of_size_zero_or_negative_is_shown_by_the_viewer(tmp_path: Path, size: int):
+    """BMFont allows size=0 (an empty font) and negative sizes (point sizes in some tools):
+    the viewer's labels take their height from the font's scale, not a division by it."""
+    from engine.components import TextLabel
+    from engine.font_view import build_font_scene
+    from engine.gui.text_layout import layout_text
+    from engine.testing import make_world
+
+    _page(tmp_path)
+    (tmp_path / "z.fnt").write_text(GOOD.replace("size=16", f"size={size}"), newline="")
+    font = load_font(tmp_path / "z.fnt")
+
+    class Scene:
+        world = make_world()
+
+    build_font_scene(Scene, font, "AB")
+    assert Scene.world.get_component(TextLabel)
+    assert layout_text(font, "AB", 20.0)[3].width > 0
