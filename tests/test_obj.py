@@ -272,3 +272,21 @@ def test_fern_with_a_material_gets_its_texture(tmp_path: Path) -> None:
     texture = model.parts[0].material.texture
     assert texture is not None and texture.width == texture.height
     assert model.parts[0].mesh.triangle_count == 120
+
+
+def test_a_missing_texture_is_one_warning_that_says_what_to_do(tmp_path, caplog):
+    import logging
+
+    from engine.assets.loader import load_model
+
+    (tmp_path / "m.mtl").write_text("newmtl skin\nmap_Kd gone.png\nnewmtl hair\nmap_Kd lost.png\n")
+    (tmp_path / "m.obj").write_text(
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+        "usemtl skin\nf 1/1 2/2 3/3\nusemtl hair\nf 1/1 3/3 2/2\n"
+    )
+    with caplog.at_level(logging.WARNING, logger="engine.assets"):
+        load_model(tmp_path / "m.obj")
+    warnings = [r.getMessage() for r in caplog.records]
+    assert len(warnings) == 1
+    assert "gone.png" in warnings[0] and "lost.png" in warnings[0]
+    assert warnings[0].count("texture=") == 1 and "--texture" in warnings[0]

@@ -22,6 +22,11 @@ from engine.errors import AssetError
 
 log = logging.getLogger("engine.assets")
 MAGENTA = (255, 0, 255, 255)
+# What to do about it, said once a load however many textures were missing.
+MISSING_TEXTURE_HINT = (
+    "missing textures are drawn as a magenta checker: load_model(path, texture=IMAGE) "
+    "(python -m engine.view MODEL --texture IMAGE) paints them with an image of yours"
+)
 BLACK = (0, 0, 0, 255)
 
 
@@ -47,6 +52,7 @@ class LoadContext:
         self.missing_texture = missing_texture
         self.problems: list[str] = []
         self._images: dict[Path, ImageData] = {}
+        self._textures_missing = False
 
     def problem(self, message: str, where: str | Path | None = None) -> None:
         """Something a lenient load puts up with: noted, or (strict) an AssetError naming
@@ -66,6 +72,7 @@ class LoadContext:
         if image is None:
             if not target.is_file():
                 self.problem(f"texture {target} not found (referenced by {referrer})", target)
+                self._textures_missing = True
                 image = self.missing_texture or placeholder_texture()
             else:
                 image = load_image(target)
@@ -76,6 +83,8 @@ class LoadContext:
         """Note an empty model, then log one line for everything put up with; ``model``."""
         if not model.parts:
             self.problem("holds no triangles, so the model draws nothing")
+        if self._textures_missing and self.missing_texture is None:
+            self.note(MISSING_TEXTURE_HINT)
         if self.problems:
             log.warning("%s: %s", self.path, "; ".join(self.problems))
         return model
