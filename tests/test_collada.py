@@ -654,3 +654,30 @@ def test_a_node_transform_that_is_not_finite_is_refused(tmp_path):
     path = _write(tmp_path, _document(node, geometries=geometry))
     with pytest.raises(AssetError, match="node 'Farther': its transform is not finite"):
         load_collada(path)
+
+
+def test_lights_and_cameras_the_engine_does_not_draw_never_stop_a_load(tmp_path, caplog):
+    """assimp's cube_tristrips.dae has a <light> with no technique_common, which pycollada
+    refuses; Blender and assimp open it. The engine draws no COLLADA lights or cameras, so
+    they are left out with one warning, strict or not."""
+    import logging
+
+    geometry = _geometry("tri", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2])
+    nodes = (
+        '<node id="Thing"><instance_geometry url="#tri"/></node>'
+        '<node id="Lamp"><instance_light url="#lamp"/></node>'
+        '<node id="Eye"><instance_camera url="#eye"/></node>'
+    )
+    text = _document(
+        nodes,
+        geometries=geometry,
+        lights='<light id="lamp"><extra/></light>',
+        cameras='<camera id="eye"><optics/></camera>',
+    )
+    path = _write(tmp_path, text)
+    with caplog.at_level(logging.WARNING, logger="engine.assets"):
+        model = load_collada(path)
+    assert len(model.parts) == 1 and model.parts[0].mesh.triangle_count == 1
+    (warning,) = [r.getMessage() for r in caplog.records]
+    assert "lights" in warning and "cameras" in warning and "left out" in warning
+    assert len(load_collada(path, strict=True).parts) == 1

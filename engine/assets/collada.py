@@ -48,6 +48,7 @@ from collada import scene as dae_scene
 
 from engine.animation.skeleton import SkeletonData
 from engine.assets.collada_animation import AnimationReader, build_clip, decompose
+from engine.assets.collada_unused import without_unused
 from engine.assets.image import read_asset_bytes
 from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
@@ -97,7 +98,7 @@ def read_collada(path: Path, context: LoadContext) -> Model:
     try:
         doc = collada.Collada(io.BytesIO(data))
     except _ERRORS as exc:
-        raise AssetError(path, f"malformed COLLADA ({type(exc).__name__}: {exc})") from exc
+        doc = without_unused(data, path, context, exc, _ERRORS)
     try:
         return _Builder(doc, path, context).model()
     except _ERRORS as exc:
