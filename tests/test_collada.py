@@ -387,13 +387,17 @@ def test_a_missing_texture_is_the_placeholder_and_one_warning(tmp_path, caplog):
     "reference",
     ["../outside.png", "/etc/passwd", "file:///etc/passwd", "file%3A//x.png", "C:/art/x.png"],
 )
-def test_an_image_path_out_of_the_folder_is_refused_even_leniently(tmp_path, reference):
-    (tmp_path / "outside.png").write_bytes(b"")
+def test_an_image_path_out_of_the_folder_is_never_read(tmp_path, reference):
+    """Strict, refused; lenient (as Blender and assimp open such files), the placeholder."""
+    from engine.assets.lenient import placeholder_texture
+
+    (tmp_path / "outside.png").write_bytes(b"")  # not an image: reading it would fail
     (tmp_path / "model").mkdir()
     path = _textured(tmp_path / "model", reference)
     with pytest.raises(AssetError, match="refuses file reference") as info:
-        load_collada(path)
+        load_collada(path, strict=True)
     assert info.value.path == str(path)
+    assert load_collada(path).parts[0].material.texture is placeholder_texture()
 
 
 def test_a_doctype_or_a_zip_is_refused(tmp_path):

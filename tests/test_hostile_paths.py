@@ -111,15 +111,44 @@ MODELS: dict[str, Callable[[Path, str], Path]] = {
 }
 
 
+TEXTURES = ("obj map_Kd", "gltf image", "dae image")
+
+
 @pytest.mark.parametrize("ref", HOSTILE)
 @pytest.mark.parametrize("kind", sorted(MODELS))
 def test_model_references_out_of_the_folder_are_refused(tmp_path: Path, kind: str, ref: str):
+    """Strict, every reference out of the folder is refused; lenient, all but textures."""
     path = MODELS[kind](_folder(tmp_path), ref)
-    with pytest.raises(AssetError, match="refuses") as info:
-        load_model(path)
-    holder = path.with_suffix(".mtl") if kind == "obj map_Kd" else path  # the file naming it
-    assert info.value.path == str(holder)
-    assert repr(ref) in str(info.value)  # the error names the reference
+    for strict in (True,) if kind in TEXTURES else (False, True):
+        with pytest.raises(AssetError, match="refuses") as info:
+            load_model(path, strict=strict)
+        holder = path if kind == "gltf image" else _holder(path, kind)
+        assert info.value.path in (str(holder), str(path))
+        assert repr(ref) in str(info.value) or ref[:80] in str(info.value)  # names it
+
+
+@pytest.mark.parametrize("ref", HOSTILE)
+@pytest.mark.parametrize("kind", TEXTURES)
+def test_a_texture_out_of_the_folder_is_the_placeholder_and_never_read(
+    tmp_path: Path, kind: str, ref: str, caplog
+):
+    """Blender and assimp load a model whose texture is ``./../X/bottom.tga``: lenient, it
+    draws the placeholder with one warning naming the reference, and nothing is read."""
+    import logging
+
+    from engine.assets.lenient import placeholder_texture
+
+    path = MODELS[kind](_folder(tmp_path), ref)
+    with caplog.at_level(logging.WARNING, logger="engine.assets"):
+        model = load_model(path)
+    assert model.triangle_count == 1
+    assert model.parts[0].material.texture is placeholder_texture()
+    (warning,) = [r.getMessage() for r in caplog.records]
+    assert "refuses file reference" in warning and "referenced by" in warning
+
+
+def _holder(path: Path, kind: str) -> Path:
+    return path.with_suffix(".mtl") if kind == "obj map_Kd" else path  # the file naming it
 
 
 @pytest.mark.parametrize("kind", sorted(MODELS))

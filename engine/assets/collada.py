@@ -52,7 +52,6 @@ from engine.assets.collada_unused import without_unused
 from engine.assets.image import read_asset_bytes
 from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
-from engine.assets.paths import resolve_inside
 from engine.assets.xml_guard import check_xml
 from engine.errors import AssetError
 
@@ -429,8 +428,8 @@ class _Builder:
         reference = getattr(getattr(surface, "image", None), "path", None)
         if not reference:
             raise AssetError(self.path, f"material {owner!r}: its texture names no image file")
-        target = resolve_inside(self.path.parent, unquote(reference), self.path)
-        return self.context.texture(target, f"{self.path} material {owner!r}")
+        referrer = f"{self.path} material {owner!r}"
+        return self.context.texture_at(self.path.parent, unquote(reference), referrer)
 
 
 def _names(data: Any) -> list[str]:

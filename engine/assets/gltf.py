@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 from typing import Any
+from urllib.parse import unquote
 
 import numpy as np
 from pygltflib import GLTF2
@@ -394,5 +395,6 @@ class _Builder:
         if isinstance(uri, str) and uri.startswith("data:"):
             data = acc.decode_data_uri(uri, self.path, what)
             return image_from_bytes(data, f"{self.path} ({what}, data URI)")
-        target = acc.local_file(uri, self.path.parent, self.path, what)
-        return self.context.texture(target, f"{self.path} {what}")
+        if not isinstance(uri, str) or not uri:
+            raise AssetError(self.path, f"{what} has an invalid uri {uri!r}")
+        return self.context.texture_at(self.path.parent, unquote(uri), f"{self.path} {what}")

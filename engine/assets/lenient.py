@@ -17,6 +17,7 @@ from pathlib import Path
 
 from engine.assets.image import load_image
 from engine.assets.mesh import ImageData, Model
+from engine.assets.paths import resolve_inside
 from engine.assets.textures import checker_texture
 from engine.errors import AssetError
 
@@ -64,6 +65,19 @@ class LoadContext:
     def note(self, message: str) -> None:
         """A remark for the warning line that is no problem, so strict loads make it too."""
         self.problems.append(message)
+
+    def texture_at(self, folder: Path, reference: str, referrer: str) -> ImageData:
+        """The texture file ``reference`` names in ``folder``. One the folder rule will not
+        read (``..``, an absolute path, a URI: see engine.assets.paths) is never read: it
+        is a problem, lenient (the stand-in, and the warning names it) or strict (an
+        AssetError), as a missing file is; Blender and assimp load such models."""
+        try:
+            target = resolve_inside(folder, reference, self.path)
+        except AssetError as refused:
+            self.problem(f"{refused.problem} (referenced by {referrer})", self.path)
+            self._textures_missing = True
+            return self.missing_texture or placeholder_texture()
+        return self.texture(target, referrer)
 
     def texture(self, target: Path, referrer: str) -> ImageData:
         """The image at ``target`` (already confined to the asset's folder); a missing file

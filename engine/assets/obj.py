@@ -260,8 +260,7 @@ def _texture(path: Path, lineno: int, fields: list[str], context: LoadContext) -
             rest.pop(0)
     if not rest:
         raise AssetError(path, f"line {lineno}: map_Kd without a file name")
-    target = resolve_inside(path.parent, " ".join(rest), path)
-    return context.texture(target, f"{path}:{lineno}")
+    return context.texture_at(path.parent, " ".join(rest), f"{path}:{lineno}")
 
 
 def _is_number(text: str) -> bool:
