@@ -5,8 +5,9 @@ defines or a texture that went missing: with a default material or a placeholder
 warning. The engine's loaders do the same through a :class:`LoadContext`: each such problem is
 noted, the load goes on, and at the end one warning line names the file and everything that
 was missing (logger ``engine.assets``). With ``strict=True`` the first problem is an AssetError
-instead. What is never put up with: a path out of the asset's folder, broken data, sizes over
-the limits. Those are errors either way.
+instead. A texture named out of the asset's folder is such a problem too (it is never read,
+and stands in as a missing one). What is never put up with: any other path out of the
+folder, broken data, sizes over the limits. Those are errors either way.
 """
 
 from __future__ import annotations
