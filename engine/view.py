@@ -25,6 +25,8 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from engine.animation.clip import find_clip
 from engine.animation.posing import pose_at
 from engine.app import App
@@ -64,13 +66,45 @@ def framing_distance(radius: float, fov_y: float, aspect: float) -> float:
     return radius / math.sin(min(half_y, half_x)) * FIT_MARGIN
 
 
-def build_view_scene(app: App, model: Model, animator: Animator | None = None) -> int:
+CLIP_SAMPLES = 24  # poses of a clip whose bounds the viewer frames
+
+
+def clip_bounds(model: Model, clip: int) -> tuple[np.ndarray, float]:
+    """The sphere round every pose of ``clip`` (sampled CLIP_SAMPLES times over its length,
+    each part skinned as the GPU skins it), so a model that walks or swings stays in view
+    all the clip long, not only at its rest pose."""
+    skeleton, duration = model.skeleton, model.animations[clip].duration
+    points = []
+    for time in np.linspace(0.0, duration, CLIP_SAMPLES):
+        _, palette = pose_at(skeleton, model.animations, clip, float(time))
+        for part in model.parts:
+            points.append(_posed(part, palette))
+    every = np.concatenate(points)
+    low, high = every.min(axis=0), every.max(axis=0)
+    centre = (low + high) / 2
+    return centre, float(np.linalg.norm(every - centre, axis=1).max())
+
+
+def _posed(part, palette: np.ndarray) -> np.ndarray:
+    """A part's vertices in the model's space, skinned by ``palette`` where it has joints."""
+    mesh = part.mesh
+    points = np.c_[mesh.positions.astype(np.float64), np.ones(len(mesh.positions))]
+    if mesh.joints is None or mesh.weights is None:
+        return (points @ np.asarray(part.matrix, np.float64).T)[:, :3]
+    slots = np.minimum(mesh.joints.astype(np.int64), len(palette) - 1)
+    matrices = np.einsum("vk,vkij->vij", mesh.weights.astype(np.float64), palette[slots])
+    return np.einsum("vij,vj->vi", matrices, points)[:, :3]
+
+
+def build_view_scene(
+    app: App, model: Model, animator: Animator | None = None, clip: int | None = None
+) -> int:
     """The model at the origin (posed by ``animator`` if given), a sun, and an orbit camera
-    around its bounds; the camera."""
+    around its bounds (over the whole of ``clip`` when given); the camera."""
     world = app.world
     env = world.resource(Environment)
     env.fog_color, env.fog_density = BACKGROUND, 0.0
-    centre, radius = model.bounds()
+    centre, radius = model.bounds() if clip is None else clip_bounds(model, clip)
     radius = max(radius, 1e-3)
     shown = world.create_entity(Transform(), MeshRenderer(model))
     if animator is not None:
@@ -230,7 +264,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if clip is not None:  # headless: held at --time; a window plays on from there
             playing = app.window is not None
             animator = Animator(model.animations, clip, time=args.time, playing=playing)
-        build_view_scene(app, model, animator)
+        build_view_scene(app, model, animator, clip)
 
     return _show(args, f"view {args.model.name}", build)
 

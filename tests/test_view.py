@@ -200,3 +200,30 @@ def test_font_preview_renders_the_testdata_fonts(tmp_path, capsys, gl_context):
 def test_the_viewer_wants_a_model_or_a_font(capsys):
     assert run_cli(main, "view", ["--headless"]) == 2
     assert "--font" in capsys.readouterr().err
+
+
+def test_the_viewer_frames_the_whole_clip_not_the_rest_pose():
+    """A box that rises 2 m over its clip: framed at rest it would leave the top of the
+    view (assimp's box_nested_animation.dae walked out of it); over the clip it stays in."""
+    import numpy as np
+
+    from engine.assets.mesh import Material, Model, ModelPart
+    from engine.assets.shapes import box
+    from engine.view import clip_bounds
+    from tests.test_animation import chain, lift_clip
+
+    mesh = box(1.0, 1.0, 1.0)
+    count = len(mesh.positions)
+    mesh.joints = np.zeros((count, 4), np.uint16)
+    mesh.weights = np.tile(np.array([1.0, 0, 0, 0], np.float32), (count, 1))
+    model = Model([ModelPart(mesh, Material())], "lifted", skeleton=chain(1))
+    model.animations = [lift_clip()]
+    rest_centre, rest_radius = model.bounds()
+    centre, radius = clip_bounds(model, 0)
+    up = np.array([0.0, 1.0, 0.0])
+    np.testing.assert_allclose(centre, rest_centre + up, atol=1e-6)  # halfway up
+    for lift in (0.0, 2.0):  # every corner at the clip's start and end is inside
+        corners = mesh.positions + lift * up
+        assert np.linalg.norm(corners - centre, axis=1).max() <= radius + 1e-6
+    raised = mesh.positions + 2.0 * up  # which the rest pose's sphere would cut off
+    assert np.linalg.norm(raised - rest_centre, axis=1).max() > rest_radius
