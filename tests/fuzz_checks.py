@@ -94,6 +94,38 @@ def check_model(model: Model) -> None:
             _finite(channel.track.values, "key values")
 
 
+def check_model_in_use(model: Model) -> None:
+    """A loaded model must also be usable: its bounds (what the viewer frames and culling
+    reads) finite, and each clip's poses at its ends."""
+    from engine.animation.posing import pose_at
+
+    check_model(model)
+    centre, radius = model.bounds()
+    assert np.isfinite(centre).all() and np.isfinite(radius)
+    for index, clip in enumerate(model.animations):
+        for time in (0.0, clip.duration):
+            world, palette = pose_at(model.skeleton, model.animations, index, time)
+            assert world.shape[1:] == (4, 4) and palette.shape[1:] == (4, 4)
+
+
+def check_font_in_use(font: Font) -> None:
+    """A loaded font must also lay out and show: text at a few sizes, and the viewer's
+    scene (the size=0 font loaded fine and then divided by zero there)."""
+    from engine.font_view import build_font_scene
+    from engine.gui.text_layout import layout_text
+    from engine.testing import make_world
+
+    check_font(font)
+    for size in (12.0, 48.0):
+        rects, _, _, bounds = layout_text(font, "AB BA\nAB", size, max_width=40.0)
+        assert np.isfinite(rects).all() and np.isfinite([bounds.width, bounds.height]).all()
+
+    class Viewer:
+        world = make_world()
+
+    build_font_scene(Viewer, font, "AB")
+
+
 def check_font(font: Font) -> None:
     assert isinstance(font, Font)
     for page in font.pages:

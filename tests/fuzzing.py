@@ -2,8 +2,9 @@
 
 Each fuzz test takes a small valid file made in code, mutates it (truncates, flips and
 inserts bytes, writes odd 32-bit values, edits JSON values, drops lines, XML elements and
-fields), loads the result and asserts that it either loads into a valid result or raises
-AssetError. Anything else, a case running past CASE_SECONDS or allocating past
+fields; or sets numbers to what they mean something else at: 0, 1, -1, huge, NaN), loads
+the result and asserts that it either loads into a valid result or raises AssetError (the
+semantic cases also use what loaded: lay a font out and show it, pose and bound a model). Anything else, a case running past CASE_SECONDS or allocating past
 CASE_MEMORY, fails the test, and hypothesis shrinks it to a small reproducer.
 
 Profiles: "default" (50 cases per test, the same ones every run: ``make test``)
@@ -169,6 +170,25 @@ def mutated_text(draw: st.DrawFn, seed: str, rounds: int = 4) -> bytes:
     return data
 
 
+# The values a number in a file means something different at, rather than odd bytes: what
+# byte and count mutations did not reach (a BMFont's legal size=0 divided the viewer by zero).
+SEMANTIC = [b"0", b"1", b"-1", b"1000000000", b"nan"]
+
+
+@st.composite
+def semantic_text(draw: st.DrawFn, seed: str, rounds: int = 3) -> bytes:
+    """A text file with 1..``rounds`` of its numbers set to 0, 1, -1, huge or NaN (font
+    sizes, line heights, scales and page counts; OBJ indices; COLLADA counts and strides)."""
+    data = seed.encode()
+    for _ in range(draw(st.integers(1, rounds))):
+        numbers = list(_NUMBER.finditer(data))
+        if not numbers:
+            break
+        match = draw(st.sampled_from(numbers))
+        data = data[: match.start()] + draw(st.sampled_from(SEMANTIC)) + data[match.end() :]
+    return data
+
+
 def _swap_number(draw: st.DrawFn, line: bytes) -> bytes:
     numbers = list(_NUMBER.finditer(line))
     if not numbers:
@@ -260,6 +280,29 @@ def mutated_xml(draw: st.DrawFn, seed: str, rounds: int = 3) -> bytes:
                 child.attrib[name] = draw(st.sampled_from(_ODD_TOKENS)).decode() or "#x"
     text = ET.tostring(root, encoding="unicode")
     return draw(mutated_text(text, rounds=2)) if draw(st.booleans()) else text.encode()
+
+
+@st.composite
+def semantic_json(draw: st.DrawFn, seed: dict, rounds: int = 3) -> dict:
+    """A copy of a JSON document with 1..``rounds`` of its numbers set to 0, 1, -1, huge or
+    NaN (glTF counts, strides, byte offsets, indices, sizes)."""
+    doc = copy.deepcopy(seed)
+    for _ in range(draw(st.integers(1, rounds))):
+        numbers = [p for p in _paths(doc) if _number_at(doc, p)]
+        if not numbers:
+            break
+        *parents, key = draw(st.sampled_from(numbers))
+        holder = doc
+        for step in parents:
+            holder = holder[step]
+        holder[key] = draw(st.sampled_from([0, 1, -1, 10**9, float("nan")]))
+    return doc
+
+
+def _number_at(doc: Any, path: tuple) -> bool:
+    for step in path:
+        doc = doc[step]
+    return isinstance(doc, int | float) and not isinstance(doc, bool)
 
 
 def json_bytes(doc: dict) -> bytes:

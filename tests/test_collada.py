@@ -685,3 +685,14 @@ def test_lights_and_cameras_the_engine_does_not_draw_never_stop_a_load(tmp_path,
     (warning,) = [r.getMessage() for r in caplog.records]
     assert "lights" in warning and "cameras" in warning and "left out" in warning
     assert len(load_collada(path, strict=True).parts) == 1
+
+
+def test_a_colour_that_is_not_a_number_is_refused_by_material(tmp_path):
+    """Found by the semantic fuzz profile: a NaN diffuse colour loaded into the material."""
+    Image.new("RGB", (4, 2)).save(tmp_path / "skin.png")
+    text = _textured(tmp_path, "skin.png").read_text()
+    broken = text.replace('<color sid="diffuse">', '<color sid="diffuse">nan ', 1)
+    assert broken != text
+    path = _write(tmp_path, broken, "nan.dae")
+    with pytest.raises(AssetError, match="not a finite number"):
+        load_collada(path)

@@ -430,3 +430,11 @@ def test_a_font_of_size_zero_or_negative_is_shown_by_the_viewer(tmp_path: Path, 
     build_font_scene(Scene, font, "AB")
     assert Scene.world.get_component(TextLabel)
     assert layout_text(font, "AB", 20.0)[3].width > 0
+
+
+def test_a_negative_line_height_is_refused_by_name(tmp_path: Path):
+    """Found by the semantic fuzz profile: the viewer's rows then had negative heights."""
+    _page(tmp_path)
+    (tmp_path / "n.fnt").write_text(GOOD.replace("lineHeight=20", "lineHeight=-1"), newline="")
+    with pytest.raises(AssetError, match="lineHeight is negative"):
+        load_font(tmp_path / "n.fnt")

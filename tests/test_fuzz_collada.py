@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from PIL import Image
 
 from engine.assets.collada import load_collada
-from tests.fuzz_checks import check_model
-from tests.fuzzing import FUZZ, mutated_bytes, mutated_xml, outcome
+from tests.fuzz_checks import check_model, check_model_in_use
+from tests.fuzzing import FUZZ, mutated_bytes, mutated_xml, outcome, semantic_text
 from tests.test_collada import _chain, _textured
 
 
@@ -54,3 +54,14 @@ def test_mutated_collada_bytes(tmp_path_factory, data: st.DataObject) -> None:
     path = folder / "case.dae"
     path.write_bytes(data.draw(mutated_bytes(seed.encode())))
     outcome(lambda: load_collada(path), check_model)
+
+
+@FUZZ
+@given(data=st.data())
+def test_semantic_values_in_collada(tmp_path_factory, data: st.DataObject) -> None:
+    """Counts, strides, offsets and values set to 0, 1, -1, huge or NaN, the model used."""
+    folder, seeds = _seeds(tmp_path_factory)
+    seed = seeds[data.draw(st.sampled_from(sorted(seeds)))]
+    path = folder / "case.dae"
+    path.write_bytes(data.draw(semantic_text(seed)))
+    outcome(lambda: load_collada(path), check_model_in_use)

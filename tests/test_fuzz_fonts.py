@@ -16,8 +16,8 @@ from PIL import Image
 from engine.assets.bmfont import format_bmfont, load_font
 from engine.assets.font import Font, Glyph
 from engine.assets.mesh import ImageData
-from tests.fuzz_checks import check_font
-from tests.fuzzing import FUZZ, mutated_bytes, mutated_text, mutated_xml, outcome
+from tests.fuzz_checks import check_font, check_font_in_use
+from tests.fuzzing import FUZZ, mutated_bytes, mutated_text, mutated_xml, outcome, semantic_text
 
 GLYPHS = {
     65: Glyph(65, 1, 2, 6, 8, 0, 3, 7, 0),
@@ -70,10 +70,10 @@ def _folder(tmp_path_factory) -> Path:
     return folder
 
 
-def _load(folder: Path, data: bytes, blank_pages: bool) -> None:
+def _load(folder: Path, data: bytes, blank_pages: bool, check=check_font) -> None:
     path = folder / "case.fnt"
     path.write_bytes(data)
-    outcome(lambda: load_font(path, blank_pages=blank_pages), check_font)
+    outcome(lambda: load_font(path, blank_pages=blank_pages), check)
 
 
 def test_the_seeds_load(tmp_path_factory) -> None:
@@ -104,3 +104,12 @@ def test_mutated_xml_fonts(tmp_path_factory, data: st.DataObject) -> None:
 def test_mutated_binary_fonts(tmp_path_factory, data: st.DataObject) -> None:
     mutated = data.draw(mutated_bytes(_binary()))
     _load(_folder(tmp_path_factory), mutated, data.draw(st.booleans()))
+
+
+@FUZZ
+@given(data=st.data())
+def test_semantic_values_in_text_and_xml_fonts(tmp_path_factory, data: st.DataObject) -> None:
+    """Numbers set to 0, 1, -1, huge or NaN, and the font then laid out and shown."""
+    seed = data.draw(st.sampled_from([format_bmfont(_font(), ["page.png"]), _xml()]))
+    mutated = data.draw(semantic_text(seed))
+    _load(_folder(tmp_path_factory), mutated, data.draw(st.booleans()), check_font_in_use)

@@ -22,8 +22,15 @@ from engine.assets.gltf_write import save_glb
 from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.assets.shapes import box
 from engine.assets.textures import checker_texture
-from tests.fuzz_checks import check_model
-from tests.fuzzing import FUZZ, json_bytes, mutated_bytes, mutated_json, outcome
+from tests.fuzz_checks import check_model, check_model_in_use
+from tests.fuzzing import (
+    FUZZ,
+    json_bytes,
+    mutated_bytes,
+    mutated_json,
+    outcome,
+    semantic_json,
+)
 
 
 def _skinned_box(offset: float, slots: list[int], weights: list[float]) -> MeshData:
@@ -131,3 +138,15 @@ def test_mutated_gltf_json_with_data_uris(tmp_path_factory, data: st.DataObject)
     doc["buffers"] = [{"byteLength": len(binary), "uri": uri}]
     mutated = data.draw(mutated_json(doc))
     _load(folder / "case.gltf", json_bytes(mutated))
+
+
+@FUZZ
+@given(data=st.data())
+def test_semantic_values_in_glb_json(tmp_path_factory, data: st.DataObject) -> None:
+    """Counts, strides, offsets and indices set to 0, 1, -1, huge or NaN, the model used."""
+    folder = tmp_path_factory.getbasetemp() / "fuzz-glb-semantic"
+    folder.mkdir(exist_ok=True)
+    _, doc, binary = _seed(folder)
+    path = folder / "case.glb"
+    path.write_bytes(_glb(json_bytes(data.draw(semantic_json(doc))), binary))
+    outcome(lambda: load_gltf(path), check_model_in_use)

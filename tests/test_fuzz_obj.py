@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from PIL import Image
 
 from engine.assets.loader import load_model
-from tests.fuzz_checks import check_model
-from tests.fuzzing import FUZZ, mutated_text, outcome
+from tests.fuzz_checks import check_model, check_model_in_use
+from tests.fuzzing import FUZZ, mutated_text, outcome, semantic_text
 
 OBJ = """\
 # a quad and a triangle in two materials
@@ -81,3 +81,15 @@ def test_mutated_obj_and_mtl(tmp_path_factory, data: st.DataObject) -> None:
     (folder / "case.obj").write_bytes(obj)
     (folder / "box.mtl").write_bytes(mtl)
     outcome(lambda: load_model(folder / "case.obj", strict=strict), check_model)
+
+
+@FUZZ
+@given(data=st.data())
+def test_semantic_values_in_obj_and_mtl(tmp_path_factory, data: st.DataObject) -> None:
+    """Indices, colours and options set to 0, 1, -1, huge or NaN, and the model used."""
+    folder = _folder(tmp_path_factory)
+    obj = data.draw(semantic_text(OBJ))
+    mtl = data.draw(semantic_text(MTL)) if data.draw(st.booleans()) else MTL.encode()
+    (folder / "case.obj").write_bytes(obj)
+    (folder / "box.mtl").write_bytes(mtl)
+    outcome(lambda: load_model(folder / "case.obj"), check_model_in_use)

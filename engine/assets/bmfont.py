@@ -274,13 +274,16 @@ def _build(records: Iterator[Record] | Sequence[Record], source: str, form: str)
                 f"font has {len(pages)} page(s)",
             )
     face = info.fields.get("face", "")
+    line_height = _int(common, "lineHeight", source)
+    if line_height < 0:  # lines would climb up the page over each other
+        raise AssetError(source, f"common lineHeight is negative ({line_height})")
     padding = _ints(info, "padding", 4, source)
     if form == "text" and "outline" not in info.fields and any(padding):
         glyphs = _without_padded_advances(glyphs, padding)
     return FontFile(
         face=face if isinstance(face, str) else "",
         size=abs(_int(info, "size", source)),  # negative: BMFont's "match char height"
-        line_height=_int(common, "lineHeight", source),
+        line_height=line_height,
         base=_int(common, "base", source),
         scale_w=_int(common, "scaleW", source, default=0),
         scale_h=_int(common, "scaleH", source, default=0),

@@ -414,6 +414,10 @@ class _Builder:
         if specular is not None and not isinstance(specular, dae_material.Map):
             reflectivity = float(np.mean([float(c) for c in specular][:3]))
         shininess = effect.shininess if isinstance(effect.shininess, (int, float)) else 10.0
+        if not np.isfinite([*colour, reflectivity, float(shininess)]).all():
+            raise AssetError(
+                self.path, f"material {name!r}: a colour or its shininess is not a finite number"
+            )
         return Material(
             name=name,
             base_color=colour,
