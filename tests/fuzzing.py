@@ -4,8 +4,9 @@ Each fuzz test takes a small valid file made in code, mutates it (truncates, fli
 inserts bytes, writes odd 32-bit values, edits JSON values, drops lines, XML elements and
 fields; or sets numbers to what they mean something else at: 0, 1, -1, huge, NaN), loads
 the result and asserts that it either loads into a valid result or raises AssetError (the
-semantic cases also use what loaded: lay a font out and show it, pose and bound a model). Anything else, a case running past CASE_SECONDS or allocating past
-CASE_MEMORY, fails the test, and hypothesis shrinks it to a small reproducer.
+semantic cases also use what loaded: lay a font out and show it, pose and bound a model).
+Anything else, a case running past CASE_SECONDS or allocating past CASE_MEMORY, fails the
+test, and hypothesis shrinks it to a small reproducer.
 
 Profiles: "default" (50 cases per test, the same ones every run: ``make test``)
 and "fuzz" (``make fuzz``: random cases, NATURA_FUZZ_EXAMPLES of them per test, 2000 by
