@@ -10,6 +10,7 @@ from __future__ import annotations
 import moderngl
 
 from engine.frame.queue import RenderQueue
+from engine.render.fullscreen import FullscreenTriangle
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform
 
@@ -22,8 +23,7 @@ class UpscalePass(RenderPass):
     name = "upscale"
 
     def __init__(self) -> None:
-        self._vao: moderngl.VertexArray | None = None
-        self._vao_program: int | None = None
+        self._triangle = FullscreenTriangle()
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         scene = renderer.outputs.scene
@@ -39,18 +39,8 @@ class UpscalePass(RenderPass):
         set_uniform(program, "u_scene", SCENE_UNIT)
         set_uniform(program, "u_source_size", (float(scene.width), float(scene.height)))
         set_uniform(program, "u_sharpness", float(upscale.sharpness))
-        self._vertex_array(ctx, program).render(moderngl.TRIANGLES, vertices=3)
+        self._triangle.draw(ctx, program)
         renderer.count_draw(1, 3)
 
-    def _vertex_array(self, ctx: moderngl.Context, program: moderngl.Program):
-        if self._vao is None or self._vao_program != program.glo:
-            if self._vao is not None:
-                self._vao.release()
-            self._vao = ctx.vertex_array(program, [])
-            self._vao_program = program.glo
-        return self._vao
-
     def release(self) -> None:
-        if self._vao is not None:
-            self._vao.release()
-        self._vao = None
+        self._triangle.release()

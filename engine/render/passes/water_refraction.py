@@ -24,6 +24,7 @@ from engine.render.framebuffer import (
     scissor_box,
     target_size,
 )
+from engine.render.fullscreen import FullscreenTriangle
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform
 
@@ -68,7 +69,7 @@ class WaterRefractionPass(RenderPass):
     def __init__(self) -> None:
         self._copy: TextureTarget | None = None
         self._drawn_copy: CopyTarget | None = None
-        self._copy_vao: moderngl.VertexArray | None = None
+        self._triangle = FullscreenTriangle()
         self._drawn: list[TextureTarget | None] = []
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
@@ -111,8 +112,6 @@ class WaterRefractionPass(RenderPass):
                 self._drawn_copy.release()
             self._drawn_copy = CopyTarget(ctx, size)
         program = renderer.shaders.get("refraction_copy")
-        if self._copy_vao is None:
-            self._copy_vao = ctx.vertex_array(program, [])
         r = np.array(rects)
         copy = self._drawn_copy
         copy.fbo.use()
@@ -123,7 +122,7 @@ class WaterRefractionPass(RenderPass):
         set_uniform(program, "u_color", COPY_COLOR_UNIT)
         set_uniform(program, "u_depth", COPY_DEPTH_UNIT)
         try:
-            self._copy_vao.render(moderngl.TRIANGLES, vertices=3)
+            self._triangle.draw(ctx, program)
         finally:
             copy.fbo.scissor = None
         ctx.enable(moderngl.DEPTH_TEST)
@@ -161,8 +160,9 @@ class WaterRefractionPass(RenderPass):
         return drawn.color, drawn.depth
 
     def release(self) -> None:
-        for drawn in [self._copy, self._drawn_copy, self._copy_vao, *self._drawn]:
+        for drawn in [self._copy, self._drawn_copy, *self._drawn]:
             if drawn is not None:
                 drawn.release()
-        self._copy = self._drawn_copy = self._copy_vao = None
+        self._triangle.release()
+        self._copy = self._drawn_copy = None
         self._drawn.clear()
