@@ -222,7 +222,7 @@ class App:
         frame_ms = (time.perf_counter() - start) * 1000
         self.stats.cpu_ms.append((time.thread_time() - cpu_start) * 1000)
         self.stats.frame_ms.append(frame_ms)
-        self.resolution.observe(frame_ms, self.quality, self.software)
+        self.resolution.observe(frame_ms, self._frame_quality(), self.software)
 
     @property
     def quality(self) -> QualitySettings:
@@ -237,7 +237,24 @@ class App:
     def render_scale(self) -> float:
         """The scale the next frame's 3D stages draw at (``QualitySettings.render_scale``,
         or what ``auto`` chose)."""
-        return self.resolution.scale(self.quality, self.software)
+        return self.resolution.scale(self._frame_quality(), self.software)
+
+    def _frame_quality(self) -> QualitySettings:
+        """The world's settings if they hold (a field written after they were made is not
+        checked then), else the defaults for this frame, with the fault reported once
+        (``strict``: raised), so a bad knob never stops a frame mid-way."""
+        settings = self.quality
+        try:
+            settings.validate()
+        except ValueError as exc:
+            if self.strict:
+                raise
+            message = f"QualitySettings: {exc}"
+            if message not in self.stats.errors:
+                log.error("%s; frames are drawn with the defaults until it is mended", message)
+                self.stats.errors.append(message)
+            return default_quality()
+        return settings
 
     def complete_frame(self) -> None:
         """Draw the rest of the frame begun last (water, particles, upscale, GUI) and, in a
@@ -278,7 +295,7 @@ class App:
     def _begin_draw(self, queue, target) -> None:
         scale = self.render_scale
         self.stats.render_scale.append(scale)
-        self.renderer.draw_opaque(queue, target, FrameQuality.of(self.quality, scale))
+        self.renderer.draw_opaque(queue, target, FrameQuality.of(self._frame_quality(), scale))
         self._pending = (queue, target)
 
     def run(self, frames: int | None = None) -> FrameStats:

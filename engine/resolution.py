@@ -32,7 +32,7 @@ class DynamicResolution:
     def __init__(self, start: float = MAX_RENDER_SCALE) -> None:
         self.current = start
         self._frames: list[float] = []
-        # (scale, other) -> frame ms at other / at scale, measured across a move between them
+        # (lower, higher scale) -> frame ms at higher / at lower, measured across a move
         self._ratios: dict[tuple[float, float], float] = {}
         self._left: tuple[float, float] | None = None  # the scale moved from, its median
         self._skip = WARMUP
@@ -63,8 +63,8 @@ class DynamicResolution:
         measured = float(np.median(self._frames))
         if self._left is not None:
             before, before_ms = self._left
-            self._ratios[(self.current, before)] = before_ms / max(measured, 1e-6)
-            self._ratios[(before, self.current)] = measured / max(before_ms, 1e-6)
+            pair = sorted([(before, before_ms), (self.current, measured)])
+            self._ratios[(pair[0][0], pair[1][0])] = pair[1][1] / max(pair[0][1], 1e-6)
             self._left = None
         budget = settings.frame_budget_ms
         low = _step_floor(settings.min_render_scale)
@@ -77,8 +77,9 @@ class DynamicResolution:
 
     def expected(self, scale: float, measured_here: float) -> float:
         """Frame ms expected at ``scale`` when the current one takes ``measured_here``."""
-        ratio = self._ratios.get((self.current, scale), (scale / self.current) ** 2)
-        return measured_here * ratio
+        low, high = sorted((self.current, scale))
+        ratio = self._ratios.get((low, high), (high / low) ** 2)
+        return measured_here * (ratio if scale >= self.current else 1.0 / ratio)
 
     def _move(self, scale: float, measured: float) -> None:
         self._left = (self.current, measured)

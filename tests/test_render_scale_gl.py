@@ -119,3 +119,26 @@ def test_the_app_draws_at_the_auto_scale_and_screenshots_at_output_size(tmp_path
         assert app.stats.summary(app.size)["render_scale"]["median"] == expected
     finally:
         app.close()
+
+
+def test_a_bad_knob_written_at_run_time_is_reported_once_and_the_frames_go_on(caplog):
+    import logging
+
+    from engine.app import App
+
+    app = App(size=(64, 48), headless=True)
+    strict = App(size=(64, 48), headless=True, strict=True)
+    try:
+        app.quality.render_scale = "fast"  # a field written after the settings were made
+        app.quality.upscale = "lanczos"
+        with caplog.at_level(logging.ERROR, logger="engine"):
+            app.run(3)
+        assert list(app.stats.render_scale) == [1.0] * 3  # the defaults (scale 1 in tests)
+        (error,) = app.stats.errors
+        assert "render_scale" in error and len(caplog.records) == 1
+        strict.quality.render_scale = "fast"
+        with pytest.raises(ValueError, match="render_scale"):
+            strict.run(1)
+    finally:
+        app.close()
+        strict.close()
