@@ -36,32 +36,29 @@ def test_the_seeds_load(tmp_path_factory) -> None:
         check_model(load_collada(folder / f"{name}.dae", strict=True))
 
 
-@FUZZ
-@given(data=st.data())
-def test_mutated_collada_xml(tmp_path_factory, data: st.DataObject) -> None:
+def _case(tmp_path_factory, data: st.DataObject, mutate, check=check_model) -> None:
+    """One of the seeds after ``mutate(seed_text)`` (a strategy), loaded and checked."""
     folder, seeds = _seeds(tmp_path_factory)
     seed = seeds[data.draw(st.sampled_from(sorted(seeds)))]
     path = folder / "case.dae"
-    path.write_bytes(data.draw(mutated_xml(seed)))
-    outcome(lambda: load_collada(path), check_model)
+    path.write_bytes(data.draw(mutate(seed)))
+    outcome(lambda: load_collada(path), check)
+
+
+@FUZZ
+@given(data=st.data())
+def test_mutated_collada_xml(tmp_path_factory, data: st.DataObject) -> None:
+    _case(tmp_path_factory, data, mutated_xml)
 
 
 @FUZZ
 @given(data=st.data())
 def test_mutated_collada_bytes(tmp_path_factory, data: st.DataObject) -> None:
-    folder, seeds = _seeds(tmp_path_factory)
-    seed = seeds[data.draw(st.sampled_from(sorted(seeds)))]
-    path = folder / "case.dae"
-    path.write_bytes(data.draw(mutated_bytes(seed.encode())))
-    outcome(lambda: load_collada(path), check_model)
+    _case(tmp_path_factory, data, lambda seed: mutated_bytes(seed.encode()))
 
 
 @FUZZ
 @given(data=st.data())
 def test_semantic_values_in_collada(tmp_path_factory, data: st.DataObject) -> None:
     """Counts, strides, offsets and values set to 0, 1, -1, huge or NaN, the model used."""
-    folder, seeds = _seeds(tmp_path_factory)
-    seed = seeds[data.draw(st.sampled_from(sorted(seeds)))]
-    path = folder / "case.dae"
-    path.write_bytes(data.draw(semantic_text(seed)))
-    outcome(lambda: load_collada(path), check_model_in_use)
+    _case(tmp_path_factory, data, semantic_text, check_model_in_use)

@@ -85,9 +85,15 @@ def _glb(text: bytes, binary: bytes) -> bytes:
     return struct.pack("<4sII", b"glTF", 2, 12 + len(chunks)) + chunks
 
 
-def _load(path: Path, data: bytes) -> None:
+def _load(path: Path, data: bytes, check=check_model) -> None:
     path.write_bytes(data)
-    outcome(lambda: load_gltf(path), check_model)
+    outcome(lambda: load_gltf(path), check)
+
+
+def _folder(tmp_path_factory, name: str) -> Path:
+    folder = tmp_path_factory.getbasetemp() / name
+    folder.mkdir(exist_ok=True)
+    return folder
 
 
 def test_the_seed_loads(tmp_path_factory) -> None:
@@ -101,8 +107,7 @@ def test_the_seed_loads(tmp_path_factory) -> None:
 @FUZZ
 @given(data=st.data())
 def test_mutated_glb_bytes(tmp_path_factory, data: st.DataObject) -> None:
-    folder = tmp_path_factory.getbasetemp() / "fuzz-glb"
-    folder.mkdir(exist_ok=True)
+    folder = _folder(tmp_path_factory, "fuzz-glb")
     seed, _, _ = _seed(folder)
     _load(folder / "case.glb", data.draw(mutated_bytes(seed)))
 
@@ -110,8 +115,7 @@ def test_mutated_glb_bytes(tmp_path_factory, data: st.DataObject) -> None:
 @FUZZ
 @given(data=st.data())
 def test_mutated_glb_json(tmp_path_factory, data: st.DataObject) -> None:
-    folder = tmp_path_factory.getbasetemp() / "fuzz-glb-json"
-    folder.mkdir(exist_ok=True)
+    folder = _folder(tmp_path_factory, "fuzz-glb-json")
     _, doc, binary = _seed(folder)
     _load(folder / "case.glb", _glb(json_bytes(data.draw(mutated_json(doc))), binary))
 
@@ -119,8 +123,7 @@ def test_mutated_glb_json(tmp_path_factory, data: st.DataObject) -> None:
 @FUZZ
 @given(data=st.data())
 def test_mutated_glb_binary_chunk(tmp_path_factory, data: st.DataObject) -> None:
-    folder = tmp_path_factory.getbasetemp() / "fuzz-glb-bin"
-    folder.mkdir(exist_ok=True)
+    folder = _folder(tmp_path_factory, "fuzz-glb-bin")
     _, doc, binary = _seed(folder)
     mutated = bytearray(data.draw(mutated_bytes(binary)))
     mutated += b"\0" * max(0, len(binary) - len(mutated))  # keep the declared length covered
@@ -130,8 +133,7 @@ def test_mutated_glb_binary_chunk(tmp_path_factory, data: st.DataObject) -> None
 @FUZZ
 @given(data=st.data())
 def test_mutated_gltf_json_with_data_uris(tmp_path_factory, data: st.DataObject) -> None:
-    folder = tmp_path_factory.getbasetemp() / "fuzz-gltf"
-    folder.mkdir(exist_ok=True)
+    folder = _folder(tmp_path_factory, "fuzz-gltf")
     _, doc, binary = _seed(folder)
     doc = json.loads(json.dumps(doc))
     uri = "data:application/octet-stream;base64," + base64.b64encode(binary).decode()
@@ -144,9 +146,7 @@ def test_mutated_gltf_json_with_data_uris(tmp_path_factory, data: st.DataObject)
 @given(data=st.data())
 def test_semantic_values_in_glb_json(tmp_path_factory, data: st.DataObject) -> None:
     """Counts, strides, offsets and indices set to 0, 1, -1, huge or NaN, the model used."""
-    folder = tmp_path_factory.getbasetemp() / "fuzz-glb-semantic"
-    folder.mkdir(exist_ok=True)
+    folder = _folder(tmp_path_factory, "fuzz-glb-semantic")
     _, doc, binary = _seed(folder)
-    path = folder / "case.glb"
-    path.write_bytes(_glb(json_bytes(data.draw(semantic_json(doc))), binary))
-    outcome(lambda: load_gltf(path), check_model_in_use)
+    mutated = _glb(json_bytes(data.draw(semantic_json(doc))), binary)
+    _load(folder / "case.glb", mutated, check_model_in_use)

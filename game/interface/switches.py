@@ -42,11 +42,16 @@ class Switches:
         settings = self.world.try_resource(ShadowSettings)
         return True if settings is None else bool(settings.enabled)
 
-    def toggle_shadows(self) -> bool:
-        settings = self.world.try_resource(ShadowSettings)
+    def _settings(self, kind: type):
+        """The world's resource of ``kind``, made with its defaults when it has none."""
+        settings = self.world.try_resource(kind)
         if settings is None:
-            settings = ShadowSettings()
+            settings = kind()
             self.world.set_resource(settings)
+        return settings
+
+    def toggle_shadows(self) -> bool:
+        settings = self._settings(ShadowSettings)
         settings.enabled = not settings.enabled
         return settings.enabled
 
@@ -64,10 +69,7 @@ class Switches:
     def toggle_reflections(self) -> bool:
         if not self.can_reflect:
             return False
-        settings = self.world.try_resource(QualitySettings)
-        if settings is None:
-            settings = QualitySettings()
-            self.world.set_resource(settings)
+        settings = self._settings(QualitySettings)
         settings.water_reflections = not settings.water_reflections
         return settings.water_reflections
 
