@@ -428,14 +428,17 @@ def test_app_times_its_frame_systems_and_removes_or_replaces_them(app):
     assert app.stats.errors == []
 
 
-def _row_of_trees(depths):
-    """A camera at the origin looking down -Z at trees (a box with a stand-in) at ``depths``."""
+def _row_of_trees(depths, quality: QualitySettings | None = None, far: float = 500.0):
+    """A camera at the origin looking down -Z at trees (a box with a stand-in) at ``depths``,
+    with ``quality`` (none: the defaults)."""
     from engine.assets.mesh import Material, ModelPart
 
     fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
     tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
     world = make_world()
-    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=500.0))
+    if quality is not None:
+        world.set_resource(quality)
+    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=far))
     world.resource(ActiveCamera).entity = camera
     for z in depths:
         world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))

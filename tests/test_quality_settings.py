@@ -8,9 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from engine.assets.mesh import Material, Model, ModelPart
-from engine.assets.shapes import box
-from engine.components import Camera, MeshRenderer, Transform
+from engine.components import Camera, Transform
 from engine.components.water import WaterSurface
 from engine.extraction import ExtractionSchedule
 from engine.frame.detail import DetailSettings
@@ -21,24 +19,15 @@ from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSystem
 from engine.testing import extract, make_world, tick
+from tests.test_extraction import _row_of_trees
 
 DEFAULTS = QualitySettings()
 
 
 def _row(depths, quality: QualitySettings | None = None):
-    """A camera at the origin looking down -Z at posts with a stand-in at ``depths``, with
+    """A camera at the origin looking down -Z at trees with a stand-in at ``depths``, with
     ``quality`` (none: the defaults)."""
-    part = ModelPart(box(1.0, 2.0, 1.0), Material(name="post"), lod_mesh=box(1.0, 2.0, 1.0))
-    post = Model([part])
-    world = make_world()
-    if quality is not None:
-        world.set_resource(quality)
-    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=1000.0))
-    world.resource(ActiveCamera).entity = camera
-    for z in depths:
-        world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(post))
-    tick(world, TransformSystem())
-    return world
+    return _row_of_trees(depths, quality, far=1000.0)
 
 
 def _queue(world):
