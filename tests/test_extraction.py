@@ -473,6 +473,16 @@ def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
     assert fading[0].matrices.tobytes() == fading[1].matrices.tobytes()  # the same tree
 
 
+def test_with_no_fade_fraction_every_instance_is_drawn_whole_at_one_level():
+    """A reflection asks for no cross-fade: no band, however narrow, draws a tree twice."""
+    from engine.systems.detail import detail_levels
+
+    gap = np.linspace(-5.0, 300.0, 4000)
+    levels = detail_levels(gap, [60.0, 120.0], 0.0)
+    assert not np.any(np.stack([f for _, f, _ in levels]))
+    assert np.all(np.stack([s for s, _, _ in levels]).sum(axis=0) == 1)
+
+
 @pytest.mark.parametrize("fraction", [0.05, 1.0 / 6.0, 0.6])
 def test_detail_levels_draw_each_instance_whole_once_or_fading_at_two_neighbours(fraction):
     from engine.systems.detail import detail_levels

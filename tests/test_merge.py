@@ -78,3 +78,21 @@ def test_with_more_lights_than_a_draw_takes_pieces_merge_only_with_the_same_ligh
     a, b = _batch([10.0], lights=(0,)), _batch([11.0], lights=(5,))
     assert len(_merge(DrawMerger(), [Piece(a), Piece(b)], lights=8)) == 2
     assert len(_merge(DrawMerger(), [Piece(a), Piece(b)], lights=4)) == 1
+
+
+def test_a_merge_of_far_pieces_keeps_their_nearest_gap_not_its_wide_bounds():
+    """Trees 50 m away on both sides of the eye: the merge's sphere holds the eye, but its
+    draw must still be shaded as far (vertex shadows, stand-in tests by the real gap)."""
+    ahead, behind = _batch([50.0]), _batch([-50.0])
+    [drawn] = _merge(DrawMerger(), [Piece(ahead, gap=49.0), Piece(behind, gap=49.0)])
+    assert drawn.instance_count == 2
+    assert drawn.radius > 50.0  # the bounds reach past the eye...
+    assert drawn.gap == 49.0  # ...the pieces do not
+
+
+def test_a_whole_batch_alone_at_another_level_is_drawn_at_that_level():
+    """A reflection marks whole batches far by its own, nearer, LOD distance."""
+    a = _batch([30.0])
+    [drawn] = _merge(DrawMerger(), [Piece(a, far=True, gap=29.0)])
+    assert drawn is not a and drawn.far and drawn.instance_count == 1
+    assert not a.far  # the main view's batch is untouched

@@ -91,6 +91,10 @@ class Batch:
     # A sub-batch in a cross-fade band: the gaps (lower, upper; +-inf for none) across which
     # it fades in and out (over the detail section's lod_fade_fraction of each). None: whole.
     fade: tuple[float, float] | None = None
+    # A merged batch's nearest member's gap from its view's eye (its own bounds, spanning
+    # every member, would say nearer: per-pixel shadows and the full mesh for far trees).
+    # None: the gap is the bounds'.
+    gap: float | None = None
     version: int = 0
     built_tick: int = -1
     id: int = field(default_factory=lambda: next(_batch_ids))

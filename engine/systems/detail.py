@@ -36,7 +36,9 @@ def detail_levels(gap: np.ndarray, edges: list[float], fraction: float) -> Level
     little more, so the shader's own measure of the gap lands inside), and its (lower,
     upper) edges."""
     bounds = [-math.inf, *edges, math.inf]
-    reach = {e: 0.5 * fraction * abs(e) + FADE_MARGIN for e in bounds if math.isfinite(e)}
+    # No fraction, no band: every instance is drawn whole at exactly one level.
+    margin = FADE_MARGIN if fraction > 0 else 0.0
+    reach = {e: 0.5 * fraction * abs(e) + margin for e in bounds if math.isfinite(e)}
     out = []
     for lower, upper in itertools.pairwise(bounds):
         low, high = reach.get(lower, 0.0), reach.get(upper, 0.0)

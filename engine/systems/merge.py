@@ -112,8 +112,9 @@ class DrawMerger:
                 out.append(entry)
                 continue
             members = groups[entry]
-            if len(members) == 1 and members[0].mask is None:
-                out.append(members[0].batch)
+            lone = members[0]
+            if len(members) == 1 and lone.mask is None and _as_drawn(lone):
+                out.append(lone.batch)
             else:
                 out.append(self._merged(culler, entry, members, eye))
         # What this frame did not draw goes (the renderer lets its buffers go too), so a
@@ -156,6 +157,7 @@ class DrawMerger:
             radius=float((np.linalg.norm(centres - centre, axis=1) + radii).max()),
             lights=np.array(lights, dtype=np.int64),
             built_tick=max(p.batch.built_tick for p in members),
+            gap=min(p.gap for p in members),
         )
         if held is None:
             batch = Batch(
@@ -178,3 +180,10 @@ class DrawMerger:
         batch.version += 1
         held.signature = signature
         return batch
+
+
+def _as_drawn(piece: Piece) -> bool:
+    """Whether a whole piece's batch already says the level the piece was given (a
+    secondary view marks whole batches far by its own, nearer, LOD distance)."""
+    batch = piece.batch
+    return (piece.near, piece.far, piece.fade) == (batch.near, batch.far, batch.fade)

@@ -89,7 +89,7 @@ class EntityPass(RenderPass):
         holds: dict[int, Material] = {}  # program -> the material whose uniforms it has
         textured: Material | None = None  # whose textures are on the units
         for batch in (*queue.batches, *queue.skinned):
-            gap = gap_to(batch, eye)
+            gap = gap_to(batch, eye) if batch.gap is None else batch.gap
             receiving = (
                 shadows.defines(gap, batch.material.vertex_shadows)
                 if receives_shadows(batch.material)
