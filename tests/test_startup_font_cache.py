@@ -40,7 +40,7 @@ def _same(a, b) -> None:
 def test_a_warm_load_reads_the_same_font_back(font_copy):
     first = cached_font(font_copy)
     _same(first, bmfont.load_font(font_copy))
-    assert list((font_copy.parent.parent / "cache").glob("font-*.arrays"))
+    assert list((font_copy.parent.parent / "cache").glob("bmfont-*.arrays"))
     _same(cached_font(font_copy), first)
 
 

@@ -34,7 +34,7 @@ def cached_font(path: Path) -> Font:
 
     key = hashlib.sha1(path.read_bytes()).hexdigest()
     arrays = cached_arrays(
-        f"font-{path.stem}", key, build, _SOURCES, lambda entry: _pages_unchanged(entry, path)
+        f"bmfont-{path.stem}", key, build, _SOURCES, lambda entry: _pages_unchanged(entry, path)
     )
     return made[0] if made else _from_arrays(arrays, path)
 

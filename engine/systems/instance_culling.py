@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine.assets.mesh import MeshData
 from engine.frame.builder import STALE_VIEW_FRAMES
 from engine.frame.impostors import impostor_rows
 from engine.frame.queue import Batch
@@ -41,7 +40,6 @@ class InstanceCuller:
 
     spheres: dict[int, _Spheres] = field(default_factory=dict)
     subsets: dict[tuple[int, int], tuple[int, bytes, Batch]] = field(default_factory=dict)
-    mesh_bounds: dict[int, tuple[MeshData, np.ndarray, float]] = field(default_factory=dict)
     frame: int = 0  # counted by retain
     culled: dict[int, int] = field(default_factory=dict)  # the frame each level last culled
     # Each batch's impostor rows (engine.frame.impostors.impostor_rows), kept per version.
@@ -116,9 +114,6 @@ class InstanceCuller:
             del self.impostor_rows[key]
         for key in [k for k in self.subsets if k[1] not in live or k[0] in stale]:
             del self.subsets[key]
-        meshes = {id(b.mesh) for b in batches}
-        for key in [k for k in self.mesh_bounds if k not in meshes]:
-            del self.mesh_bounds[key]
 
     def impostor_rows_of(self, batch: Batch) -> np.ndarray:
         """The batch's instances as impostor rows, (N, 5), made once a batch version."""
@@ -136,7 +131,7 @@ class InstanceCuller:
         cached = self.spheres.get(batch.id)
         if cached is not None and cached.version == batch.version:
             return cached
-        centre, radius = self._mesh_bounds(batch.mesh)
+        centre, radius = batch.mesh.bounds()  # worked out once a positions array
         m = batch.matrices.astype(np.float64)
         centres = m[:, :3, :3] @ centre + m[:, :3, 3]
         scales = np.linalg.norm(m[:, :3, :3], axis=1).max(axis=1)
@@ -145,14 +140,6 @@ class InstanceCuller:
         cached = _Spheres(batch.version, centres, radius * scales)
         self.spheres[batch.id] = cached
         return cached
-
-    def _mesh_bounds(self, mesh: MeshData) -> tuple[np.ndarray, float]:
-        entry = self.mesh_bounds.get(id(mesh))
-        if entry is None or entry[0] is not mesh:
-            centre, radius = mesh.bounds()
-            entry = (mesh, centre.astype(np.float64), float(radius))
-            self.mesh_bounds[id(mesh)] = entry
-        return entry[1], entry[2]
 
     def _subset(self, key, batch: Batch, mask: np.ndarray, spheres: _Spheres) -> Batch:
         """The sub-batch of ``batch``'s instances under ``mask``; when the same instances are

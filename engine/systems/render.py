@@ -135,7 +135,8 @@ class RenderSystem(ExtractionSystem):
         merger (``lights``: the scene's point lights); mergers of views not seen for a while
         go."""
         frame = self.culler.frame
-        merger = self._mergers.get(view, (DrawMerger(), frame))[0]
+        held = self._mergers.get(view)
+        merger = DrawMerger() if held is None else held[0]
         self._mergers[view] = (merger, frame)
         for key in [k for k, (_, f) in self._mergers.items() if frame - f > STALE_VIEW_FRAMES]:
             del self._mergers[key]

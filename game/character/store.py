@@ -10,6 +10,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from engine.animation import clip as clip_module
+from engine.animation import sampling as sampling_module
+from engine.animation import skeleton as skeleton_module
 from engine.animation.clip import PATHS, AnimationClip, Channel
 from engine.animation.sampling import Track
 from engine.assets import mesh as mesh_module
@@ -33,7 +36,8 @@ def cached_parts(
         return _to_arrays(*made[-1])
 
     makers = [sys.modules[f"game.character{name}"] for name in ("", *_MAKERS)]
-    sources = [*makers, mesh_module, noise_module, sys.modules[__name__]]  # and this layout
+    engine_makers = [mesh_module, noise_module, clip_module, sampling_module, skeleton_module]
+    sources = [*makers, *engine_makers, sys.modules[__name__]]  # and this layout
     arrays = cached_arrays("hiker", 1, build, sources, _valid)
     return made[0] if made else _from_arrays(arrays)
 
