@@ -609,6 +609,28 @@ def test_the_frame_merges_pieces_into_few_layers_in_draw_order():
     assert layers[2].clip == pytest.approx((16, 206, 154, 224))
 
 
+def test_later_frames_merge_the_same_and_allocate_no_new_overlap_grid():
+    """The overlap grid (0.9 MiB at 1280x720) is kept across frames and emptied each time:
+    a frame after the first merges as the first did, and its transient memory is far below
+    one grid."""
+    import tracemalloc
+
+    gui = Gui(size=(1280, 720))
+    _small_tree(gui)
+    gui.mouse(1270, 710)
+    first = [(type(layer), len(layer.rects)) for layer in gui.frame().gui.layers]
+    tracemalloc.start()
+    try:
+        tracemalloc.reset_peak()
+        base = tracemalloc.get_traced_memory()[0]
+        later = [(type(layer), len(layer.rects)) for layer in gui.frame().gui.layers]
+        peak = tracemalloc.get_traced_memory()[1] - base
+    finally:
+        tracemalloc.stop()
+    assert later == first
+    assert peak < 640 * 360 * 4 / 4, f"{peak / 1024:.0f} KiB allocated in a frame"
+
+
 def test_unmerged_the_frame_has_a_layer_a_piece():
     gui = Gui(merge=False)
     _small_tree(gui)

@@ -69,13 +69,15 @@ class LayerBuilder:
     """
 
     def __init__(
-        self, merge: bool = True, window: tuple[float, float] = (1280, 720), cell: int = 2
+        self,
+        merge: bool = True,
+        window: tuple[float, float] = (1280, 720),
+        cell: int = 2,
+        grid: np.ndarray | None = None,
     ) -> None:
         self.merge = merge
         self.cell = cell
-        columns = max(math.ceil(window[0] / cell), 1)
-        rows = max(math.ceil(window[1] / cell), 1)
-        self._grid = np.full((rows, columns), -1, dtype=np.int32)
+        self.grid = overlap_grid(window, cell, grid)
         self._last: dict[tuple, int] = {}
         self._parts: list[list] = []
         self._heads: list[dict] = []
@@ -85,7 +87,7 @@ class LayerBuilder:
         if clip is not None:
             left, top = max(left, clip[0]), max(top, clip[1])
             right, bottom = min(right, clip[2]), min(bottom, clip[3])
-        rows, columns = self._grid.shape
+        rows, columns = self.grid.shape
         c = self.cell
         x0 = min(max(math.floor(left / c), 0), columns - 1)
         y0 = min(max(math.floor(top / c), 0), rows - 1)
@@ -96,13 +98,13 @@ class LayerBuilder:
     def _slot(self, key: tuple, box, clip, head: dict) -> list:
         cells = self._cells(box, clip)
         found = self._last.get(key) if self.merge else None
-        if found is None or int(self._grid[cells].max()) > found:
+        if found is None or int(self.grid[cells].max()) > found:
             found = len(self._parts)
             self._parts.append([])
             self._heads.append(head)
             if key is not None:
                 self._last[key] = found
-        self._grid[cells] = found  # never below what the cells held: found is past it
+        self.grid[cells] = found  # never below what the cells held: found is past it
         return self._parts[found]
 
     def quad(
@@ -181,6 +183,19 @@ class LayerBuilder:
         return out
 
 
+def overlap_grid(
+    window: tuple[float, float], cell: int, reuse: np.ndarray | None = None
+) -> np.ndarray:
+    """LayerBuilder's grid of ``cell`` pixel squares over ``window``, all empty (-1):
+    ``reuse`` when it has that shape. A frame's grid is 0.9 MiB at 1280x720, and making a
+    new one every frame was the largest transient allocation of the demo's frame."""
+    shape = (max(math.ceil(window[1] / cell), 1), max(math.ceil(window[0] / cell), 1))
+    if reuse is None or reuse.shape != shape:
+        return np.full(shape, -1, dtype=np.int32)
+    reuse.fill(-1)
+    return reuse
+
+
 @dataclass(frozen=True, slots=True)
 class GlyphRun:
     """A laid-out text's glyphs on one font page, block-relative, with their bounding box."""
@@ -237,6 +252,7 @@ class GuiDrawer:
         self.caret_blink = caret_blink
         self._layouts: dict[tuple, tuple] = {}  # laid out (or reused) this frame
         self._last_frame: dict[tuple, tuple] = {}
+        self._grid: np.ndarray | None = None  # the layer builder's, kept across frames
 
     def layout(self, font, text, size_px, max_width=None, align="left", line_spacing=1.0):
         key = (font, text, float(size_px), max_width, align, float(line_spacing))
@@ -264,7 +280,10 @@ class GuiDrawer:
             kind: dict(world.get_component(kind))
             for kind in (GuiPanel, GuiImage, GuiButton, TextBox, TextLabel, PreviewWindow)
         }
-        builder = LayerBuilder(self.merge, (layout.window.width, layout.window.height))
+        builder = LayerBuilder(
+            self.merge, (layout.window.width, layout.window.height), grid=self._grid
+        )
+        self._grid = builder.grid
         previews: list[PreviewDraw] = []
         entities = layout.entities.tolist()
         rects = layout.rects.tolist()
