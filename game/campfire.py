@@ -17,7 +17,7 @@ import numpy as np
 from engine.assets import mesh as mesh_module
 from engine.assets import noise as noise_module
 from engine.assets import shapes as shapes_module
-from engine.assets.cache import cached_arrays
+from engine.assets.cache import cached_arrays, mesh_arrays, mesh_from_arrays
 from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.assets.noise import fbm3
 from engine.assets.shapes import cylinder, disk, displace, icosphere, merge, transform_matrix
@@ -66,7 +66,6 @@ def _stone(seed: int) -> MeshData:
 
 _MODELS: dict[int, Model] = {}
 _NAMES = ("campfire_stones", "campfire_logs", "campfire_ash")
-_FIELDS = ("positions", "normals", "uvs", "indices")
 _SOURCES = (sys.modules[__name__], noise_module, shapes_module, mesh_module)
 _ASH: list[Material] = []
 
@@ -111,12 +110,12 @@ def _campfire_meshes(seed: int) -> list[MeshData]:
 
     def build() -> dict[str, np.ndarray]:
         made.append(_make_meshes(seed))
-        return {f"{i}.{f}": getattr(m, f) for i, m in enumerate(made[-1]) for f in _FIELDS}
+        return {k: v for i, m in enumerate(made[-1]) for k, v in mesh_arrays(m, f"{i}").items()}
 
     arrays = cached_arrays(f"campfire-{seed}", seed, build, _SOURCES)
     if made:
         return made[0]
-    return [MeshData(*(arrays[f"{i}.{f}"] for f in _FIELDS), name=n) for i, n in enumerate(_NAMES)]
+    return [mesh_from_arrays(arrays, f"{i}") for i in range(len(_NAMES))]
 
 
 def _make_meshes(seed: int) -> list[MeshData]:

@@ -21,7 +21,7 @@ from engine.assets import foliage as foliage_module
 from engine.assets import noise as noise_module
 from engine.assets import shapes as shapes_module
 from engine.assets import textures as textures_module
-from engine.assets.cache import cached_arrays, cached_image
+from engine.assets.cache import cached_arrays, cached_image, mesh_arrays, mesh_from_arrays
 from engine.assets.foliage import fern_atlas
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.assets.noise import fbm2, fbm3
@@ -159,31 +159,24 @@ def fern(seed: int = 0) -> Model:
     return Model([ModelPart(mesh, fern_material(seed))], source=f"<procedural fern {seed}>")
 
 
-_MESH_FIELDS = ("positions", "normals", "uvs", "indices")
-
-
 def _model_arrays(model: Model) -> dict[str, np.ndarray]:
     arrays: dict[str, np.ndarray] = {}
     for i, part in enumerate(model.parts):
-        for prefix, mesh in ((f"{i}", part.mesh), (f"{i}.lod", part.lod_mesh)):
-            for field_name in _MESH_FIELDS if mesh is not None else ():
-                arrays[f"{prefix}.{field_name}"] = getattr(mesh, field_name)
+        arrays |= mesh_arrays(part.mesh, f"{i}")
+        if part.lod_mesh is not None:
+            arrays |= mesh_arrays(part.lod_mesh, f"{i}.lod")
         arrays[f"{i}.matrix"] = part.matrix
         arrays[f"{i}.material"] = np.array(part.material.name)
-        arrays[f"{i}.name"] = np.array(part.mesh.name)
     return arrays
 
 
 def _model_from_arrays(arrays: dict[str, np.ndarray], source: str) -> Model:
     parts = []
     for i in range(len({key.split(".")[0] for key in arrays})):
-        name = str(arrays[f"{i}.name"])
-        mesh = MeshData(*(arrays[f"{i}.{f}"] for f in _MESH_FIELDS), name=name)
-        lod = None
-        if f"{i}.lod.positions" in arrays:
-            lod = MeshData(*(arrays[f"{i}.lod.{f}"] for f in _MESH_FIELDS), name=f"{name} lod")
-        matrix = arrays[f"{i}.matrix"]
-        parts.append(ModelPart(mesh, material(str(arrays[f"{i}.material"])), matrix, lod))
+        lod = mesh_from_arrays(arrays, f"{i}.lod") if f"{i}.lod.name" in arrays else None
+        material_name = str(arrays[f"{i}.material"])
+        mesh = mesh_from_arrays(arrays, f"{i}")
+        parts.append(ModelPart(mesh, material(material_name), arrays[f"{i}.matrix"], lod))
     return Model(parts, source=source)
 
 

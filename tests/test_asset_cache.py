@@ -4,6 +4,7 @@ import numpy as np
 
 from engine.assets import cache
 from engine.assets.cache import cache_path, cached_arrays
+from engine.assets.mesh import MeshData
 
 
 def _builder(calls, value=1.0):
@@ -111,3 +112,29 @@ def test_an_entry_naming_an_object_dtype_is_rebuilt(tmp_path, monkeypatch):
     entry.write_bytes(entry.read_bytes().replace(b'"<f4"', b'"|O" '))
     assert cached_arrays("obj", (), _builder(calls))["a"].dtype == np.float32
     assert calls == [1.0, 1.0]
+
+
+def test_a_mesh_goes_through_a_cache_entry_unchanged_with_or_without_its_skin(
+    tmp_path, monkeypatch
+):
+    from engine.assets.cache import mesh_arrays, mesh_from_arrays
+    from engine.assets.shapes import box
+
+    monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
+    plain = box(1.0, 2.0, 3.0)
+    n = len(plain.positions)
+    joints = np.tile(np.array([0, 1, 0, 0], np.uint16), (n, 1))
+    weights = np.tile(np.array([0.25, 0.75, 0, 0], np.float32), (n, 1))
+    skinned = MeshData(
+        plain.positions, plain.normals, plain.uvs, plain.indices, "arm", joints, weights
+    )
+    entry = cached_arrays(
+        "mesh-round-trip", 1, lambda: mesh_arrays(plain, "a") | mesh_arrays(skinned, "b")
+    )
+    entry = cached_arrays("mesh-round-trip", 1, lambda: {})  # read back from disk
+    for prefix, mesh in (("a", plain), ("b", skinned)):
+        back = mesh_from_arrays(entry, prefix)
+        assert back.name == mesh.name
+        for field in ("positions", "normals", "uvs", "indices", "joints", "weights"):
+            want, got = getattr(mesh, field), getattr(back, field)
+            assert (want is None and got is None) or np.array_equal(want, got), field

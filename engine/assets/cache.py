@@ -25,7 +25,7 @@ from types import ModuleType
 
 import numpy as np
 
-from engine.assets.mesh import ImageData
+from engine.assets.mesh import ImageData, MeshData
 
 log = logging.getLogger("engine.cache")
 Arrays = dict[str, np.ndarray]
@@ -181,3 +181,27 @@ def cached_image(
 
     pixels = cached_arrays(name, (), arrays, sources, valid)["pixels"]
     return made[0] if made else ImageData(np.ascontiguousarray(pixels, np.uint8), f"<{name}>")
+
+
+MESH_ARRAYS = ("positions", "normals", "uvs", "indices", "joints", "weights")
+
+
+def mesh_arrays(mesh: MeshData, prefix: str) -> Arrays:
+    """A mesh as a cache entry's arrays named ``prefix.FIELD`` (its name as ``prefix.name``),
+    for generators that cache meshes beside other arrays; ``mesh_from_arrays`` reads it."""
+    arrays = {f"{prefix}.name": np.array(mesh.name)}
+    for field in MESH_ARRAYS:
+        value = getattr(mesh, field)
+        if value is not None:
+            arrays[f"{prefix}.{field}"] = value
+    return arrays
+
+
+def mesh_from_arrays(arrays: Arrays, prefix: str) -> MeshData:
+    """The mesh ``mesh_arrays(mesh, prefix)`` wrote."""
+    skin = {f: arrays[f"{prefix}.{f}"] for f in MESH_ARRAYS[4:] if f"{prefix}.{f}" in arrays}
+    return MeshData(
+        *(arrays[f"{prefix}.{f}"] for f in MESH_ARRAYS[:4]),
+        name=str(arrays[f"{prefix}.name"]),
+        **skin,
+    )

@@ -17,10 +17,9 @@ from engine.animation.clip import PATHS, AnimationClip, Channel
 from engine.animation.sampling import Track
 from engine.assets import mesh as mesh_module
 from engine.assets import noise as noise_module
-from engine.assets.cache import Arrays, cached_arrays
+from engine.assets.cache import MESH_ARRAYS, Arrays, cached_arrays, mesh_arrays, mesh_from_arrays
 from engine.assets.mesh import MeshData
 
-_MESH_FIELDS = ("positions", "normals", "uvs", "indices", "joints", "weights")
 _CLIP_FIELDS = ("nodes", "paths", "interpolations", "keys", "times", "values")
 _MAKERS = (".body", ".clips", ".gait", ".loft", ".skeleton", ".texture")
 
@@ -45,9 +44,7 @@ def cached_parts(
 def _to_arrays(meshes: list[MeshData], clips: list[AnimationClip]) -> Arrays:
     arrays: Arrays = {}
     for m, mesh in enumerate(meshes):
-        arrays[f"mesh{m}.name"] = np.array(mesh.name)
-        for name in _MESH_FIELDS:
-            arrays[f"mesh{m}.{name}"] = getattr(mesh, name)
+        arrays |= mesh_arrays(mesh, f"mesh{m}")
     for c, clip in enumerate(clips):
         arrays[f"clip{c}.name"] = np.array(clip.name)
         arrays[f"clip{c}.nodes"] = np.array([ch.node for ch in clip.channels], np.int64)
@@ -71,21 +68,13 @@ def _count(arrays: Arrays, prefix: str) -> int:
 
 def _valid(arrays: Arrays) -> bool:
     meshes, clips = _count(arrays, "mesh"), _count(arrays, "clip")
-    need = [f"mesh{m}.{name}" for m in range(meshes) for name in _MESH_FIELDS]
+    need = [f"mesh{m}.{name}" for m in range(meshes) for name in MESH_ARRAYS]
     need += [f"clip{c}.{name}" for c in range(clips) for name in _CLIP_FIELDS]
     return meshes > 0 and clips > 0 and all(name in arrays for name in need)
 
 
 def _from_arrays(arrays: Arrays) -> tuple[list[MeshData], list[AnimationClip]]:
-    meshes = [
-        MeshData(
-            *(arrays[f"mesh{m}.{name}"] for name in _MESH_FIELDS[:4]),
-            name=str(arrays[f"mesh{m}.name"]),
-            joints=arrays[f"mesh{m}.joints"],
-            weights=arrays[f"mesh{m}.weights"],
-        )
-        for m in range(_count(arrays, "mesh"))
-    ]
+    meshes = [mesh_from_arrays(arrays, f"mesh{m}") for m in range(_count(arrays, "mesh"))]
     clips = []
     for c in range(_count(arrays, "clip")):
         nodes, paths = arrays[f"clip{c}.nodes"], arrays[f"clip{c}.paths"]
