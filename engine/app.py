@@ -27,14 +27,9 @@ from engine.render.renderer import Renderer
 from engine.resolution import DynamicResolution
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.schedule import Which
-from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Scheduler
+from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, default_simulation
 from engine.stats import FrameStats
-from engine.systems.animation import AnimationSystem
 from engine.systems.base import ExtractionSystem, System
-from engine.systems.camera import CameraSystem
-from engine.systems.daynight import DayNightSystem
-from engine.systems.particles import ParticleSystem
-from engine.systems.transform import TransformSystem
 from engine.world import World
 
 AnySystem = System | ExtractionSystem
@@ -77,12 +72,7 @@ class App:
             self.world.set_resource(resource)
         self.world.set_resource(Environment())
         self.fixed = FixedStep(step, max_steps)
-        self.scheduler = Scheduler()
-        self.scheduler.add(CameraSystem())
-        self.scheduler.add(DayNightSystem())
-        self.scheduler.add(AnimationSystem())
-        self.scheduler.add(ParticleSystem())
-        self.scheduler.add(TransformSystem())
+        self.scheduler = default_simulation()
         self.extraction = default_extraction()
         self.stats = FrameStats()
         self.frames_done = 0

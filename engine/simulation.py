@@ -12,7 +12,13 @@ from dataclasses import dataclass
 from engine.resources import Clock, Input
 from engine.schedule import SystemList
 from engine.stats import FrameStats
+from engine.systems.animation import AnimationSystem
 from engine.systems.base import SIMULATION_STAGES, System
+from engine.systems.camera import CameraSystem
+from engine.systems.daynight import DayNightSystem
+from engine.systems.particles import ParticleSystem
+from engine.systems.terrain import TerrainFollowSystem
+from engine.systems.transform import TransformSystem
 from engine.world import World
 
 DEFAULT_STEP = 1.0 / 60.0
@@ -72,3 +78,22 @@ class Scheduler(SystemList[System]):
         inp = world.try_resource(Input)
         if inp is not None:
             inp.end_frame()
+
+
+def default_simulation() -> Scheduler:
+    """The App's own simulation systems, in stage order: the camera controllers, then
+    TerrainFollowSystem (so an ``OnTerrain`` entity stands on the ground with no set-up,
+    after whatever the game and camera stages moved), day/night, animation, particles and
+    transforms. A scene that adds its own TerrainFollowSystem should replace this one
+    (``app.replace_system``), not add a second."""
+    scheduler = Scheduler()
+    for system in (
+        CameraSystem(),
+        TerrainFollowSystem(),
+        DayNightSystem(),
+        AnimationSystem(),
+        ParticleSystem(),
+        TransformSystem(),
+    ):
+        scheduler.add(system)
+    return scheduler

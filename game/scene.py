@@ -27,7 +27,6 @@ from engine.components import (
 from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
-from engine.systems.terrain import TerrainFollowSystem
 from engine.terrain import ScatterRule, height_at, scatter_entities
 from game import character, models
 from game.campfire import add_campfire, add_falling_leaves
@@ -186,7 +185,6 @@ def populate(
     add_hikers(scene, hiker, path, list(HIKER_STARTS), walk, partial(height_at, land.terrain))
     free = FreeFlyController(speed=6.0, pitch=-8.0)
     camera = add_cameras(scene, player, free_camera, free, Camera(fov_y=65.0, near=0.1, far=400.0))
-    scene.add_system(TerrainFollowSystem())
     _add_sky(scene, seed)
     return camera
 

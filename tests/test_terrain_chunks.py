@@ -297,3 +297,27 @@ def test_bands_get_the_variant_their_own_nearest_point_gets():
             for run in _Bands(chunk, lod, eye, by_column).runs(shadows):
                 got += [run.defines] * (run.count // per_band)
             assert got == expected
+
+
+def test_the_apps_default_systems_stand_an_on_terrain_entity_on_the_ground():
+    from engine.components import FreeFlyController
+    from engine.resources import Input
+    from engine.simulation import default_simulation
+
+    terrain = _terrain()
+    world = make_world()
+    world.create_entity(terrain)
+    placed = world.create_entity(Transform(position=(12.0, 100.0, -7.0)), OnTerrain())
+    flown = world.create_entity(
+        Transform(position=(3.0, 0.0, 3.0)), FreeFlyController(), OnTerrain()
+    )
+    world.resource(Input).keys_down.add("w")  # the controller moves it first, then it lands
+    systems = default_simulation().systems
+    names = [type(s).__name__ for s in systems]
+    assert names.index("CameraSystem") < names.index("TerrainFollowSystem")
+    assert names.index("TerrainFollowSystem") < names.index("TransformSystem")
+    tick(world, systems)
+    y = lambda e: float(world.component(e, Transform).position[1])  # noqa: E731
+    assert y(placed) == pytest.approx(height_at(terrain, 12.0, -7.0), abs=1e-4)
+    x, _, z = world.component(flown, Transform).position
+    assert (x, z) != (3.0, 3.0) and y(flown) == pytest.approx(height_at(terrain, x, z), abs=1e-4)

@@ -61,7 +61,7 @@ def test_the_scene_stands_on_the_terrain():
     camera = build_scene(app, seed=0, terrain_size=129)
     world = app.world
     terrain = world.get_component(Terrain)[0][1]
-    assert any(type(s).__name__ == "TerrainFollowSystem" for s in app.systems)
+    assert not any(type(s).__name__ == "TerrainFollowSystem" for s in app.systems)  # the App's
     assert world.has_component(camera, OnTerrain)
     cam_pos = world.component(camera, Transform).position
     assert cam_pos[1] > height_at(terrain, cam_pos[0], cam_pos[2]) + 1.0

@@ -51,7 +51,6 @@ from engine.sky import sky_cubemaps
 from engine.stats import FrameStats
 from engine.systems.base import System
 from engine.systems.daynight import set_time
-from engine.systems.terrain import TerrainFollowSystem
 from engine.terrain import ScatterRule, height_at, scatter_entities
 from engine.world import World
 
@@ -258,7 +257,6 @@ def build_thesis(app: App) -> dict:
     add_lake(app, land.lake_centre, land.lake_radius, land.lake_level)
     hiker = character.build_character()
     add_hikers(app, hiker, np.array(PATH_POINTS), [44.0], character.WALK_SPEED, ground)
-    app.add_system(TerrainFollowSystem())
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
     world.create_entity(Sky(sky_cubemaps(256, seed)))
     set_time(world, THESIS_HOURS)

@@ -178,6 +178,9 @@ class OnTerrain:
     """Keeps its entity on the ground: y = ground + ``offset`` (or at least that, ``floor_only``).
 
     For characters (stand on it) and free-flying cameras (``floor_only``: never below it).
+    The App's own ``TerrainFollowSystem`` (one of its default systems, in the camera stage
+    after the controllers) does it every fixed step; a fake world in a test needs one ticked
+    (``tick(world, TerrainFollowSystem())``). Off every terrain, the height is kept.
     """
 
     offset: float = 0.0

@@ -161,8 +161,10 @@ def _chunk_lights(lo: np.ndarray, hi: np.ndarray, lights: Lights | None) -> list
 class TerrainFollowSystem(System):
     """Puts entities with OnTerrain on the ground under them (or keeps them above it).
 
-    Runs in the camera stage, after the controllers (the App adds its CameraSystem first) and
-    after game-stage systems that move characters, so what is rendered stands on the ground.
+    One of the App's default systems (``engine.simulation.default_simulation``): an OnTerrain
+    component works with no set-up, as a Transform does. Runs in the camera stage, after the
+    controllers (the CameraSystem comes first) and after game-stage systems that move
+    characters, and before the transforms, so what is rendered stands on the ground.
     Entities off every terrain keep their height.
     """
 
