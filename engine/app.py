@@ -18,7 +18,10 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
 from engine.extraction import default_extraction
+from engine.input_events import InputQueue
 from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
 from engine.render.context import is_software_renderer
@@ -27,6 +30,7 @@ from engine.render.renderer import Renderer
 from engine.resolution import DynamicResolution
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.schedule import Which
+from engine.screen import Point, screen_to_world, world_to_screen
 from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, default_simulation
 from engine.stats import FrameStats
 from engine.systems.base import ExtractionSystem, System
@@ -67,6 +71,7 @@ class App:
         self.headless = (not display_available()) if headless is None else headless
         self.world = World()
         self.input = Input()
+        self.events = InputQueue()  # the window's events (and engine.testing's), until a frame
         self.clock = Clock(dt=step)
         for resource in (self.input, self.clock, ActiveCamera(), Viewport(width, height)):
             self.world.set_resource(resource)
@@ -125,7 +130,7 @@ class App:
         )
         self.ctx = attach_to_window()
         self._target = RenderTarget(self.ctx, self._window.get_framebuffer_size())
-        connect(self._window, self.input)
+        connect(self._window, self.events)
         self._window.on_draw = lambda: None
         self._window.on_resize = self._on_resize
 
@@ -181,13 +186,25 @@ class App:
         self.world.resource(ActiveCamera).entity = entity
 
     def pick(self, x: float, y: float, max_distance: float | None = None) -> RaycastHit | None:
-        """The entity or ground under pixel (``x``, ``y``) of the frame (x from the left, y
-        up from the bottom, framebuffer pixels, as ``Input.mouse_x`` and ``mouse_y`` give
-        them), seen from the active camera: a RaycastHit (``entity`` None for the ground),
-        or None over the sky. See :func:`engine.picking.pick`."""
+        """The entity or ground under screen pixel (``x``, ``y``) (x from the left, y down
+        from the top, as ``Input.mouse_x`` and ``mouse_y`` give them and the GUI counts),
+        seen from the active camera: a RaycastHit (``entity`` None for the ground), or None
+        over the sky. See :func:`engine.picking.pick`."""
         from engine.picking import pick
 
         return pick(self.world, x, y, max_distance)
+
+    def world_to_screen(self, point: Point) -> np.ndarray:
+        """Where world ``point`` (3,) or points (N, 3) show on the output, through the active
+        camera: screen pixels (x, y) as :meth:`pick` takes them, NaN behind the camera (a
+        label over a head, a marker at the edge). See :func:`engine.screen.world_to_screen`."""
+        return world_to_screen(self.world, point)
+
+    def screen_to_world(self, x: float, y: float, distance: float) -> np.ndarray:
+        """The world point ``distance`` from the active camera's eye under screen pixel
+        (``x``, ``y``): the inverse of :meth:`world_to_screen`; :meth:`pick` finds what is
+        there instead."""
+        return screen_to_world(self.world, x, y, distance)
 
     # the loop
 
@@ -201,8 +218,11 @@ class App:
         rest the next call (or ``run``, ``screenshot``, ``complete_frame``) draws."""
         start, cpu_start = time.perf_counter(), time.thread_time()
         catch = not self.strict
-        self.extraction.run_input(self.world, self.stats, catch=catch)
-        for _ in range(self.fixed.advance(frame_dt)):
+        steps = self.fixed.advance(frame_dt)
+        if steps:  # a frame with no step leaves the events to the next: each is seen once
+            self.events.apply(self.input)
+            self.extraction.run_input(self.world, self.stats, catch=catch)
+        for _ in range(steps):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
         queue = self.extraction.run(self.world, self.stats, catch=catch)
         self.complete_frame()

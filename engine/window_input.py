@@ -1,10 +1,11 @@
-"""pyglet window events -> the Input resource (key names shared with tests and scripts)."""
+"""pyglet window events -> the InputQueue (key names shared with tests and scripts)."""
 
 from __future__ import annotations
 
 from typing import Any
 
-from engine.resources import Input
+from engine.input_events import InputQueue
+from engine.screen import from_gl
 
 _ALIASES = {
     "lshift": "left_shift",
@@ -25,46 +26,42 @@ def key_name(symbol: int) -> str:
     return _ALIASES.get(name, name)
 
 
-def connect(window: Any, inp: Input) -> None:
-    """Register handlers on a pyglet window that keep ``inp`` up to date. The mouse's
-    position is kept in framebuffer pixels, as the Viewport and the GUI count them (on a
-    HiDPI screen pyglet gives window points, half as many); its motion stays in points, so
-    looking round turns as far on any screen."""
+def connect(window: Any, queue: InputQueue) -> None:
+    """Register handlers on a pyglet window that queue its events on ``queue`` (the App
+    applies them to its Input at the start of a frame). Positions are turned into the
+    engine's screen pixels once, here: framebuffer pixels (on a HiDPI screen pyglet gives
+    window points, half as many), y down from the top (pyglet counts up from the bottom).
+    Motion stays in points, y flipped too, so looking round turns as far on any screen."""
 
-    def place(x: float, y: float) -> None:
+    def place(x: float, y: float) -> tuple[float, float]:
         fb_width, fb_height = window.get_framebuffer_size()
-        inp.mouse_x = x * fb_width / max(window.width, 1)
-        inp.mouse_y = y * fb_height / max(window.height, 1)
+        return from_gl(
+            x * fb_width / max(window.width, 1), y * fb_height / max(window.height, 1), fb_height
+        )
 
     def on_key_press(symbol: int, modifiers: int) -> None:
-        name = key_name(symbol)
-        inp.keys_down.add(name)
-        inp.keys_pressed.add(name)
+        queue.key_press(key_name(symbol))
 
     def on_key_release(symbol: int, modifiers: int) -> None:
-        inp.keys_down.discard(key_name(symbol))
+        queue.key_release(key_name(symbol))
 
     def on_text(text: str) -> None:
-        inp.text += text
+        queue.type_text(text)
 
     def on_mouse_motion(x: int, y: int, dx: int, dy: int) -> None:
-        place(x, y)
-        inp.mouse_dx += dx
-        inp.mouse_dy += dy
+        queue.mouse_move(*place(x, y), dx, -dy)
 
     def on_mouse_drag(x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int) -> None:
         on_mouse_motion(x, y, dx, dy)
 
     def on_mouse_press(x: int, y: int, button: int, modifiers: int) -> None:
-        place(x, y)  # a click lands where it is, even with no motion before it
-        inp.mouse_buttons.add(_BUTTONS.get(button, str(button)))
+        queue.mouse_press(_BUTTONS.get(button, str(button)), *place(x, y))
 
     def on_mouse_release(x: int, y: int, button: int, modifiers: int) -> None:
-        place(x, y)
-        inp.mouse_buttons.discard(_BUTTONS.get(button, str(button)))
+        queue.mouse_release(_BUTTONS.get(button, str(button)), *place(x, y))
 
     def on_mouse_scroll(x: int, y: int, scroll_x: float, scroll_y: float) -> None:
-        inp.scroll += scroll_y
+        queue.scroll(scroll_y, scroll_x)
 
     window.push_handlers(
         on_key_press,

@@ -44,10 +44,10 @@ def test_mouse_look_turns_only_while_button_held():
     tick(world, CameraSystem())
     assert fly.yaw == 0
     inp.mouse_buttons.add("left")
-    inp.mouse_dx, inp.mouse_dy = 30, 200
+    inp.mouse_dx, inp.mouse_dy = 30, -200  # right and up (screen y counts down)
     tick(world, CameraSystem())
     assert fly.yaw == -30
-    assert fly.pitch == pytest.approx(89.0)  # clamped, never flips over
+    assert fly.pitch == pytest.approx(89.0)  # looks up, clamped, never flips over
 
 
 def test_rotation_matches_yaw_pitch_direction():

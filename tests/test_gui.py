@@ -26,6 +26,7 @@ from engine.gui import Place, Rect, caret_positions, layout_text
 from engine.gui.draw import PreviewDraw
 from engine.gui.layout import draw_order
 from engine.gui.state import GuiState
+from engine.input_events import InputQueue
 from engine.resources import Input, Viewport
 from engine.systems.camera import CameraSystem
 from engine.systems.gui import CapturedButtons, GuiRenderSystem, GuiSystem
@@ -79,8 +80,7 @@ class Gui:
         return self.world.create_entity(node, *widgets)
 
     def mouse(self, x, y) -> None:
-        self.input.mouse_x = x
-        self.input.mouse_y = self.world.resource(Viewport).height - y
+        self.input.mouse_x, self.input.mouse_y = x, y  # the GUI's and the Input's pixels
 
     @property
     def state(self) -> GuiState:
@@ -679,3 +679,46 @@ def test_the_gui_row_of_ticks_agrees_with_its_naive_baseline():
         engine.close()
     assert sum(n is not None for _, n in hovered) > 10
     assert all((e is None and n is None) or row.get(e) == n for e, n in hovered)
+
+
+# events queued between frames
+
+
+def _queued(gui: Gui) -> InputQueue:
+    """An InputQueue applied at the start of each of ``gui``'s frames, as the App does."""
+    queue, frame = InputQueue(), gui.frame
+
+    def queued_frame(step=None):
+        queue.apply(gui.input)
+        return frame(step)
+
+    gui.frame = queued_frame
+    return queue
+
+
+def test_a_press_and_release_between_two_frames_still_click():
+    gui = Gui()
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton())
+    queue = _queued(gui)
+    gui.frame()
+    queue.mouse_press("left", 50, 30)
+    queue.mouse_release("left", 50, 30)
+    gui.frame()
+    button = gui.world.component(entity, GuiButton)
+    assert button.clicks == 1 and button.clicked
+    assert gui.input.mouse_events == [] and gui.input.mouse_buttons.held() == set()
+
+
+def test_each_queued_press_and_release_is_hit_where_it_happened():
+    gui = Gui()
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton())
+    queue = _queued(gui)
+    queue.mouse_press("left", 50, 30)
+    queue.mouse_release("left", 300, 200)  # let go off the button: no click
+    queue.mouse_press("left", 300, 200)  # a press and release in the world: the game's
+    queue.mouse_release("left", 302, 200)
+    queue.apply(gui.input)
+    gui.schedule.run_input(gui.world)  # what the steps of this frame will see
+    assert gui.world.component(entity, GuiButton).clicks == 0
+    seen = [(e.kind, e.x) for e in gui.input.mouse_events]
+    assert seen == [("press", 300.0), ("release", 302.0)]  # the GUI took the first pair

@@ -22,7 +22,7 @@ from engine.stats import FrameStats
 from engine.systems.base import ExtractionSystem
 from engine.systems.gui import GuiSystem
 from engine.systems.shadow import ShadowSettings
-from engine.testing import FakeApp
+from engine.testing import FakeApp, click, mouse_down, mouse_up
 from game.interface import Interface, add_interface, parse_seed
 from game.player import CameraRig, PlayerController
 from game.scene import Population, build_scene
@@ -62,6 +62,7 @@ class Demo:
         return path
 
     def frame(self, seconds: float = 1.0 / 60.0) -> None:
+        self.app.events.apply(self.input)  # what engine.testing's helpers queued
         self.schedule.run_input(self.world)
         self.input.end_frame()
         self.world.resource(Clock).time += seconds
@@ -70,12 +71,7 @@ class Demo:
         return self.world.resource(GuiState).rect(entity)
 
     def click(self, entity) -> None:
-        x, y = self.rect(entity).centre
-        self.input.mouse_x = x
-        self.input.mouse_y = self.world.resource(Viewport).height - y  # pyglet's y is up
-        self.input.mouse_buttons = {"left"}
-        self.frame()
-        self.input.mouse_buttons = set()
+        click(self.app, *self.rect(entity).centre)  # a quick one, inside one frame
         self.frame()
 
     def press(self, *keys: str, text: str = "") -> None:
@@ -341,11 +337,10 @@ def _aim(demo, eye, target):
 
 def _click_centre(demo, drag=0.0):
     viewport = demo.world.resource(Viewport)
-    demo.input.mouse_x, demo.input.mouse_y = viewport.width / 2, viewport.height / 2
-    demo.input.mouse_buttons = {"left"}
+    x, y = viewport.width / 2, viewport.height / 2
+    mouse_down(demo.app, x, y)
     demo.frame()
-    demo.input.mouse_x += drag
-    demo.input.mouse_buttons = set()
+    mouse_up(demo.app, x + drag, y)
     demo.frame()
 
 

@@ -144,12 +144,12 @@ def _camera_world():
     return world, cam
 
 
-def test_the_screen_centre_looks_where_the_camera_looks_and_y_is_up():
+def test_the_screen_centre_looks_where_the_camera_looks_and_y_counts_down():
     world, _ = _camera_world()
     origin, direction = screen_ray(world, 100.0, 50.0)
     np.testing.assert_allclose(origin, (0, 5, 10), atol=1e-6)
     np.testing.assert_allclose(direction, np.array([0, -5, -10]) / np.hypot(5, 10), atol=1e-6)
-    _, top = screen_ray(world, 100.0, 100.0)
+    _, top = screen_ray(world, 100.0, 0.0)  # the top edge: y counts down from it
     _, right = screen_ray(world, 200.0, 50.0)
     assert top[1] > direction[1] and right[0] > 0
     # The top edge is half the vertical field of view above the centre.
@@ -162,9 +162,9 @@ def test_pick_finds_the_entity_or_the_ground_under_a_pixel():
     world.create_entity(Terrain(np.zeros((9, 9)), size=64.0, origin=(-32.0, -32.0), layers=PLAIN))
     (crate,) = _crates(world, [(0.0, 1.0, 0.0)])
     assert pick(world, 100.0, 50.0).entity == crate
-    ground = pick(world, 30.0, 10.0)
+    ground = pick(world, 30.0, 90.0)
     assert ground.is_ground and ground.point[1] == pytest.approx(0.0, abs=1e-6)
-    assert pick(world, 100.0, 99.0) is None  # the sky above the land's far edge
+    assert pick(world, 100.0, 1.0) is None  # the sky above the land's far edge
 
 
 @pytest.mark.gl
@@ -182,6 +182,32 @@ def test_app_pick_is_the_pixel_under_the_mouse():
         (crate,) = _crates(app.world, [(0.0, 1.0, 0.0)])
         app.run(frames=1)
         assert app.pick(100.0, 50.0).entity == crate
-        assert app.pick(2.0, 98.0) is None
+        assert app.pick(2.0, 2.0) is None
+        x, y = app.world_to_screen(app.world.component(crate, ng.Transform).position)
+        assert app.pick(x, y).entity == crate and x == pytest.approx(100.0)
+        eye = app.world.component(cam, ng.Transform).position
+        centre = app.world.component(crate, ng.Transform).position
+        distance = float(np.linalg.norm(centre - eye))
+        np.testing.assert_allclose(app.screen_to_world(x, y, distance), centre, atol=1e-3)
     finally:
         app.close()
+
+
+def test_world_to_screen_projects_known_points_and_screen_to_world_inverts_it():
+    from engine.screen import from_gl, screen_to_world, to_ndc, world_to_screen
+
+    world, _ = _camera_world()  # 200x100, at (0, 5, 10) looking at the origin, 60 degrees
+    np.testing.assert_allclose(world_to_screen(world, (0.0, 0.0, 0.0)), (100.0, 50.0), atol=1e-4)
+    # A point on the top edge's ray, 30 degrees above the view axis: y 0, the top.
+    eye, axis = np.array([0.0, 5.0, 10.0]), np.array([0.0, -5.0, -10.0]) / np.hypot(5, 10)
+    up = np.array([0.0, 10.0, -5.0]) / np.hypot(5, 10)
+    top = eye + 7.0 * (axis + np.tan(np.radians(30.0)) * up)
+    np.testing.assert_allclose(world_to_screen(world, top), (100.0, 0.0), atol=1e-3)
+    points = np.array([[0.0, 0.0, 0.0], [0.0, 5.0, 20.0], [3.0, 1.0, -2.0]])  # one behind
+    screen = world_to_screen(world, points)
+    assert screen.shape == (3, 2) and np.isnan(screen[1]).all() and screen[2, 0] > 100.0
+    x, y = screen[2]
+    distance = float(np.linalg.norm(points[2] - eye))
+    np.testing.assert_allclose(screen_to_world(world, x, y, distance), points[2], atol=1e-4)
+    assert from_gl(20.0, 30.0, 100.0) == (20.0, 70.0)  # pyglet's y, up from the bottom
+    np.testing.assert_allclose(to_ndc(0.0, 0.0, 200.0, 100.0), (-1.0, 1.0))  # top-left

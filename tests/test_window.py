@@ -115,11 +115,10 @@ def at(entity):
     x, y = world.resource(GuiState).rect(entity).centre
     return x, world.resource(Viewport).height - y  # pyglet's y is up
 
-def click(entity):
+def click(entity):  # a quick click, press and release between two frames (xdotool's)
     x, y = at(entity)
     window.dispatch_event("on_mouse_motion", x, y, 0, 0)
     window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
-    app.run(frames=1)
     window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
     app.run(frames=1)
 

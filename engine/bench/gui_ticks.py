@@ -65,7 +65,7 @@ def bench_tree(count: int) -> list[BenchWidget]:
 
 
 def mouse_path(points: int = MOUSE_POINTS) -> np.ndarray:
-    """Seeded mouse positions (pyglet's pixels, y up) the ticks step through."""
+    """Seeded mouse positions (screen pixels, y down) the ticks step through."""
     rng = np.random.default_rng(SEED)
     return rng.uniform((0, 0), WINDOW, (points, 2))
 
@@ -141,7 +141,6 @@ class NaiveGui:
         """One frame; the hovered button's index in bench_tree."""
         x, y = self.path[self.step % len(self.path)]
         self.step += 1
-        y = WINDOW[1] - y
         window = (0.0, 0.0, float(WINDOW[0]), float(WINDOW[1]))
         hovered = None
         for widget in self.widgets:  # parents come first

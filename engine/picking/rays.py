@@ -23,6 +23,7 @@ from engine.math.matrices import perspective
 from engine.picking.bodies import hit_bodies
 from engine.picking.ground import hit_terrain
 from engine.resources import Viewport
+from engine.screen import to_ndc
 from engine.world import World
 
 DEFAULT_MAX_DISTANCE = 1000.0
@@ -98,8 +99,9 @@ def raycast(
 
 def screen_ray(world: World, x: float, y: float, camera: int | None = None):
     """The world ray (origin, unit direction) through pixel (``x``, ``y``) of the Viewport:
-    x from the left, y up from the bottom, in framebuffer pixels (as ``Input.mouse_x`` and
-    ``mouse_y`` count them), seen from ``camera`` (by default the active camera)."""
+    screen pixels (x from the left, y down from the top, as ``Input.mouse_x`` and
+    ``mouse_y`` count them: see :mod:`engine.screen`), seen from ``camera`` (by default the
+    active camera)."""
     from engine.systems.view import active_camera
 
     if camera is None:
@@ -110,8 +112,7 @@ def screen_ray(world: World, x: float, y: float, camera: int | None = None):
     viewport = world.try_resource(Viewport) or Viewport()
     cam = world.component(camera, Camera)
     matrix = world.component(camera, Transform).world_matrix.astype(np.float64)
-    ndc_x = 2.0 * x / viewport.width - 1.0
-    ndc_y = 2.0 * y / viewport.height - 1.0
+    ndc_x, ndc_y = to_ndc(x, y, viewport.width, viewport.height)
     inverse = np.linalg.inv(perspective(cam.fov_y, viewport.aspect, cam.near, cam.far))
     near = inverse @ np.array([ndc_x, ndc_y, -1.0, 1.0])
     eye_dir = near[:3] / near[3]

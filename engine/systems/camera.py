@@ -54,7 +54,7 @@ class CameraSystem(System):
         if _looking(inp, c.mouse_button):
             c.yaw -= inp.mouse_dx * c.sensitivity
             c.pitch = float(
-                np.clip(c.pitch + inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
+                np.clip(c.pitch - inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
             )
         keys = inp.keys_down
         forward = forward_from_yaw_pitch(c.yaw, c.pitch)
@@ -75,7 +75,7 @@ class CameraSystem(System):
         if _looking(inp, c.mouse_button):
             c.yaw -= inp.mouse_dx * c.sensitivity
             c.pitch = float(
-                np.clip(c.pitch - inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
+                np.clip(c.pitch + inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
             )
         if inp.scroll:
             c.distance *= math.exp(-inp.scroll * c.zoom_speed * 0.2)

@@ -14,8 +14,11 @@ over one; while a text box has the focus, the typed text and every key but ``pas
     app.add_system(GuiSystem(font_provider=lambda: font))
     app.add_system(GuiRenderSystem(font_provider=lambda: font))
 
-Mouse coordinates come from the Input as pyglet gives them (pixels, y up from the bottom);
-the GUI flips them with the Viewport's height into its own top-left pixels.
+The mouse's presses and releases are taken from ``Input.mouse_events`` in order, each hit-tested
+where it happened, so a click whose press and release came between two frames still clicks;
+a button set held or let go by a script (``inp.mouse_buttons = {"left"}``) counts as a press
+or release where the mouse is. Coordinates are the engine's screen pixels (x from the left,
+y down from the top: :mod:`engine.screen`), as the GUI's rects are.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ from engine.frame.builder import FrameBuilder
 from engine.gui.draw import GuiDrawer
 from engine.gui.state import INTERACTIVE, GuiLayout, GuiState, gui_state
 from engine.gui.text_layout import caret_at, caret_positions
-from engine.resources import Clock, Input, Viewport
+from engine.resources import Clock, Input, MouseEvent
 from engine.systems.base import ExtractionSystem
 from engine.world import World
 
@@ -108,6 +111,21 @@ def held_buttons(inp: Input) -> set[str]:
     return buttons.held() if isinstance(buttons, CapturedButtons) else set(buttons)
 
 
+def _mouse_sequence(inp: Input, before: set[str], held: set[str]):
+    """This frame's presses and releases in order, each with whether it is the Input's own
+    (True) or made up here (False): a script that sets ``mouse_buttons`` instead of queueing
+    events gets the difference from what the events leave held, at the mouse's place."""
+    buttons = set(before)
+    for event in inp.mouse_events:
+        (buttons.add if event.kind == "press" else buttons.discard)(event.button)
+        yield event, True
+    x, y = float(inp.mouse_x), float(inp.mouse_y)
+    for button in sorted(buttons - held):
+        yield MouseEvent("release", button, x, y), False
+    for button in sorted(held - buttons):
+        yield MouseEvent("press", button, x, y), False
+
+
 class GuiSystem(ExtractionSystem):
     """GUI input, before the fixed steps (see the module's notes). ``button`` is the mouse
     button that presses and clicks; ``font_provider`` gives the font for widgets with none
@@ -139,8 +157,7 @@ class GuiSystem(ExtractionSystem):
             return
         clock = world.try_resource(Clock)
         now = clock.time if clock is not None else 0.0
-        viewport = world.try_resource(Viewport) or Viewport()
-        x, y = float(inp.mouse_x), float(viewport.height) - float(inp.mouse_y)
+        x, y = float(inp.mouse_x), float(inp.mouse_y)
         state.mouse = (x, y)
         hit = layout.hit(x, y)
         state.over_gui = hit is not None
@@ -148,24 +165,29 @@ class GuiSystem(ExtractionSystem):
         callbacks: list[Callable[[], object]] = []
 
         held = held_buttons(inp)
-        went_down, went_up = held - state.held, state.held - held
-        captured = (state.captured & held) | (went_down if state.over_gui else set())
-
         self._sync_focus(world, state, layout, now)
         previous_hover, previous_press = state.hovered, state.pressed
         if state.pressed is not None and not self._live_button(world, layout, state.pressed):
             state.pressed = None
-        if self.button in went_down:
-            self._press(world, state, layout, target, x, now)
-        if self.button in went_up:
-            if state.pressed is not None and state.pressed == target:
-                button = world.component(target, GuiButton)
-                button.clicked = True
-                button.clicks += 1
-                state.flagged.append(button)
-                if button.on_click is not None:
-                    callbacks.append(lambda b=button, e=target: b.on_click(e))
-            state.pressed = None
+        captured, kept = set(state.captured), []
+        for event, real in _mouse_sequence(inp, state.held, held):
+            over = layout.hit(event.x, event.y)
+            if event.kind == "press":
+                taken = over is not None
+                if taken:
+                    captured.add(event.button)
+                if event.button == self.button:
+                    aimed = self._target(world, layout, over)
+                    self._press(world, state, layout, aimed, event.x, now)
+            else:
+                taken = event.button in captured
+                captured.discard(event.button)
+                if event.button == self.button:
+                    self._release(world, state, self._target(world, layout, over), callbacks)
+            if real and not taken:
+                kept.append(event)
+        inp.mouse_events = kept
+        captured &= held
         state.hovered = target
         dragging = self.button in held and state.pressed is None  # a press from elsewhere
         self._button_states(world, state, {previous_hover, previous_press, target}, dragging)
@@ -174,7 +196,7 @@ class GuiSystem(ExtractionSystem):
             self._type(world, state, inp, callbacks, now)
 
         if state.over_gui:
-            inp.scroll = 0.0
+            inp.scroll = inp.scroll_x = 0.0
         inp.mouse_buttons = CapturedButtons(held - captured, captured)
         state.held, state.captured = held, captured
         for callback in callbacks:
@@ -194,6 +216,18 @@ class GuiSystem(ExtractionSystem):
                 if widget is not None:
                     return entity if widget.enabled else None
         return None
+
+    @staticmethod
+    def _release(world: World, state: GuiState, target: int | None, callbacks: list) -> None:
+        """The press button went up over ``target``: a click if it went down there too."""
+        if state.pressed is not None and state.pressed == target:
+            button = world.component(target, GuiButton)
+            button.clicked = True
+            button.clicks += 1
+            state.flagged.append(button)
+            if button.on_click is not None:
+                callbacks.append(lambda b=button, e=target: b.on_click(e))
+        state.pressed = None
 
     @staticmethod
     def _live_button(world: World, layout: GuiLayout, entity: int) -> bool:

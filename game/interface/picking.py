@@ -59,17 +59,18 @@ class ClickPicker(ExtractionSystem):
         inp = world.try_resource(Input)
         if inp is None:
             return
-        held = self.button in inp.mouse_buttons  # what the GUI left to the game
-        here = (float(inp.mouse_x), float(inp.mouse_y))
-        if held and self._down is None:
-            self._down = here
-        elif not held and self._down is not None:
-            start, self._down = self._down, None
-            if abs(here[0] - start[0]) + abs(here[1] - start[1]) <= CLICK_SLOP:
-                self.click(world, *here)
+        for event in inp.mouse_events:  # what the GUI left to the game, in order
+            if event.button != self.button:
+                continue
+            if event.kind == "press":
+                self._down = (event.x, event.y)
+            elif self._down is not None:
+                start, self._down = self._down, None
+                if abs(event.x - start[0]) + abs(event.y - start[1]) <= CLICK_SLOP:
+                    self.click(world, event.x, event.y)
 
     def click(self, world: World, x: float, y: float) -> RaycastHit | None:
-        """Pick at pixel (``x``, ``y``) (y up) and say what is there."""
+        """Pick at screen pixel (``x``, ``y``) (y down from the top) and say what is there."""
         clock = world.try_resource(Clock)
         now = clock.time if clock is not None else 0.0
         try:
