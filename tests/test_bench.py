@@ -394,3 +394,75 @@ def test_startup_times_the_demo_to_its_first_frame(tmp_path, gl_context):
     row = json.loads(out.read_text())
     assert row["ours"]["median_s"] > 0 and len(row["ours"]["runs_s"]) == 1
     assert row["ursina"] is None and "ours" in result.stdout
+
+
+USER_BENCH = """
+import numpy as np
+
+from engine.bench.ticks import register_tick_benchmark, time_systems
+from engine.components import Transform
+from engine.systems.base import System
+from engine.testing import make_world
+
+
+class Sink(System):
+    def update(self, world, dt):
+        store = world.transforms
+        store.position[store.alive, 1] -= dt
+
+
+@register_tick_benchmark("sink", counts=(20,))
+def bench_sink(count, repeats):
+    world = make_world()
+    try:
+        world.create_entities(count, positions=np.zeros((count, 3)))
+        return time_systems(world, Sink(), repeats)
+    finally:
+        world.close()
+"""
+
+
+def test_ticks_runs_a_users_module_beside_or_instead_of_the_engines(tmp_path, capsys):
+    from engine.bench.__main__ import main
+    from engine.bench.ticks import TICK_MODULES
+
+    module = tmp_path / "my_bench.py"
+    module.write_text(USER_BENCH)
+    out = tmp_path / "ticks.json"
+    try:
+        args = ["ticks", "--module", str(module), "--only-module", "--repeats", "1"]
+        assert main([*args, "--json", str(out)]) == 0
+        rows = json.loads(out.read_text())
+        assert [(r["system"], r["entities"], r["naive_ms"]) for r in rows] == [("sink", 20, None)]
+        assert rows[0]["ms"] > 0
+        assert "sink" in capsys.readouterr().out
+        args = ["ticks", "--module", str(module), "--counts", "10", "--repeats", "1"]
+        assert main([*args, "--json", str(out)]) == 0  # loaded again: it replaces its own row
+        systems = [r["system"] for r in json.loads(out.read_text())]
+        assert systems.count("sink") == 1 and "transform" in systems
+    finally:
+        for name in [n for n, source in TICK_MODULES.items() if source == "tick_bench_my_bench"]:
+            for table in (TICK_BENCHMARKS, TICK_MODULES):
+                table.pop(name, None)
+
+
+def test_ticks_refuses_a_module_that_cannot_load_or_registers_nothing(tmp_path):
+    from engine.bench.__main__ import main
+    from engine.cli import UsageError
+
+    empty = tmp_path / "empty_bench.py"
+    empty.write_text("x = 1\n")
+    clash = tmp_path / "clash_bench.py"
+    clash.write_text(
+        "from engine.bench.ticks import register_tick_benchmark\n"
+        "register_tick_benchmark('transform')(lambda count, repeats: 1.0)\n"
+    )
+    for args, message in [
+        (["--module", str(tmp_path / "missing.py")], "no such file"),
+        (["--module", "no_such_module_anywhere"], "cannot import"),
+        (["--module", str(empty)], "registers no tick benchmark"),
+        (["--module", str(clash)], "registered already"),
+        (["--only-module"], "needs a --module"),
+    ]:
+        with pytest.raises(UsageError, match=message):
+            main(["ticks", *args])

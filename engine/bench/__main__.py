@@ -118,6 +118,17 @@ def build_parser() -> argparse.ArgumentParser:
         "--repeats", type=positive_int, default=DEFAULT_REPEATS, metavar="R", help="timed ticks (7)"
     )
     ticks.add_argument("--json", type=Path, metavar="PATH", help="also write the rows here")
+    ticks.add_argument(
+        "--module",
+        action="append",
+        default=[],
+        metavar="PATH_OR_MODULE",
+        help="import this .py file or module first: its register_tick_benchmark rows join the "
+        "table (repeatable)",
+    )
+    ticks.add_argument(
+        "--only-module", action="store_true", help="run only the --module benchmarks"
+    )
     startup = commands.add_parser(
         "startup", help="launch to first frame: the demo vs Ursina's terrain and trees"
     )
@@ -247,9 +258,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = run_startup(args.runs, args.ursina_venv, not args.no_ursina)
         print_table(("wall to first frame", "median s"), startup_rows(result))
     else:
+        from engine.bench.tick_modules import TickModuleError, load_tick_module
         from engine.bench.ticks import TICK_COLUMNS, run_ticks, tick_footer, tick_table
 
-        result = run_ticks(args.counts, args.repeats)
+        if args.only_module and not args.module:
+            parser.error("argument --only-module: needs a --module")
+        names: list[str] = []
+        for spec in args.module:
+            try:
+                names += load_tick_module(spec)
+            except TickModuleError as exc:
+                parser.error(f"argument --module: {exc}")
+        result = run_ticks(args.counts, args.repeats, names if args.only_module else None)
         print_table(TICK_COLUMNS, tick_table(result))
         print(tick_footer())
     if args.json:

@@ -1,8 +1,14 @@
 """``ticks``: systems timed per tick against the same work done the obvious way, one entity at
 a time in plain esper. GL-free, so it runs where no OpenGL does.
 
-A system joins the table by registering ``fn(count, repeats) -> (ms, naive_ms)`` with
-:func:`register_tick_benchmark`; :func:`naive_repeats` says how many naive ticks to afford.
+A system joins the table by registering ``fn(count, repeats)`` with
+:func:`register_tick_benchmark`: it returns the engine's median ms a tick, or ``(ms,
+naive_ms)`` with a naive version to compare against (``naive_ms`` may be None);
+:func:`time_systems` times systems on a world, :func:`naive_repeats` says how many naive
+ticks to afford. ``python -m engine.bench ticks --module PATH_OR_MODULE`` imports a user's
+module first, so its registrations become rows too (``--only-module``: only those; see
+:mod:`engine.bench.tick_modules`). Writing one, and the bulk paths a fast system takes, is
+in :mod:`engine.bench`'s notes.
 """
 
 from __future__ import annotations
@@ -27,22 +33,34 @@ from engine.world import World
 # Most entity-updates one naive measurement may spend, so 100k entities stay affordable.
 NAIVE_BUDGET = 500_000
 
-TickBenchmark = Callable[[int, int], tuple[float, float]]
+TickResult = float | tuple[float, float | None]
+TickBenchmark = Callable[[int, int], TickResult]
 TICK_BENCHMARKS: dict[str, TickBenchmark] = {}
 # Each benchmark's own entity counts when ``--counts`` is not given (a character costs what
 # thousands of plain transforms do).
 TICK_COUNTS: dict[str, tuple[int, ...]] = {}
+# The module each benchmark was registered from, so ``--only-module`` can pick a user's.
+TICK_MODULES: dict[str, str] = {}
 
 
 def register_tick_benchmark(
     name: str, counts: Sequence[int] = DEFAULT_COUNTS
 ) -> Callable[[TickBenchmark], TickBenchmark]:
-    """Decorator: add ``fn(count, repeats) -> (ms, naive_ms)`` as a row of ``ticks``, run
-    for ``counts`` unless the caller names its own."""
+    """Decorator: add ``fn(count, repeats)`` as a row of ``ticks`` (returning the engine's
+    median ms a tick, or ``(ms, naive_ms)``), run for ``counts`` unless the caller names its
+    own. A name another module registered already is refused (a ValueError), so a user's
+    row never silently replaces the engine's; the same module registering again (imported
+    twice) replaces its own."""
 
     def register(fn: TickBenchmark) -> TickBenchmark:
+        module = getattr(fn, "__module__", "")
+        if TICK_MODULES.get(name, module) != module:
+            raise ValueError(
+                f"a tick benchmark named {name!r} is registered already (by {TICK_MODULES[name]})"
+            )
         TICK_BENCHMARKS[name] = fn
         TICK_COUNTS[name] = tuple(counts)
+        TICK_MODULES[name] = module
         return fn
 
     return register
@@ -62,6 +80,15 @@ def median_tick_ms(tick: Callable[[], object], repeats: int) -> float:
         tick()
         times.append((time.perf_counter() - start) * 1000)
     return statistics.median(times)
+
+
+def time_systems(world: World, systems: System | Sequence[System], repeats: int) -> float:
+    """Median ms of one fixed step of ``systems`` (in stage order) on ``world``, over
+    ``repeats`` steps after a warm-up one: the engine's half of most tick benchmarks."""
+    scheduler = Scheduler()
+    for system in [systems] if isinstance(systems, System) else systems:
+        scheduler.add(system)
+    return median_tick_ms(lambda: scheduler.step(world, DEFAULT_STEP), repeats)
 
 
 @dataclass(slots=True)
@@ -215,21 +242,27 @@ def bench_transform(count: int, repeats: int) -> tuple[float, float]:
     return ms, naive_ms
 
 
-def run_ticks(counts: Sequence[int] | None, repeats: int) -> list[dict]:
-    """One row per registered benchmark and entity count (``counts``, or each benchmark's
-    own when None)."""
+def run_ticks(
+    counts: Sequence[int] | None, repeats: int, names: Sequence[str] | None = None
+) -> list[dict]:
+    """One row per registered benchmark (or only those in ``names``) and entity count
+    (``counts``, or each benchmark's own when None); ``naive_ms`` and ``naive_repeats`` are
+    None for a benchmark with no naive version."""
     rows = []
     for name, bench in TICK_BENCHMARKS.items():
+        if names is not None and name not in names:
+            continue
         for count in TICK_COUNTS[name] if counts is None else counts:
-            ms, naive_ms = bench(count, repeats)
+            result = bench(count, repeats)
+            ms, naive_ms = result if isinstance(result, tuple) else (result, None)
             rows.append(
                 {
                     "system": name,
                     "entities": count,
-                    "ms": ms,
-                    "naive_ms": naive_ms,
+                    "ms": float(ms),
+                    "naive_ms": None if naive_ms is None else float(naive_ms),
                     "repeats": repeats,
-                    "naive_repeats": naive_repeats(count, repeats),
+                    "naive_repeats": None if naive_ms is None else naive_repeats(count, repeats),
                 }
             )
     return rows
@@ -245,9 +278,9 @@ def tick_table(rows: list[dict]) -> list[tuple[str, ...]]:
             r["system"],
             str(r["entities"]),
             f"{r['ms']:.3f}",
-            f"{r['naive_ms']:.3f}",
-            f"{r['naive_ms'] / r['ms']:.1f}x" if r["ms"] > 0 else "-",
-            f"{r['repeats']}/{r['naive_repeats']}",
+            "-" if r["naive_ms"] is None else f"{r['naive_ms']:.3f}",
+            f"{r['naive_ms'] / r['ms']:.1f}x" if r["ms"] > 0 and r["naive_ms"] is not None else "-",
+            f"{r['repeats']}/{'-' if r['naive_repeats'] is None else r['naive_repeats']}",
         )
         for r in rows
     ]
