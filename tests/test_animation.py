@@ -334,3 +334,21 @@ def test_a_paused_character_is_not_posed_again_until_its_time_changes():
     tick(world, AnimationSystem(), steps=1)
     assert character.version == posed + 1
     assert character.node_position("j0")[1] == pytest.approx(1.5)
+
+
+def test_an_animator_without_a_skeleton_warns_once_naming_the_fix(caplog):
+    world = make_world()
+    data = chain()
+    lonely = world.create_entity(Transform(), Animator([bend_clip()]))
+    world.create_entity(Transform(), Skeleton(data))  # posed by a script: no warning
+    system = AnimationSystem()
+    with caplog.at_level("WARNING", logger="engine"):
+        tick(world, system, steps=3)
+    (record,) = [r for r in caplog.records if "no Skeleton" in r.getMessage()]
+    assert f"({lonely})" in record.getMessage() and "Skeleton(model.skeleton)" in record.message
+    caplog.clear()
+    world.add_component(lonely, Skeleton(data))  # mended: it animates, and says nothing
+    with caplog.at_level("WARNING", logger="engine"):
+        tick(world, system, steps=2)
+    assert not caplog.records
+    assert world.component(lonely, Skeleton).posed is not None

@@ -10,6 +10,7 @@ skipped: the pose (and its version, so nothing is uploaded again) stays as it wa
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,6 +21,8 @@ from engine.components.animation import Animator, Skeleton
 from engine.systems.base import System
 from engine.world import World
 
+log = logging.getLogger("engine")
+
 
 @dataclass(slots=True)
 class _Group:
@@ -29,12 +32,22 @@ class _Group:
 
 
 class AnimationSystem(System):
+    """Poses every Skeleton each step (see the module's notes). An Animator on an entity
+    with no Skeleton has nothing to pose: the first time each such entity is seen, one
+    warning names it and the fix, rather than the character silently standing still."""
+
     stage = "animation"
+
+    def __init__(self) -> None:
+        self._warned: set[int] = set()
 
     def update(self, world: World, dt: float) -> None:
         groups: dict[int, _Group] = {}
         animators = dict(world.get_component(Animator))
-        for entity, skeleton in world.get_component(Skeleton):
+        skeletons = world.get_component(Skeleton)
+        if animators or self._warned:
+            self._warn_orphans(animators.keys() - {entity for entity, _ in skeletons})
+        for entity, skeleton in skeletons:
             animator = animators.get(entity)
             if animator is not None and not animator.playing and skeleton.posed == animator.state:
                 continue  # paused where it was posed: nothing to do, nothing to upload
@@ -45,6 +58,25 @@ class AnimationSystem(System):
             group.animators.append(animator)
         for group in groups.values():
             pose_group(group.skeleton, group.members, group.animators, dt)
+
+    def _warn_orphans(self, orphans: set[int]) -> None:
+        """Warn once for the Animators newly seen without a Skeleton; forget the ones that
+        have one now (or are gone), so a later loss warns again."""
+        fresh = sorted(orphans - self._warned)
+        self._warned &= orphans
+        if not fresh:
+            return
+        self._warned.update(fresh)
+        shown = ", ".join(map(str, fresh[:5])) + (", ..." if len(fresh) > 5 else "")
+        log.warning(
+            "%d entit%s (%s) ha%s an Animator but no Skeleton, so nothing is animated: add "
+            "Skeleton(model.skeleton) beside Animator(model.animations, ...), from the same "
+            "model as its MeshRenderer",
+            len(fresh),
+            "y" if len(fresh) == 1 else "ies",
+            shown,
+            "s" if len(fresh) == 1 else "ve",
+        )
 
 
 def pose_group(
