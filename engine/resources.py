@@ -27,7 +27,8 @@ class Input:
     applied here, in order, at the start of a frame that runs a fixed step, so nothing is
     sampled: a press and release inside one frame still shows as a press, a release and a
     click (the GUI's included). Tests and scripts feed the same queue through
-    ``engine.testing`` (``press_key``, ``click``, ``run_frames``), or set fields directly.
+    ``engine.testing`` (``hold_key``, ``tap_key``, ``click``, ``run_frames``), or set fields
+    directly.
 
     Screen coordinates, everywhere in the engine (Input, ``app.pick``,
     ``app.world_to_screen``, the GUI's rects): framebuffer pixels, x from the left edge, y

@@ -31,12 +31,16 @@ def to_gl(x: float, y: float, height: float) -> tuple[float, float]:
     return from_gl(x, y, height)
 
 
-def to_ndc(x, y, width: float, height: float):
+def to_ndc(
+    x: float | np.ndarray, y: float | np.ndarray, width: float, height: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Screen pixels as normalised device coordinates (-1..1, y up, as clip space counts)."""
     return 2.0 * np.asarray(x) / width - 1.0, 1.0 - 2.0 * np.asarray(y) / height
 
 
-def from_ndc(ndc_x, ndc_y, width: float, height: float):
+def from_ndc(
+    ndc_x: float | np.ndarray, ndc_y: float | np.ndarray, width: float, height: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Normalised device coordinates as screen pixels (the inverse of :func:`to_ndc`)."""
     return (np.asarray(ndc_x) + 1.0) * width / 2.0, (1.0 - np.asarray(ndc_y)) * height / 2.0
 

@@ -339,6 +339,7 @@ class GuiSystem(ExtractionSystem):
         escape = "escape" in keys
         inp.text = ""
         inp.keys_pressed.intersection_update(self.pass_keys)
+        inp.keys_released.intersection_update(self.pass_keys)
         inp.keys_down.intersection_update(self.pass_keys)
         if escape:
             self._focus(world, state, None, now)
