@@ -36,6 +36,8 @@ def demo():
 
 def test_holding_w_walks_the_hiker_and_letting_go_stops_it(demo):
     app, _ = demo
+    follows = [s for s in app.scheduler.systems if type(s).__name__ == "TerrainFollowSystem"]
+    assert len(follows) == 1  # the App's own: the demo adds none of its own
     ((player, _),) = app.world.get_components(PlayerController, Animator)
     start = app.world.component(player, Transform).position.copy()
     hold_key(app, "w")
