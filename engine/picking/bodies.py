@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.assets.mesh import Model
+from engine.collision.shapes import model_box
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
 from engine.world import World
@@ -33,23 +34,6 @@ class BodyHit:
     distance: float
     point: np.ndarray
     normal: np.ndarray
-
-
-def model_box(model: Model) -> tuple[np.ndarray, np.ndarray]:
-    """Model-space (lo, hi) corners of the box round every part, each placed by its matrix."""
-    los, his = [], []
-    for part in model.parts:
-        positions = part.mesh.positions
-        if not len(positions):
-            continue
-        corners = np.array(np.meshgrid(*zip(positions.min(0), positions.max(0), strict=True)))
-        corners = corners.reshape(3, -1).T
-        placed = corners @ part.matrix[:3, :3].T.astype(np.float64) + part.matrix[:3, 3]
-        los.append(placed.min(0))
-        his.append(placed.max(0))
-    if not los:
-        return np.zeros(3), np.zeros(3)
-    return np.min(los, axis=0), np.max(his, axis=0)
 
 
 def world_boxes(
@@ -139,11 +123,20 @@ def hit_model(
 
 
 def hit_bodies(
-    world: World, origin: np.ndarray, direction: np.ndarray, far: float, precise: bool = True
+    world: World,
+    origin: np.ndarray,
+    direction: np.ndarray,
+    far: float,
+    precise: bool = True,
+    skip: set[int] | None = None,
 ) -> BodyHit | None:
     """The ray's first hit on an entity with a Transform and a visible MeshRenderer within
-    ``far`` (its box only, when not ``precise``), or None."""
-    entities = np.array(world.entities_with(Transform, MeshRenderer), dtype=np.int64)
+    ``far`` (its box only, when not ``precise``), or None; entities in ``skip`` (those a
+    Collider stands for) are not tested."""
+    found = world.entities_with(Transform, MeshRenderer)
+    if skip:
+        found = [e for e in found if e not in skip]
+    entities = np.array(found, dtype=np.int64)
     if not len(entities):
         return None
     renderers = world.components_of(entities.tolist(), MeshRenderer)
