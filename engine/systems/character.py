@@ -172,10 +172,11 @@ class CharacterSystem(System):
 
     @staticmethod
     def _animate(world, entities, controllers, wishes, speed) -> None:
+        animated = set(world.entities_with(Animator))
         for i, (entity, c) in enumerate(zip(entities, controllers, strict=True)):
-            animator = world.try_component(entity, Animator)
-            if animator is None:
+            if entity not in animated:
                 continue
+            animator = world.component(entity, Animator)
             wished = math.hypot(wishes[i, 0], wishes[i, 1])
             if wished < 1e-9 or speed[i] < BLOCKED_SHARE * wished:
                 animator.play(c.idle, fade=FADE_SECONDS)
