@@ -29,17 +29,20 @@ FIELD = 400.0  # metres across the square the colliders stand in
 RADIUS, HALF, HEIGHT = 0.4, 0.6, 4.0  # capsules' radius, boxes' half-size, both's height
 
 
-def _layout(count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(collider x, z (N, 2), which are boxes (N,), movers' x, z (M, 2)), seeded."""
+def _layout(count: int, field: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(collider x, z (N, 2), which are boxes (N,), movers' x, z (M, 2)) in a square
+    ``field`` metres across, seeded."""
     rng = np.random.default_rng(SEED)
-    spots = rng.uniform(-FIELD / 2, FIELD / 2, (count, 2))
+    spots = rng.uniform(-field / 2, field / 2, (count, 2))
     boxes = rng.random(count) < 0.5
-    movers = rng.uniform(-FIELD / 4, FIELD / 4, (MOVERS, 2))
-    return spots, boxes, movers
+    movers = rng.uniform(-field / 4, field / 4, (4 * MOVERS, 2))
+    gaps = np.linalg.norm(movers[:, None, :] - spots[None, :, :], axis=2).min(axis=1, initial=9.0)
+    return spots, boxes, movers[gaps > 2.0][:MOVERS]  # each starts clear of every collider
 
 
-def engine_collision(count: int) -> tuple[World, Scheduler]:
-    spots, boxes, movers = _layout(count)
+def engine_collision(count: int, field: float = FIELD) -> tuple[World, Scheduler]:
+    """A fake world with ``count`` colliders and 100 characters, and a CharacterSystem."""
+    spots, boxes, movers = _layout(count, field)
     world = make_world()
     capsule = Collider("capsule", radius=RADIUS, height=HEIGHT, center=(0.0, HEIGHT / 2, 0.0))
     box = Collider("box", size=(2 * HALF, HEIGHT, 2 * HALF), center=(0.0, HEIGHT / 2, 0.0))
@@ -56,8 +59,8 @@ def engine_collision(count: int) -> tuple[World, Scheduler]:
 class NaiveCollision:
     """Every character tested against every collider, one Python comparison a pair."""
 
-    def __init__(self, count: int) -> None:
-        spots, boxes, movers = _layout(count)
+    def __init__(self, count: int, field: float = FIELD) -> None:
+        spots, boxes, movers = _layout(count, field)
         self.statics = [
             (bool(b), float(x), float(z)) for (x, z), b in zip(spots, boxes, strict=True)
         ]
