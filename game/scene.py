@@ -16,6 +16,7 @@ import numpy as np
 from engine.app import App
 from engine.components import (
     Camera,
+    Collider,
     DirectionalLight,
     FreeFlyController,
     MeshRenderer,
@@ -35,6 +36,7 @@ from game.hikers import add_hikers
 from game.lake import add_lake
 from game.player import add_cameras, add_player
 from game.terrain import DEFAULT_RESOLUTION, PATH_POINTS, Land, build_land
+from game.warmth import WarmthSystem, add_hearth
 
 PLAY_RADIUS = 95.0  # things are scattered within this distance of the start
 CLEARING_RADIUS = 9.0
@@ -46,6 +48,16 @@ LEAVES_NEAR = (0.0, -16.0)  # the broadleaf nearest this drops its leaves
 HIKER_STARTS = (48.0, 60.0, 71.0, 140.0)  # metres along the path from its far end
 START_HOURS = 10.0  # the demo starts mid-morning; --time-of-day changes it
 SKY_FACE_SIZE = 256
+# What blocks the player (in model units; the entity's scale sizes them): trunks as upright
+# capsules (a pine's wider, for its low boughs), rocks by their bounds, the fire ring as a
+# capsule of its width too tall to step onto, the lamp post as a thin box.
+TRUNK_COLLIDERS = (
+    Collider("capsule", radius=0.55, height=6.0, center=(0.0, 3.0, 0.0)),  # pines
+    Collider("capsule", radius=0.3, height=4.0, center=(0.0, 2.0, 0.0)),  # broadleaves
+)
+ROCK_COLLIDER = Collider("box")
+FIRE_COLLIDER = Collider("capsule", height=1.2, center=(0.0, 0.6, 0.0))
+LAMP_COLLIDER = Collider("box", size=(0.3, 2.6, 0.3), center=(0.0, 1.3, 0.0))
 
 
 @dataclass(frozen=True, slots=True)
@@ -165,10 +177,14 @@ def populate(
         placed.append(
             scatter_entities(world, terrain, variants, count, kind_seed, rule_of, scale, 0.05)
         )
+    _add_colliders(world, placed)
     _add_ferns(scene, land, rules["fern"], pop.ferns, seed)
     _add_lamp(scene, land)
     x, z = CAMPFIRE
-    add_campfire(scene, (x, height_at(land.terrain, x, z), z), seed)
+    fire_at = (x, height_at(land.terrain, x, z), z)
+    fire = add_campfire(scene, fire_at, seed)
+    world.add_component(fire.model, FIRE_COLLIDER)
+    add_hearth(scene, fire_at)
     _add_leaves(scene, seed, placed[1])  # the play area's broadleaves
     add_lake(scene, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
@@ -185,10 +201,24 @@ def populate(
     path, walk = np.array(PATH_POINTS), character.WALK_SPEED
     add_hikers(scene, hiker, path, list(HIKER_STARTS), walk, partial(height_at, land.terrain))
     free = FreeFlyController(speed=6.0, pitch=-8.0)
+    scene.add_system(WarmthSystem())  # after the player's CharacterSystem: this step's triggers
     camera = add_cameras(scene, player, free_camera, free, Camera(fov_y=65.0, near=0.1, far=400.0))
     scene.add_system(TerrainFollowSystem())
     _add_sky(scene, seed)
     return camera
+
+
+def _add_colliders(world, placed: list[list[int]]) -> None:
+    """Colliders on the trees (play area and far forest) and the rocks; see TRUNK_COLLIDERS."""
+    pines, broadleaves, rocks, _bushes, far_pines, far_broadleaves = placed
+    kinds = (
+        (pines + far_pines, TRUNK_COLLIDERS[0]),
+        (broadleaves + far_broadleaves, TRUNK_COLLIDERS[1]),
+        (rocks, ROCK_COLLIDER),
+    )
+    for entities, collider in kinds:
+        for entity in entities:
+            world.add_component(entity, collider)
 
 
 def _add_sky(app: App, seed: int) -> None:
@@ -223,7 +253,8 @@ def _add_leaves(app: App, seed: int, broadleaves: list[int]) -> None:
 def _add_lamp(app: App, land: Land) -> None:
     x, z = 2.5, -3.0
     y = height_at(land.terrain, x, z)
-    app.world.create_entity(Transform(position=(x, y, z)), MeshRenderer(models.lamp_post()))
+    lamp = MeshRenderer(models.lamp_post())
+    app.world.create_entity(Transform(position=(x, y, z)), lamp, LAMP_COLLIDER)
     app.world.create_entity(
         Transform(position=(x + 0.5, y + 2.1, z)),
         PointLight(color=(1.0, 0.75, 0.4), intensity=2.0, attenuation=(1.0, 0.25, 0.15)),

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from engine.components import MeshRenderer, Transform
+from engine.components import CharacterController, MeshRenderer, Transform
 from engine.components.gui import GuiButton, GuiNode, PreviewWindow, TextBox, TextLabel
 from engine.components.particles import Emitter
 from engine.components.terrain import Terrain
@@ -24,7 +24,7 @@ from engine.systems.gui import GuiSystem
 from engine.systems.shadow import ShadowSettings
 from engine.testing import FakeApp
 from game.interface import Interface, add_interface, parse_seed
-from game.player import CameraRig, PlayerController
+from game.player import CameraRig
 from game.scene import Population, build_scene
 
 SMALL = Population(pines=12, broadleaves=6, rocks=4, bushes=4, ferns=8, variants=1)
@@ -198,7 +198,7 @@ def test_the_seed_box_regenerates_the_land_and_its_forest(demo):
     assert [type(s) for s in demo.app.systems] == systems
     assert world.resource(TimeOfDay).hours == pytest.approx(hours, abs=0.01)
     # The camera follows the new player, whom the preview shows.
-    ((player, _),) = world.get_component(PlayerController)
+    ((player, _),) = world.get_component(CharacterController)
     camera = world.resource(ActiveCamera).entity
     assert world.entity_exists(camera) and camera == world.resource(CameraRig).follow
     assert world.component(demo.ui.widgets.preview, PreviewWindow).entity == player

@@ -62,12 +62,12 @@ from pyglet.window import key
 from engine.app import App
 from engine.components import Animator, Transform
 from engine.resources import ActiveCamera
-from game.player import PlayerController
+from engine.components import CharacterController
 from game.scene import build_scene
 
 app = App(size=(160, 120), headless=False)
 follow = build_scene(app, seed=0, terrain_size=129)
-(player, _), = app.world.get_components(PlayerController, Animator)
+(player, _), = app.world.get_components(CharacterController, Animator)
 start = app.world.component(player, Transform).position.copy()
 app.window.dispatch_event("on_key_press", key.W, 0)
 app.run(frames=20)

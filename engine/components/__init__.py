@@ -2,6 +2,8 @@
 
 from engine.components.animation import Animator, Skeleton
 from engine.components.camera import Camera, FreeFlyController, OrbitController
+from engine.components.character import CharacterController, ChaseCamera
+from engine.components.collider import Collider
 from engine.components.gui import (
     GuiButton,
     GuiGroup,
@@ -23,6 +25,9 @@ from engine.components.water import WaterSurface
 __all__ = [
     "Animator",
     "Camera",
+    "CharacterController",
+    "ChaseCamera",
+    "Collider",
     "DirectionalLight",
     "Emitter",
     "FreeFlyController",

@@ -22,9 +22,9 @@ class Collider:
     Frozen, so a change is a replacement (``world.add_component(e, Collider(...))``) the
     collision system's cache sees. A ``trigger`` blocks nothing: the CharacterSystem reports
     characters entering and leaving it in the :class:`engine.collision.TriggerEvents`
-    resource. Solid colliders stop CharacterControllers and are what ``world.raycast`` and
-    ``app.pick`` hit on their entity (the shape, not the mesh's triangles); triggers are
-    not hit by rays.
+    resource. Solid colliders stop CharacterControllers, and ``world.raycast`` and
+    ``app.pick`` hit them (as well as the entity's mesh: whichever is nearer); rays pass
+    through triggers.
     """
 
     shape: str = "box"

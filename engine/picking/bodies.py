@@ -123,20 +123,11 @@ def hit_model(
 
 
 def hit_bodies(
-    world: World,
-    origin: np.ndarray,
-    direction: np.ndarray,
-    far: float,
-    precise: bool = True,
-    skip: set[int] | None = None,
+    world: World, origin: np.ndarray, direction: np.ndarray, far: float, precise: bool = True
 ) -> BodyHit | None:
     """The ray's first hit on an entity with a Transform and a visible MeshRenderer within
-    ``far`` (its box only, when not ``precise``), or None; entities in ``skip`` (those a
-    Collider stands for) are not tested."""
-    found = world.entities_with(Transform, MeshRenderer)
-    if skip:
-        found = [e for e in found if e not in skip]
-    entities = np.array(found, dtype=np.int64)
+    ``far`` (its box only, when not ``precise``), or None."""
+    entities = np.array(world.entities_with(Transform, MeshRenderer), dtype=np.int64)
     if not len(entities):
         return None
     renderers = world.components_of(entities.tolist(), MeshRenderer)

@@ -21,7 +21,7 @@ from engine.components.terrain import Terrain
 from engine.components.transform import Transform
 from engine.math.matrices import perspective
 from engine.picking.bodies import hit_bodies
-from engine.picking.colliders import hit_colliders, solid_shapes
+from engine.picking.colliders import hit_colliders
 from engine.picking.ground import hit_terrain
 from engine.resources import Viewport
 from engine.world import World
@@ -71,10 +71,11 @@ def raycast(
     """The nearest hit within ``max_distance`` of the ray from ``origin`` along
     ``direction`` (any length; it is normalised), or None.
 
-    ``terrain`` and ``entities`` say what to test. An entity with a solid Collider is hit
-    on its collider's shape (whether or not it has a mesh); the others with a Transform and a
-    visible MeshRenderer are tested against their triangles (``precise``) or only their
-    world boxes. One whose shape or box the ray starts inside is passed through.
+    ``terrain`` and ``entities`` say what to test. Entities are hit on their solid Collider's
+    shape (one with no mesh too: an invisible wall) and, with a Transform and a visible
+    MeshRenderer, on their triangles (``precise``) or only their world boxes: the nearer
+    counts, so a tree is hit on its trunk's collider or its crown's leaves. A shape or box
+    the ray starts inside is passed through.
     """
     o = np.asarray(origin, dtype=np.float64).reshape(3)
     d = _unit(direction)
@@ -92,11 +93,7 @@ def raycast(
     if entities:
         world.transforms.update()  # world matrices as of now, even before the first frame
         limit = best.distance if best is not None else far
-        solid = set(solid_shapes(world).entity.tolist())
-        for body in (
-            hit_colliders(world, o, d, limit),
-            hit_bodies(world, o, d, limit, precise, solid),
-        ):
+        for body in (hit_colliders(world, o, d, limit), hit_bodies(world, o, d, limit, precise)):
             if body is not None and (best is None or body.distance < best.distance):
                 best = RaycastHit(body.entity, body.point, body.distance, body.normal)
     return best

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from engine.components import CharacterController
 from engine.components.gui import TextLabel
 from engine.resources import Clock
 from engine.world import World
@@ -32,7 +33,6 @@ from game.interface.reseed import MAX_SEED, parse_seed, regenerate
 from game.interface.switches import Switches
 from game.interface.system import SEED_HINT, Interface, InterfaceSystem
 from game.interface.widgets import HELP, Actions, Widgets, build_widgets
-from game.player import PlayerController
 from game.scene import Population, build_scene
 from game.terrain import DEFAULT_RESOLUTION
 
@@ -79,7 +79,7 @@ def add_interface(
         later=lambda: switches.step_hours(1.0),
         seed=ask_seed,
     )
-    players = world.get_component(PlayerController)
+    players = world.get_component(CharacterController)
     player = players[0][0] if players else None
     widgets = build_widgets(world, actions, str(seed), player)
     hint = world.component(widgets.seed_hint, TextLabel)

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
+from engine.components import CharacterController
 from engine.components.gui import GuiNode
 from engine.resources import TimeOfDay
 from engine.systems.daynight import set_time
-from game.player import PlayerController
 from game.scene import Population, populate
 
 MAX_SEED = 999_999_999  # nine digits: what the seed box takes
@@ -55,5 +55,5 @@ def regenerate(
     populate(app, seed, terrain_size, population)
     if hours is not None:
         set_time(world, hours)
-    players = world.get_component(PlayerController)
+    players = world.get_component(CharacterController)
     return players[0][0] if players else None
