@@ -9,9 +9,13 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
+from engine.collision import TriggerEvents
 from engine.components import (
     Animator,
     Camera,
+    CharacterController,
+    ChaseCamera,
+    Collider,
     DirectionalLight,
     Emitter,
     FreeFlyController,
@@ -42,6 +46,8 @@ from engine.systems.base import (
     System,
 )
 from engine.systems.camera import CameraSystem
+from engine.systems.character import CharacterSystem
+from engine.systems.chase import ChaseCameraSystem
 from engine.systems.daynight import DayNightSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
@@ -70,7 +76,12 @@ __all__ = [
     "AssetError",
     "Camera",
     "CameraSystem",
+    "CharacterController",
+    "CharacterSystem",
+    "ChaseCamera",
+    "ChaseCameraSystem",
     "Clock",
+    "Collider",
     "ContextError",
     "DayNightSystem",
     "DirectionalLight",
@@ -114,6 +125,7 @@ __all__ = [
     "TimeOfDay",
     "Transform",
     "TransformSystem",
+    "TriggerEvents",
     "ViewSystem",
     "Viewport",
     "WaterSettings",

@@ -115,6 +115,7 @@ def test_a_ray_hits_a_colliders_shape_and_passes_through_triggers():
     assert hit.entity == ball and hit.distance == pytest.approx(5.0)
     np.testing.assert_allclose(hit.normal, [0.0, 0.0, 1.0], atol=1e-9)
     assert world.raycast((3.0, 0.0, -6.0), (1.0, 0.0, 0.0)) is None  # from inside: passed out
+    assert world.raycast((3.0, 0.0, -9.0), (0.0, 0.0, -1.0)) is None  # the ball behind the ray
 
 
 def test_a_collider_stands_for_its_mesh_and_a_capsule_is_hit_on_its_side_and_cap():

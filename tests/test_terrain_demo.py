@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from engine.cli import run_cli
-from engine.components import Camera, MeshRenderer, OnTerrain, Transform
+from engine.components import Camera, ChaseCamera, MeshRenderer, Transform
 from engine.components.terrain import Terrain
 from engine.systems.transform import TransformSystem
 from engine.terrain import blend_weights_at, height_at, slope_at
@@ -62,7 +62,7 @@ def test_the_scene_stands_on_the_terrain():
     world = app.world
     terrain = world.get_component(Terrain)[0][1]
     assert any(type(s).__name__ == "TerrainFollowSystem" for s in app.systems)
-    assert world.has_component(camera, OnTerrain)
+    assert world.has_component(camera, ChaseCamera)  # kept above the ground as it follows
     cam_pos = world.component(camera, Transform).position
     assert cam_pos[1] > height_at(terrain, cam_pos[0], cam_pos[2]) + 1.0
     trees, plants = 0, 0

@@ -27,7 +27,7 @@ def _sphere_enter(origin, direction, center, radius) -> np.ndarray:
     c = np.einsum("ij,ij->i", offset, offset) - radius * radius
     disc = b * b - c
     enter = -b - np.sqrt(np.maximum(disc, 0.0))
-    return np.where((disc >= 0.0) & (c > 0.0), enter, np.inf)
+    return np.where((disc >= 0.0) & (c > 0.0) & (enter >= 0.0), enter, np.inf)
 
 
 def _capsule_enter(origin, direction, shapes: WorldShapes) -> np.ndarray:
