@@ -38,7 +38,20 @@ class FreeFlyController:
 
 @dataclass(slots=True)
 class OrbitController:
-    """Orbits ``target`` (an entity) at ``distance``; drag to turn, scroll to zoom."""
+    """Orbits ``target`` (an entity) at ``distance``; drag to turn, scroll to zoom.
+
+    The camera looks at the point ``height`` metres above the target's origin, from
+    ``distance`` metres away (kept within ``min_distance``..``max_distance``). Angles are
+    degrees. ``yaw`` is the way the camera looks, about world +Y: 0 looks down -Z (so the
+    camera sits on the target's +Z side), and a positive yaw turns the view left (90 looks
+    down -X, from the target's +X side); a character facing ``yaw_c`` (0 facing +Z) is seen
+    from behind at ``yaw = yaw_c + 180``. ``pitch`` is how far the camera looks down on the
+    target (positive: from above), within +-89. Dragging with ``mouse_button`` held (always,
+    if None) turns yaw by ``sensitivity`` degrees a pixel (dragging right turns the view
+    right) and pitch (dragging up lowers it); a scroll notch scales the distance by ``exp(-0.2 *
+    zoom_speed)``. The CameraSystem places it every step, in the camera stage;
+    :class:`engine.components.ChaseCamera` is one that also follows a walking character.
+    """
 
     target: int | None = None
     distance: float = 6.0
