@@ -140,17 +140,23 @@ class CharacterSystem(System):
         (sliding along the shore), or none."""
         if not world.get_component(WaterSurface):
             return xz
-        options = [
-            xz,
-            np.column_stack([xz[:, 0], start[:, 1]]),
-            np.column_stack([start[:, 0], xz[:, 1]]),
-        ]
-        result = start.copy()
-        settled = np.zeros(len(xz), dtype=bool)
-        for option in options:
-            ground = ground_heights(world, option[:, 0], option[:, 1])
-            dry = ~settled & (water_depths(world, option[:, 0], option[:, 1], ground) <= max_depth)
-            result[dry] = option[dry]
+
+        def deep(points: np.ndarray, limit: np.ndarray) -> np.ndarray:
+            ground = ground_heights(world, points[:, 0], points[:, 1])
+            return water_depths(world, points[:, 0], points[:, 1], ground) > limit
+
+        wet = np.flatnonzero(deep(xz, max_depth))
+        if not len(wet):
+            return xz
+        result = xz.copy()
+        result[wet] = start[wet]
+        limit, goal, was = max_depth[wet], xz[wet], start[wet]
+        along_x = np.column_stack([goal[:, 0], was[:, 1]])
+        along_z = np.column_stack([was[:, 0], goal[:, 1]])
+        settled = np.zeros(len(wet), dtype=bool)
+        for option in (along_x, along_z):
+            dry = ~settled & ~deep(option, limit)
+            result[wet[dry]] = option[dry]
             settled |= dry
         return result
 
