@@ -116,6 +116,10 @@ def test_a_ray_hits_a_colliders_shape_and_passes_through_triggers():
     np.testing.assert_allclose(hit.normal, [0.0, 0.0, 1.0], atol=1e-9)
     assert world.raycast((3.0, 0.0, -6.0), (1.0, 0.0, 0.0)) is None  # from inside: passed out
     assert world.raycast((3.0, 0.0, -9.0), (0.0, 0.0, -1.0)) is None  # the ball behind the ray
+    world.component(ball, Transform).position = (3.0, 0.0, -8.0)  # moved: the rays see it there
+    assert world.raycast((3.0, 0.0, 0.0), (0.0, 0.0, -1.0)).distance == pytest.approx(7.0)
+    world.delete_entity(ball)
+    assert world.raycast((3.0, 0.0, 0.0), (0.0, 0.0, -1.0)) is None
 
 
 def test_a_collider_stands_for_its_mesh_and_a_capsule_is_hit_on_its_side_and_cap():

@@ -29,7 +29,8 @@ class CharacterController:
     slides along it. Where nothing at all is under it (no terrain, no collider) it keeps
     its height. It does not walk where the water (a WaterSurface) is deeper than
     ``max_water_depth``. ``grounded``, ``speed`` (the ground speed it reached in the last
-    step) and ``fall_speed`` are its state, written by the system.
+    step) and ``fall_speed`` are its state, written by the system. It needs no OnTerrain
+    (one would pull it off a ledge it stepped onto, back down to the terrain).
     """
 
     walk_speed: float = 1.4

@@ -2,21 +2,19 @@
 
 Each shape gives the distance at which the ray enters it (inf where it misses, or starts
 inside it: a ray cast from within a collider passes out of it, as from within a mesh's box);
-the nearest wins, and its normal is the shape's surface normal there.
+the nearest wins, and its normal is the shape's surface normal there. The shapes are the
+collision system's (:class:`engine.collision.StaticColliders`, over every collider), kept
+per world between rays.
 """
 
 from __future__ import annotations
 
+from weakref import WeakKeyDictionary
+
 import numpy as np
 
-from engine.collision.shapes import (
-    BOX,
-    CAPSULE,
-    SPHERE,
-    WorldShapes,
-    collider_entities,
-    world_shapes,
-)
+from engine.collision.shapes import BOX, CAPSULE, SPHERE, WorldShapes
+from engine.collision.statics import StaticColliders
 from engine.picking.bodies import BodyHit
 from engine.world import World
 
@@ -89,10 +87,17 @@ def _normal(shapes: WorldShapes, k: int, point: np.ndarray) -> np.ndarray:
     return normal / max(float(np.linalg.norm(normal)), 1e-12)
 
 
-def solid_shapes(world: World) -> WorldShapes:
-    """The world's solid (not trigger) colliders."""
-    shapes = world_shapes(world, collider_entities(world))
-    return shapes.take(np.flatnonzero(~shapes.trigger))
+_CACHES: WeakKeyDictionary[World, StaticColliders] = WeakKeyDictionary()
+
+
+def solid_shapes(world: World) -> WorldShapes | None:
+    """The world's solid (not trigger) colliders, characters' too; None when there are
+    none. Kept per world between rays until colliders come, go or move."""
+    cache = _CACHES.get(world)
+    if cache is None:
+        cache = _CACHES[world] = StaticColliders()
+    cache.refresh(world)
+    return cache.solid.shapes if cache.solid is not None else None
 
 
 def hit_colliders(
@@ -100,7 +105,7 @@ def hit_colliders(
 ) -> BodyHit | None:
     """The ray's first hit on a solid Collider within ``far``, or None."""
     shapes = solid_shapes(world)
-    if not len(shapes):
+    if shapes is None:
         return None
     enter = np.full(len(shapes), np.inf)
     for kind, test in (
