@@ -62,42 +62,49 @@ def model_box(model: Model) -> tuple[np.ndarray, np.ndarray]:
     return np.min(los, axis=0), np.max(his, axis=0)
 
 
+def _local_shape(c: Collider, model: Model | None) -> tuple[float, ...]:
+    """(kind, centre xyz, radius, height, size xyz) of one collider on ``model``."""
+    center, size, radius, height = np.zeros(3), np.ones(3), 0.5, 1.0
+    if model is not None:
+        lo, hi = model_box(model)
+        extent = np.maximum(hi - lo, 1e-3)
+        center, size, height = (lo + hi) * 0.5, extent, float(extent[1])
+        radius = float(extent.max() if c.shape == "sphere" else max(extent[0], extent[2])) * 0.5
+    center = c.center if c.center is not None else center
+    size = c.size if c.size is not None else size
+    radius = c.radius if c.radius is not None else radius
+    height = c.height if c.height is not None else height
+    return (_KINDS[c.shape], *center, radius, height, *size)
+
+
 def local_shapes(colliders: list[Collider], renderers: list[MeshRenderer | None]):
     """Model-space (kind, centre, radius, height, size) arrays, the missing dimensions taken
-    from each model's box (see :class:`Collider`)."""
-    n = len(colliders)
-    kind = np.array([_KINDS[c.shape] for c in colliders], dtype=np.int8)
-    center, size = np.zeros((n, 3)), np.ones((n, 3))
-    radius, height = np.full(n, 0.5), np.ones(n)
-    boxes: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-    for i, (c, r) in enumerate(zip(colliders, renderers, strict=True)):
-        if r is not None:
-            key = id(r.model)
-            if key not in boxes:
-                boxes[key] = model_box(r.model)
-            lo, hi = boxes[key]
-            extent = np.maximum(hi - lo, 1e-3)
-            center[i], size[i] = (lo + hi) * 0.5, extent
-            radius[i] = (
-                extent.max() * 0.5 if c.shape == "sphere" else max(extent[0], extent[2]) * 0.5
-            )
-            height[i] = extent[1]
-        if c.center is not None:
-            center[i] = c.center
-        if c.size is not None:
-            size[i] = c.size
-        if c.radius is not None:
-            radius[i] = c.radius
-        if c.height is not None:
-            height[i] = c.height
-    return kind, center, radius, height, size
+    from each model's box (see :class:`Collider`); worked out once per collider and model
+    pair, as a forest shares a few of each."""
+    models = [None if r is None else r.model for r in renderers]
+    keys = list(zip(map(id, colliders), map(id, models), strict=True))
+    unique: dict[tuple[int, int], int] = {}
+    rows = []
+    for key, c, m in zip(keys, colliders, models, strict=True):
+        if key not in unique:
+            unique[key] = len(rows)
+            rows.append(_local_shape(c, m))
+    table = np.array(rows, dtype=np.float64).reshape(-1, 9)
+    local = table[[unique[k] for k in keys]] if keys else table
+    kind = local[:, 0].astype(np.int8)
+    return kind, local[:, 1:4], local[:, 4], local[:, 5], local[:, 6:9]
 
 
 def world_shapes(world: World, entities: list[int]) -> WorldShapes:
     """The world shapes of ``entities`` (each with a Transform and a Collider), with world
     matrices as of the last TransformSystem step."""
     colliders = world.components_of(entities, Collider)
-    renderers = [world.try_component(e, MeshRenderer) for e in entities]
+    drawn = set(world.entities_with(MeshRenderer))
+    renderers: list[MeshRenderer | None] = [None] * len(entities)
+    with_model = [i for i, e in enumerate(entities) if e in drawn]
+    found = world.components_of([entities[i] for i in with_model], MeshRenderer)
+    for i, renderer in zip(with_model, found, strict=True):
+        renderers[i] = renderer
     kind, center, radius, height, size = local_shapes(colliders, renderers)
     rows = world.transforms.rows_of(entities)
     matrices = world.transforms.world[rows].astype(np.float64)
