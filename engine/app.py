@@ -23,6 +23,8 @@ from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
+from engine.render.pass_stages import PassWhich
+from engine.render.passes.base import RenderPass
 from engine.render.renderer import Renderer
 from engine.resolution import DynamicResolution
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
@@ -182,6 +184,28 @@ class App:
         """Put ``system`` in the place of the one matching ``which`` (by default, the one of
         its own type)."""
         return self._schedule_for(system).replace(system, which)
+
+    def add_pass(
+        self, render_pass: RenderPass, stage: str, before: PassWhich | None = None
+    ) -> RenderPass:
+        """Draw ``render_pass`` every frame from the next one, at the end of ``stage``
+        (``"pre"``, ``"scene"``, ``"surface"``, ``"transparent"``, ``"post"``, ``"overlay"``)
+        or just before the pass matching ``before`` in it. A ValueError names an unknown
+        stage or a pass name already taken; a TypeError, what is not a RenderPass."""
+        return self.renderer.add_pass(render_pass, stage, before)
+
+    def get_pass(self, which: PassWhich) -> RenderPass | None:
+        """The render pass of that type or name (e.g. ``"shadow"``), or None."""
+        return self.renderer.passes.get(which)
+
+    def remove_pass(self, which: PassWhich) -> RenderPass:
+        """Stop drawing a pass (its GPU objects are released); a KeyError if there is none."""
+        return self.renderer.remove_pass(which)
+
+    def replace_pass(self, render_pass: RenderPass, which: PassWhich | None = None) -> RenderPass:
+        """Draw ``render_pass`` in the place of the one matching ``which`` (by default, the
+        one of its name); a KeyError if there is none."""
+        return self.renderer.replace_pass(render_pass, which)
 
     def _schedule_for(self, system: AnySystem):
         return self.extraction if isinstance(system, ExtractionSystem) else self.scheduler

@@ -18,6 +18,7 @@ from engine.render.gl_objects import GlObjects
 from engine.render.gpu_mesh import GpuMesh, instance_data
 from engine.render.impostors import ImpostorCache
 from engine.render.outputs import FrameOutputs
+from engine.render.pass_stages import PassStages, PassWhich
 from engine.render.passes import default_passes
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import GL_CLIP_DISTANCE0
@@ -77,7 +78,7 @@ class Renderer:
         self.textures = TextureCache(ctx)
         self._default_filter = self.textures.filter  # the context's: see default_filter
         self.impostors = ImpostorCache(ctx)  # far instances' baked views
-        self.passes: dict[str, list[RenderPass]] = default_passes()
+        self.passes = PassStages(default_passes())
         self._meshes: dict[int, tuple[MeshData, GpuMesh]] = {}
         self._instances: dict[int, _InstanceBuffer] = {}
         self.profile = False
@@ -166,7 +167,29 @@ class Renderer:
     def pass_named(self, name: str) -> RenderPass | None:
         """A pass by name, for tools and tests that switch one off; passes never look each
         other up (what one hands another goes through ``outputs``)."""
-        return next((p for ps in self.passes.values() for p in ps if p.name == name), None)
+        return self.passes.get(name)
+
+    def add_pass(
+        self, render_pass: RenderPass, stage: str, before: PassWhich | None = None
+    ) -> RenderPass:
+        """Draw ``render_pass`` from the next frame in ``stage`` (see PassStages.add)."""
+        return self.passes.add(render_pass, stage, before)
+
+    def remove_pass(self, which: PassWhich) -> RenderPass:
+        """Stop drawing the pass matching ``which`` and release its GPU objects (a pass
+        builds them on its first draw, so one added back draws again)."""
+        removed = self.passes.remove(which)
+        removed.release()
+        return removed
+
+    def replace_pass(self, render_pass: RenderPass, which: PassWhich | None = None) -> RenderPass:
+        """Draw ``render_pass`` in the place of the one matching ``which`` (by default, the
+        one of its name), whose GPU objects are released; a failure of the new one is
+        reported even when the old one of its name had failed."""
+        old = self.passes.replace(render_pass, which)
+        old.release()
+        self._failed_passes.discard(render_pass.name)
+        return render_pass
 
     def draw_scene(
         self,
@@ -219,7 +242,7 @@ class Renderer:
         self._frame_scene = scene
         if scene is not target:
             self.outputs.scene, self.outputs.upscale = self._scene_target.color, quality
-        for render_pass in (p for ps in self.passes.values() for p in ps if p.enabled):
+        for render_pass in (p for p in self.passes if p.enabled):
             render_pass.begin_frame(self)
         for render_pass in self.passes["pre"]:
             if render_pass.enabled:
@@ -332,7 +355,7 @@ class Renderer:
             self._meshes.pop(key)[1].release()
 
     def release(self) -> None:
-        for render_pass in (p for ps in self.passes.values() for p in ps):
+        for render_pass in self.passes:
             render_pass.release()
         self._evict(set())
         self._release_scene_target()
