@@ -46,7 +46,7 @@ def test_a_pass_goes_at_the_end_of_its_stage_or_before_the_one_named():
 
 def test_mistakes_are_typed_and_named():
     passes = PassStages(default_passes())
-    with pytest.raises(ValueError, match="no render stage 'scenery'.*pre, scene"):
+    with pytest.raises(ValueError, match=r"no render stage 'scenery'.*pre, scene"):
         passes.add(Marker(), "scenery")
     with pytest.raises(TypeError, match="is not a RenderPass"):
         passes.add(object(), "scene")
