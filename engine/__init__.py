@@ -32,7 +32,7 @@ from engine.particles.flicker import FlickerSystem
 from engine.picking import RaycastHit
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
-from engine.spawning import spawn
+from engine.spawning import rotation, spawn
 from engine.systems.animation import AnimationSystem
 from engine.systems.base import (
     FRAME_STAGES,
@@ -123,6 +123,7 @@ __all__ = [
     "load_image",
     "load_model",
     "place_instances",
+    "rotation",
     "spawn",
 ]
 

@@ -4,18 +4,23 @@ MeshRenderer.
 ::
 
     tree = ng.spawn(world, model="tree.obj", texture="bark.png", position=(3, 0, -4), scale=1.2)
-    rock = ng.spawn(world, model=box(1, 1, 1), rotation=30)  # a MeshData, turned 30 degrees
+    rock = ng.spawn(world, model=box(1, 1, 1), rotation=ng.rotation(yaw=30))  # a MeshData
     lamp = ng.spawn(world, model=lamp_model, position=(0, 2, 0), parent=post)
 
 It is the same ECS underneath: the entity it returns has a Transform and a MeshRenderer (and
 any ``components`` given), and is moved, changed or deleted like any other. Models loaded from
 a path, and MeshData wrapped into models, are kept per world and per (model, texture), so a
 hundred trees spawned from one file share one Model and draw in one instanced call.
+
+A rotation is taken in one form everywhere (``Transform.rotation``, ``spawn``,
+``place_instances``): a unit quaternion (x, y, z, w); :func:`rotation` builds one (or N) from
+degrees.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -25,7 +30,6 @@ import numpy as np
 from engine.assets.mesh import ImageData, Material, MeshData, Model
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
-from engine.math.matrices import quat_from_axis_angle, quat_multiply
 from engine.world import World
 
 ModelLike = str | Path | Model | MeshData
@@ -46,7 +50,7 @@ def spawn(
     *components: Any,
     texture: TextureLike | None = None,
     position: tuple[float, float, float] | np.ndarray = (0.0, 0.0, 0.0),
-    rotation: float | tuple[float, ...] | np.ndarray = (0.0, 0.0, 0.0, 1.0),
+    rotation: tuple[float, float, float, float] | np.ndarray = (0.0, 0.0, 0.0, 1.0),
     scale: float | tuple[float, float, float] | np.ndarray = 1.0,
     parent: int | None = None,
     cast_shadows: bool = True,
@@ -55,10 +59,11 @@ def spawn(
 
     ``model``: a model file (OBJ, glTF, COLLADA; loaded once per world), a Model, or a MeshData
     (wrapped once per world). ``texture`` (an image file or ImageData) is given to the parts
-    that have none. ``rotation``: a quaternion (x, y, z, w), Euler degrees (x, y, z), turned in
-    Unity's order (about Z, then X, then Y), or one number, degrees about Y (a tree's turn).
-    ``scale``: one number or (x, y, z). ``parent``: an entity this one moves with.
-    ``components``: more components for the entity (an OnTerrain, a script's own).
+    that have none. ``rotation``: a quaternion (x, y, z, w), as a Transform holds it;
+    ``ng.rotation(yaw=40)`` makes one from degrees (one number or Euler (x, y, z) degrees
+    still work for this release, with a DeprecationWarning). ``scale``: one number or
+    (x, y, z). ``parent``: an entity this one moves with. ``components``: more components
+    for the entity (an OnTerrain, a script's own).
     """
     renderer = MeshRenderer(_model(world, model, texture), cast_shadows=cast_shadows)
     transform = Transform(
@@ -67,26 +72,56 @@ def spawn(
     return world.create_entity(transform, renderer, *components)
 
 
-def _quaternion(rotation: float | tuple[float, ...] | np.ndarray) -> np.ndarray:
-    values = np.asarray(rotation, dtype=np.float64).reshape(-1)
+def rotation(
+    yaw: float | np.ndarray = 0.0, pitch: float | np.ndarray = 0.0, roll: float | np.ndarray = 0.0
+) -> np.ndarray:
+    """The quaternion (x, y, z, w) of turning ``roll`` degrees about Z, then ``pitch`` about
+    X, then ``yaw`` about Y (Unity's order; a camera's yaw and pitch, a tree's turn is
+    ``yaw`` alone): the one rotation form Transform, spawn and place_instances take.
+
+    Arrays of angles (broadcast together) give an (N, 4) array, for ``place_instances``;
+    numbers give one quaternion (4,). float32, as a Transform stores it.
+    """
+    angles = np.broadcast_arrays(
+        *(np.radians(np.asarray(a, dtype=np.float64)) for a in (yaw, pitch, roll))
+    )
+    if not all(np.isfinite(a).all() for a in angles):
+        raise ValueError(f"rotation angles must be finite, got {yaw!r}, {pitch!r}, {roll!r}")
+    (sy, sx, sz), (cy, cx, cz) = ([f(a / 2.0) for a in angles] for f in (np.sin, np.cos))
+    # (about Y) * (about X) * (about Z), multiplied out.
+    quat = np.stack(
+        [
+            cy * sx * cz + sy * cx * sz,
+            sy * cx * cz - cy * sx * sz,
+            cy * cx * sz - sy * sx * cz,
+            cy * cx * cz + sy * sx * sz,
+        ],
+        axis=-1,
+    )
+    return quat.astype(np.float32)
+
+
+def _quaternion(turn: float | tuple[float, ...] | np.ndarray) -> np.ndarray:
+    values = np.asarray(turn, dtype=np.float64).reshape(-1)
     if not np.isfinite(values).all():
-        raise ValueError(f"rotation must be finite, got {rotation!r}")
-    if values.size == 1:
-        return quat_from_axis_angle((0.0, 1.0, 0.0), float(values[0]))
-    if values.size == 3:
-        x, y, z = (float(v) for v in values)
-        about_y = quat_from_axis_angle((0.0, 1.0, 0.0), y)
-        about_x = quat_from_axis_angle((1.0, 0.0, 0.0), x)
-        about_z = quat_from_axis_angle((0.0, 0.0, 1.0), z)
-        return quat_multiply(quat_multiply(about_y, about_x), about_z)
+        raise ValueError(f"rotation must be finite, got {turn!r}")
+    if values.size in (1, 3):
+        warnings.warn(
+            "spawn(rotation=degrees or Euler degrees) is deprecated and goes in the next "
+            "release: pass a quaternion, e.g. rotation=ng.rotation(yaw=40)",
+            DeprecationWarning,
+            stacklevel=3,
+        )
+        if values.size == 1:
+            return rotation(yaw=float(values[0]))
+        return rotation(yaw=float(values[1]), pitch=float(values[0]), roll=float(values[2]))
     if values.size == 4:
         length = math.sqrt(float(values @ values))
         if length == 0:
             raise ValueError("a rotation quaternion cannot be all zeros")
         return (values / length).astype(np.float32)
     raise ValueError(
-        f"rotation must be degrees about Y, Euler degrees (x, y, z) or a quaternion "
-        f"(x, y, z, w), got {rotation!r}"
+        f"rotation must be a quaternion (x, y, z, w), e.g. ng.rotation(yaw=40), got {turn!r}"
     )
 
 

@@ -5,7 +5,6 @@ from dataclasses import dataclass
 
 import engine as ng
 from engine.assets.shapes import box, plane
-from engine.math.matrices import quat_from_axis_angle
 
 
 @dataclass(slots=True)
@@ -17,7 +16,7 @@ class Spin(ng.System):  # ...and a system does one thing to every entity that ha
     def update(self, world, dt):
         time = world.resource(ng.Clock).time
         for _, (t, spin) in world.get_components(ng.Transform, Spinning):
-            t.rotation = quat_from_axis_angle((0, 1, 0), time * spin.degrees_per_second)
+            t.rotation = ng.rotation(yaw=time * spin.degrees_per_second)
 
 
 app = ng.App(size=(960, 540), headless="--headless" in sys.argv or None)

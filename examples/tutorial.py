@@ -118,7 +118,7 @@ def build(app: ng.App, assets: Path) -> int:
     for i in range(3):
         cx, cz = x + 1.5 + i * 1.2, z + 0.5
         place = (cx, height_at(land, cx, cz), cz)
-        ng.spawn(world, crate, texture=planks, position=place, rotation=25.0 * i)
+        ng.spawn(world, crate, texture=planks, position=place, rotation=ng.rotation(yaw=25.0 * i))
     buoy = ng.spawn(world, rock_model(), position=(LAKE[0], lake.water_level, LAKE[1]), scale=0.4)
     world.add_component(buoy, Bobbing(rest=lake.water_level))
     app.add_system(BobbingSystem())
