@@ -13,6 +13,8 @@ sharing is safe: changing one instance's look is replacing its MeshRenderer).
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from engine.assets.mesh import Model
@@ -26,24 +28,38 @@ def place_instances(
     positions: np.ndarray,
     rotations: np.ndarray | None = None,
     scales: np.ndarray | float | None = None,
-    atlas: np.ndarray | int | None = None,
+    atlas_index: np.ndarray | int | None = None,
     cast_shadows: bool = True,
+    *,
+    atlas: np.ndarray | int | None = None,
 ) -> np.ndarray:
     """Entities drawing ``model`` at ``positions`` (N, 3), turned by ``rotations`` (N, 4
     quaternions x, y, z, w; None: unturned), sized by ``scales`` (N, 3 or N, or one number;
-    None: 1), each showing atlas cell ``atlas`` (N integers or one; None: 0).
+    None: 1), each showing atlas cell ``atlas_index`` (N whole numbers or one; None: 0), the
+    keyword MeshRenderer has (``atlas=`` is its deprecated old name, for this release).
 
     The same entities as ``world.create_entity(Transform(...), MeshRenderer(model, ...))``
     for each row, in row order; returns their ids (int64, N). A ValueError names the array
-    whose shape or length does not fit, and nothing is created then.
+    whose shape, length or values do not fit (a TypeError, what is not a Model or not
+    numbers), and nothing is created then.
     """
     if not isinstance(model, Model):
-        raise ValueError(f"model must be a Model, got {type(model).__name__}")
+        raise TypeError(f"model must be a Model, got {type(model).__name__}")
+    if atlas is not None:
+        if atlas_index is not None:
+            raise TypeError("place_instances takes atlas_index= (atlas= is its old name), not both")
+        warnings.warn(
+            "place_instances(atlas=) is deprecated and goes in the next release: pass "
+            "atlas_index=, as MeshRenderer takes it",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        atlas_index = atlas
     pos = np.asarray(positions)
     if pos.ndim != 2 or pos.shape[1] != 3:
         raise ValueError(f"positions must have shape (N, 3), got {pos.shape}")
     count = len(pos)
-    renderers = _renderers(model, atlas, count, bool(cast_shadows))
+    renderers = _renderers(model, atlas_index, count, bool(cast_shadows))
     return world.create_entities(
         count, renderers, positions=pos, rotations=rotations, scales=scales
     )
@@ -56,9 +72,9 @@ def _renderers(model: Model, atlas, count: int, cast_shadows: bool) -> list[Mesh
         return [MeshRenderer(model, int(index), cast_shadows)] * count
     values = _atlas_int(np.asarray(atlas))
     if values.ndim != 1:
-        raise ValueError(f"atlas must have shape (N,), got {values.shape}")
+        raise ValueError(f"atlas_index must have shape (N,), got {values.shape}")
     if len(values) != count:
-        raise ValueError(f"atlas has {len(values)} rows, expected {count}")
+        raise ValueError(f"atlas_index has {len(values)} rows, expected {count}")
     cells, inverse = np.unique(values, return_inverse=True)
     shared = np.empty(len(cells), dtype=object)
     shared[:] = [MeshRenderer(model, int(c), cast_shadows) for c in cells.tolist()]
@@ -66,12 +82,14 @@ def _renderers(model: Model, atlas, count: int, cast_shadows: bool) -> list[Mesh
 
 
 def _atlas_int(values: np.ndarray) -> np.ndarray:
+    if values.dtype.kind not in "iuf":  # bools, strings, objects: not atlas cells
+        raise TypeError(f"atlas_index must hold integers, got dtype {values.dtype}")
     whole = values.dtype.kind in "iu" or (
         values.dtype.kind == "f" and np.all(np.isfinite(values)) and np.all(values % 1 == 0)
     )
     if not whole:
-        raise ValueError(f"atlas must hold whole numbers, got dtype {values.dtype}")
+        raise ValueError(f"atlas_index must hold whole numbers, got dtype {values.dtype}")
     out = values.astype(np.int64)
     if len(out.reshape(-1)) and out.min() < 0:
-        raise ValueError("atlas indices must be >= 0")
+        raise ValueError("atlas_index values must be >= 0")
     return out

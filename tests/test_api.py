@@ -126,13 +126,17 @@ def test_a_mesh_renderer_wraps_a_mesh_and_refuses_what_it_cannot_draw():
         ng.MeshRenderer("tree.obj")
     with pytest.raises(TypeError, match="MeshRenderer draws a Model, got int"):
         ng.MeshRenderer(3)
-    with pytest.raises(TypeError, match="atlas_index"):
+    with pytest.raises(ValueError, match="atlas_index"):  # as place_instances(atlas_index=1.5)
         ng.MeshRenderer(model, atlas_index=1.5)
+    for not_a_number in (True, "2"):
+        with pytest.raises(TypeError, match="atlas_index must be an integer"):
+            ng.MeshRenderer(model, atlas_index=not_a_number)
     with pytest.raises(ValueError, match="atlas_index"):
         ng.MeshRenderer(model, atlas_index=-1)
     import numpy as np
 
     assert ng.MeshRenderer(model, atlas_index=np.int64(2)).atlas_index == 2
+    assert type(ng.MeshRenderer(model, atlas_index=3.0).atlas_index) is int
 
 
 def test_a_mesh_renderer_of_a_mesh_is_drawn():

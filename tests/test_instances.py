@@ -66,7 +66,7 @@ def test_placed_instances_equal_one_by_one_placement():
         for p, r, s, a in zip(positions, rotations, scales, atlas, strict=True)
     ]
     bulk = _world()
-    placed = place_instances(bulk, model, positions, rotations, scales, atlas=atlas)
+    placed = place_instances(bulk, model, positions, rotations, scales, atlas_index=atlas)
     assert placed.dtype == np.int64 and placed.tolist() == singles
     tick(one, TransformSystem())
     tick(bulk, TransformSystem())
@@ -118,7 +118,7 @@ def test_defaults_scalar_scales_and_shared_renderers():
     renderers = [world.component(int(e), MeshRenderer) for e in placed]
     assert renderers[0] is renderers[1] is renderers[2]  # frozen, so shared
     assert renderers[0].atlas_index == 0 and renderers[0].cast_shadows
-    more = place_instances(world, model, positions, scales=0.5, atlas=3, cast_shadows=False)
+    more = place_instances(world, model, positions, scales=0.5, atlas_index=3, cast_shadows=False)
     r = world.component(int(more[0]), MeshRenderer)
     assert r.atlas_index == 3 and not r.cast_shadows
     np.testing.assert_array_equal(world.component(int(more[2]), Transform).scale, [0.5] * 3)
@@ -234,10 +234,10 @@ def test_generations_move_once_per_bulk_placement():
         ({"scales": np.ones((4, 2))}, "scales"),
         ({"scales": np.ones(5)}, "scales"),
         ({"scales": np.ones((4, 3, 1))}, "scales"),
-        ({"atlas": np.zeros(3, dtype=int)}, "atlas"),
-        ({"atlas": np.zeros((4, 1), dtype=int)}, "atlas"),
-        ({"atlas": np.full(4, 0.5)}, "atlas"),
-        ({"atlas": -1}, "atlas"),
+        ({"atlas_index": np.zeros(3, dtype=int)}, "atlas_index"),
+        ({"atlas_index": np.zeros((4, 1), dtype=int)}, "atlas_index"),
+        ({"atlas_index": np.full(4, 0.5)}, "atlas_index"),
+        ({"atlas_index": -1}, "atlas_index"),
     ],
 )
 def test_bad_arrays_are_refused_by_name(kwargs, name):
@@ -271,9 +271,21 @@ def test_create_entities_checks_its_columns():
     assert world.create_entity() == int(empty[-1]) + 1  # ids carry on from the bulk ones
 
 
-def test_place_instances_refuses_a_non_model():
-    with pytest.raises(ValueError, match="Model"):
+def test_place_instances_refuses_what_is_not_a_model_or_numbers_as_a_mesh_renderer_does():
+    with pytest.raises(TypeError, match="Model"):
         place_instances(_world(), _mesh(), np.zeros((1, 3)))
+    with pytest.raises(TypeError, match="atlas_index must hold integers"):
+        place_instances(_world(), _model(), np.zeros((2, 3)), atlas_index=np.array(["a", "b"]))
+
+
+def test_the_old_atlas_keyword_still_works_and_warns():
+    world = _world()
+    with pytest.warns(DeprecationWarning, match="atlas_index="):
+        placed = place_instances(world, _model(), np.zeros((2, 3)), atlas=np.array([1, 2]))
+    cells = [world.component(int(e), MeshRenderer).atlas_index for e in placed]
+    assert cells == [1, 2]
+    with pytest.raises(TypeError, match="not both"):
+        place_instances(world, _model(), np.zeros((1, 3)), atlas_index=1, atlas=1)
 
 
 def test_a_hundred_thousand_instances_place_and_batch():

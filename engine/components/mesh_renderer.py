@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import operator
+import numbers
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -41,14 +41,17 @@ class MeshRenderer:
             raise TypeError(f"MeshRenderer draws a Model, got {type(model).__name__}: {hint}")
         index = self.atlas_index
         if type(index) is not int:
-            try:
-                index = operator.index(index)  # numpy integers too, not floats or bools
-            except TypeError:
-                index = None
-            if index is None or isinstance(self.atlas_index, bool):
-                raise TypeError(
-                    f"MeshRenderer atlas_index must be an integer >= 0, got {self.atlas_index!r}"
-                )
+            index = _whole(index)
             object.__setattr__(self, "atlas_index", index)
         if index < 0:
             raise ValueError(f"MeshRenderer atlas_index must be >= 0, got {index}")
+
+
+def _whole(value: object) -> int:
+    """An atlas index as an int, by the rule place_instances follows too: what is not a
+    number (a bool, a string) is a TypeError; a number that is not whole, a ValueError."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"MeshRenderer atlas_index must be an integer, got {value!r}")
+    if not float(value).is_integer():
+        raise ValueError(f"MeshRenderer atlas_index must be a whole number >= 0, got {value!r}")
+    return int(value)
