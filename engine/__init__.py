@@ -15,20 +15,29 @@ from engine.components import (
     DirectionalLight,
     Emitter,
     FreeFlyController,
+    GuiButton,
+    GuiGroup,
+    GuiImage,
+    GuiNode,
+    GuiPanel,
     MeshRenderer,
     OnTerrain,
     OrbitController,
     PointLight,
+    PreviewWindow,
     Skeleton,
     Sky,
     Terrain,
     TerrainLayer,
+    TextBox,
+    TextLabel,
     Transform,
     WaterSurface,
 )
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
+from engine.gui.layout import Place
 from engine.instances import place_instances
-from engine.particles.flicker import FlickerSystem
+from engine.particles.flicker import FlickerLight, FlickerSystem
 from engine.picking import RaycastHit
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
@@ -78,8 +87,14 @@ __all__ = [
     "EngineError",
     "Environment",
     "ExtractionSystem",
+    "FlickerLight",
     "FlickerSystem",
     "FreeFlyController",
+    "GuiButton",
+    "GuiGroup",
+    "GuiImage",
+    "GuiNode",
+    "GuiPanel",
     "GuiRenderSystem",
     "GuiSystem",
     "ImageData",
@@ -93,8 +108,10 @@ __all__ = [
     "OrbitController",
     "ParticleRenderSystem",
     "ParticleSystem",
+    "Place",
     "PointLight",
     "PreviewSystem",
+    "PreviewWindow",
     "QualitySettings",
     "RaycastHit",
     "RenderSystem",
@@ -111,6 +128,8 @@ __all__ = [
     "TerrainFollowSystem",
     "TerrainLayer",
     "TerrainSystem",
+    "TextBox",
+    "TextLabel",
     "TimeOfDay",
     "Transform",
     "TransformSystem",

@@ -89,6 +89,7 @@ class App:
         self.stats = FrameStats()
         self.frames_done = 0
         self._pending: tuple | None = None  # (queue, target) of the frame begun, not finished
+        self._stopping = False  # stop() was called: run returns after this frame
         self._window = None
         self._target: RenderTarget
         self._open_context(title, vsync)
@@ -326,12 +327,23 @@ class App:
         """Run until the window closes, or for ``frames`` frames (always, headless)."""
         if frames is not None and frames < 0:
             raise ValueError("frames must be >= 0")
-        if self._window is None:
+        try:
+            if self._window is not None:
+                return self._run_window(frames)
             for _ in range(1 if frames is None else frames):
                 self.frame(self.fixed.step)
+                if self._stopping:
+                    break
             self.complete_frame()
             return self.stats
-        return self._run_window(frames)
+        finally:
+            self._stopping = False
+
+    def stop(self) -> None:
+        """End ``run`` once the frame in progress is drawn (a Quit button's ``on_click``, a
+        script that is done); the App stays open, so ``screenshot`` and ``run`` still work,
+        until ``close``."""
+        self._stopping = True
 
     def _run_window(self, frames: int | None) -> FrameStats:
         import pyglet
@@ -347,7 +359,7 @@ class App:
             window.switch_to()
             self.frame(now - last[0])
             last[0] = now
-            if frames is not None and self.frames_done >= frames:
+            if self._stopping or (frames is not None and self.frames_done >= frames):
                 self.complete_frame()  # the last frame, which no later one will show
                 pyglet.app.exit()
 

@@ -63,6 +63,32 @@ def test_every_built_in_system_is_exported_from_engine():
     assert all(name in ng.__all__ for name in ("DayNightSystem", "ShadowSystem", "ViewSystem"))
 
 
+def test_every_public_component_is_exported_from_engine():
+    import engine.components
+
+    missing = [
+        name
+        for name in engine.components.__all__
+        if name not in ng.__all__ or getattr(ng, name) is not getattr(engine.components, name)
+    ]
+    assert not missing
+    assert ng.FlickerLight.__module__.startswith("engine.")  # a component beside its system
+
+
+def test_every_public_class_has_a_docstring_of_its_own():
+    """help() on a class shows its own docstring, not the base class's or the signature a
+    dataclass writes when there is none."""
+    bare = []
+    for name in ng.__all__:
+        value = getattr(ng, name)
+        if not inspect.isclass(value):
+            continue
+        doc = vars(value).get("__doc__")
+        if not doc or doc.startswith(f"{value.__name__}("):
+            bare.append(name)
+    assert not bare
+
+
 def _modules(package_name):
     package = importlib.import_module(package_name)
     for info in pkgutil.iter_modules(package.__path__):
@@ -99,19 +125,21 @@ def test_a_system_can_be_given_its_own_stage():
     assert system.stage == "particle" and ng.System().stage == "game"
 
 
-def test_clock_time_inside_update_is_the_start_of_the_step():
+def test_clock_time_inside_update_is_the_start_of_the_step_for_every_system_in_it():
     seen = []
 
     class Note(ng.System):
+        def __init__(self, stage):
+            self.stage = stage
+
         def update(self, world, dt):
-            seen.append(world.resource(Clock).time)
+            seen.append((self.stage, world.resource(Clock).time))
 
     world = make_world()
-    tick(world, Note(), dt=0.5, steps=3)
-    assert seen == [0.0, 0.5, 1.0]
+    tick(world, [Note("transform"), Note("game")], dt=0.5, steps=3)
+    # the first and the last stage of a step read the same time; dt is added after the step
+    assert seen == [(stage, t) for t in (0.0, 0.5, 1.0) for stage in ("game", "transform")]
     assert world.resource(Clock).time == 1.5
-    doc = inspect.getdoc(Clock)
-    assert "start" in doc and "0.0" in doc
 
 
 def test_a_mesh_renderer_wraps_a_mesh_and_refuses_what_it_cannot_draw():

@@ -29,6 +29,9 @@ class _Group:
 
 
 class AnimationSystem(System):
+    """Poses every Skeleton each fixed step from its Animator (clips sampled, cross-fades
+    blended), one numpy batch per shared skeleton; see the module's docstring."""
+
     stage = "animation"
 
     def update(self, world: World, dt: float) -> None:

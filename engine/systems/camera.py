@@ -39,6 +39,11 @@ def _follow_outside_turns(t: Transform, c: FreeFlyController) -> None:
 
 
 class CameraSystem(System):
+    """Moves every camera controller each fixed step, from the Input: FreeFlyController
+    flies its Transform (WASD, mouse look while its button is held; it takes up a turn a
+    script gave the Transform, e.g. ``look_at``), OrbitController circles its target entity
+    (drag to look round, wheel to zoom)."""
+
     stage = "camera"
 
     def update(self, world: World, dt: float) -> None:

@@ -33,6 +33,9 @@ def emitter_matrix(transform: Transform | None) -> np.ndarray:
 
 
 class ParticleSystem(System):
+    """Steps every Emitter's particles each fixed step (spawn at the emitter, age, move,
+    remove the dead), as arrays; the particle draws are extracted from them per frame."""
+
     stage = "particle"
 
     def update(self, world: World, dt: float) -> None:

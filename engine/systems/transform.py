@@ -7,6 +7,10 @@ from engine.world import World
 
 
 class TransformSystem(System):
+    """Works out world matrices (parents first) for every Transform changed since the last
+    step, in one numpy pass over the world's transform store; ``last_updated`` is how many
+    it wrote."""
+
     stage = "transform"
 
     def __init__(self) -> None:
