@@ -334,3 +334,26 @@ def test_a_paused_character_is_not_posed_again_until_its_time_changes():
     tick(world, AnimationSystem(), steps=1)
     assert character.version == posed + 1
     assert character.node_position("j0")[1] == pytest.approx(1.5)
+
+
+def test_models_meshes_skeletons_and_animators_print_in_a_line():
+    """``print(model)`` or ``print(animator)`` names what it is, not every array in it."""
+    from engine.assets.mesh import ImageData
+
+    texture = ImageData(np.zeros((64, 32, 4), np.uint8), source="bark.png")
+    part = ModelPart(box(1, 1, 1), Material(name="bark", texture=texture))
+    model = Model([part], source="crate.obj", skeleton=chain(), animations=[bend_clip()])
+    assert repr(texture) == "ImageData(32x64, source='bark.png')"
+    assert repr(part.mesh) == "MeshData('box', 24 vertices, 12 triangles)"
+    assert repr(model) == (
+        "Model('crate.obj', 1 part, 12 triangles, skeleton of 3 nodes, animations ['bend'])"
+    )
+    assert repr(Skeleton(chain())) == (
+        "Skeleton(SkeletonData('<generated>', 3 nodes, 3 joints), version=0)"
+    )
+    animator = Animator(model.animations, "bend", time=0.25)
+    assert repr(animator) == (
+        "Animator('bend' of ['bend'], time=0.250, speed=1.0, loop=True, playing=True)"
+    )
+    assert repr(bend_clip()) == "AnimationClip('bend', 1.000 s, 2 channels)"
+    assert len(repr(part)) < 120 and len(repr(part.material)) < 600

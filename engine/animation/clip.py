@@ -121,6 +121,10 @@ class AnimationClip:
         """The nodes this clip moves."""
         return {c.node for c in self.channels}
 
+    def __repr__(self) -> str:
+        """Name, length and channel count; the keys are arrays."""
+        return f"AnimationClip({self.name!r}, {self.duration:.3f} s, {len(self.channels)} channels)"
+
     def sample_into(
         self,
         t: np.ndarray,

@@ -95,6 +95,10 @@ class SkeletonData:
     def palette_size(self) -> int:
         return len(self.joint_nodes)
 
+    def __repr__(self) -> str:
+        """Source and sizes; the rest pose and binds are arrays."""
+        return f"SkeletonData({self.source!r}, {self.node_count} nodes, {self.palette_size} joints)"
+
     def index(self, name: str) -> int:
         """The node called ``name``; KeyError lists the names when there is none."""
         try:

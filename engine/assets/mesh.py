@@ -34,6 +34,10 @@ class ImageData:
     def height(self) -> int:
         return int(self.pixels.shape[0])
 
+    def __repr__(self) -> str:
+        """Its size and source: the pixels would fill the terminal."""
+        return f"ImageData({self.width}x{self.height}, source={self.source!r})"
+
 
 @dataclass(eq=False, slots=True)
 class Material:
@@ -149,6 +153,18 @@ class MeshData:
     def vertex_count(self) -> int:
         return len(self.positions)
 
+    def __repr__(self) -> str:
+        """Name and counts, not the arrays (``print(model)`` showed every vertex)."""
+        extra = "".join(
+            f", {what}"
+            for what, on in (("skinned", self.joints is not None), ("no uvs", not self.has_uvs))
+            if on
+        )
+        return (
+            f"MeshData({self.name!r}, {self.vertex_count} vertices, "
+            f"{self.triangle_count} triangles{extra})"
+        )
+
     def bounds(self) -> tuple[np.ndarray, float]:
         """Bounding sphere (centre, radius) in model space, for frustum culling.
 
@@ -203,6 +219,10 @@ class ModelPart:
                 )
             mesh.tangents = compute_tangents(mesh)
 
+    def __repr__(self) -> str:
+        lod = "" if self.lod_mesh is None else f", lod {self.lod_mesh.triangle_count} triangles"
+        return f"ModelPart({self.mesh!r}, material={self.material.name!r}{lod})"
+
 
 @dataclass(eq=False, slots=True)
 class Model:
@@ -227,6 +247,16 @@ class Model:
     @property
     def triangle_count(self) -> int:
         return sum(p.mesh.triangle_count for p in self.parts)
+
+    def __repr__(self) -> str:
+        """Source and counts: a model's parts hold arrays that would flood the terminal."""
+        extra = ""
+        if self.skeleton is not None:
+            extra += f", skeleton of {len(self.skeleton.names)} nodes"
+        if self.animations:
+            extra += f", animations {[clip.name for clip in self.animations]}"
+        parts = "1 part" if len(self.parts) == 1 else f"{len(self.parts)} parts"
+        return f"Model({self.source!r}, {parts}, {self.triangle_count} triangles{extra})"
 
     def bounds(self) -> tuple[np.ndarray, float]:
         """Bounding sphere of all parts in model space."""

@@ -51,6 +51,10 @@ class Skeleton:
         """Where node ``name`` is in model space, as last posed."""
         return self.world[self.data.index(name), :3, 3].copy()
 
+    def __repr__(self) -> str:
+        """The skeleton it poses and its version, not the pose arrays."""
+        return f"Skeleton({self.data!r}, version={self.version})"
+
 
 @dataclass(eq=False, slots=True)
 class Animator:
@@ -90,6 +94,17 @@ class Animator:
     @property
     def current(self) -> AnimationClip:
         return self.clips[self.index]
+
+    def __repr__(self) -> str:
+        """What plays and where, naming the clips rather than printing their keys."""
+        fading = (
+            "" if self.fade_from is None else f", fading from {self.clips[self.fade_from].name!r}"
+        )
+        return (
+            f"Animator({self.current.name!r} of {[clip.name for clip in self.clips]}, "
+            f"time={self.time:.3f}, speed={self.speed}, loop={self.loop}, "
+            f"playing={self.playing}{fading})"
+        )
 
     @property
     def state(self) -> tuple:
