@@ -1,4 +1,14 @@
-"""Components: plain data, no GL, no logic."""
+"""Components: the data systems work on, no GL (a component never holds a GPU object).
+
+A component holds numbers and references to assets. What code one has is about its own
+fields, never the world: it checks them when made, so a mistake is an error naming the field
+rather than a bad frame later (MeshRenderer, Emitter, Terrain...); it derives what follows
+from them (``Terrain`` paints a blend map for the engine's ground layers when given none,
+and drops that painting if its ``layers`` are changed to others); and it answers questions
+or takes small steps on its own state (``Terrain.spacing``, ``Animator.play`` and
+``advance``, ``Transform.look_at``). Everything done each step across entities is a
+system's (``engine.systems``).
+"""
 
 from engine.components.animation import Animator, Skeleton
 from engine.components.camera import Camera, FreeFlyController, OrbitController

@@ -1,4 +1,4 @@
-"""GUI components: plain data, run by ``engine.systems.gui`` (no GL, no logic).
+"""GUI components: data run by ``engine.systems.gui`` (no GL; a button only picks its look).
 
 Every GUI entity has a :class:`GuiNode`: where it sits (a ``Place`` in its parent's
 rectangle, the window for a root), its ``parent`` entity, its ``order`` among its siblings
