@@ -175,12 +175,14 @@ def test_lod_is_a_coarser_hiker_on_the_same_skeleton(hiker):
         assert gaps.max() < 0.02
 
 
-def test_full_detail_is_the_default_and_detail_is_checked():
-    assert 0.0 < LOD_DETAIL < 1.0
+def test_full_detail_is_the_default_and_detail_is_checked(hiker):
     full, again = build_mesh(), build_mesh(1.0)
     for field in ("positions", "normals", "uvs", "indices", "joints", "weights"):
         np.testing.assert_array_equal(getattr(again, field), getattr(full, field))
-    assert build_mesh(0.6).triangle_count > build_mesh(LOD_DETAIL).triangle_count
+    # Less detail, fewer triangles; the model's far stand-in is the coarse one.
+    counts = [build_mesh(d).triangle_count for d in (1.0, 0.6, LOD_DETAIL)]
+    assert counts == sorted(counts, reverse=True) and len(set(counts)) == 3
+    assert hiker.parts[0].lod_mesh.triangle_count == counts[2]
     for bad in (0.0, 1.5):
         with pytest.raises(ValueError, match="detail"):
             build_mesh(bad)
@@ -252,12 +254,16 @@ def _planted_speed(model, clip, period, side):
 
 
 @pytest.mark.parametrize(
-    ("clip", "period", "speed"), [("walk", WALK_PERIOD, WALK_SPEED), ("run", RUN_PERIOD, RUN_SPEED)]
+    ("clip", "period", "speed", "pace"),
+    [("walk", WALK_PERIOD, WALK_SPEED, (1.0, 1.6)), ("run", RUN_PERIOD, RUN_SPEED, (2.5, 4.0))],
 )
-def test_planted_foot_moves_back_at_the_clip_speed(hiker, clip, period, speed):
+def test_planted_foot_moves_back_at_the_clip_speed(hiker, clip, period, speed, pace):
+    """The game moves the hiker at ``speed``: the foot on the ground must go back as fast, or
+    it slides; and that pace, measured from the clip, is a person's walk or run (m/s)."""
     for side in "LR":
-        assert _planted_speed(hiker, clip, period, side) == pytest.approx(speed, rel=0.05)
-    assert 1.0 <= WALK_SPEED <= 1.6 and 2.5 <= RUN_SPEED <= 4.0
+        measured = _planted_speed(hiker, clip, period, side)
+        assert measured == pytest.approx(speed, rel=0.05)
+        assert pace[0] <= measured <= pace[1]
 
 
 def _angle(a, b):
@@ -314,9 +320,16 @@ def test_run_bends_the_elbows_and_leans_forward(hiker):
     assert swings[1] > swings[0]  # bigger strides
 
 
-def test_speeds_are_stride_over_cycle_time():
-    assert character.WALK_SPEED * WALK_PERIOD > 1.0  # metres a cycle
-    assert character.RUN_SPEED * RUN_PERIOD > character.WALK_SPEED * WALK_PERIOD
+def test_a_run_covers_more_ground_a_cycle_than_a_walk(hiker):
+    """A cycle (two steps) carries the hiker as far as the planted foot goes back at its
+    pace over the clip's length: both measured from the clips, not from their constants."""
+    strides = {}
+    for clip in ("walk", "run"):
+        cycle = _clip(hiker, clip).duration
+        pace = np.mean([_planted_speed(hiker, clip, cycle, side) for side in "LR"])
+        strides[clip] = pace * cycle
+    assert strides["walk"] > 1.0  # metres: a grown walker's two steps
+    assert strides["run"] > 1.3 * strides["walk"]
 
 
 def test_glb_round_trip(hiker, tmp_path):
