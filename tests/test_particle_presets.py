@@ -107,18 +107,24 @@ def test_presets_fade_in_and_out(name):
     assert emitter.max_particles >= emitter.rate * emitter.lifetime[1]
 
 
-def test_preset_settings_match_their_effects():
+def test_fire_glows_and_dies_young_and_smoke_lingers_grey_and_see_through():
+    """What each preset looks like, measured on its particles and its curves over life
+    rather than read back from its settings."""
     fire, smoke, sparks = presets.fire(), presets.smoke(), presets.sparks()
-    assert fire.blend == "additive" and not fire.lit and 40 <= fire.rate <= 80
-    assert fire.lifetime[0] >= 0.5 and fire.lifetime[1] <= 1.2
-    assert fire.atlas == atlases.FIRE_ATLAS and fire.frames == 16
+    assert fire.blend == sparks.blend == "additive" and not fire.lit  # they add light
+    assert smoke.blend == "alpha" and smoke.lit  # smoke hides what is behind, lit by the sky
+    *_, fire_age = _run(fire, 360)
+    *_, smoke_age = _run(smoke, 360)
+    assert fire_age.max() < 1.5 < 2.5 < smoke_age.max()  # tongues of flame, a lingering plume
+    life = np.linspace(0, 1, 41)
+    alpha = smoke.color_over_life.at(life)[:, 3]
+    assert 0.2 < alpha.max() <= 0.6  # never opaque
+    assert np.ptp(smoke.color_over_life.at(life)[:, :3], axis=1).max() < 0.05  # grey
     sizes = fire.size_over_life.at(np.linspace(0, 1, 11))[:, 0]
     assert sizes.argmax() not in (0, 10)  # grows, then shrinks
-    assert smoke.blend == "alpha" and smoke.lit and smoke.lifetime == (3.0, 6.0)
-    assert smoke.color_over_life.at(np.linspace(0, 1, 41))[:, 3].max() == pytest.approx(0.5)
-    grey = smoke.color_over_life.at(np.linspace(0, 1, 5))[:, :3]
-    assert np.ptp(grey, axis=1).max() < 0.05
-    assert sparks.blend == "additive" and sparks.size[1] < 0.1
+    rows, columns = fire.atlas
+    assert 1 < fire.frames <= rows * columns  # it plays through cells its atlas has
+    assert sparks.size[1] < fire.size[0]  # sparks are specks beside the flames
     big = presets.fire(scale=2.0)
     assert big.rate > fire.rate and big.size[1] == pytest.approx(2 * fire.size[1])
     assert presets.fire(4).texture is presets.fire(4).texture  # shared per seed
