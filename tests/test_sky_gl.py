@@ -1,5 +1,6 @@
 """The sky pass on a headless GL context: golden skies, depth, blending, seams, the horizon."""
 
+import moderngl
 import numpy as np
 import pytest
 
@@ -182,14 +183,19 @@ def test_renderer_release_frees_the_sky_textures(ctx, maps):
     tick(world, TransformSystem())
     queue = extract(world)
     renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
+    cubes = _cube_textures(renderer)
     try:
         renderer.render(queue, target.fbo)
-        sky_pass = renderer.pass_named("sky")
-        assert sky_pass._cubemaps.count == 2
+        assert _cube_textures(renderer) == cubes + 2
     finally:
         target.release()
         renderer.release()
-    assert sky_pass._cubemaps is None
+    assert _cube_textures(renderer) == cubes
+
+
+def _cube_textures(renderer: Renderer) -> int:
+    """Cube maps alive on the context, from its ledger of live GL objects."""
+    return sum(isinstance(t, moderngl.TextureCube) for t in renderer.gl_objects.live("texture"))
 
 
 def test_sky_is_baked_once_while_it_looks_the_same(ctx, maps):

@@ -94,7 +94,5 @@ def test_terrain_layer_images_swapped_out_are_not_held_by_the_terrain_pass(frame
     for seed in range(1, 6):
         terrain.layers = layers(seed)
         view.render()
-    terrain_pass = view.renderer.pass_named("terrain")
-    held = {entry[0].source for entry in terrain_pass._means.values() if entry[0] is not None}
-    held |= {e[0].source for e in terrain_pass._last_means.values() if e[0] is not None}
+    held = {image.source for image in view.renderer.pass_named("terrain").held_images()}
     assert held and held <= {f"swap-{seed}-{i}" for seed in (4, 5) for i in range(4)}

@@ -229,22 +229,37 @@ def test_a_lamp_lights_the_chunks_it_reaches(ctx, tmp_path):
 
 
 def test_terrain_gpu_objects_are_released_with_the_terrain(ctx):
+    """Counted on the context's ledger of live GL objects (``renderer.gl_objects``): once a
+    terrain leaves, its chunk meshes and shared buffers go at once and its textures once
+    idle, so the frame holds what it held before the terrain came (less the programs,
+    which stay for the renderer's life)."""
     from engine.render.textures import IDLE_FRAMES
 
     terrain = _procedural()
     world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
     renderer, system, target = Renderer(ctx), default_extraction(), RenderTarget(ctx, (32, 32))
-    terrain_pass = renderer.pass_named("terrain")
+
+    def frames(count: int = 1) -> dict[str, int]:
+        for _ in range(count):
+            renderer.render(extract(world, system), target.fbo)
+        counts = renderer.gl_objects.counts()
+        counts.pop("program", None)
+        return counts
+
     try:
         tick(world, TransformSystem())
-        renderer.render(extract(world, system), target.fbo)
-        assert terrain_pass._chunks and terrain_pass._shared and renderer.textures.count
+        entity = next(e for e, _ in world.get_component(Terrain))
+        world.delete_entity(entity)
+        before = frames()
+        world.create_entity(terrain)
+        with_terrain = frames()
+        assert with_terrain["vertex_array"] > before.get("vertex_array", 0)
+        assert with_terrain["texture"] > before["texture"]
         world.delete_entity(next(e for e, _ in world.get_component(Terrain)))
-        renderer.render(extract(world, system), target.fbo)
-        assert not terrain_pass._chunks and not terrain_pass._shared
-        for _ in range(IDLE_FRAMES + 1):  # its textures go once the cache sees them idle
-            renderer.render(extract(world, system), target.fbo)
-        assert renderer.textures.count == 0
+        gone = frames()
+        for kind in ("buffer", "vertex_array"):
+            assert gone.get(kind, 0) == before.get(kind, 0), kind
+        assert frames(IDLE_FRAMES + 1) == before  # the textures too, once idle
     finally:
         target.release()
         renderer.release()

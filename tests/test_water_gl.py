@@ -164,11 +164,14 @@ def test_a_target_without_a_readable_depth_draws_the_refraction_instead(ctx):
     with_depth = ctx.framebuffer(color_attachments=[color], depth_attachment=depth)
     without = ctx.framebuffer(color_attachments=[color])
     try:
-        refraction = renderer.pass_named("water_refraction")
-        renderer.render(extract(world), with_depth)
-        assert renderer.outputs.refractions[0][0] is refraction._copy.color
-        renderer.render(extract(world), without)
-        assert renderer.outputs.refractions[0][0] is refraction._drawn[0].color
+        copied = renderer.render(extract(world), with_depth).draw_calls
+        assert renderer.outputs.refractions[0][0] not in (None, color)
+        drawn = renderer.render(extract(world), without).draw_calls
+        assert renderer.outputs.refractions[0][0] not in (None, color)
+        # What lies under the water was drawn again, from the same eye, not copied.
+        assert drawn > copied
+        again = renderer.render(extract(world), with_depth).draw_calls
+        assert again == copied
     finally:
         ctx.detect_framebuffer(0).use()
         without.release()

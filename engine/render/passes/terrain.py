@@ -264,6 +264,12 @@ class TerrainPass(RenderPass):
         for unit, layer in zip(LAYER_UNITS, terrain.layers, strict=True):
             renderer.textures.get(layer.texture, True, TERRAIN_FILTER).use(unit)
 
+    def held_images(self) -> list[ImageData]:
+        """The layer images whose mean colours the pass keeps between draws (the last two
+        draws' only): what it holds on to of a terrain's assets, for a leak check."""
+        entries = [*self._means.values(), *self._last_means.values()]
+        return list({id(e[0]): e[0] for e in entries if e[0] is not None}.values())
+
     def _mean(self, image: ImageData | None) -> tuple[float, float, float]:
         entry = self._means.get(id(image)) or self._last_means.get(id(image))
         if entry is None or entry[0] is not image:
