@@ -4,16 +4,28 @@ from __future__ import annotations
 
 import numpy as np
 
+from engine.app import App
 from engine.assets.mesh import Material, Model, ModelPart
 from engine.assets.shapes import box, plane, uv_sphere
-from engine.components import Camera, DirectionalLight, MeshRenderer, PointLight, Transform
+from engine.components import (
+    Camera,
+    DirectionalLight,
+    GuiNode,
+    MeshRenderer,
+    PointLight,
+    Terrain,
+    TextLabel,
+    Transform,
+)
 from engine.extraction import default_extraction
+from engine.gui.layout import Place
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.render.framebuffer import RenderTarget, read_pixels
 from engine.render.renderer import Renderer
 from engine.resources import ActiveCamera, Environment
 from engine.systems.transform import TransformSystem
 from engine.testing import extract, make_world, tick
+from engine.world import World
 
 SIZE = (128, 128)
 
@@ -84,3 +96,53 @@ class Frames:
     def close(self) -> None:
         self.target.release()
         self.renderer.release()
+
+
+def app_scene(app: App) -> App:
+    """The lit boxes, ball and lamp on a ground, and a text label, in ``app`` at render
+    scale 0.5: a frame with every stage in it."""
+    world = app.world
+    world.create_entity(Transform(), MeshRenderer(model(plane(20, 20), (0.35, 0.6, 0.3))))
+    camera = world.create_entity(
+        Transform(position=(0, 4, 8), rotation=quat_from_yaw_pitch(0, -25)), Camera()
+    )
+    app.set_camera(camera)
+    world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4)))
+    add_boxes(world)
+    add_ball(world)
+    add_lamp(world)
+    world.create_entity(GuiNode(Place(4, 4, 120, 20)), TextLabel("whole", size_px=16))
+    app.quality.render_scale = 0.5
+    return app
+
+
+def top_down_scene(sun=(1.0, -1.0, 0.0), settings=None) -> tuple[World, int]:
+    """A grey ground seen straight down from 8 m, lit by ``sun``; returns (world, camera)."""
+    world = make_world(SIZE)
+    world.create_entity(Transform(), MeshRenderer(model(plane(10, 10), (0.8, 0.8, 0.8))))
+    cam = world.create_entity(
+        Transform(position=(0, 8, 0), rotation=quat_from_yaw_pitch(0, -90)), Camera()
+    )
+    world.resource(ActiveCamera).entity = cam
+    world.resource(Environment).fog_density = 0.0
+    world.resource(Environment).ambient = 0.2
+    world.create_entity(DirectionalLight(direction=sun))
+    if settings is not None:
+        world.set_resource(settings)
+    return world, cam
+
+
+def terrain_world(terrain: Terrain, position, yaw=0.0, pitch=-20.0, fog=0.004, sun=True) -> World:
+    """``terrain`` seen from ``position`` (yaw, pitch in degrees) through fog, sunlit."""
+    world = make_world(SIZE)
+    world.create_entity(terrain)
+    cam = world.create_entity(
+        Transform(position=position, rotation=quat_from_yaw_pitch(yaw, pitch)),
+        Camera(far=1000.0),
+    )
+    world.resource(ActiveCamera).entity = cam
+    env = world.resource(Environment)
+    env.fog_color, env.fog_density = (0.62, 0.72, 0.82), fog
+    if sun:
+        world.create_entity(DirectionalLight(direction=(-0.5, -0.8, -0.3)))
+    return world

@@ -12,54 +12,14 @@ from engine.animation.clip import AnimationClip, Channel, find_clip
 from engine.animation.posing import pose_at
 from engine.animation.sampling import Track
 from engine.animation.skeleton import SkeletonData, global_matrices, parents_first_order
-from engine.assets.mesh import Material, MeshData, Model, ModelPart
+from engine.assets.mesh import Material, Model, ModelPart
 from engine.assets.shapes import box
 from engine.components import DirectionalLight, MeshRenderer, Transform
 from engine.components.animation import Animator, Skeleton
 from engine.errors import AssetError
 from engine.systems.animation import AnimationSystem
 from engine.testing import extract, make_world, tick
-
-
-def _quat_z(degrees: float) -> list[float]:
-    half = math.radians(degrees) / 2
-    return [0.0, 0.0, math.sin(half), math.cos(half)]
-
-
-def chain(joints: int = 3, length: float = 1.0) -> SkeletonData:
-    """A straight chain up +Y, ``length`` between joints, bind pose = rest pose."""
-    binds = []
-    for j in range(joints):
-        bind = np.eye(4)
-        bind[1, 3] = -j * length
-        binds.append(bind)
-    return SkeletonData(
-        tuple(f"j{j}" for j in range(joints)),
-        [j - 1 for j in range(joints)],
-        [[0.0, 0.0 if j == 0 else length, 0.0] for j in range(joints)],
-        [[0, 0, 0, 1]] * joints,
-        [[1, 1, 1]] * joints,
-        list(range(joints)),
-        binds,
-    )
-
-
-def bend_clip(name: str = "bend", degrees: float = 90.0, duration: float = 1.0) -> AnimationClip:
-    """Every joint but the root turns from 0 to ``degrees`` about Z over ``duration``."""
-    return AnimationClip(
-        name,
-        [
-            Channel(j, "rotation", Track([0.0, duration], [_quat_z(0), _quat_z(degrees)]))
-            for j in (1, 2)
-        ],
-    )
-
-
-def lift_clip(name: str = "lift") -> AnimationClip:
-    """The root rises 0 -> 2 m over 2 s."""
-    return AnimationClip(
-        name, [Channel(0, "translation", Track([0.0, 2.0], [[0, 0, 0], [0, 2.0, 0]]))]
-    )
+from tests.helpers import bar_model, bend_clip, chain, lift_clip, quat_z
 
 
 def test_a_three_joint_chain_poses_as_computed_by_hand():
@@ -201,7 +161,7 @@ def test_group_posing_equals_posing_each_character_alone():
     for member, spec in zip(members, specs, strict=True):
         together.create_entity(member, animator(spec))
     loose = Skeleton(skeleton)  # no Animator: posed from its own local arrays
-    loose.rotations[1] = _quat_z(45)
+    loose.rotations[1] = quat_z(45)
     together.create_entity(loose)
     tick(together, AnimationSystem(), dt=0.1, steps=3)
     for member, spec in zip(members, specs, strict=True):
@@ -213,22 +173,9 @@ def test_group_posing_equals_posing_each_character_alone():
     np.testing.assert_allclose(loose.world[2, :3, 3], [-math.sqrt(0.5), 1 + math.sqrt(0.5), 0])
 
 
-def _bar_model() -> Model:
-    """A 2-joint bar: the lower half follows j0, the upper half j1."""
-    shape = box(0.2, 2.0, 0.2)
-    positions = shape.positions + np.array([0.0, 1.0, 0.0], np.float32)
-    joints = np.zeros((len(positions), 4), np.uint16)
-    joints[:, 0] = positions[:, 1] > 1.0
-    weights = np.zeros((len(positions), 4), np.float32)
-    weights[:, 0] = 1.0
-    mesh = MeshData(positions, shape.normals, shape.uvs, shape.indices, "bar", joints, weights)
-    skeleton = chain(3)
-    return Model([ModelPart(mesh, Material())], "bar", skeleton, [bend_clip()])
-
-
 def test_the_skinned_section_holds_posed_characters_in_one_batch():
     world = make_world()
-    model = _bar_model()
+    model = bar_model()
     for i in range(3):
         world.create_entity(
             Transform(position=(i * 2.0, 0, -10)),
@@ -253,7 +200,7 @@ def test_the_skinned_section_holds_posed_characters_in_one_batch():
 def test_skinned_batches_keep_their_id_and_bump_their_version_when_posed():
     from engine.extraction import default_extraction
 
-    world, schedule, model = make_world(), default_extraction(), _bar_model()
+    world, schedule, model = make_world(), default_extraction(), bar_model()
     world.create_entity(
         Transform(position=(0, 0, -8)),
         MeshRenderer(model),
@@ -270,7 +217,7 @@ def test_skinned_batches_keep_their_id_and_bump_their_version_when_posed():
 
 def test_a_skeleton_of_another_model_is_refused_by_name():
     world = make_world()
-    model, other = _bar_model(), _bar_model()
+    model, other = bar_model(), bar_model()
     world.create_entity(Transform(), MeshRenderer(model), Skeleton(other.skeleton))
     from engine.extraction import ExtractionSchedule
     from engine.systems.skinned import SkinnedSystem
@@ -288,7 +235,7 @@ def test_water_reflects_the_characters_above_it():
     from engine.resources import ActiveCamera
     from engine.systems.transform import TransformSystem
 
-    world, model = make_world(), _bar_model()
+    world, model = make_world(), bar_model()
     world.create_entity(
         Transform(position=(0, 0, -20)),
         MeshRenderer(model),
@@ -311,7 +258,7 @@ def test_a_crowd_is_split_into_batches_a_palette_texture_can_hold(monkeypatch):
     import engine.systems.skinned as skinned
 
     monkeypatch.setattr(skinned, "MAX_INSTANCES", 4)
-    world, model = make_world(), _bar_model()
+    world, model = make_world(), bar_model()
     for i in range(10):
         world.create_entity(
             Transform(position=(i * 0.5, 0, -10)), MeshRenderer(model), Skeleton(model.skeleton)

@@ -19,130 +19,25 @@ from engine.assets.collada import load_collada
 from engine.assets.loader import load_model
 from engine.errors import AssetError
 from tests.conftest import require_testdata
+from tests.documents import (
+    CHAIN_POSITIONS,
+    dae_animation,
+    dae_chain,
+    dae_document,
+    dae_geometry,
+    dae_matrix,
+    dae_skin,
+    dae_textured,
+    rotation_z,
+    translation,
+    write_dae,
+)
 
 NS = {"c": "http://www.collada.org/2005/11/COLLADASchema"}
 Z_TO_Y = np.array([[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]], np.float64)
 
 
 # --- writing documents ---------------------------------------------------------------------
-
-
-def _numbers(values) -> str:
-    return " ".join(repr(float(v)) for v in np.asarray(values, np.float64).reshape(-1))
-
-
-def _source(sid: str, values, params: str, kind: str = "float") -> str:
-    """A <source> of floats (params one letter a component, or TRANSFORM for matrices),
-    or of names (kind="name")."""
-    if kind == "name":
-        count = len(values)
-        array = f'<Name_array id="{sid}-a" count="{count}">{" ".join(values)}</Name_array>'
-        param = f'<param name="{params}" type="name"/>'
-        stride = 1
-    else:
-        flat = np.asarray(values, np.float64).reshape(-1)
-        array = f'<float_array id="{sid}-a" count="{len(flat)}">{_numbers(flat)}</float_array>'
-        if params == "TRANSFORM":
-            stride, param = 16, '<param name="TRANSFORM" type="float4x4"/>'
-        else:
-            stride = len(params)
-            param = "".join(f'<param name="{p}" type="float"/>' for p in params)
-        count = len(flat) // stride
-    accessor = f'<accessor source="#{sid}-a" count="{count}" stride="{stride}">{param}</accessor>'
-    return f'<source id="{sid}">{array}<technique_common>{accessor}</technique_common></source>'
-
-
-def _geometry(gid: str, positions, p, uvs=None, normals=None, material=None, poly=None) -> str:
-    """A mesh whose <p> interleaves VERTEX (offset 0), then NORMAL, then TEXCOORD if given;
-    ``poly`` holds vcounts to write a <polylist> instead of <triangles>."""
-    inputs = [f'<input semantic="VERTEX" source="#{gid}-v" offset="0"/>']
-    sources = _source(f"{gid}-p", positions, "XYZ")
-    if normals is not None:
-        sources += _source(f"{gid}-n", normals, "XYZ")
-        inputs.append(f'<input semantic="NORMAL" source="#{gid}-n" offset="{len(inputs)}"/>')
-    if uvs is not None:
-        sources += _source(f"{gid}-t", uvs, "ST")
-        offset = len(inputs)
-        inputs.append(f'<input semantic="TEXCOORD" source="#{gid}-t" offset="{offset}" set="0"/>')
-    corners = len(np.asarray(p).reshape(-1)) // len(inputs)
-    mat = f' material="{material}"' if material else ""
-    indices = f"<p>{' '.join(str(int(i)) for i in np.reshape(p, -1))}</p>"
-    if poly is None:
-        prim = f'<triangles count="{corners // 3}"{mat}>{"".join(inputs)}{indices}</triangles>'
-    else:
-        vcount = f"<vcount>{' '.join(map(str, poly))}</vcount>"
-        prim = f'<polylist count="{len(poly)}"{mat}>{"".join(inputs)}{vcount}{indices}</polylist>'
-    vertices = f'<vertices id="{gid}-v"><input semantic="POSITION" source="#{gid}-p"/></vertices>'
-    return f'<geometry id="{gid}"><mesh>{sources}{vertices}{prim}</mesh></geometry>'
-
-
-def _skin(cid: str, geometry: str, joints: list[str], binds, weights, vcount, v) -> str:
-    """A skin controller: ``weights`` the weight values, ``v`` (joint, weight index) pairs."""
-    return (
-        f'<controller id="{cid}"><skin source="#{geometry}">'
-        f"<bind_shape_matrix>{_numbers(np.eye(4))}</bind_shape_matrix>"
-        + _source(f"{cid}-j", joints, "JOINT", kind="name")
-        + _source(f"{cid}-b", binds, "TRANSFORM")
-        + _source(f"{cid}-w", weights, "W")
-        + f'<joints><input semantic="JOINT" source="#{cid}-j"/>'
-        f'<input semantic="INV_BIND_MATRIX" source="#{cid}-b"/></joints>'
-        f'<vertex_weights count="{len(vcount)}">'
-        f'<input semantic="JOINT" source="#{cid}-j" offset="0"/>'
-        f'<input semantic="WEIGHT" source="#{cid}-w" offset="1"/>'
-        f"<vcount>{' '.join(map(str, vcount))}</vcount>"
-        f"<v>{' '.join(str(int(i)) for i in np.reshape(v, -1))}</v>"
-        "</vertex_weights></skin></controller>"
-    )
-
-
-def _animation(aid: str, target: str, times, matrices, interpolation: str = "LINEAR") -> str:
-    n = len(times)
-    return (
-        f'<animation id="{aid}">'
-        + _source(f"{aid}-in", times, "T")
-        + _source(f"{aid}-out", matrices, "TRANSFORM")
-        + _source(f"{aid}-int", [interpolation] * n, "INTERPOLATION", kind="name")
-        + f'<sampler id="{aid}-s"><input semantic="INPUT" source="#{aid}-in"/>'
-        f'<input semantic="OUTPUT" source="#{aid}-out"/>'
-        f'<input semantic="INTERPOLATION" source="#{aid}-int"/></sampler>'
-        f'<channel source="#{aid}-s" target="{target}"/></animation>'
-    )
-
-
-def _document(nodes: str, *, up: str = "Y_UP", **libraries: str) -> str:
-    body = "".join(
-        f"<library_{name}>{content}</library_{name}>" for name, content in libraries.items()
-    )
-    return (
-        '<?xml version="1.0" encoding="utf-8"?>'
-        '<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">'
-        f"<asset><up_axis>{up}</up_axis></asset>{body}"
-        f'<library_visual_scenes><visual_scene id="Scene">{nodes}</visual_scene>'
-        '</library_visual_scenes><scene><instance_visual_scene url="#Scene"/></scene></COLLADA>'
-    )
-
-
-def _write(tmp_path: Path, text: str, name: str = "model.dae") -> Path:
-    path = tmp_path / name
-    path.write_text(text, encoding="utf-8")
-    return path
-
-
-def _translate(x: float, y: float, z: float) -> np.ndarray:
-    m = np.eye(4)
-    m[:3, 3] = (x, y, z)
-    return m
-
-
-def _rotate_z(degrees: float) -> np.ndarray:
-    c, s = np.cos(np.radians(degrees)), np.sin(np.radians(degrees))
-    m = np.eye(4)
-    m[:2, :2] = [[c, -s], [s, c]]
-    return m
-
-
-def _matrix(m: np.ndarray, sid: str = "transform") -> str:
-    return f'<matrix sid="{sid}">{_numbers(m)}</matrix>'
 
 
 def _skinned(mesh, palette: np.ndarray) -> np.ndarray:
@@ -154,48 +49,9 @@ def _skinned(mesh, palette: np.ndarray) -> np.ndarray:
 
 # --- a three-joint chain with known motion --------------------------------------------------
 
-CHAIN_POSITIONS = np.array([[-0.1, 0, 0], [0.1, 0, 0], [0, 1, 0], [0, 2, 0]], np.float64)
-
-
-def _chain(tmp_path: Path, interpolation: str = "LINEAR") -> Path:
-    """Root at the origin, Mid 1 up, Tip 1 further; over one second Root slides 1 along +x
-    and Mid turns 90 degrees about z. Vertex i is bound wholly to joint (0, 0, 1, 2)[i]."""
-    joints = (
-        '<node id="Rig" type="NODE">'
-        f'<node id="Root" sid="Root" type="JOINT">{_matrix(np.eye(4))}'
-        f'<node id="Mid" sid="Mid" type="JOINT">{_matrix(_translate(0, 1, 0))}'
-        f'<node id="Tip" sid="Tip" type="JOINT">{_matrix(_translate(0, 1, 0))}</node>'
-        "</node></node></node>"
-        '<node id="Body" type="NODE"><instance_controller url="#skin">'
-        "<skeleton>#Root</skeleton></instance_controller></node>"
-    )
-    binds = [np.eye(4), _translate(0, -1, 0), _translate(0, -2, 0)]
-    skin = _skin(
-        "skin", "chain", ["Root", "Mid", "Tip"], binds, [1.0], [1, 1, 1, 1],
-        [0, 0, 0, 0, 1, 0, 2, 0],
-    )  # fmt: skip
-    animations = _animation(
-        "root", "Root/transform", [0, 1], [np.eye(4), _translate(1, 0, 0)], interpolation
-    ) + _animation(
-        "mid",
-        "Mid/transform",
-        [0, 1],
-        [_translate(0, 1, 0), _translate(0, 1, 0) @ _rotate_z(90)],
-        interpolation,
-    )
-    return _write(
-        tmp_path,
-        _document(
-            joints,
-            geometries=_geometry("chain", CHAIN_POSITIONS, [0, 1, 2, 0, 2, 3]),
-            controllers=skin,
-            animations=animations,
-        ),
-    )
-
 
 def test_chain_joints_follow_the_hand_computed_motion(tmp_path):
-    model = load_collada(_chain(tmp_path))
+    model = load_collada(dae_chain(tmp_path))
     skeleton = model.skeleton
     assert skeleton.names == ("Rig", "Root", "Mid", "Tip")
     assert list(skeleton.parents) == [-1, 0, 1, 2]
@@ -214,7 +70,7 @@ def test_chain_joints_follow_the_hand_computed_motion(tmp_path):
 
 
 def test_chain_skin_moves_each_vertex_with_its_joint(tmp_path):
-    model = load_collada(_chain(tmp_path))
+    model = load_collada(dae_chain(tmp_path))
     (part,) = model.parts
     mesh = part.mesh
     np.testing.assert_allclose(part.matrix, np.eye(4), atol=1e-6)  # rest pose = bind pose
@@ -228,7 +84,7 @@ def test_chain_skin_moves_each_vertex_with_its_joint(tmp_path):
 
 
 def test_step_interpolation_holds_each_key(tmp_path):
-    model = load_collada(_chain(tmp_path, "STEP"))
+    model = load_collada(dae_chain(tmp_path, "STEP"))
     assert {c.track.interpolation for c in model.animations[0].channels} == {"STEP"}
     world, _ = pose_at(model.skeleton, model.animations, 0, 0.9)
     np.testing.assert_allclose(world[model.skeleton.index("Tip"), :3, 3], (0, 2, 0), atol=1e-6)
@@ -236,7 +92,7 @@ def test_step_interpolation_holds_each_key(tmp_path):
 
 def test_a_named_animation_clip_names_the_clip_and_shifts_its_start(tmp_path):
     text = (
-        _chain(tmp_path)
+        dae_chain(tmp_path)
         .read_text()
         .replace(
             "<library_visual_scenes>",
@@ -245,7 +101,7 @@ def test_a_named_animation_clip_names_the_clip_and_shifts_its_start(tmp_path):
             "<library_visual_scenes>",
         )
     )
-    model = load_collada(_write(tmp_path, text, "clip.dae"))
+    model = load_collada(write_dae(tmp_path, text, "clip.dae"))
     (clip,) = model.animations
     assert clip.name == "Walk" and clip.duration == pytest.approx(0.5)
     assert clip.nodes == {model.skeleton.index("Root")}  # only the instanced animation
@@ -257,7 +113,7 @@ def test_a_named_animation_clip_names_the_clip_and_shifts_its_start(tmp_path):
 def test_more_than_four_influences_keep_the_strongest_four_renormalised(tmp_path):
     names = [f"J{i}" for i in range(6)]
     joints = "".join(
-        f'<node id="{n}" sid="{n}" type="JOINT">{_matrix(np.eye(4))}</node>' for n in names
+        f'<node id="{n}" sid="{n}" type="JOINT">{dae_matrix(np.eye(4))}</node>' for n in names
     )
     nodes = joints + '<node id="Body"><instance_controller url="#skin"/></node>'
     # Position 0 has six influences; positions 1 and 2 one each. Position 0 is used by two
@@ -267,9 +123,11 @@ def test_more_than_four_influences_keep_the_strongest_four_renormalised(tmp_path
     positions = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
     uvs = [[0, 0], [1, 0], [0, 1], [0.5, 0.5]]
     p = [0, 0, 1, 1, 2, 2, 0, 3, 2, 2, 1, 1]  # (vertex, uv) corners
-    geometry = _geometry("tri", positions, p, uvs=uvs)
-    skin = _skin("skin", "tri", names, [np.eye(4)] * 6, weights, [6, 1, 1], v)
-    model = load_collada(_write(tmp_path, _document(nodes, geometries=geometry, controllers=skin)))
+    geometry = dae_geometry("tri", positions, p, uvs=uvs)
+    skin = dae_skin("skin", "tri", names, [np.eye(4)] * 6, weights, [6, 1, 1], v)
+    model = load_collada(
+        write_dae(tmp_path, dae_document(nodes, geometries=geometry, controllers=skin))
+    )
     mesh = model.parts[0].mesh
     slot_names = [model.skeleton.names[n] for n in model.skeleton.joint_nodes]
     corner = np.flatnonzero(np.all(mesh.positions == 0.0, axis=1))
@@ -294,14 +152,14 @@ def test_more_than_four_influences_keep_the_strongest_four_renormalised(tmp_path
     ],
 )
 def test_z_up_files_are_turned_y_up_and_y_up_files_are_kept(tmp_path, up, points, normal):
-    geometry = _geometry(
+    geometry = dae_geometry(
         "tri", [[0, 0, 0], [1, 0, 0], [0, 0, 2]], [0, 0, 1, 0, 2, 0], normals=[[0, -1, 0]]
     )
     node = (
         '<node id="Thing"><translate sid="location">0 0 5</translate>'
         '<instance_geometry url="#tri"/></node>'
     )
-    model = load_collada(_write(tmp_path, _document(node, up=up, geometries=geometry)))
+    model = load_collada(write_dae(tmp_path, dae_document(node, up=up, geometries=geometry)))
     (part,) = model.parts
     assert model.skeleton is None and model.animations == []
     world = part.mesh.positions @ part.matrix[:3, :3].T + part.matrix[:3, 3]
@@ -311,50 +169,17 @@ def test_z_up_files_are_turned_y_up_and_y_up_files_are_kept(tmp_path, up, points
 
 def test_polylists_are_triangulated_and_missing_normals_computed(tmp_path):
     quad = [[0, 0, 0], [1, 0, 0], [1, 0, -1], [0, 0, -1]]  # in the y = 0 plane, facing +y
-    geometry = _geometry("quad", quad, [0, 1, 2, 3], poly=[4])
+    geometry = dae_geometry("quad", quad, [0, 1, 2, 3], poly=[4])
     node = '<node id="Floor"><instance_geometry url="#quad"/></node>'
-    model = load_collada(_write(tmp_path, _document(node, geometries=geometry)))
+    model = load_collada(write_dae(tmp_path, dae_document(node, geometries=geometry)))
     mesh = model.parts[0].mesh
     assert mesh.triangle_count == 2
     np.testing.assert_allclose(mesh.normals, [[0, 1, 0]] * 4, atol=1e-6)
 
 
-def _textured(tmp_path: Path, image_ref: str) -> Path:
-    images = f'<image id="img"><init_from>{image_ref}</init_from></image>'
-    effects = (
-        '<effect id="fx"><profile_COMMON>'
-        '<newparam sid="surf"><surface type="2D"><init_from>img</init_from></surface></newparam>'
-        '<newparam sid="samp"><sampler2D><source>surf</source></sampler2D></newparam>'
-        '<technique sid="common"><phong><diffuse><texture texture="samp" texcoord="UVMap"/>'
-        "</diffuse></phong></technique></profile_COMMON></effect>"
-        '<effect id="red"><profile_COMMON><technique sid="common"><lambert><diffuse>'
-        '<color sid="diffuse">0.8 0.1 0.2 1</color></diffuse></lambert></technique>'
-        "</profile_COMMON></effect>"
-    )
-    materials = (
-        '<material id="skin-mat" name="Skin"><instance_effect url="#fx"/></material>'
-        '<material id="red-mat" name="Red"><instance_effect url="#red"/></material>'
-    )
-    tri = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
-    uvs = [[0.25, 0.1], [1, 0], [0, 1]]
-    geometry = _geometry("a", tri, [0, 0, 1, 1, 2, 2], uvs=uvs, material="m")
-    geometry += _geometry("b", tri, [0, 1, 2], material="m")
-    node = (
-        '<node id="A"><instance_geometry url="#a"><bind_material><technique_common>'
-        '<instance_material symbol="m" target="#skin-mat">'
-        '<bind_vertex_input semantic="UVMap" input_semantic="TEXCOORD" input_set="0"/>'
-        "</instance_material></technique_common></bind_material></instance_geometry></node>"
-        '<node id="B"><instance_geometry url="#b"><bind_material><technique_common>'
-        '<instance_material symbol="m" target="#red-mat"/>'
-        "</technique_common></bind_material></instance_geometry></node>"
-    )
-    text = _document(node, images=images, effects=effects, materials=materials, geometries=geometry)
-    return _write(tmp_path, text)
-
-
 def test_textures_are_url_decoded_and_uvs_flipped_colours_kept(tmp_path):
     Image.new("RGBA", (2, 3), (10, 20, 30, 255)).save(tmp_path / "my tex.png")
-    model = load_collada(_textured(tmp_path, "my%20tex.png"))
+    model = load_collada(dae_textured(tmp_path, "my%20tex.png"))
     textured, red = model.parts
     assert textured.material.name == "Skin"
     assert textured.material.texture.pixels.shape == (3, 2, 4)
@@ -366,7 +191,7 @@ def test_textures_are_url_decoded_and_uvs_flipped_colours_kept(tmp_path):
 
 
 def test_strict_refuses_a_missing_texture_naming_the_image_and_the_model(tmp_path):
-    path = _textured(tmp_path, "gone%20away.png")
+    path = dae_textured(tmp_path, "gone%20away.png")
     with pytest.raises(AssetError, match=r"texture .* not found") as info:
         load_collada(path, strict=True)
     assert "gone away.png" in str(info.value) and str(path) in str(info.value)
@@ -375,7 +200,7 @@ def test_strict_refuses_a_missing_texture_naming_the_image_and_the_model(tmp_pat
 def test_a_missing_texture_is_the_placeholder_and_one_warning(tmp_path, caplog):
     from engine.assets.lenient import placeholder_texture
 
-    path = _textured(tmp_path, "gone%20away.png")
+    path = dae_textured(tmp_path, "gone%20away.png")
     textured, _ = load_collada(path).parts
     assert textured.material.texture is placeholder_texture()
     (record,) = caplog.records
@@ -393,7 +218,7 @@ def test_an_image_path_out_of_the_folder_is_never_read(tmp_path, reference):
 
     (tmp_path / "outside.png").write_bytes(b"")  # not an image: reading it would fail
     (tmp_path / "model").mkdir()
-    path = _textured(tmp_path / "model", reference)
+    path = dae_textured(tmp_path / "model", reference)
     with pytest.raises(AssetError, match="refuses file reference") as info:
         load_collada(path, strict=True)
     assert info.value.path == str(path)
@@ -403,9 +228,9 @@ def test_an_image_path_out_of_the_folder_is_never_read(tmp_path, reference):
 def test_a_doctype_or_a_zip_is_refused(tmp_path):
     import zipfile
 
-    text = _textured(tmp_path, "x.png").read_text()
+    text = dae_textured(tmp_path, "x.png").read_text()
     entity = '<!DOCTYPE c [<!ENTITY e SYSTEM "file:///etc/passwd">]>'
-    path = _write(tmp_path, text.replace("?>", "?>" + entity, 1), "doctype.dae")
+    path = write_dae(tmp_path, text.replace("?>", "?>" + entity, 1), "doctype.dae")
     with pytest.raises(AssetError, match="refuses a DOCTYPE"):
         load_collada(path)
     zipped = tmp_path / "zipped.dae"
@@ -416,7 +241,7 @@ def test_a_doctype_or_a_zip_is_refused(tmp_path):
 
 
 def test_a_document_without_geometry_is_an_empty_model(tmp_path, caplog):
-    path = _write(tmp_path, _document('<node id="Empty"/>'))
+    path = write_dae(tmp_path, dae_document('<node id="Empty"/>'))
     assert load_collada(path).parts == []
     assert "holds no triangles" in caplog.records[0].getMessage()
     with pytest.raises(AssetError, match="holds no triangles"):
@@ -425,16 +250,19 @@ def test_a_document_without_geometry_is_an_empty_model(tmp_path, caplog):
 
 def test_rigid_parts_of_an_animated_model_get_their_node_as_a_palette_slot(tmp_path):
     # A blade hangs off a spinning hub; the model has no skin at all.
-    geometry = _geometry("blade", [[0, 0, 0], [1, 0, 0], [1, 0.1, 0]], [0, 1, 2])
+    geometry = dae_geometry("blade", [[0, 0, 0], [1, 0, 0], [1, 0.1, 0]], [0, 1, 2])
     nodes = (
-        f'<node id="Hub">{_matrix(_translate(0, 3, 0))}'
-        f'<node id="Blade">{_matrix(_translate(0.5, 0, 0))}'
+        f'<node id="Hub">{dae_matrix(translation(0, 3, 0))}'
+        f'<node id="Blade">{dae_matrix(translation(0.5, 0, 0))}'
         '<instance_geometry url="#blade"/></node></node>'
     )
-    spin = _animation(
-        "spin", "Hub/transform", [0, 1], [_translate(0, 3, 0), _translate(0, 3, 0) @ _rotate_z(90)]
+    spin = dae_animation(
+        "spin",
+        "Hub/transform",
+        [0, 1],
+        [translation(0, 3, 0), translation(0, 3, 0) @ rotation_z(90)],
     )
-    path = _write(tmp_path, _document(nodes, geometries=geometry, animations=spin))
+    path = write_dae(tmp_path, dae_document(nodes, geometries=geometry, animations=spin))
     model = load_collada(path)
     (part,) = model.parts
     skeleton = model.skeleton
@@ -463,9 +291,9 @@ def test_a_missing_file_is_an_error_naming_it(tmp_path):
 
 
 def _chain_with(tmp_path: Path, old: str, new: str) -> Path:
-    text = _chain(tmp_path).read_text()
+    text = dae_chain(tmp_path).read_text()
     assert old in text
-    return _write(tmp_path, text.replace(old, new, 1), "broken.dae")
+    return write_dae(tmp_path, text.replace(old, new, 1), "broken.dae")
 
 
 @pytest.mark.parametrize(
@@ -652,10 +480,10 @@ def test_the_shared_model_loads_with_a_stand_in_for_its_missing_texture():
 
 
 def test_a_node_transform_that_is_not_finite_is_refused(tmp_path):
-    geometry = _geometry("tri", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2])
+    geometry = dae_geometry("tri", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2])
     node = '<node id="Far"><scale>1e20 1 1</scale><node id="Farther"><scale>1e20 1 1</scale>'
     node += '<instance_geometry url="#tri"/></node></node>'
-    path = _write(tmp_path, _document(node, geometries=geometry))
+    path = write_dae(tmp_path, dae_document(node, geometries=geometry))
     with pytest.raises(AssetError, match="node 'Farther': its transform is not finite"):
         load_collada(path)
 
@@ -666,19 +494,19 @@ def test_lights_and_cameras_the_engine_does_not_draw_never_stop_a_load(tmp_path,
     they are left out with one warning, strict or not."""
     import logging
 
-    geometry = _geometry("tri", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2])
+    geometry = dae_geometry("tri", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0, 1, 2])
     nodes = (
         '<node id="Thing"><instance_geometry url="#tri"/></node>'
         '<node id="Lamp"><instance_light url="#lamp"/></node>'
         '<node id="Eye"><instance_camera url="#eye"/></node>'
     )
-    text = _document(
+    text = dae_document(
         nodes,
         geometries=geometry,
         lights='<light id="lamp"><extra/></light>',
         cameras='<camera id="eye"><optics/></camera>',
     )
-    path = _write(tmp_path, text)
+    path = write_dae(tmp_path, text)
     with caplog.at_level(logging.WARNING, logger="engine.assets"):
         model = load_collada(path)
     assert len(model.parts) == 1 and model.parts[0].mesh.triangle_count == 1
@@ -690,9 +518,9 @@ def test_lights_and_cameras_the_engine_does_not_draw_never_stop_a_load(tmp_path,
 def test_a_colour_that_is_not_a_number_is_refused_by_material(tmp_path):
     """Found by the semantic fuzz profile: a NaN diffuse colour loaded into the material."""
     Image.new("RGB", (4, 2)).save(tmp_path / "skin.png")
-    text = _textured(tmp_path, "skin.png").read_text()
+    text = dae_textured(tmp_path, "skin.png").read_text()
     broken = text.replace('<color sid="diffuse">', '<color sid="diffuse">nan ', 1)
     assert broken != text
-    path = _write(tmp_path, broken, "nan.dae")
+    path = write_dae(tmp_path, broken, "nan.dae")
     with pytest.raises(AssetError, match="not a finite number"):
         load_collada(path)

@@ -47,6 +47,7 @@ from engine.systems.water import WaterSystem
 from engine.terrain.chunks import TerrainDraws
 from engine.testing import extract, make_world, tick
 from tests.conftest import require_gl
+from tests.helpers import row_of_trees
 
 DEFAULT = [
     "GuiSystem", "ViewSystem", "RenderSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
@@ -428,28 +429,10 @@ def test_app_times_its_frame_systems_and_removes_or_replaces_them(app):
     assert app.stats.errors == []
 
 
-def _row_of_trees(depths, quality: QualitySettings | None = None, far: float = 500.0):
-    """A camera at the origin looking down -Z at trees (a box with a stand-in) at ``depths``,
-    with ``quality`` (none: the defaults)."""
-    from engine.assets.mesh import Material, ModelPart
-
-    fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
-    tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
-    world = make_world()
-    if quality is not None:
-        world.set_resource(quality)
-    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=far))
-    world.resource(ActiveCamera).entity = camera
-    for z in depths:
-        world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))
-    tick(world, TransformSystem())
-    return world
-
-
 def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
     lod = QualitySettings().lod_distance
     # One cell (64 m), so one batch, straddling the distance.
-    world = _row_of_trees([5.0, 20.0, lod + 10.0, lod + 20.0, lod + 25.0])
+    world = row_of_trees([5.0, 20.0, lod + 10.0, lod + 20.0, lod + 25.0])
     schedule = ExtractionSchedule([ViewSystem(), RenderSystem()])
     first = extract(world, schedule).batches
     assert sorted((b.far, b.instance_count) for b in first) == [(False, 2), (True, 3)]
@@ -460,7 +443,7 @@ def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
 
 def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
     lod, impostor = QualitySettings().lod_distance, QualitySettings().impostor_distance
-    world = _row_of_trees([5.0, lod + 1.0, lod + 20.0])
+    world = row_of_trees([5.0, lod + 1.0, lod + 20.0])
     batches = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()])).batches
     drawn = sorted((b.near, b.far, b.fade or (), b.instance_count) for b in batches)
     assert drawn == [

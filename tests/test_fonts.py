@@ -29,18 +29,11 @@ from engine.assets.fontgen import (
 from engine.cli import run_cli
 from engine.errors import AssetError
 from tests.conftest import require_testdata
-
-DEJAVU = Path("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
+from tests.helpers import dejavu_font
 
 
 def _medium(ext: str) -> Path:
     return require_testdata() / "fonts" / "bmfont_rs" / f"medium.{ext}"
-
-
-def _dejavu() -> Path:
-    if not DEJAVU.is_file():
-        pytest.skip(f"no TrueType font to generate from at {DEJAVU}")
-    return DEJAVU
 
 
 # -- the three formats ----------------------------------------------------------------------
@@ -343,12 +336,12 @@ def test_fontgen_writes_a_pair_that_load_font_reads_back(tmp_path: Path, capsys)
     code = run_cli(
         main,
         "fontgen",
-        [str(_dejavu()), "--size", "24", "--out", str(tmp_path), "--chars", chars],
+        [str(dejavu_font()), "--size", "24", "--out", str(tmp_path), "--chars", chars],
     )
     assert code == 0, capsys.readouterr().err
     assert "dejavusans_sdf.fnt" in capsys.readouterr().out
     font = load_font(tmp_path / "dejavusans_sdf.fnt")
-    made = generate_font(_dejavu(), 24, chars=chars, cache=False)
+    made = generate_font(dejavu_font(), 24, chars=chars, cache=False)
     assert font.glyphs == made.glyphs and font.kerning == made.kerning
     assert set(font.glyphs) == set(map(ord, " " + chars))
     assert font.sdf and font.distance_range == made.distance_range == 6  # 2 * spread 3
@@ -368,7 +361,7 @@ def test_fontgen_makes_bitmap_fonts_and_refuses_what_is_no_font(tmp_path: Path, 
     code = run_cli(
         main,
         "fontgen",
-        [str(_dejavu()), "--size", "12", "--out", str(tmp_path), "--no-sdf", "--chars", "ab"],
+        [str(dejavu_font()), "--size", "12", "--out", str(tmp_path), "--no-sdf", "--chars", "ab"],
     )
     assert code == 0
     font = load_font(tmp_path / "dejavusans.fnt")
@@ -384,9 +377,9 @@ def test_fontgen_makes_bitmap_fonts_and_refuses_what_is_no_font(tmp_path: Path, 
 
 def test_generated_fonts_come_back_from_the_cache(tmp_path: Path, monkeypatch):
     monkeypatch.setenv("NATURA_CACHE_DIR", str(tmp_path))
-    first = generate_font(_dejavu(), 16, chars="AV")
+    first = generate_font(dejavu_font(), 16, chars="AV")
     assert list(tmp_path.glob("font-dejavusans-16-*.arrays"))
-    second = generate_font(_dejavu(), 16, chars="AV")
+    second = generate_font(dejavu_font(), 16, chars="AV")
     assert second.glyphs == first.glyphs and second.kerning == first.kerning
     assert np.array_equal(second.pages[0].pixels, first.pages[0].pixels)
     assert (second.face, second.distance_range, second.padding) == (

@@ -9,37 +9,19 @@ import pytest
 from PIL import Image
 
 from engine.app import App
-from engine.components import Camera, DirectionalLight, GuiNode, MeshRenderer, TextLabel, Transform
-from engine.gui.layout import Place
-from engine.math.matrices import quat_from_yaw_pitch
 from engine.render.framebuffer import RenderTarget, read_pixels
 from engine.render.renderer import Renderer
 from engine.testing import extract
-from tests.gl_scene import SIZE, add_ball, add_boxes, add_lamp, lit_world, model
+from tests.gl_scene import SIZE, add_boxes, add_lamp, app_scene, lit_world
 
 pytestmark = pytest.mark.gl
 
 
-def _scene(app: App) -> App:
-    from engine.assets.shapes import plane
-
-    world = app.world
-    world.create_entity(Transform(), MeshRenderer(model(plane(20, 20), (0.35, 0.6, 0.3))))
-    camera = world.create_entity(
-        Transform(position=(0, 4, 8), rotation=quat_from_yaw_pitch(0, -25)), Camera()
-    )
-    app.set_camera(camera)
-    world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4)))
-    add_boxes(world)
-    add_ball(world)
-    add_lamp(world)
-    world.create_entity(GuiNode(Place(4, 4, 120, 20)), TextLabel("whole", size_px=16))
-    app.quality.render_scale = 0.5
-    return app
-
-
 def test_a_frame_read_after_frame_is_whole_and_as_run_draws_it(tmp_path):
-    stepped, ran = _scene(App(size=SIZE, headless=True)), _scene(App(size=SIZE, headless=True))
+    stepped, ran = (
+        app_scene(App(size=SIZE, headless=True)),
+        app_scene(App(size=SIZE, headless=True)),
+    )
     try:
         stepped.frame(stepped.fixed.step)
         stepped.frame(stepped.fixed.step)  # the second frame's GUI not yet drawn

@@ -12,9 +12,9 @@ from hypothesis import strategies as st
 from PIL import Image
 
 from engine.assets.collada import load_collada
+from tests.documents import dae_chain, dae_textured
 from tests.fuzz_checks import check_model, check_model_in_use
 from tests.fuzzing import FUZZ, mutated_bytes, mutated_xml, outcome, semantic_text
-from tests.test_collada import _chain, _textured
 
 
 def _seeds(tmp_path_factory) -> tuple[Path, dict[str, str]]:
@@ -23,8 +23,8 @@ def _seeds(tmp_path_factory) -> tuple[Path, dict[str, str]]:
         folder.mkdir()
         Image.new("RGB", (4, 2), (10, 20, 30)).save(folder / "skin.png")
     seeds = {
-        "chain": _chain(folder).read_text(),
-        "textured": _textured(folder, "skin.png").read_text(),
+        "chain": dae_chain(folder).read_text(),
+        "textured": dae_textured(folder, "skin.png").read_text(),
     }
     return folder, seeds
 

@@ -1,6 +1,6 @@
 """glTF loading: every binary layout, the scene graph, materials, and refusal of broken files.
 
-Files are generated in code by ``_Doc`` so each test states exactly the feature it covers.
+Files are generated in code by ``GltfDoc`` so each test states exactly the feature it covers.
 """
 
 from __future__ import annotations
@@ -20,94 +20,7 @@ from engine.assets.gltf import load_gltf
 from engine.assets.loader import load_model
 from engine.errors import AssetError
 from tests.conftest import require_testdata
-
-F32, U8, U16, U32, I8 = 5126, 5121, 5123, 5125, 5120
-TRIANGLE = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], np.float32)
-
-
-class _Doc:
-    """A glTF document under construction with one binary buffer."""
-
-    def __init__(self) -> None:
-        self.blob = bytearray()
-        self.json: dict[str, Any] = {
-            "asset": {"version": "2.0"},
-            "scene": 0,
-            "scenes": [{"nodes": []}],
-            "nodes": [],
-            "meshes": [],
-            "accessors": [],
-            "bufferViews": [],
-        }
-
-    def view(self, data: bytes, stride: int | None = None) -> int:
-        self.blob += b"\0" * (-len(self.blob) % 4)
-        entry: dict[str, Any] = {"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(data)}
-        if stride:
-            entry["byteStride"] = stride
-        self.blob += data
-        self.json["bufferViews"].append(entry)
-        return len(self.json["bufferViews"]) - 1
-
-    def accessor(self, view: int | None, ctype: int, kind: str, count: int, **extra: Any) -> int:
-        entry = {"componentType": ctype, "type": kind, "count": count, **extra}
-        if view is not None:
-            entry["bufferView"] = view
-        self.json["accessors"].append(entry)
-        return len(self.json["accessors"]) - 1
-
-    def add(self, array: np.ndarray, ctype: int, kind: str, **extra: Any) -> int:
-        return self.accessor(self.view(array.tobytes()), ctype, kind, len(array), **extra)
-
-    def mesh(self, attributes: dict[str, int], **primitive: Any) -> int:
-        self.json["meshes"].append({"primitives": [{"attributes": attributes, **primitive}]})
-        return len(self.json["meshes"]) - 1
-
-    def node(self, root: bool = True, **fields: Any) -> int:
-        self.json["nodes"].append(fields)
-        index = len(self.json["nodes"]) - 1
-        if root:
-            self.json["scenes"][0]["nodes"].append(index)
-        return index
-
-    def triangle(
-        self, indices: np.ndarray | None = None, ctype: int = U16, **primitive: Any
-    ) -> int:
-        """A mesh of TRIANGLE (optionally indexed) placed by one root node."""
-        attributes = {"POSITION": self.add(TRIANGLE, F32, "VEC3")}
-        if indices is not None:
-            primitive["indices"] = self.add(indices, ctype, "SCALAR")
-        mesh = self.mesh(attributes, **primitive)
-        self.node(mesh=mesh)
-        return mesh
-
-    def write(self, folder: Path, name: str = "model.gltf", mode: str = "bin") -> Path:
-        """mode: 'bin' (external file), 'data' (base64 data URI) or 'glb'."""
-        doc = dict(self.json)
-        path = folder / name
-        buffer: dict[str, Any] = {"byteLength": len(self.blob)}
-        if mode == "bin":
-            (folder / "model.bin").write_bytes(bytes(self.blob))
-            buffer["uri"] = "model.bin"
-        elif mode == "data":
-            encoded = base64.b64encode(bytes(self.blob)).decode()
-            buffer["uri"] = f"data:application/octet-stream;base64,{encoded}"
-        doc["buffers"] = [buffer] if self.blob else []
-        text = json.dumps(doc).encode()
-        if mode == "glb":
-            path.write_bytes(_glb(text, bytes(self.blob)))
-        else:
-            path.write_bytes(text)
-        return path
-
-
-def _glb(text: bytes, binary: bytes) -> bytes:
-    text += b" " * (-len(text) % 4)
-    binary += b"\0" * (-len(binary) % 4)
-    chunks = struct.pack("<II", len(text), 0x4E4F534A) + text
-    if binary:
-        chunks += struct.pack("<II", len(binary), 0x004E4942) + binary
-    return struct.pack("<4sII", b"glTF", 2, 12 + len(chunks)) + chunks
+from tests.documents import F32, TRIANGLE, U8, U16, U32, GltfDoc, glb_bytes, refused_gltf
 
 
 def _png(size: tuple[int, int] = (3, 2), color: tuple[int, int, int] = (10, 200, 30)) -> bytes:
@@ -116,18 +29,9 @@ def _png(size: tuple[int, int] = (3, 2), color: tuple[int, int, int] = (10, 200,
     return out.getvalue()
 
 
-def _refused(path: Path, *phrases: str) -> AssetError:
-    with pytest.raises(AssetError) as info:
-        load_gltf(path)
-    assert info.value.path == str(path) or str(path.parent) in str(info.value)
-    for phrase in phrases:
-        assert phrase in str(info.value)
-    return info.value
-
-
 @pytest.mark.parametrize("mode", ["bin", "data", "glb"])
 def test_indexed_triangle_in_every_container(tmp_path: Path, mode: str) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle(np.array([0, 1, 2], np.uint16))
     model = load_gltf(doc.write(tmp_path, "m.glb" if mode == "glb" else "m.gltf", mode))
     (part,) = model.parts
@@ -140,19 +44,19 @@ def test_indexed_triangle_in_every_container(tmp_path: Path, mode: str) -> None:
 
 @pytest.mark.parametrize(("ctype", "dtype"), [(U8, np.uint8), (U32, np.uint32)])
 def test_u8_and_u32_indices(tmp_path: Path, ctype: int, dtype: type) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle(np.array([2, 1, 0], dtype), ctype)
     assert load_gltf(doc.write(tmp_path)).parts[0].mesh.indices.tolist() == [2, 1, 0]
 
 
 def test_no_indices_generates_a_sequence(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle()
     assert load_gltf(doc.write(tmp_path)).parts[0].mesh.indices.tolist() == [0, 1, 2]
 
 
 def test_interleaved_buffer_with_stride_and_uv_flip(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     uvs = np.array([[0.0, 0.0], [1.0, 0.25], [0.5, 1.0]], np.float32)
     normals = np.tile(np.array([0, 0, -1], np.float32), (3, 1))
     interleaved = np.hstack([TRIANGLE, normals, uvs]).astype(np.float32)  # 32-byte records
@@ -170,7 +74,7 @@ def test_interleaved_buffer_with_stride_and_uv_flip(tmp_path: Path) -> None:
 
 
 def test_normalised_u8_uvs(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     uv8 = np.array([[0, 255], [255, 0], [51, 102]], np.uint8)
     uv8 = np.hstack([uv8, np.zeros((3, 2), np.uint8)])  # pad each element to 4 bytes
     attributes = {
@@ -183,7 +87,7 @@ def test_normalised_u8_uvs(tmp_path: Path) -> None:
 
 
 def test_texture_samples_the_uv_set_its_material_names(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     uv16 = np.array([[0, 65535], [65535, 0], [13107, 0]], np.uint16)
     attributes = {
         "POSITION": doc.add(TRIANGLE, F32, "VEC3"),
@@ -200,7 +104,7 @@ def test_texture_samples_the_uv_set_its_material_names(tmp_path: Path) -> None:
 
 
 def test_sparse_accessor_overrides_base_and_zeros(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     base = doc.view(np.zeros((3, 3), np.float32).tobytes())
     sparse = {
         "count": 2,
@@ -228,7 +132,7 @@ def test_sparse_accessor_overrides_base_and_zeros(tmp_path: Path) -> None:
 
 
 def test_sparse_index_beyond_count_is_refused(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     sparse = {
         "count": 1,
         "indices": {
@@ -238,11 +142,11 @@ def test_sparse_index_beyond_count_is_refused(tmp_path: Path) -> None:
         "values": {"bufferView": doc.view(np.ones(3, np.float32).tobytes())},
     }
     doc.node(mesh=doc.mesh({"POSITION": doc.accessor(None, F32, "VEC3", 3, sparse=sparse)}))
-    _refused(doc.write(tmp_path), "sparse index 7 >= count 3")
+    refused_gltf(doc.write(tmp_path), "sparse index 7 >= count 3")
 
 
 def test_node_trs_hierarchy_composes_parent_times_child(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     mesh = doc.mesh({"POSITION": doc.add(TRIANGLE, F32, "VEC3")})
     half = np.sqrt(0.5)
     rotation = [0, 0, half, half]  # 90 degrees about z, x -> y
@@ -263,7 +167,7 @@ def test_node_trs_hierarchy_composes_parent_times_child(tmp_path: Path) -> None:
 
 
 def test_material_colour_texture_and_double_sided(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     (tmp_path / "tex").mkdir()
     (tmp_path / "tex" / "a b.png").write_bytes(_png((5, 4)))
     doc.json["images"] = [{"uri": "tex/a%20b.png"}]
@@ -292,7 +196,7 @@ def test_material_colour_texture_and_double_sided(tmp_path: Path) -> None:
 
 
 def test_image_embedded_in_buffer_view_of_a_glb(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.json["images"] = [
         {"bufferView": doc.view(_png((7, 3), (255, 0, 0))), "mimeType": "image/png"}
     ]
@@ -305,7 +209,7 @@ def test_image_embedded_in_buffer_view_of_a_glb(tmp_path: Path) -> None:
 
 
 def test_image_as_data_uri(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.json["images"] = [
         {"uri": "data:image/png;base64," + base64.b64encode(_png((2, 6))).decode()}
     ]
@@ -317,7 +221,7 @@ def test_image_as_data_uri(tmp_path: Path) -> None:
 
 
 def test_skinned_primitive_has_joints_weights_and_bind_placement(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     joints = np.array([[0, 1, 0, 0]] * 3, np.uint8)
     weights = np.array([[0.75, 0.25, 0, 0]] * 3, np.float32)
     attributes = {
@@ -341,7 +245,7 @@ def test_skinned_primitive_has_joints_weights_and_bind_placement(tmp_path: Path)
 
 
 def test_joint_beyond_the_skin_is_refused(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     attributes = {
         "POSITION": doc.add(TRIANGLE, F32, "VEC3"),
         "JOINTS_0": doc.add(np.full((3, 4), 5, np.uint16), U16, "VEC4"),
@@ -349,11 +253,11 @@ def test_joint_beyond_the_skin_is_refused(tmp_path: Path) -> None:
     }
     doc.json["skins"] = [{"joints": [doc.node()]}]
     doc.node(mesh=doc.mesh(attributes), skin=0)
-    _refused(doc.write(tmp_path), "joint beyond skin 0")
+    refused_gltf(doc.write(tmp_path), "joint beyond skin 0")
 
 
 def test_model_loads_through_the_dispatcher(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle()
     assert load_model(doc.write(tmp_path, "m.GLB", "glb")).triangle_count == 1
 
@@ -370,7 +274,7 @@ def test_model_loads_through_the_dispatcher(tmp_path: Path) -> None:
     ],
 )
 def test_buffer_uri_escaping_the_folder_is_refused(tmp_path: Path, uri: str) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle()
     (tmp_path / "inner").mkdir()
     path = doc.write(tmp_path / "inner")
@@ -378,33 +282,33 @@ def test_buffer_uri_escaping_the_folder_is_refused(tmp_path: Path, uri: str) -> 
     data = json.loads(path.read_text())
     data["buffers"][0]["uri"] = uri
     path.write_text(json.dumps(data))
-    _refused(path, "refuses")
+    refused_gltf(path, "refuses")
 
 
 def test_missing_external_buffer_names_the_file(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle()
     path = doc.write(tmp_path)
     (tmp_path / "model.bin").unlink()
-    error = _refused(path, "file not found", "buffer 0")
+    error = refused_gltf(path, "file not found", "buffer 0")
     assert error.path == str((tmp_path / "model.bin").resolve())
 
 
 def test_draco_requirement_is_refused(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle()
     doc.json["extensionsRequired"] = ["KHR_draco_mesh_compression"]
     doc.json["extensionsUsed"] = ["KHR_draco_mesh_compression"]
-    _refused(doc.write(tmp_path), "KHR_draco_mesh_compression")
+    refused_gltf(doc.write(tmp_path), "KHR_draco_mesh_compression")
 
 
-def _edit(doc: _Doc, section: str, index: int, **fields: Any) -> _Doc:
+def _edit(doc: GltfDoc, section: str, index: int, **fields: Any) -> GltfDoc:
     doc.json[section][index].update(fields)
     return doc
 
 
-def _indexed() -> _Doc:
-    doc = _Doc()
+def _indexed() -> GltfDoc:
+    doc = GltfDoc()
     doc.triangle(np.array([0, 1, 2], np.uint16))
     return doc
 
@@ -443,19 +347,19 @@ def _indexed() -> _Doc:
     ],
 )
 def test_structural_defects_are_refused(tmp_path: Path, broken: Any, phrase: str) -> None:
-    _refused(broken(_indexed()).write(tmp_path), phrase)
+    refused_gltf(broken(_indexed()).write(tmp_path), phrase)
 
 
 def test_index_out_of_range_is_refused(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle(np.array([0, 1, 3], np.uint16))
-    _refused(doc.write(tmp_path), "index 3 >= vertex count 3")
+    refused_gltf(doc.write(tmp_path), "index 3 >= vertex count 3")
 
 
 def test_index_count_not_whole_triangles_is_refused(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle(np.array([0, 1], np.uint16))
-    _refused(doc.write(tmp_path), "not whole triangles")
+    refused_gltf(doc.write(tmp_path), "not whole triangles")
 
 
 @pytest.mark.parametrize(
@@ -466,15 +370,15 @@ def test_buffer_length_must_match_its_data(tmp_path: Path, declared: int, phrase
     data = json.loads(path.read_text())
     data["buffers"][0]["byteLength"] = declared
     path.write_text(json.dumps(data))
-    _refused(path, phrase)
+    refused_gltf(path, phrase)
 
 
 def test_glb_binary_chunk_shorter_than_buffer_is_refused(tmp_path: Path) -> None:
     doc = _indexed()
     path = doc.write(tmp_path, "m.glb", "glb")
     text = json.dumps({**doc.json, "buffers": [{"byteLength": len(doc.blob) + 64}]}).encode()
-    path.write_bytes(_glb(text, bytes(doc.blob)))
-    _refused(path, "GLB BIN chunk has")
+    path.write_bytes(glb_bytes(text, bytes(doc.blob)))
+    refused_gltf(path, "GLB BIN chunk has")
 
 
 @pytest.mark.parametrize(
@@ -495,7 +399,7 @@ def test_broken_glb_containers_are_refused(tmp_path: Path, mutate: Any, phrase: 
     good = _indexed().write(tmp_path, "m.glb", "glb").read_bytes()
     path = tmp_path / "broken.glb"
     path.write_bytes(mutate(good))
-    _refused(path, phrase)
+    refused_gltf(path, phrase)
 
 
 @pytest.mark.parametrize(
@@ -517,11 +421,11 @@ def test_broken_glb_containers_are_refused(tmp_path: Path, mutate: Any, phrase: 
 def test_bad_json_is_refused(tmp_path: Path, text: str, phrase: str) -> None:
     path = tmp_path / "bad.gltf"
     path.write_text(text)
-    _refused(path, phrase)
+    refused_gltf(path, phrase)
 
 
 def test_missing_file(tmp_path: Path) -> None:
-    _refused(tmp_path / "nothing.gltf", "not found")
+    refused_gltf(tmp_path / "nothing.gltf", "not found")
 
 
 def _box_models() -> list[Any]:
@@ -593,7 +497,7 @@ def test_every_broken_validator_file_is_refused_naming_it() -> None:
 
 
 def _textured_by_uri(tmp_path: Path, uri: str) -> Path:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.json["images"] = [{"uri": uri}]
     doc.json["textures"] = [{"source": 0}]
     doc.json["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
@@ -619,7 +523,7 @@ def _refused_strictly(path: Path) -> AssetError:
     return info.value
 
 
-def _textured_from_image_3(doc: _Doc) -> None:
+def _textured_from_image_3(doc: GltfDoc) -> None:
     doc.json["textures"] = [{"source": 3}]
     doc.json["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}]
     doc.json["meshes"][0]["primitives"][0]["material"] = 0
@@ -651,4 +555,4 @@ def _textured_from_image_3(doc: _Doc) -> None:
 def test_reference_errors_say_what_refers_to_what(tmp_path: Path, broken: Any, phrase: str):
     doc = _indexed()
     broken(doc)
-    _refused(doc.write(tmp_path), phrase)
+    refused_gltf(doc.write(tmp_path), phrase)

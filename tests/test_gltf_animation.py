@@ -2,7 +2,7 @@
 sampler kind, refusal of broken animation data, and real files posed against an independent
 computation (pygltflib and plain numpy, nothing of the engine's animation code).
 
-Synthetic files are built with test_gltf's ``_Doc`` so each test states the feature it covers.
+Synthetic files are built with test_gltf's ``GltfDoc`` so each test states the feature it covers.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from engine.assets.gltf import load_gltf
 from engine.assets.gltf_animation import decompose
 from engine.assets.mesh import Model
 from tests.conftest import require_testdata
-from tests.test_gltf import F32, I8, TRIANGLE, U8, U16, _Doc, _refused
+from tests.documents import F32, I8, TRIANGLE, U8, U16, GltfDoc, refused_gltf
 
 I16 = 5122
 SKINNED = "gltf/skinned"
@@ -55,7 +55,9 @@ def _column_major(matrix: np.ndarray) -> list[float]:
     return [float(v) for v in np.asarray(matrix).T.reshape(-1)]
 
 
-def _animate(doc: _Doc, name: str | None, channels: list[tuple[int, str, Any, Any, str]]) -> None:
+def _animate(
+    doc: GltfDoc, name: str | None, channels: list[tuple[int, str, Any, Any, str]]
+) -> None:
     """Append an animation: one sampler per (node, path, times, values, interpolation)."""
     samplers, entries = [], []
     for node, path, times, values, interpolation in channels:
@@ -73,7 +75,7 @@ def _animate(doc: _Doc, name: str | None, channels: list[tuple[int, str, Any, An
     doc.json.setdefault("animations", []).append(animation)
 
 
-def _skinned_mesh(doc: _Doc, joints: np.ndarray, weights: np.ndarray, ctype: int = U16) -> int:
+def _skinned_mesh(doc: GltfDoc, joints: np.ndarray, weights: np.ndarray, ctype: int = U16) -> int:
     return doc.mesh(
         {
             "POSITION": doc.add(TRIANGLE, F32, "VEC3"),
@@ -83,10 +85,10 @@ def _skinned_mesh(doc: _Doc, joints: np.ndarray, weights: np.ndarray, ctype: int
     )
 
 
-def _two_bone_doc(joint_ctype: int = U16) -> tuple[_Doc, int, int]:
+def _two_bone_doc(joint_ctype: int = U16) -> tuple[GltfDoc, int, int]:
     """A mesh skinned to a two-joint chain (root at y=1, child 1 above it) whose inverse
     binds are the joints' rest worlds inverted, so the rest pose is the bind pose."""
-    doc = _Doc()
+    doc = GltfDoc()
     dtype = np.uint8 if joint_ctype == U8 else np.uint16
     joints = np.array([[0, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0]], dtype)
     weights = [[0.5, 0.5, 0, 0], [1, 0, 0, 0], [1, 0, 0, 0]]
@@ -143,7 +145,7 @@ def test_skin_becomes_a_skeleton_and_palette(tmp_path: Path, ctype: int) -> None
 
 
 def test_weights_are_renormalised(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     joint = doc.node(name="j")
     weights = [[2, 2, 0, 0], [0.3, 0, 0, 0], [1, 1, 1, 1]]
     mesh = _skinned_mesh(doc, np.zeros((3, 4), np.uint16), weights)
@@ -156,7 +158,7 @@ def test_weights_are_renormalised(tmp_path: Path) -> None:
 def test_joints_that_are_children_of_the_mesh_node(tmp_path: Path) -> None:
     """The skinned node's own transform is ignored for its mesh but still places its
     children, the joints (SimpleSkin is built like this)."""
-    doc = _Doc()
+    doc = GltfDoc()
     mesh = _skinned_mesh(doc, np.zeros((3, 4), np.uint16), [[1, 0, 0, 0]] * 3)
     doc.node(root=False, name="bone", translation=[0, 1, 0])
     doc.json["skins"] = [{"joints": [0]}]  # no inverseBindMatrices: identity
@@ -176,7 +178,7 @@ def test_joints_that_are_children_of_the_mesh_node(tmp_path: Path) -> None:
 @pytest.mark.parametrize("mirror", [False, True])
 def test_root_given_as_a_matrix_is_decomposed(tmp_path: Path, mirror: bool) -> None:
     matrix = _translation(1, 2, 3) @ _rotation_z(90) @ np.diag([2.0, -3.0 if mirror else 3.0, 1, 1])
-    doc = _Doc()
+    doc = GltfDoc()
     mesh = _skinned_mesh(doc, np.zeros((3, 4), np.uint16), [[1, 0, 0, 0]] * 3)
     bone = doc.node(root=False, name="bone", translation=[1, 0, 0])
     doc.node(name="root", matrix=_column_major(matrix), children=[bone])
@@ -208,13 +210,13 @@ def test_sheared_matrix_on_a_skeleton_node_is_refused(tmp_path: Path) -> None:
     shear = np.eye(4)
     shear[0, 1] = 0.5
     doc.json["nodes"][base] = {"name": "base", "matrix": _column_major(shear), "children": [0]}
-    _refused(doc.write(tmp_path), "node 1 matrix is not a translation, rotation and scale")
+    refused_gltf(doc.write(tmp_path), "node 1 matrix is not a translation, rotation and scale")
 
 
 def test_rigid_part_under_an_animated_node_gets_its_own_slot(tmp_path: Path) -> None:
     """A door on a hinge (no skin) and a static crate beside it: both parts are skinned
     rigidly; the hinge's clip turns the door; the crate never moves."""
-    doc = _Doc()
+    doc = GltfDoc()
     box = doc.mesh({"POSITION": doc.add(TRIANGLE, F32, "VEC3")})
     door = doc.node(root=False, name="door", mesh=box, translation=[1, 0, 0])
     hinge = doc.node(name="hinge", translation=[0, 0, 2], children=[door])
@@ -244,7 +246,7 @@ def test_rigid_part_under_an_animated_node_gets_its_own_slot(tmp_path: Path) -> 
 
 
 def test_second_skin_joints_are_moved_to_its_palette_slots(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     a0, a1 = doc.node(name="a0"), doc.node(name="a1")
     b0, b1, b2 = (
         doc.node(name="b0"),
@@ -269,7 +271,7 @@ def test_second_skin_joints_are_moved_to_its_palette_slots(tmp_path: Path) -> No
 
 
 def test_a_file_without_skins_or_animations_has_no_skeleton(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     doc.triangle()
     model = load_gltf(doc.write(tmp_path))
     assert model.skeleton is None and model.animations == []
@@ -277,7 +279,7 @@ def test_a_file_without_skins_or_animations_has_no_skeleton(tmp_path: Path) -> N
 
 
 def test_duplicate_and_missing_node_names_are_made_unique(tmp_path: Path) -> None:
-    doc = _Doc()
+    doc = GltfDoc()
     box = doc.mesh({"POSITION": doc.add(TRIANGLE, F32, "VEC3")})
     doc.node(name="node2", mesh=box)
     doc.node(name="node2", mesh=box)
@@ -290,8 +292,8 @@ def test_duplicate_and_missing_node_names_are_made_unique(tmp_path: Path) -> Non
 # --- clips ---------------------------------------------------------------------------------
 
 
-def _clips_doc() -> tuple[_Doc, int, int]:
-    doc = _Doc()
+def _clips_doc() -> tuple[GltfDoc, int, int]:
+    doc = GltfDoc()
     box = doc.mesh({"POSITION": doc.add(TRIANGLE, F32, "VEC3")})
     arm = doc.node(root=False, name="arm", mesh=box)
     body = doc.node(name="body", children=[arm])
@@ -382,10 +384,10 @@ def _broken(tmp_path: Path, mutate: Any, *phrases: str) -> None:
     doc, body, arm = _clips_doc()
     _animate(doc, "walk", [(body, "translation", [0, 1, 2], [[0, 0, 0]] * 3, "LINEAR")])
     mutate(doc, body, arm)
-    _refused(doc.write(tmp_path), *phrases)
+    refused_gltf(doc.write(tmp_path), *phrases)
 
 
-def _set(doc: _Doc, where: str, value: Any) -> None:
+def _set(doc: GltfDoc, where: str, value: Any) -> None:
     """Set doc.json at a dotted path of animation 0 (e.g. 'channels.0.target.node')."""
     *keys, last = where.split(".")
     target: Any = doc.json["animations"][0]
@@ -425,28 +427,28 @@ def test_broken_channels_and_samplers_are_refused(
 
 
 def test_output_count_must_match_input(tmp_path: Path) -> None:
-    def mutate(doc: _Doc, body: int, arm: int) -> None:
+    def mutate(doc: GltfDoc, body: int, arm: int) -> None:
         _set(doc, "samplers.0.output", doc.add(_f32([[0, 0, 0]] * 2), F32, "VEC3"))
 
     _broken(tmp_path, mutate, "output has 2 values", "LINEAR with 3 key times needs 3")
 
 
 def test_key_times_must_increase(tmp_path: Path) -> None:
-    def mutate(doc: _Doc, body: int, arm: int) -> None:
+    def mutate(doc: GltfDoc, body: int, arm: int) -> None:
         _set(doc, "samplers.0.input", doc.add(_f32([0, 2, 1]), F32, "SCALAR"))
 
     _broken(tmp_path, mutate, "channel 0", "strictly increasing")
 
 
 def test_key_times_must_be_floats(tmp_path: Path) -> None:
-    def mutate(doc: _Doc, body: int, arm: int) -> None:
+    def mutate(doc: GltfDoc, body: int, arm: int) -> None:
         _set(doc, "samplers.0.input", doc.add(np.array([0, 1, 2], np.uint8), U8, "SCALAR"))
 
     _broken(tmp_path, mutate, "input", "componentType 5121")
 
 
 def test_integer_rotation_keys_must_be_normalised(tmp_path: Path) -> None:
-    def mutate(doc: _Doc, body: int, arm: int) -> None:
+    def mutate(doc: GltfDoc, body: int, arm: int) -> None:
         doc.json["animations"][0]["channels"][0]["target"]["path"] = "rotation"
         keys = np.array([[0, 0, 0, 127]] * 3, np.int8)
         _set(doc, "samplers.0.output", doc.add(keys, I8, "VEC4"))
@@ -455,7 +457,7 @@ def test_integer_rotation_keys_must_be_normalised(tmp_path: Path) -> None:
 
 
 def test_a_node_path_animated_twice_in_one_clip_is_refused(tmp_path: Path) -> None:
-    def mutate(doc: _Doc, body: int, arm: int) -> None:
+    def mutate(doc: GltfDoc, body: int, arm: int) -> None:
         channels = doc.json["animations"][0]["channels"]
         channels.append(dict(channels[0]))
 
@@ -466,14 +468,14 @@ def test_all_zero_weights_are_refused(tmp_path: Path) -> None:
     doc, _, _ = _two_bone_doc()
     weights = doc.add(_f32([[1, 0, 0, 0], [0, 0, 0, 0], [1, 0, 0, 0]]), F32, "VEC4")
     doc.json["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = weights
-    _refused(doc.write(tmp_path), "WEIGHTS_0", "vertex 1 has all-zero weights")
+    refused_gltf(doc.write(tmp_path), "WEIGHTS_0", "vertex 1 has all-zero weights")
 
 
 def test_negative_weights_are_refused(tmp_path: Path) -> None:
     doc, _, _ = _two_bone_doc()
     weights = doc.add(_f32([[1, 0, 0, 0], [1, 0, 0, 0], [2, -1, 0, 0]]), F32, "VEC4")
     doc.json["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = weights
-    _refused(doc.write(tmp_path), "vertex 2 has a negative weight")
+    refused_gltf(doc.write(tmp_path), "vertex 2 has a negative weight")
 
 
 def test_joint_index_beyond_its_own_skin_is_refused_with_two_skins(tmp_path: Path) -> None:
@@ -483,20 +485,20 @@ def test_joint_index_beyond_its_own_skin_is_refused_with_two_skins(tmp_path: Pat
     doc.json["skins"].append({"joints": [extra]})
     mesh = _skinned_mesh(doc, np.full((3, 4), 2, np.uint16), [[1, 0, 0, 0]] * 3)
     doc.node(mesh=mesh, skin=1)
-    _refused(doc.write(tmp_path), f"mesh {mesh} uses a joint beyond skin 1")
+    refused_gltf(doc.write(tmp_path), f"mesh {mesh} uses a joint beyond skin 1")
 
 
 def test_skin_on_a_mesh_without_joints_is_refused(tmp_path: Path) -> None:
     doc, _, _ = _two_bone_doc()
     attributes = doc.json["meshes"][0]["primitives"][0]["attributes"]
     del attributes["JOINTS_0"], attributes["WEIGHTS_0"]
-    _refused(doc.write(tmp_path), "has skin 0", "no JOINTS_0/WEIGHTS_0")
+    refused_gltf(doc.write(tmp_path), "has skin 0", "no JOINTS_0/WEIGHTS_0")
 
 
 def test_too_few_inverse_bind_matrices_are_refused(tmp_path: Path) -> None:
     doc, _, _ = _two_bone_doc()
     doc.json["skins"][0]["inverseBindMatrices"] = doc.add(_f32([np.eye(4)]), F32, "MAT4")
-    _refused(doc.write(tmp_path), "skin 0 inverseBindMatrices has fewer matrices than joints")
+    refused_gltf(doc.write(tmp_path), "skin 0 inverseBindMatrices has fewer matrices than joints")
 
 
 # --- real files, against an independent computation ----------------------------------------

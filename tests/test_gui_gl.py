@@ -58,9 +58,9 @@ def _label(world, y: float, size: float, style: TextStyle, font=None) -> None:
 
 def test_golden_plain_bitmap_text(ctx, golden):
     from engine.assets.fontgen import generate_font
-    from tests.test_fonts import _dejavu
+    from tests.helpers import dejavu_font
 
-    bitmap = generate_font(_dejavu(), 20, sdf=False)
+    bitmap = generate_font(dejavu_font(), 20, sdf=False)
     assert not bitmap.sdf
     world = _world()
     _label(world, 8, 20, TextStyle(), bitmap)

@@ -13,7 +13,7 @@ from engine.components.gui import TextBox, TextLabel
 from engine.gui import Place
 from engine.stats import HISTORY, FrameStats, Series
 from engine.testing import extract, make_world, tick
-from tests.test_animation import _bar_model
+from tests.helpers import bar_model
 from tests.test_gui import FONT, Gui
 
 
@@ -64,12 +64,12 @@ def test_a_skinned_batch_follows_a_new_part_under_the_same_model_id():
     """What a dropped model's id, reused by a new model, looks like to the SkinnedSystem:
     the same key, another mesh. The batch must draw (and hold) the new one."""
     world = make_world()
-    model = _bar_model()
+    model = bar_model()
     world.create_entity(
         Transform(position=(0, 0, -8)), MeshRenderer(model), Skeleton(model.skeleton)
     )
     old = extract(world).skinned[0]
-    model.parts[0] = ModelPart(_bar_model().parts[0].mesh, Material())
+    model.parts[0] = ModelPart(bar_model().parts[0].mesh, Material())
     (batch,) = extract(world).skinned
     assert batch.mesh is model.parts[0].mesh and batch is not old
     assert batch.palettes is not None and batch.matrices.shape == (1, 4, 4)

@@ -3,7 +3,7 @@ import pytest
 
 from engine.frame.queue import Batch, Lights
 from engine.systems.lights import VISIBLE_LIGHT, assign_lights, light_range
-from tests.test_render_queue import _triangle_model
+from tests.helpers import triangle_model
 
 
 def test_light_range_is_where_brightness_falls_to_visible_level():
@@ -20,7 +20,7 @@ def test_light_range_without_falloff_is_infinite_and_dim_light_is_zero():
 
 
 def test_assign_lights_respects_range_and_limit():
-    part = _triangle_model().parts[0]
+    part = triangle_model().parts[0]
     batch = Batch(part.mesh, part.material, np.zeros(1, np.int64), np.eye(4))
     batch.centre, batch.radius = np.zeros(3, np.float32), 1.0
     lights = Lights(

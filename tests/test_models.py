@@ -8,7 +8,7 @@ import pytest
 
 from engine.assets.mesh import ImageData, Model
 from game import models
-from tests.test_shapes import assert_well_formed
+from tests.helpers import assert_well_formed
 
 # (factory, triangle budget)
 MODELS = {

@@ -10,7 +10,7 @@ import pytest
 from PIL import Image
 
 from engine.app import App
-from tests.test_frame_overlap_gl import _scene
+from tests.gl_scene import app_scene
 
 pytestmark = pytest.mark.gl
 
@@ -23,11 +23,11 @@ def _break(app: App, name: str) -> None:
 
 
 def test_a_failing_pass_is_reported_once_and_the_frame_goes_on(caplog, tmp_path):
-    whole, broken = _scene(App(size=(128, 96), headless=True)), None
+    whole, broken = app_scene(App(size=(128, 96), headless=True)), None
     try:
         whole.run(2)
         full = np.asarray(Image.open(whole.screenshot(tmp_path / "a.png")))
-        broken = _scene(App(size=(128, 96), headless=True))
+        broken = app_scene(App(size=(128, 96), headless=True))
         _break(broken, "gui")
         with caplog.at_level(logging.ERROR, logger="engine"):
             broken.run(3)
@@ -45,7 +45,7 @@ def test_a_failing_pass_is_reported_once_and_the_frame_goes_on(caplog, tmp_path)
 
 
 def test_strict_raises_the_pass_error():
-    app = _scene(App(size=(64, 48), headless=True, strict=True))
+    app = app_scene(App(size=(64, 48), headless=True, strict=True))
     try:
         _break(app, "entities")
         with pytest.raises(RuntimeError, match="a broken pass"):

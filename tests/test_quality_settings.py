@@ -19,7 +19,7 @@ from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSystem
 from engine.testing import extract, make_world, tick
-from tests.test_extraction import _row_of_trees
+from tests.helpers import row_of_trees
 
 DEFAULTS = QualitySettings()
 
@@ -27,7 +27,7 @@ DEFAULTS = QualitySettings()
 def _row(depths, quality: QualitySettings | None = None):
     """A camera at the origin looking down -Z at trees with a stand-in at ``depths``, with
     ``quality`` (none: the defaults)."""
-    return _row_of_trees(depths, quality, far=1000.0)
+    return row_of_trees(depths, quality, far=1000.0)
 
 
 def _queue(world):

@@ -2,7 +2,6 @@ import math
 
 import numpy as np
 
-from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.components import (
     Camera,
     DirectionalLight,
@@ -17,21 +16,12 @@ from engine.systems.render import RenderSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.testing import extract, make_world, tick
-
-
-def _triangle_model() -> Model:
-    mesh = MeshData(
-        positions=[[0, 0, 0], [1, 0, 0], [0, 1, 0]],
-        normals=[[0, 0, 1]] * 3,
-        uvs=[[0, 0], [1, 0], [0, 1]],
-        indices=[0, 1, 2],
-    )
-    return Model([ModelPart(mesh, Material())])
+from tests.helpers import triangle_model
 
 
 def _scene(count=10, spacing=2.0):
     world = make_world()
-    model = _triangle_model()
+    model = triangle_model()
     entities = [
         world.create_entity(Transform(position=(i * spacing, 0, -10)), MeshRenderer(model))
         for i in range(count)
@@ -88,7 +78,7 @@ def test_batches_behind_the_camera_are_culled():
 
 def test_different_models_make_different_batches_and_cells_split_far_groups():
     world, _, _, _ = _scene(4)
-    other = _triangle_model()
+    other = triangle_model()
     world.create_entity(Transform(position=(0, 1, -10)), MeshRenderer(other))
     tick(world, TransformSystem())
     assert extract(world).draw_calls == 2

@@ -4,30 +4,13 @@ import numpy as np
 import pytest
 
 from engine.assets.shapes import box, plane
-from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
+from engine.components import MeshRenderer, Transform
 from engine.math.matrices import quat_from_yaw_pitch
-from engine.resources import ActiveCamera, Environment
 from engine.systems.shadow import ShadowSettings
-from engine.testing import make_world
 from game.models import fern
-from tests.gl_scene import SIZE, model
+from tests.gl_scene import SIZE, model, top_down_scene
 
 pytestmark = pytest.mark.gl
-
-
-def _scene(sun=(1.0, -1.0, 0.0), settings=None):
-    world = make_world(SIZE)
-    world.create_entity(Transform(), MeshRenderer(model(plane(10, 10), (0.8, 0.8, 0.8))))
-    cam = world.create_entity(
-        Transform(position=(0, 8, 0), rotation=quat_from_yaw_pitch(0, -90)), Camera()
-    )
-    world.resource(ActiveCamera).entity = cam
-    world.resource(Environment).fog_density = 0.0
-    world.resource(Environment).ambient = 0.2
-    world.create_entity(DirectionalLight(direction=sun))
-    if settings is not None:
-        world.set_resource(settings)
-    return world, cam
 
 
 def _luma(pixels):
@@ -51,7 +34,7 @@ def _beside_cube(luma) -> tuple[float, float]:
 
 
 def test_cube_shadow_falls_away_from_the_sun_with_a_soft_edge(frames, golden):
-    world, _ = _scene()
+    world, _ = top_down_scene()
     _add_cube(world)
     pixels = frames(world).render()
     golden("shadow_cube", pixels)
@@ -67,7 +50,7 @@ def test_percentage_closer_filtering_widens_the_soft_edge(frames):
     for taps in (1, 4, 9):
         # A coarse map, so one shadow texel spans a couple of pixels and the filter shows.
         settings = ShadowSettings(map_size=128, filter_taps=taps, cascades=1, distance=12)
-        world, _ = _scene(settings=settings)
+        world, _ = top_down_scene(settings=settings)
         _add_cube(world)
         row = _luma(frames(world).render())[64, 72:100]  # from the cube's foot outwards
         shadow, lit = row.min(), row.max()
@@ -77,21 +60,21 @@ def test_percentage_closer_filtering_widens_the_soft_edge(frames):
 
 
 def test_flat_ground_under_a_low_sun_has_no_acne(frames):
-    world, _ = _scene(sun=(1.0, -0.35, 0.2))
+    world, _ = top_down_scene(sun=(1.0, -0.35, 0.2))
     luma = _luma(frames(world).render())
     centre = luma[16:112, 16:112]
     assert centre.std() < 2.5, "self-shadowing speckles on a plane with nothing above it"
 
 
 def test_shadows_can_be_turned_off(frames):
-    world, _ = _scene(settings=ShadowSettings(enabled=False))
+    world, _ = top_down_scene(settings=ShadowSettings(enabled=False))
     _add_cube(world)
     under, open_ground = _beside_cube(_luma(frames(world).render()))
     assert under == pytest.approx(open_ground, abs=2)
 
 
 def test_cutout_fern_casts_the_shadow_of_its_leaves(frames, golden):
-    world, _ = _scene(sun=(0.0, -1.0, 1.0))  # the shadow falls towards +Z: down the image
+    world, _ = top_down_scene(sun=(0.0, -1.0, 1.0))  # the shadow falls towards +Z: down the image
     world.create_entity(Transform(position=(0, 0, 0), scale=3.0), MeshRenderer(fern()))
     pixels = frames(world).render()
     golden("shadow_fern", pixels)
@@ -101,7 +84,7 @@ def test_cutout_fern_casts_the_shadow_of_its_leaves(frames, golden):
 
 
 def test_moving_camera_keeps_shadow_pixels_stable(frames):
-    world, cam = _scene()
+    world, cam = top_down_scene()
     _add_cube(world)
     frame = frames(world)
     # Slide the camera sideways by whole pixels: the image should shift, the shadow not shimmer.
@@ -115,7 +98,7 @@ def test_moving_camera_keeps_shadow_pixels_stable(frames):
 
 
 def test_still_scene_does_not_redraw_shadow_maps(frames):
-    world, _ = _scene()
+    world, _ = top_down_scene()
     _add_cube(world)
     frame = frames(world)
     shadow = frame.renderer.pass_named("shadow")
@@ -130,7 +113,7 @@ def test_far_cascades_draw_casters_lod_stand_ins(frames):
     from engine.assets.shapes import uv_sphere
 
     fine, coarse = uv_sphere(0.5, 32, 16), uv_sphere(0.5, 8, 4)
-    world, _ = _scene()
+    world, _ = top_down_scene()
     ball = Model([ModelPart(fine, Material(name="ball"), lod_mesh=coarse)])
     world.create_entity(Transform(position=(0, 0.5, 0)), MeshRenderer(ball))
     frame = frames(world)
@@ -142,7 +125,7 @@ def test_far_cascades_draw_casters_lod_stand_ins(frames):
 
 
 def test_only_batches_within_the_shadow_distance_receive(frames):
-    world, cam = _scene(settings=ShadowSettings(distance=20.0))
+    world, cam = top_down_scene(settings=ShadowSettings(distance=20.0))
     world.component(cam, Transform).rotation = quat_from_yaw_pitch(0, -10)  # looking along -z
     near = model(box(1, 1, 1), (0.8, 0.3, 0.2))
     far = model(box(1, 1, 1), (0.2, 0.3, 0.8))
@@ -166,7 +149,7 @@ def test_shadows_end_at_the_shadow_distance(frames):
 
     def shade(distance: float) -> tuple[float, float]:
         settings = ShadowSettings(distance=distance, fade=0.1)
-        world, _ = _scene(settings=settings)
+        world, _ = top_down_scene(settings=settings)
         _add_cube(world)
         return _beside_cube(_luma(frames(world).render()))
 
@@ -177,7 +160,7 @@ def test_shadows_end_at_the_shadow_distance(frames):
 
 
 def test_switching_the_shadow_pass_off_turns_shadows_off(frames):
-    world, _ = _scene()
+    world, _ = top_down_scene()
     _add_cube(world)
     frame = frames(world)
     under, open_ground = _beside_cube(_luma(frame.render()))
@@ -190,7 +173,7 @@ def test_switching_the_shadow_pass_off_turns_shadows_off(frames):
 def test_vertex_shadows_fall_on_dense_meshes_from_the_vertex_shader(frames):
     """A material asking for shadows per vertex gets the variant that taps in its vertex
     shader, and on ground of small triangles the cube's shadow falls as it does per pixel."""
-    world, _ = _scene()
+    world, _ = top_down_scene()
     ground = model(plane(10, 10, 80, 80), (0.8, 0.8, 0.8), vertex_shadows=True)
     world.create_entity(Transform(position=(0, 0.01, 0)), MeshRenderer(ground))
     _add_cube(world)
@@ -205,7 +188,7 @@ def test_vertex_shadows_fall_on_dense_meshes_from_the_vertex_shader(frames):
 
 
 def test_batches_wholly_past_the_vertex_distance_receive_per_vertex(frames):
-    world, cam = _scene(settings=ShadowSettings(distance=40.0, vertex_distance=20.0))
+    world, cam = top_down_scene(settings=ShadowSettings(distance=40.0, vertex_distance=20.0))
     world.component(cam, Transform).rotation = quat_from_yaw_pitch(0, -10)  # looking along -z
     for z, color in ((-8, (0.8, 0.3, 0.2)), (-30, (0.2, 0.3, 0.8))):
         world.create_entity(
@@ -225,7 +208,7 @@ def test_batches_wholly_past_the_vertex_distance_receive_per_vertex(frames):
 def test_receivers_get_the_cascades_again_only_when_the_boxes_change(frames, monkeypatch):
     import engine.render.passes.shadow as shadow_pass
 
-    world, cam = _scene()
+    world, cam = top_down_scene()
     _add_cube(world)
     frame = frames(world)
     writes: list[str] = []
@@ -246,7 +229,7 @@ def test_receivers_get_the_cascades_again_only_when_the_boxes_change(frames, mon
 
 
 def test_invalidated_maps_are_drawn_again(frames):
-    world, _ = _scene()
+    world, _ = top_down_scene()
     _add_cube(world)
     frame = frames(world)
     shadow = frame.renderer.pass_named("shadow")

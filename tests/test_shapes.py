@@ -7,27 +7,7 @@ import numpy as np
 import pytest
 
 from engine.assets import shapes
-from engine.assets.mesh import MeshData
-
-
-def face_normals(mesh: MeshData) -> np.ndarray:
-    tri = mesh.indices.reshape(-1, 3)
-    p = mesh.positions.astype(np.float64)
-    return np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]])
-
-
-def assert_well_formed(mesh: MeshData) -> None:
-    """Indices in range, unit normals, no degenerate triangles, winding agrees with normals."""
-    assert mesh.triangle_count > 0
-    assert int(mesh.indices.max()) < len(mesh.positions)
-    assert np.all(np.isfinite(mesh.positions)) and np.all(np.isfinite(mesh.uvs))
-    np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-5)
-    faces = face_normals(mesh)
-    assert np.linalg.norm(faces, axis=1).min() > 1e-9, "degenerate triangle"
-    corner_normals = mesh.normals[mesh.indices.reshape(-1, 3)]
-    agreement = np.einsum("fj,fkj->fk", faces, corner_normals)
-    assert agreement.min() > 0, "a triangle winds against its vertex normals"
-
+from tests.helpers import assert_well_formed, face_normals
 
 PRIMITIVES = {
     "plane": lambda: shapes.plane(2.0, 3.0, 4, 5),

@@ -16,9 +16,8 @@ from engine.math.matrices import quat_from_yaw_pitch
 from engine.resources import ActiveCamera, Environment
 from engine.systems.animation import AnimationSystem
 from engine.testing import make_world, tick
-from tests.gl_scene import SIZE, model
-from tests.test_animation import chain
-from tests.test_shadows_gl import _scene as top_down_scene
+from tests.gl_scene import SIZE, model, top_down_scene
+from tests.helpers import chain
 
 pytestmark = pytest.mark.gl
 

@@ -77,7 +77,7 @@ def test_terrain_layer_images_swapped_out_are_not_held_by_the_terrain_pass(frame
     from engine.assets.mesh import ImageData
     from engine.components.terrain import TerrainLayer
     from engine.terrain.build import terrain_from_function
-    from tests.test_terrain_gl import _world
+    from tests.gl_scene import terrain_world
 
     def layers(seed: int) -> tuple[TerrainLayer, ...]:
         return tuple(
@@ -90,7 +90,7 @@ def test_terrain_layer_images_swapped_out_are_not_held_by_the_terrain_pass(frame
     )
     terrain.blend_map = ImageData(np.full((4, 4, 4), 128, np.uint8), "blend")
     terrain.detail_distance = 0.0  # every chunk far: drawn with the layers' mean colours
-    view = frames(_world(terrain, (0.0, 6.0, 10.0)))
+    view = frames(terrain_world(terrain, (0.0, 6.0, 10.0)))
     for seed in range(1, 6):
         terrain.layers = layers(seed)
         view.render()

@@ -33,7 +33,7 @@ from engine.terrain import (
 )
 from engine.testing import extract, make_world, tick
 from tests.conftest import require_testdata
-from tests.gl_scene import SIZE, render
+from tests.gl_scene import SIZE, render, terrain_world
 
 pytestmark = pytest.mark.gl
 MAGENTA = (1.0, 0.0, 1.0)
@@ -50,21 +50,6 @@ def _layers(size: int = 64) -> tuple[TerrainLayer, ...]:
         TerrainLayer(rock_texture(size, 3), 5.0),
         TerrainLayer(path_texture(size, 4), 2.0),
     )
-
-
-def _world(terrain: Terrain, position, yaw=0.0, pitch=-20.0, fog=0.004, sun=True):
-    world = make_world(SIZE)
-    world.create_entity(terrain)
-    cam = world.create_entity(
-        Transform(position=position, rotation=quat_from_yaw_pitch(yaw, pitch)),
-        Camera(far=1000.0),
-    )
-    world.resource(ActiveCamera).entity = cam
-    env = world.resource(Environment)
-    env.fog_color, env.fog_density = (0.62, 0.72, 0.82), fog
-    if sun:
-        world.create_entity(DirectionalLight(direction=(-0.5, -0.8, -0.3)))
-    return world
 
 
 def _save(folder: Path, name: str, pixels: np.ndarray) -> None:
@@ -87,7 +72,7 @@ def test_heightmap_terrain_golden(ctx, golden, tmp_path):
         tmp_path / "hill.png", size=32.0, min_height=0.0, max_height=8.0, origin=(-16.0, -16.0)
     )
     terrain.layers = (TerrainLayer(grass_texture(64, 1), 4.0), *_layers()[1:])
-    world = _world(terrain, (0.0, 13.0, 15.0), pitch=-28.0)
+    world = terrain_world(terrain, (0.0, 13.0, 15.0), pitch=-28.0)
     pixels, stats = render(ctx, world)
     _save(tmp_path, "terrain_heightmap", pixels)
     # One chunk, in two bands: its far rows are past the shadows' vertex distance.
@@ -113,7 +98,7 @@ def _procedural(n=65, size=64.0, origin=(-32.0, -32.0)) -> Terrain:
 def test_procedural_terrain_with_blend_map_golden(ctx, golden, tmp_path):
     terrain = _procedural()
     y = height_at(terrain, 0.0, 28.0)
-    world = _world(terrain, (0.0, y + 14.0, 28.0), pitch=-30.0)
+    world = terrain_world(terrain, (0.0, y + 14.0, 28.0), pitch=-30.0)
     pixels, stats = render(ctx, world)
     _save(tmp_path, "terrain_blend", pixels)
     assert stats.draw_calls >= 4
@@ -137,7 +122,7 @@ def test_tutorial_heightmap_and_blend_map_render(ctx, golden, tmp_path):
         layers=(layers[0], layers[1], TerrainLayer(grass_texture(64, 9), 6.0), layers[3]),
     )
     # Over the south-west corner of the map, looking north-east across the paths.
-    world = _world(terrain, (-330.0, 70.0, -70.0), yaw=-35.0, pitch=-22.0, fog=0.002)
+    world = terrain_world(terrain, (-330.0, 70.0, -70.0), yaw=-35.0, pitch=-22.0, fog=0.002)
     pixels, stats = render(ctx, world)
     _save(tmp_path, "terrain_thinmatrix", pixels)
     assert stats.draw_calls > 4
@@ -189,7 +174,7 @@ def test_no_cracks_between_chunks_at_different_detail_or_between_terrains(ctx, t
 
 def test_clip_plane_cuts_the_terrain(ctx):
     terrain = _procedural()
-    world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
+    world = terrain_world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
     tick(world, TransformSystem())
     queue = extract(world)
     renderer, target = Renderer(ctx), RenderTarget(ctx, SIZE)
@@ -211,7 +196,7 @@ def test_a_lamp_lights_the_chunks_it_reaches(ctx, tmp_path):
     flat = Terrain(
         np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=8, layers=WHITE
     )
-    world = _world(flat, (0.0, 10.0, 14.0), pitch=-40.0, sun=False)
+    world = terrain_world(flat, (0.0, 10.0, 14.0), pitch=-40.0, sun=False)
     world.create_entity(DirectionalLight(color=(0.0, 0.0, 0.0)))  # night: only the lamp
     world.resource(Environment).ambient = 0.05
     dark, _ = render(ctx, world)
@@ -236,7 +221,7 @@ def test_terrain_gpu_objects_are_released_with_the_terrain(ctx):
     from engine.render.textures import IDLE_FRAMES
 
     terrain = _procedural()
-    world = _world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
+    world = terrain_world(terrain, (0.0, 40.0, 40.0), pitch=-40.0)
     renderer, system, target = Renderer(ctx), default_extraction(), RenderTarget(ctx, (32, 32))
 
     def frames(count: int = 1) -> dict[str, int]:
@@ -273,7 +258,7 @@ def test_things_standing_on_the_terrain_cast_shadows_on_it(ctx, tmp_path):
     flat = Terrain(
         np.zeros((33, 33)), size=32.0, origin=(-16.0, -16.0), chunk_cells=16, layers=WHITE
     )
-    world = _world(flat, (0.0, 12.0, 12.0), pitch=-45.0, sun=False, fog=0.0)
+    world = terrain_world(flat, (0.0, 12.0, 12.0), pitch=-45.0, sun=False, fog=0.0)
     world.create_entity(DirectionalLight(direction=(0.0, -1.0, 0.0)))  # straight down
     plain, _ = render(ctx, world)
     slab = Model.single(box(4.0, 0.2, 4.0), Material(base_color=(1.0, 0.0, 0.0, 1.0)))
@@ -293,7 +278,7 @@ def test_terrain_past_the_vertex_distance_receives_per_vertex(ctx):
     flat = Terrain(
         np.zeros((65, 65)), size=128.0, origin=(-64.0, -128.0), chunk_cells=16, layers=WHITE
     )
-    world = _world(flat, (0.0, 5.0, 0.0), pitch=-10.0, fog=0.0)
+    world = terrain_world(flat, (0.0, 5.0, 0.0), pitch=-10.0, fog=0.0)
     world.set_resource(ShadowSettings(distance=100.0, vertex_distance=40.0))
     tick(world, TransformSystem())
     queue = extract(world)
@@ -327,7 +312,7 @@ def test_terrain_drawn_in_pieces_by_shadow_variant_has_no_cracks(ctx, tmp_path):
     terrain = terrain_from_function(
         gen.grid, 65, 64.0, (-32.0, -32.0), chunk_cells=32, layers=WHITE
     )
-    world = _world(terrain, (0.0, 9.0, 0.0), pitch=-45.0, fog=0.0)
+    world = terrain_world(terrain, (0.0, 9.0, 0.0), pitch=-45.0, fog=0.0)
     world.resource(Environment).fog_color = MAGENTA
     # The vertex distance's sphere crosses the view: the camera's chunks are drawn in bands.
     world.set_resource(ShadowSettings(distance=40.0, vertex_distance=12.0))

@@ -210,7 +210,7 @@ def test_the_viewer_frames_the_whole_clip_not_the_rest_pose():
     from engine.assets.mesh import Material, Model, ModelPart
     from engine.assets.shapes import box
     from engine.view import clip_bounds
-    from tests.test_animation import chain, lift_clip
+    from tests.helpers import chain, lift_clip
 
     mesh = box(1.0, 1.0, 1.0)
     count = len(mesh.positions)

@@ -1,0 +1,132 @@
+"""Helpers shared by test modules (models, skeletons and clips, fake worlds, fonts): one
+home, so no test module imports another's private helpers."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from engine.animation.clip import AnimationClip, Channel
+from engine.animation.sampling import Track
+from engine.animation.skeleton import SkeletonData
+from engine.assets.mesh import Material, MeshData, Model, ModelPart
+from engine.assets.shapes import box
+from engine.components import Camera, MeshRenderer, Transform
+from engine.quality import QualitySettings
+from engine.resources import ActiveCamera
+from engine.systems.transform import TransformSystem
+from engine.testing import make_world, tick
+from engine.world import World
+
+
+def quat_z(degrees: float) -> list[float]:
+    half = math.radians(degrees) / 2
+    return [0.0, 0.0, math.sin(half), math.cos(half)]
+
+
+def chain(joints: int = 3, length: float = 1.0) -> SkeletonData:
+    """A straight chain up +Y, ``length`` between joints, bind pose = rest pose."""
+    binds = []
+    for j in range(joints):
+        bind = np.eye(4)
+        bind[1, 3] = -j * length
+        binds.append(bind)
+    return SkeletonData(
+        tuple(f"j{j}" for j in range(joints)),
+        [j - 1 for j in range(joints)],
+        [[0.0, 0.0 if j == 0 else length, 0.0] for j in range(joints)],
+        [[0, 0, 0, 1]] * joints,
+        [[1, 1, 1]] * joints,
+        list(range(joints)),
+        binds,
+    )
+
+
+def bend_clip(name: str = "bend", degrees: float = 90.0, duration: float = 1.0) -> AnimationClip:
+    """Every joint but the root turns from 0 to ``degrees`` about Z over ``duration``."""
+    return AnimationClip(
+        name,
+        [
+            Channel(j, "rotation", Track([0.0, duration], [quat_z(0), quat_z(degrees)]))
+            for j in (1, 2)
+        ],
+    )
+
+
+def lift_clip(name: str = "lift") -> AnimationClip:
+    """The root rises 0 -> 2 m over 2 s."""
+    return AnimationClip(
+        name, [Channel(0, "translation", Track([0.0, 2.0], [[0, 0, 0], [0, 2.0, 0]]))]
+    )
+
+
+def bar_model() -> Model:
+    """A 2-joint bar: the lower half follows j0, the upper half j1."""
+    shape = box(0.2, 2.0, 0.2)
+    positions = shape.positions + np.array([0.0, 1.0, 0.0], np.float32)
+    joints = np.zeros((len(positions), 4), np.uint16)
+    joints[:, 0] = positions[:, 1] > 1.0
+    weights = np.zeros((len(positions), 4), np.float32)
+    weights[:, 0] = 1.0
+    mesh = MeshData(positions, shape.normals, shape.uvs, shape.indices, "bar", joints, weights)
+    skeleton = chain(3)
+    return Model([ModelPart(mesh, Material())], "bar", skeleton, [bend_clip()])
+
+
+def triangle_model() -> Model:
+    mesh = MeshData(
+        positions=[[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+        normals=[[0, 0, 1]] * 3,
+        uvs=[[0, 0], [1, 0], [0, 1]],
+        indices=[0, 1, 2],
+    )
+    return Model([ModelPart(mesh, Material())])
+
+
+def face_normals(mesh: MeshData) -> np.ndarray:
+    tri = mesh.indices.reshape(-1, 3)
+    p = mesh.positions.astype(np.float64)
+    return np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]])
+
+
+def assert_well_formed(mesh: MeshData) -> None:
+    """Indices in range, unit normals, no degenerate triangles, winding agrees with normals."""
+    assert mesh.triangle_count > 0
+    assert int(mesh.indices.max()) < len(mesh.positions)
+    assert np.all(np.isfinite(mesh.positions)) and np.all(np.isfinite(mesh.uvs))
+    np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-5)
+    faces = face_normals(mesh)
+    assert np.linalg.norm(faces, axis=1).min() > 1e-9, "degenerate triangle"
+    corner_normals = mesh.normals[mesh.indices.reshape(-1, 3)]
+    agreement = np.einsum("fj,fkj->fk", faces, corner_normals)
+    assert agreement.min() > 0, "a triangle winds against its vertex normals"
+
+
+def row_of_trees(depths, quality: QualitySettings | None = None, far: float = 500.0) -> World:
+    """A camera at the origin looking down -Z at trees (a box with a stand-in) at ``depths``,
+    with ``quality`` (none: the defaults)."""
+    from engine.assets.mesh import Material, ModelPart
+
+    fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
+    tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
+    world = make_world()
+    if quality is not None:
+        world.set_resource(quality)
+    camera = world.create_entity(Transform(position=(0.0, 1.0, 0.0)), Camera(far=far))
+    world.resource(ActiveCamera).entity = camera
+    for z in depths:
+        world.create_entity(Transform(position=(0.0, 0.0, -z)), MeshRenderer(tree))
+    tick(world, TransformSystem())
+    return world
+
+
+DEJAVU = Path("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
+
+
+def dejavu_font() -> Path:
+    if not DEJAVU.is_file():
+        pytest.skip(f"no TrueType font to generate from at {DEJAVU}")
+    return DEJAVU
