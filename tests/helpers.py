@@ -105,13 +105,16 @@ def assert_well_formed(mesh: MeshData) -> None:
     assert agreement.min() > 0, "a triangle winds against its vertex normals"
 
 
-def row_of_trees(depths, quality: QualitySettings | None = None, far: float = 500.0) -> World:
-    """A camera at the origin looking down -Z at trees (a box with a stand-in) at ``depths``,
-    with ``quality`` (none: the defaults)."""
-    from engine.assets.mesh import Material, ModelPart
-
+def tree_model() -> Model:
+    """A stand-in tree: one box part with a coarse stand-in (another box) for distance."""
     fine, coarse = box(1.0, 1.0, 1.0), box(1.0, 1.0, 1.0)
-    tree = Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
+    return Model([ModelPart(fine, Material(name="tree"), lod_mesh=coarse)])
+
+
+def row_of_trees(depths, quality: QualitySettings | None = None, far: float = 500.0) -> World:
+    """A camera at the origin looking down -Z at trees (``tree_model``) at ``depths``,
+    with ``quality`` (none: the defaults)."""
+    tree = tree_model()
     world = make_world()
     if quality is not None:
         world.set_resource(quality)

@@ -2,13 +2,13 @@
 
 import numpy as np
 
-from engine.bench.presets import forest_tree
 from engine.frame.queue import Batch
 from engine.render.passes.shadow import caster_mesh
+from tests.helpers import tree_model
 
 
 def _batch(palettes: np.ndarray | None) -> tuple[Batch, object]:
-    part = forest_tree(0).parts[1]
+    part = tree_model().parts[0]
     rows = np.zeros(1, np.int64)
     batch = Batch(part.mesh, part.material, rows, part.matrix, lod_mesh=part.lod_mesh)
     batch.palettes = palettes
