@@ -82,7 +82,7 @@ def _renderers(model: Model, atlas, count: int, cast_shadows: bool) -> list[Mesh
 
 
 def _atlas_int(values: np.ndarray) -> np.ndarray:
-    if values.dtype.kind not in "iuf":  # bools, strings, objects: not atlas cells
+    if values.dtype.kind not in "biuf":  # strings, objects: not numbers at all
         raise TypeError(f"atlas_index must hold integers, got dtype {values.dtype}")
     whole = values.dtype.kind in "iu" or (
         values.dtype.kind == "f" and np.all(np.isfinite(values)) and np.all(values % 1 == 0)

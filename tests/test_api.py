@@ -156,9 +156,10 @@ def test_a_mesh_renderer_wraps_a_mesh_and_refuses_what_it_cannot_draw():
         ng.MeshRenderer(3)
     with pytest.raises(ValueError, match="atlas_index"):  # as place_instances(atlas_index=1.5)
         ng.MeshRenderer(model, atlas_index=1.5)
-    for not_a_number in (True, "2"):
-        with pytest.raises(TypeError, match="atlas_index must be an integer"):
-            ng.MeshRenderer(model, atlas_index=not_a_number)
+    with pytest.raises(ValueError, match="atlas_index"):  # as create_entities(True) is
+        ng.MeshRenderer(model, atlas_index=True)
+    with pytest.raises(TypeError, match="atlas_index must be an integer"):
+        ng.MeshRenderer(model, atlas_index="2")
     with pytest.raises(ValueError, match="atlas_index"):
         ng.MeshRenderer(model, atlas_index=-1)
     import numpy as np

@@ -48,10 +48,11 @@ class MeshRenderer:
 
 
 def _whole(value: object) -> int:
-    """An atlas index as an int, by the rule place_instances follows too: what is not a
-    number (a bool, a string) is a TypeError; a number that is not whole, a ValueError."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    """An atlas index as an int, by the rule the engine's counts and indices follow
+    (place_instances, create_entities, terrain resolutions): what is not a number at all
+    is a TypeError; a number that is not whole, or a bool, a ValueError."""
+    if not isinstance(value, numbers.Real):
         raise TypeError(f"MeshRenderer atlas_index must be an integer, got {value!r}")
-    if not float(value).is_integer():
+    if isinstance(value, bool) or not float(value).is_integer():
         raise ValueError(f"MeshRenderer atlas_index must be a whole number >= 0, got {value!r}")
     return int(value)
