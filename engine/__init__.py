@@ -19,24 +19,33 @@ from engine.components import (
     DirectionalLight,
     Emitter,
     FreeFlyController,
+    GuiButton,
+    GuiGroup,
+    GuiImage,
+    GuiNode,
+    GuiPanel,
     MeshRenderer,
     OnTerrain,
     OrbitController,
     PointLight,
+    PreviewWindow,
     Skeleton,
     Sky,
     Terrain,
     TerrainLayer,
+    TextBox,
+    TextLabel,
     Transform,
     WaterSurface,
 )
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
+from engine.gui.layout import Place
 from engine.instances import place_instances
-from engine.particles.flicker import FlickerSystem
+from engine.particles.flicker import FlickerLight, FlickerSystem
 from engine.picking import RaycastHit
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
-from engine.spawning import spawn
+from engine.spawning import rotation, spawn
 from engine.systems.animation import AnimationSystem
 from engine.systems.base import (
     FRAME_STAGES,
@@ -89,8 +98,14 @@ __all__ = [
     "EngineError",
     "Environment",
     "ExtractionSystem",
+    "FlickerLight",
     "FlickerSystem",
     "FreeFlyController",
+    "GuiButton",
+    "GuiGroup",
+    "GuiImage",
+    "GuiNode",
+    "GuiPanel",
     "GuiRenderSystem",
     "GuiSystem",
     "ImageData",
@@ -104,8 +119,10 @@ __all__ = [
     "OrbitController",
     "ParticleRenderSystem",
     "ParticleSystem",
+    "Place",
     "PointLight",
     "PreviewSystem",
+    "PreviewWindow",
     "QualitySettings",
     "RaycastHit",
     "RenderSystem",
@@ -122,6 +139,8 @@ __all__ = [
     "TerrainFollowSystem",
     "TerrainLayer",
     "TerrainSystem",
+    "TextBox",
+    "TextLabel",
     "TimeOfDay",
     "Transform",
     "TransformSystem",
@@ -135,6 +154,7 @@ __all__ = [
     "load_image",
     "load_model",
     "place_instances",
+    "rotation",
     "spawn",
 ]
 

@@ -26,6 +26,8 @@ from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
+from engine.render.pass_stages import PassWhich
+from engine.render.passes.base import RenderPass
 from engine.render.renderer import Renderer
 from engine.resolution import DynamicResolution
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
@@ -82,6 +84,7 @@ class App:
         self.stats = FrameStats()
         self.frames_done = 0
         self._pending: tuple | None = None  # (queue, target) of the frame begun, not finished
+        self._stopping = False  # stop() was called: run returns after this frame
         self._window = None
         self._target: RenderTarget
         self._open_context(title, vsync)
@@ -177,6 +180,28 @@ class App:
         """Put ``system`` in the place of the one matching ``which`` (by default, the one of
         its own type)."""
         return self._schedule_for(system).replace(system, which)
+
+    def add_pass(
+        self, render_pass: RenderPass, stage: str, before: PassWhich | None = None
+    ) -> RenderPass:
+        """Draw ``render_pass`` every frame from the next one, at the end of ``stage``
+        (``"pre"``, ``"scene"``, ``"surface"``, ``"transparent"``, ``"post"``, ``"overlay"``)
+        or just before the pass matching ``before`` in it. A ValueError names an unknown
+        stage or a pass name already taken; a TypeError, what is not a RenderPass."""
+        return self.renderer.add_pass(render_pass, stage, before)
+
+    def get_pass(self, which: PassWhich) -> RenderPass | None:
+        """The render pass of that type or name (e.g. ``"shadow"``), or None."""
+        return self.renderer.passes.get(which)
+
+    def remove_pass(self, which: PassWhich) -> RenderPass:
+        """Stop drawing a pass (its GPU objects are released); a KeyError if there is none."""
+        return self.renderer.remove_pass(which)
+
+    def replace_pass(self, render_pass: RenderPass, which: PassWhich | None = None) -> RenderPass:
+        """Draw ``render_pass`` in the place of the one matching ``which`` (by default, the
+        one of its name); a KeyError if there is none."""
+        return self.renderer.replace_pass(render_pass, which)
 
     def _schedule_for(self, system: AnySystem):
         return self.extraction if isinstance(system, ExtractionSystem) else self.scheduler
@@ -312,12 +337,23 @@ class App:
         """Run until the window closes, or for ``frames`` frames (always, headless)."""
         if frames is not None and frames < 0:
             raise ValueError("frames must be >= 0")
-        if self._window is None:
+        try:
+            if self._window is not None:
+                return self._run_window(frames)
             for _ in range(1 if frames is None else frames):
                 self.frame(self.fixed.step)
+                if self._stopping:
+                    break
             self.complete_frame()
             return self.stats
-        return self._run_window(frames)
+        finally:
+            self._stopping = False
+
+    def stop(self) -> None:
+        """End ``run`` once the frame in progress is drawn (a Quit button's ``on_click``, a
+        script that is done); the App stays open, so ``screenshot`` and ``run`` still work,
+        until ``close``."""
+        self._stopping = True
 
     def _run_window(self, frames: int | None) -> FrameStats:
         import pyglet
@@ -333,7 +369,7 @@ class App:
             window.switch_to()
             self.frame(now - last[0])
             last[0] = now
-            if frames is not None and self.frames_done >= frames:
+            if self._stopping or (frames is not None and self.frames_done >= frames):
                 self.complete_frame()  # the last frame, which no later one will show
                 pyglet.app.exit()
 

@@ -32,9 +32,11 @@ class _Group:
 
 
 class AnimationSystem(System):
-    """Poses every Skeleton each step (see the module's notes). An Animator on an entity
-    with no Skeleton has nothing to pose: the first time each such entity is seen, one
-    warning names it and the fix, rather than the character silently standing still."""
+    """Poses every Skeleton each fixed step from its Animator (clips sampled, cross-fades
+    blended), one numpy batch per shared skeleton; see the module's docstring. An Animator
+    on an entity with no Skeleton has nothing to pose: the first time each such entity is
+    seen, one warning names it and the fix, rather than the character silently standing
+    still."""
 
     stage = "animation"
 
