@@ -7,14 +7,13 @@ from __future__ import annotations
 import pytest
 
 from engine.app import App
-from engine.components import Animator, Transform
+from engine.components import Animator, CharacterController, Transform
 from engine.gui.state import GuiState
 from engine.resources import Input
 from engine.systems.base import System
 from engine.systems.shadow import ShadowSettings
 from engine.testing import click, hold_key, move_mouse, release_key, run_frames, tap_key
 from game.interface import add_interface
-from game.player import PlayerController
 from game.scene import Population, build_scene
 from tests.conftest import require_gl
 
@@ -38,7 +37,7 @@ def test_holding_w_walks_the_hiker_and_letting_go_stops_it(demo):
     app, _ = demo
     follows = [s for s in app.scheduler.systems if type(s).__name__ == "TerrainFollowSystem"]
     assert len(follows) == 1  # the App's own: the demo adds none of its own
-    ((player, _),) = app.world.get_components(PlayerController, Animator)
+    ((player, _),) = app.world.get_components(CharacterController, Animator)
     start = app.world.component(player, Transform).position.copy()
     hold_key(app, "w")
     run_frames(app, 20)
