@@ -12,32 +12,10 @@ import itertools
 import numpy as np
 
 from engine.components.transform import Transform, bound_transforms
+from engine.math.transforms import compose_matrices
 
 _GROW = 2
 _IDENTITY = np.eye(4, dtype=np.float32)
-
-
-def compose_matrices(
-    pos: np.ndarray, rot: np.ndarray, scale: np.ndarray, dtype: type = np.float32
-) -> np.ndarray:
-    """T * R * S for arrays of positions (N,3), quaternions xyzw (N,4) and scales (N,3)."""
-    n = len(pos)
-    q = rot / np.maximum(np.linalg.norm(rot, axis=1, keepdims=True), 1e-12)
-    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    m = np.zeros((n, 4, 4), dtype=dtype)
-    m[:, 0, 0] = 1 - 2 * (y * y + z * z)
-    m[:, 0, 1] = 2 * (x * y - z * w)
-    m[:, 0, 2] = 2 * (x * z + y * w)
-    m[:, 1, 0] = 2 * (x * y + z * w)
-    m[:, 1, 1] = 1 - 2 * (x * x + z * z)
-    m[:, 1, 2] = 2 * (y * z - x * w)
-    m[:, 2, 0] = 2 * (x * z - y * w)
-    m[:, 2, 1] = 2 * (y * z + x * w)
-    m[:, 2, 2] = 1 - 2 * (x * x + y * y)
-    m[:, :3, :3] *= scale[:, None, :]
-    m[:, :3, 3] = pos
-    m[:, 3, 3] = 1.0
-    return m
 
 
 def transform_arrays(

@@ -1,27 +1,19 @@
-"""Vectorised quaternion helpers for animation, (x, y, z, w) order as glTF and Transform store them.
+"""Quaternion interpolation for animation, (x, y, z, w) order as glTF and Transform store them.
 
-engine.math.matrices works on one quaternion at a time; posing a skeleton interpolates
-hundreds per frame, so everything here takes arrays of any leading shape (..., 4) and
-does one numpy pass, with no Python loop over joints or keys.
+Posing a skeleton interpolates hundreds per frame, so slerp takes arrays of any leading shape
+(..., 4) and does one numpy pass, with no Python loop over joints or keys. The other
+quaternion helpers (``quat_normalize`` among them) live in engine.math.quaternions.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from engine.math.quaternions import quat_normalize
+
 NLERP_DOT = 0.9995
 """Above this |dot| the two rotations are so close that sin(theta) loses precision, and a
 normalised lerp is within float rounding of the true slerp, so slerp takes that path."""
-
-
-def quat_normalize(q: np.ndarray) -> np.ndarray:
-    """Unit quaternions of ``q`` (..., 4); a zero quaternion becomes the identity, not NaN."""
-    q = np.asarray(q, dtype=np.float64)
-    norm = np.linalg.norm(q, axis=-1, keepdims=True)
-    identity = np.zeros_like(q)
-    identity[..., 3] = 1.0
-    tiny = norm <= 1e-12
-    return np.where(tiny, identity, q / np.where(tiny, 1.0, norm))
 
 
 def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray | float) -> np.ndarray:

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine.errors import AssetError
-from engine.transform_store import compose_matrices
+from engine.math.transforms import compose_matrices
 
 
 def parents_first_order(parents: list[int] | np.ndarray) -> np.ndarray:

@@ -47,13 +47,14 @@ from collada import polylist, triangleset
 from collada import scene as dae_scene
 
 from engine.animation.skeleton import SkeletonData
-from engine.assets.collada_animation import AnimationReader, build_clip, decompose
+from engine.assets.collada_animation import AnimationReader, build_clip
 from engine.assets.collada_unused import without_unused
 from engine.assets.image import read_asset_bytes
 from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.assets.xml_guard import check_xml
 from engine.errors import AssetError
+from engine.math.transforms import decompose
 
 _TO_Y_UP = {
     "Y_UP": np.eye(4),

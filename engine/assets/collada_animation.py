@@ -27,51 +27,11 @@ import numpy as np
 from engine.animation.clip import AnimationClip, Channel
 from engine.animation.sampling import Track
 from engine.errors import AssetError
+from engine.math.transforms import decompose
 
 _SIZES = {"matrix": 16, "translate": 3, "rotate": 4, "scale": 3}
 _MEMBERS = {"X": 0, "Y": 1, "Z": 2, "ANGLE": 3}
 _TARGET = re.compile(r"^([^/]+)/([^./()]+)(?:\.(\w+)|\((\d+)\))?$")
-
-
-def decompose(matrices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(translations, quaternions xyzw, scales) of affine matrices (..., 4, 4), so that
-    T @ R @ S rebuilds them (shear is lost). Scales are the basis columns' lengths; a mirroring
-    matrix gets a negative x scale so the rotation stays proper."""
-    m = np.asarray(matrices, dtype=np.float64)
-    basis = m[..., :3, :3]
-    scales = np.linalg.norm(basis, axis=-2)
-    scales[..., 0] = np.where(np.linalg.det(basis) < 0.0, -scales[..., 0], scales[..., 0])
-    safe = np.where(np.abs(scales) > 1e-12, scales, 1.0)
-    return m[..., :3, 3].copy(), quaternion_from_rotation(basis / safe[..., None, :]), scales
-
-
-def quaternion_from_rotation(r: np.ndarray) -> np.ndarray:
-    """Unit quaternions (x, y, z, w), w >= 0, of rotation matrices (..., 3, 3): from whichever
-    of w, x, y, z is largest, so no division loses precision."""
-    r = np.asarray(r, dtype=np.float64)
-    m00, m11, m22 = r[..., 0, 0], r[..., 1, 1], r[..., 2, 2]
-    d21, d02, d10 = (
-        r[..., 2, 1] - r[..., 1, 2],
-        r[..., 0, 2] - r[..., 2, 0],
-        r[..., 1, 0] - r[..., 0, 1],
-    )
-    s01, s02, s12 = (
-        r[..., 0, 1] + r[..., 1, 0],
-        r[..., 0, 2] + r[..., 2, 0],
-        r[..., 1, 2] + r[..., 2, 1],
-    )
-    candidates = np.stack(
-        [
-            np.stack([d21, d02, d10, 1.0 + m00 + m11 + m22], axis=-1),
-            np.stack([1.0 + m00 - m11 - m22, s01, s02, d21], axis=-1),
-            np.stack([s01, 1.0 - m00 + m11 - m22, s12, d02], axis=-1),
-            np.stack([s02, s12, 1.0 - m00 - m11 + m22, d10], axis=-1),
-        ]
-    )
-    pick = np.argmax(np.stack([m00 + m11 + m22, m00, m11, m22]), axis=0)
-    q = np.take_along_axis(candidates, pick[None, ..., None], axis=0)[0]
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    return np.where(q[..., 3:] < 0.0, -q, q)
 
 
 def element_matrices(tag: str, values: np.ndarray) -> np.ndarray:

@@ -34,6 +34,7 @@ from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart, compute_normals
 from engine.color import GAMMA
 from engine.errors import AssetError
+from engine.math.quaternions import quat_to_matrix
 
 UNLIT_EXTENSION = "KHR_materials_unlit"  # a material drawn as its colour, unlit
 
@@ -89,19 +90,6 @@ def _parse(text: str, path: Path) -> GLTF2:
         raise AssetError(path, f"JSON does not fit glTF ({type(exc).__name__}: {exc})") from exc
 
 
-def _quaternion_matrix(q: np.ndarray) -> np.ndarray:
-    """Rotation matrix of a glTF (x, y, z, w) quaternion, normalised first."""
-    norm = float(np.linalg.norm(q))
-    x, y, z, w = q / norm if norm > 1e-12 else (0.0, 0.0, 0.0, 1.0)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
 class _Builder:
     """State of one load: caches make instanced meshes and shared textures one object each."""
 
@@ -144,9 +132,7 @@ class _Builder:
         if node.translation is not None:
             t[:3, 3] = self._numbers(node.translation, 3, f"node {index} translation")
         if node.rotation is not None:
-            r[:3, :3] = _quaternion_matrix(
-                self._numbers(node.rotation, 4, f"node {index} rotation")
-            )
+            r[:3, :3] = quat_to_matrix(self._numbers(node.rotation, 4, f"node {index} rotation"))
         if node.scale is not None:
             s[:3, :3] = np.diag(self._numbers(node.scale, 3, f"node {index} scale"))
         return t @ r @ s

@@ -23,12 +23,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from engine.animation.clip import AnimationClip, Channel
-from engine.animation.quaternions import quat_normalize
 from engine.animation.sampling import INTERPOLATIONS, Track
 from engine.animation.skeleton import SkeletonData, local_matrices, parents_first_order
 from engine.assets import gltf_accessors as acc
 from engine.assets.mesh import MeshData, ModelPart
 from engine.errors import AssetError
+from engine.math.quaternions import quat_normalize
+from engine.math.transforms import decompose
 
 if TYPE_CHECKING:
     from pathlib import Path
@@ -56,41 +57,6 @@ def normalised_weights(weights: np.ndarray, path: Path, what: str) -> np.ndarray
         vertex = int(np.flatnonzero(total <= 1e-8)[0])
         raise AssetError(path, f"{what}: vertex {vertex} has all-zero weights")
     return (weights / total[:, None]).astype(np.float32)
-
-
-def decompose(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(translation, xyzw rotation, scale) of an affine 4x4 (column vectors), scale being
-    the column norms, with one axis negated when the matrix mirrors."""
-    translation = matrix[:3, 3].astype(np.float64)
-    basis = matrix[:3, :3].astype(np.float64)
-    scale = np.linalg.norm(basis, axis=0)
-    if np.linalg.det(basis) < 0.0:
-        scale[0] = -scale[0]
-    safe = np.where(np.abs(scale) > 1e-12, scale, 1.0)
-    u, _, vt = np.linalg.svd(basis / safe)  # nearest rotation; survives a zero scale axis
-    rotation = u @ vt
-    if np.linalg.det(rotation) < 0.0:
-        u[:, -1] = -u[:, -1]
-        rotation = u @ vt
-    return translation, _quaternion(rotation), scale
-
-
-def _quaternion(m: np.ndarray) -> np.ndarray:
-    """xyzw unit quaternion of a rotation matrix (Shepperd: divide by the largest term)."""
-    trace = m[0, 0] + m[1, 1] + m[2, 2]
-    if trace > 0.0:
-        s = 2.0 * np.sqrt(1.0 + trace)
-        q = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, s / 4]
-    elif m[0, 0] >= m[1, 1] and m[0, 0] >= m[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-        q = [s / 4, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
-    elif m[1, 1] >= m[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
-        q = [(m[0, 1] + m[1, 0]) / s, s / 4, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
-    else:
-        s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
-        q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, s / 4, (m[1, 0] - m[0, 1]) / s]
-    return quat_normalize(np.array(q))
 
 
 class Rig:

@@ -1,10 +1,27 @@
-"""Camera matrices and quaternions, column-vector convention (clip = P @ V @ M @ p)."""
+"""Camera matrices and orientations, column-vector convention (clip = P @ V @ M @ p)."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+# The quaternion builders live in engine.math.quaternions; many callers name them from here.
+from engine.math.quaternions import quat_from_axis_angle, quat_from_matrix, quat_multiply
+
+__all__ = [
+    "forward_from_yaw_pitch",
+    "look_at",
+    "orthographic",
+    "perspective",
+    "quat_from_axis_angle",
+    "quat_from_matrix",
+    "quat_from_yaw_pitch",
+    "quat_look_at",
+    "quat_multiply",
+    "view_from_world",
+    "yaw_pitch_from_quat",
+]
 
 
 def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
@@ -49,28 +66,6 @@ def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray | None = None) -
     return m.astype(np.float32)
 
 
-def quat_from_matrix(m: np.ndarray) -> np.ndarray:
-    """Quaternion (x, y, z, w) of the rotation matrix ``m`` (3x3, or the top-left of a 4x4),
-    with w >= 0."""
-    r = np.asarray(m, dtype=np.float64)[:3, :3]
-    trace = r[0, 0] + r[1, 1] + r[2, 2]
-    if trace > 0:
-        s = 2.0 * math.sqrt(trace + 1.0)
-        q = [(r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, s / 4]
-    elif r[0, 0] > r[1, 1] and r[0, 0] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[0, 0] - r[1, 1] - r[2, 2])
-        q = [s / 4, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s]
-    elif r[1, 1] > r[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + r[1, 1] - r[0, 0] - r[2, 2])
-        q = [(r[0, 1] + r[1, 0]) / s, s / 4, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s]
-    else:
-        s = 2.0 * math.sqrt(1.0 + r[2, 2] - r[0, 0] - r[1, 1])
-        q = [(r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, s / 4, (r[1, 0] - r[0, 1]) / s]
-    quat = np.array(q)
-    quat /= np.linalg.norm(quat)
-    return (quat if quat[3] >= 0 else -quat).astype(np.float32)
-
-
 def quat_look_at(
     eye: np.ndarray, target: np.ndarray, up: tuple[float, float, float] = (0.0, 1.0, 0.0)
 ) -> np.ndarray:
@@ -91,7 +86,7 @@ def quat_look_at(
     right = np.cross(forward, up_v)
     right /= np.linalg.norm(right)
     true_up = np.cross(right, forward)
-    return quat_from_matrix(np.column_stack([right, true_up, -forward]))
+    return quat_from_matrix(np.column_stack([right, true_up, -forward])).astype(np.float32)
 
 
 def yaw_pitch_from_quat(q: np.ndarray) -> tuple[float, float]:
@@ -105,29 +100,6 @@ def yaw_pitch_from_quat(q: np.ndarray) -> tuple[float, float]:
     pitch = math.degrees(math.asin(max(-1.0, min(1.0, fy))))
     yaw = math.degrees(math.atan2(-fx, -fz))
     return yaw, pitch
-
-
-def quat_from_axis_angle(axis: tuple[float, float, float], angle_deg: float) -> np.ndarray:
-    """Quaternion (x, y, z, w) rotating by ``angle_deg`` about ``axis``."""
-    a = np.asarray(axis, dtype=np.float64)
-    a = a / np.linalg.norm(a)
-    half = math.radians(angle_deg) / 2.0
-    return np.array([*(a * math.sin(half)), math.cos(half)], dtype=np.float32)
-
-
-def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product a * b: rotate by b, then by a."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return np.array(
-        [
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw,
-            aw * bw - ax * bx - ay * by - az * bz,
-        ],
-        dtype=np.float32,
-    )
 
 
 def quat_from_yaw_pitch(yaw_deg: float, pitch_deg: float) -> np.ndarray:

@@ -7,12 +7,13 @@ small quaternion helpers every pose is built from (the idle one too) are here wi
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from engine.math.quaternions import axis_angle_quat, quat_multiply
 from game.character.skeleton import ANKLE_Y, HIP_X, HIP_Y, HIPS_Y, SHIN, THIGH
 
 WALK_PERIOD = 1.05  # seconds per cycle: two steps
@@ -21,39 +22,21 @@ WALK_SPEED = 1.25  # metres per second the planted foot moves back in the walk
 RUN_SPEED = 3.0
 
 
-def _quat(axis: Sequence[float], angle: float) -> np.ndarray:
-    """xyzw quaternion turning ``angle`` radians about a unit ``axis``."""
-    half = 0.5 * angle
-    return np.array([*(np.asarray(axis, dtype=np.float64) * math.sin(half)), math.cos(half)])
-
-
 def qx(angle: float) -> np.ndarray:
-    return _quat((1.0, 0.0, 0.0), angle)
+    return axis_angle_quat((1.0, 0.0, 0.0), angle)
 
 
 def qy(angle: float) -> np.ndarray:
-    return _quat((0.0, 1.0, 0.0), angle)
+    return axis_angle_quat((0.0, 1.0, 0.0), angle)
 
 
 def qz(angle: float) -> np.ndarray:
-    return _quat((0.0, 0.0, 1.0), angle)
+    return axis_angle_quat((0.0, 0.0, 1.0), angle)
 
 
 def qmul(*qs: np.ndarray) -> np.ndarray:
     """Hamilton product q1 q2 ... (the rightmost turns first)."""
-    out = np.array([0.0, 0.0, 0.0, 1.0])
-    for q in qs:
-        x1, y1, z1, w1 = out
-        x2, y2, z2, w2 = q
-        out = np.array(
-            [
-                w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-                w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
-                w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-            ]
-        )
-    return out
+    return functools.reduce(quat_multiply, qs, np.array([0.0, 0.0, 0.0, 1.0]))
 
 
 def _qinv(q: np.ndarray) -> np.ndarray:
