@@ -42,23 +42,34 @@ def quat_from_axis_angle(
 
 def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton products a * b (..., 4), broadcast: rotate by b, then by a. The result keeps
-    the inputs' precision (float32 at least)."""
+    the inputs' precision (float32 at least). One pair, what cameras and spawning multiply
+    per call, takes a scalar path: the stacked one costs twice as much for a single product."""
     a = np.asarray(a)
     b = np.asarray(b)
     dtype = np.result_type(a, b, np.float32)
     a = a.astype(dtype, copy=False)
     b = b.astype(dtype, copy=False)
-    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return np.stack(
+    if a.ndim == 1 and b.ndim == 1:
+        ax, ay, az, aw = a
+        bx, by, bz, bw = b
+        stack = np.array
+    else:
+        ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+        bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+        stack = _stack_last
+    return stack(
         [
             aw * bx + ax * bw + ay * bz - az * by,
             aw * by - ax * bz + ay * bw + az * bx,
             aw * bz + ax * by - ay * bx + az * bw,
             aw * bw - ax * bx - ay * by - az * bz,
         ],
-        axis=-1,
+        dtype=dtype,
     )
+
+
+def _stack_last(parts: list[np.ndarray], dtype: np.dtype) -> np.ndarray:
+    return np.stack(parts, axis=-1).astype(dtype, copy=False)
 
 
 def write_rotation(q: np.ndarray, out: np.ndarray) -> None:
