@@ -1,15 +1,15 @@
 """The World: an isolated esper world plus resources and the transform store.
 
 esper keeps its worlds as module-level contexts; each World owns one under a unique name and
-switches to it before every call, so two Worlds (a game and a test's fake world) never share
-entities. Resources are singletons keyed by type (Input, Clock, Settings, ActiveCamera...).
+switches to it (a string compare when it is already current) before every call, so two Worlds
+(a game and a test's fake world) never share entities. Only esper's public API is used, so any
+esper 3.x works. Resources are singletons keyed by type (Input, Clock, Settings, ActiveCamera...).
 """
 
 from __future__ import annotations
 
 import gc
 import itertools
-import operator
 from collections.abc import Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -96,38 +96,34 @@ class World:
         self._activate()
         if positions is not None:  # refused before any entity is made
             positions, rotations, scales = transform_arrays(count, positions, rotations, scales)
-        ids = list(itertools.islice(esper._entity_count, count))
-        entities = np.array(ids, dtype=np.int64)
         if count == 0:
-            return entities
+            return np.zeros(0, dtype=np.int64)
         # Tens of thousands of new containers would set off the cyclic collector many
         # times over (a third of the time at 100,000); none of them can form a cycle.
         collecting = gc.isenabled()
         gc.disable()
         try:
-            self._make(ids, entities, columns, types, positions, rotations, scales)
+            ids = self._make(count, columns, types, positions, rotations, scales)
         finally:
             if collecting:
                 gc.enable()
-        return entities
+        return np.array(ids, dtype=np.int64)
 
-    def _make(self, ids, entities, columns, types, positions, rotations, scales) -> None:
+    def _make(self, count, columns, types, positions, rotations, scales) -> list[int]:
+        """Transform rows first (their Transforms are a column), then one esper
+        ``create_entity`` per row of components, then the rows named by the new ids."""
+        rows: list[int] = []
         if positions is not None:
-            transforms = self.transforms.attach_many(entities, positions, rotations, scales)
+            rows, transforms = self.transforms.reserve_many(count, positions, rotations, scales)
             columns = (transforms, *columns)
             types.insert(0, Transform)
-        if not columns:
-            dicts = [{} for _ in ids]
-        elif len(columns) == 2:
-            a, b = types
-            dicts = [{a: x, b: y} for x, y in zip(*columns, strict=True)]
-        else:
-            dicts = [dict(zip(types, row, strict=True)) for row in zip(*columns, strict=True)]
-        esper._entities.update(zip(ids, dicts, strict=True))
+        create = esper.create_entity
+        ids = list(map(create, *columns)) if columns else [create() for _ in range(count)]
+        if rows:
+            self.transforms.bind_rows(rows, ids)
         for kind in types:
-            esper._components.setdefault(kind, set()).update(ids)
             self._bump(kind)
-        esper.clear_cache()
+        return ids
 
     def delete_entity(self, entity: int) -> None:
         self._activate()
@@ -181,21 +177,16 @@ class World:
         return esper.get_components(*component_types)
 
     def entities_with(self, *component_types: type) -> list[int]:
-        """Ids of the entities holding every one of ``component_types``, in no set order:
-        a set intersection, without the (entity, components) tuples of ``get_components``."""
+        """Ids of the entities holding every one of ``component_types``, in no set order."""
         self._activate()
-        sets = [esper._components.get(t) for t in component_types]
-        if not sets or any(s is None for s in sets):
-            return []
-        sets.sort(key=len)
-        return list(sets[0].intersection(*sets[1:]))
+        if len(component_types) == 1:
+            return [entity for entity, _ in esper.get_component(component_types[0])]
+        return [entity for entity, _ in esper.get_components(*component_types)]
 
     def components_of(self, entities: Iterable[int], component_type: type[C]) -> list[C]:
         """The ``component_type`` component of each of ``entities`` (KeyError if one lacks it)."""
         self._activate()
-        return list(
-            map(operator.itemgetter(component_type), map(esper._entities.__getitem__, entities))
-        )
+        return list(map(esper.component_for_entity, entities, itertools.repeat(component_type)))
 
     def entities(self) -> Iterator[int]:
         self._activate()
