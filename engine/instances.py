@@ -6,7 +6,7 @@
 Each instance is still an entity with a Transform and a MeshRenderer, so everything that works
 on one placed by ``create_entity`` works on these: systems, picking, moving or deleting one
 tree, the render system's batches per model part and map cell. What is bulk is the making:
-N transform rows written from the arrays in one go, the esper entities made with a dict each,
+N transform rows written from the arrays in one go, the entities made with a dict each,
 and one MeshRenderer shared by all instances with the same atlas index (it is frozen, so
 sharing is safe: changing one instance's look is replacing its MeshRenderer).
 """

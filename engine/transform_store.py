@@ -149,33 +149,37 @@ class TransformStore:
         transform._store, transform._row, transform._local = self, row, None
         self._hierarchy_dirty = True
 
-    def reserve_many(
+    def attach_many(
         self,
-        count: int,
+        entities: np.ndarray,
         positions: np.ndarray,
         rotations: np.ndarray | None = None,
         scales: np.ndarray | None = None,
-    ) -> tuple[list[int], list[Transform]]:
-        """``count`` rows written from arrays in one go and the Transforms bound to them: what
-        ``attach`` does for each, without Python per value, before their entities exist (esper
-        numbers an entity only as it makes it, with its components); ``bind_rows`` then names
-        the entities.
+    ) -> list[Transform]:
+        """Rows for ``entities`` (none of them bound yet) written from arrays in one go, and the
+        Transforms bound to them: what ``attach`` does for each, without Python per value.
 
         ``positions`` is (N, 3); ``rotations`` (N, 4) quaternions xyzw or None (identity);
         ``scales`` (N, 3), (N,) or None (1). Rows are taken in the order ``attach`` would take
         them, so placing in bulk and one by one give the same rows.
         """
-        pos, rot, scale = transform_arrays(count, positions, rotations, scales)
-        if count == 0:
-            return [], []
-        taken = self._free[::-1][:count]  # the rows attach would pop, in its order
+        entities = np.asarray(entities, dtype=np.int64).reshape(-1)
+        n = len(entities)
+        pos, rot, scale = transform_arrays(n, positions, rotations, scales)
+        if n == 0:
+            return []
+        entity_list = entities.tolist()
+        distinct = bool(np.all(entities[1:] > entities[:-1])) or len(set(entity_list)) == n
+        if not distinct or not self._entity_row.keys().isdisjoint(entity_list):
+            raise ValueError("attach_many: entities must be distinct and not bound yet")
+        taken = self._free[::-1][:n]  # the rows attach would pop, in its order
         del self._free[len(self._free) - len(taken) :]
-        if len(taken) < count:  # then the grown ones, as attach's doublings would give them
+        if len(taken) < n:  # then the grown ones, as attach's doublings would give them
             capacity = self._cap
-            while capacity - self._cap < count - len(taken):
+            while capacity - self._cap < n - len(taken):
                 capacity *= _GROW
             self._allocate(capacity)
-            rest = count - len(taken)
+            rest = n - len(taken)
             taken += self._free[::-1][:rest]
             del self._free[len(self._free) - rest :]
         rows = np.array(taken, dtype=np.int64)
@@ -184,15 +188,12 @@ class TransformStore:
         self.local[rows, 7:10] = scale
         self._prev[rows] = np.nan
         self.parent[rows] = -1
-        return taken, bound_transforms(self, taken)
-
-    def bind_rows(self, rows: list[int], entities: list[int]) -> None:
-        """Name the entities of rows ``reserve_many`` handed out, which makes them live."""
-        index = np.array(rows, dtype=np.int64)
-        self.entity[index] = entities
-        self.alive[index] = True
-        self._entity_row.update(zip(entities, rows, strict=True))
+        self.entity[rows] = entities
+        self.alive[rows] = True
+        row_list = rows.tolist()
+        self._entity_row.update(zip(entity_list, row_list, strict=True))
         self._hierarchy_dirty = True
+        return bound_transforms(self, row_list)
 
     def detach(self, entity: int, transform: Transform | None = None) -> None:
         """Free the entity's row; the component keeps a local copy of its values."""

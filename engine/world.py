@@ -1,19 +1,24 @@
-"""The World: an isolated esper world plus resources and the transform store.
+"""The World: the entity registry of one scene, plus resources and the transform store.
 
-esper keeps its worlds as module-level contexts; each World owns one under a unique name and
-switches to it (a string compare when it is already current) before every call, so two Worlds
-(a game and a test's fake world) never share entities. Only esper's public API is used, so any
-esper 3.x works. Resources are singletons keyed by type (Input, Clock, Settings, ActiveCamera...).
+The World keeps its own entities and components (a dict of components per entity, a set of
+entities per component type, esper's layout and query order) rather than an esper world:
+esper's public API makes an entity one call at a time and answers "which entities hold these
+types" only through its (entity, components) lists, rebuilt after every change, which made
+placing 100,000 entities 1.7 times as slow and finding the drawn ones after a change over
+100 times as slow (see the note of issue 27); and esper keeps its worlds as module-level
+state that every call would first switch. Two Worlds (a game and a test's fake world) never
+share entities. Resources are singletons keyed by type (Input, Clock, Settings,
+ActiveCamera...).
 """
 
 from __future__ import annotations
 
 import gc
 import itertools
+import operator
 from collections.abc import Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
 
-import esper
 import numpy as np
 
 from engine.components.transform import Transform
@@ -24,22 +29,36 @@ if TYPE_CHECKING:
 
 C = TypeVar("C")
 R = TypeVar("R")
-_names = itertools.count(1)
+
+
+class _CollectorOff:
+    """Tens of thousands of new containers (an entity's dict, a query's tuples) would set off
+    the cyclic collector many times over (a third to two thirds of the time at 100,000);
+    none of them can form a cycle, so bulk work runs with it paused. A class rather than a
+    generator, whose finishing would allocate (and so collect) right after resuming it."""
+
+    def __enter__(self) -> None:
+        self.collecting = gc.isenabled()
+        gc.disable()
+
+    def __exit__(self, *_: object) -> None:
+        if self.collecting:
+            gc.enable()
 
 
 class World:
     """Entities, components and resources of one scene."""
 
     def __init__(self) -> None:
-        self.name = f"engine-world-{next(_names)}"
         self.transforms = TransformStore()
+        self._ids = itertools.count(1)
+        self._entities: dict[int, dict[type, Any]] = {}
+        self._members: dict[type, set[int]] = {}
+        self._single_cache: dict[type, list[tuple[int, Any]]] = {}
+        self._query_cache: dict[tuple[type, ...], list[tuple[int, tuple[Any, ...]]]] = {}
+        self._stale = False  # the caches, cleared at the next query after a change
         self._resources: dict[type, Any] = {}
         self._generations: dict[type, int] = {}
-        self._activate()
-
-    def _activate(self) -> None:
-        if esper.current_world != self.name:
-            esper.switch_world(self.name)
 
     def _bump(self, component_type: type) -> None:
         self._generations[component_type] = self._generations.get(component_type, 0) + 1
@@ -51,8 +70,9 @@ class World:
     # entities and components
 
     def create_entity(self, *components: Any) -> int:
-        self._activate()
-        entity = esper.create_entity()
+        entity = next(self._ids)
+        self._entities[entity] = {}
+        self._stale = True
         for component in components:
             self.add_component(entity, component)
         return entity
@@ -93,63 +113,73 @@ class World:
             types.append(kind)
         if positions is None and (rotations is not None or scales is not None):
             raise ValueError("rotations and scales need positions")
-        self._activate()
         if positions is not None:  # refused before any entity is made
             positions, rotations, scales = transform_arrays(count, positions, rotations, scales)
         if count == 0:
             return np.zeros(0, dtype=np.int64)
-        # Tens of thousands of new containers would set off the cyclic collector many
-        # times over (a third of the time at 100,000); none of them can form a cycle.
-        collecting = gc.isenabled()
-        gc.disable()
-        try:
-            ids = self._make(count, columns, types, positions, rotations, scales)
-        finally:
-            if collecting:
-                gc.enable()
-        return np.array(ids, dtype=np.int64)
+        ids = list(itertools.islice(self._ids, count))
+        entities = np.array(ids, dtype=np.int64)
+        with _CollectorOff():
+            self._make(ids, entities, columns, types, positions, rotations, scales)
+        return entities
 
-    def _make(self, count, columns, types, positions, rotations, scales) -> list[int]:
-        """Transform rows first (their Transforms are a column), then one esper
-        ``create_entity`` per row of components, then the rows named by the new ids."""
-        rows: list[int] = []
+    def _make(self, ids, entities, columns, types, positions, rotations, scales) -> None:
         if positions is not None:
-            rows, transforms = self.transforms.reserve_many(count, positions, rotations, scales)
+            transforms = self.transforms.attach_many(entities, positions, rotations, scales)
             columns = (transforms, *columns)
             types.insert(0, Transform)
-        create = esper.create_entity
-        ids = list(map(create, *columns)) if columns else [create() for _ in range(count)]
-        if rows:
-            self.transforms.bind_rows(rows, ids)
+        if not columns:
+            dicts = [{} for _ in ids]
+        elif len(columns) == 2:
+            a, b = types
+            dicts = [{a: x, b: y} for x, y in zip(*columns, strict=True)]
+        else:
+            dicts = [dict(zip(types, row, strict=True)) for row in zip(*columns, strict=True)]
+        self._entities.update(zip(ids, dicts, strict=True))
         for kind in types:
+            self._members.setdefault(kind, set()).update(ids)
             self._bump(kind)
-        return ids
+        self._stale = True
 
     def delete_entity(self, entity: int) -> None:
-        self._activate()
-        for component in esper.components_for_entity(entity):
+        """Remove ``entity`` and all its components at once (KeyError if it does not exist)."""
+        components = self._entities.pop(entity)
+        for kind, component in components.items():
+            self._leave(entity, kind)
             self._on_remove(entity, component)
-        esper.delete_entity(entity, immediate=True)
+        self._stale = True
 
     def entity_exists(self, entity: int) -> bool:
-        self._activate()
-        return esper.entity_exists(entity)
+        return entity in self._entities
 
     def add_component(self, entity: int, component: Any) -> None:
-        self._activate()
-        previous = esper.try_component(entity, type(component))
+        """Give ``entity`` ``component``, replacing one of the same type (KeyError if the
+        entity does not exist)."""
+        components = self._entities[entity]
+        kind = type(component)
+        previous = components.get(kind)
         if previous is not None:
             self._on_remove(entity, previous)
         if isinstance(component, Transform):
             self.transforms.attach(entity, component)
-        esper.add_component(entity, component)
-        self._bump(type(component))
+        components[kind] = component
+        self._members.setdefault(kind, set()).add(entity)
+        self._stale = True
+        self._bump(kind)
 
     def remove_component(self, entity: int, component_type: type[C]) -> C:
-        self._activate()
-        component = esper.remove_component(entity, component_type)
+        """Take ``component_type`` off ``entity`` and return it (KeyError if it has none)."""
+        component = self._entities[entity].pop(component_type)
+        self._leave(entity, component_type)
+        self._stale = True
         self._on_remove(entity, component)
         return component
+
+    def _leave(self, entity: int, kind: type) -> None:
+        members = self._members[kind]
+        members.discard(entity)
+        if not members:
+            del self._members[kind]
 
     def _on_remove(self, entity: int, component: Any) -> None:
         if isinstance(component, Transform):
@@ -157,40 +187,79 @@ class World:
         self._bump(type(component))
 
     def component(self, entity: int, component_type: type[C]) -> C:
-        self._activate()
-        return esper.component_for_entity(entity, component_type)
+        return self._entities[entity][component_type]
 
     def try_component(self, entity: int, component_type: type[C]) -> C | None:
-        self._activate()
-        return esper.try_component(entity, component_type)
+        components = self._entities.get(entity)
+        return None if components is None else components.get(component_type)
 
     def has_component(self, entity: int, component_type: type) -> bool:
-        self._activate()
-        return esper.has_component(entity, component_type)
+        return component_type in self._entities[entity]
+
+    def _fresh(self) -> None:
+        if self._stale:
+            self._single_cache.clear()
+            self._query_cache.clear()
+            self._stale = False
 
     def get_component(self, component_type: type[C]) -> list[tuple[int, C]]:
-        self._activate()
-        return esper.get_component(component_type)
+        """(entity, component) for every entity holding ``component_type``, in no set order.
+        The list is shared until the next change: read it, do not modify it."""
+        self._fresh()
+        cached = self._single_cache.get(component_type)
+        if cached is None:
+            entities = self._entities
+            members = self._members.get(component_type, ())
+            cached = [(e, entities[e][component_type]) for e in members]
+            self._single_cache[component_type] = cached
+        return cached
 
     def get_components(self, *component_types: type) -> list[tuple[int, tuple[Any, ...]]]:
-        self._activate()
-        return esper.get_components(*component_types)
+        """(entity, (components...)) for every entity holding all of ``component_types``, in
+        no set order; shared until the next change like :meth:`get_component`'s."""
+        self._fresh()
+        cached = self._query_cache.get(component_types)
+        if cached is None:
+            cached = self._query_cache[component_types] = self._query(component_types)
+        return cached
+
+    def _query(self, component_types: tuple[type, ...]) -> list[tuple[int, tuple[Any, ...]]]:
+        """Walk the smallest member set, checking the other types in each entity's dict (the
+        walk and order esper's query has), one C-level get of the components per entity."""
+        sets = [self._members.get(kind) for kind in component_types]
+        if not sets or any(s is None for s in sets):
+            return []
+        smallest = min(sets, key=len)
+        entities = self._entities
+        get = operator.itemgetter(*component_types)
+        if len(component_types) == 1:
+            kind = component_types[0]
+            return [(e, (entities[e][kind],)) for e in smallest]
+        others = [k for k, s in zip(component_types, sets, strict=True) if s is not smallest]
+        with _CollectorOff():
+            if len(others) == 1:
+                other = others[0]
+                return [(e, get(held)) for e in smallest if other in (held := entities[e])]
+            needed = frozenset(others)
+            return [(e, get(held)) for e in smallest if (held := entities[e]).keys() >= needed]
 
     def entities_with(self, *component_types: type) -> list[int]:
-        """Ids of the entities holding every one of ``component_types``, in no set order."""
-        self._activate()
-        if len(component_types) == 1:
-            return [entity for entity, _ in esper.get_component(component_types[0])]
-        return [entity for entity, _ in esper.get_components(*component_types)]
+        """Ids of the entities holding every one of ``component_types``, in no set order:
+        a set intersection, without the (entity, components) tuples of ``get_components``."""
+        sets = [self._members.get(t) for t in component_types]
+        if not sets or any(s is None for s in sets):
+            return []
+        sets.sort(key=len)
+        return list(sets[0].intersection(*sets[1:]))
 
     def components_of(self, entities: Iterable[int], component_type: type[C]) -> list[C]:
         """The ``component_type`` component of each of ``entities`` (KeyError if one lacks it)."""
-        self._activate()
-        return list(map(esper.component_for_entity, entities, itertools.repeat(component_type)))
+        return list(
+            map(operator.itemgetter(component_type), map(self._entities.__getitem__, entities))
+        )
 
     def entities(self) -> Iterator[int]:
-        self._activate()
-        return iter(list(esper.get_entities()))
+        return iter(list(self._entities))
 
     # queries
 
@@ -226,8 +295,8 @@ class World:
         return self._resources.get(resource_type)
 
     def close(self) -> None:
-        """Drop the esper context; the World must not be used afterwards."""
-        if esper.current_world == self.name:
-            esper.switch_world("default")
-        if self.name in esper.list_worlds():
-            esper.delete_world(self.name)
+        """Drop every entity and component at once; the World must not be used afterwards."""
+        self._entities.clear()
+        self._members.clear()
+        self._single_cache.clear()
+        self._query_cache.clear()

@@ -128,7 +128,7 @@ class Transform:
 
 def bound_transforms(store: TransformStore, rows: list[int]) -> list[Transform]:
     """Transforms already bound to ``rows`` of ``store`` (which holds their values): what
-    ``TransformStore.reserve_many`` hands out, made without ``__init__``'s local copy."""
+    ``TransformStore.attach_many`` hands out, made without ``__init__``'s local copy."""
     new = Transform.__new__
     out = []
     append = out.append
