@@ -17,8 +17,8 @@ from pygltflib import GLTF2
 
 from engine.animation.posing import GroupPose, pose_at, pose_matrices
 from engine.assets.gltf import load_gltf
-from engine.math.transforms import decompose
 from engine.assets.mesh import Model
+from engine.math.transforms import decompose
 from tests.conftest import require_testdata
 from tests.test_gltf import F32, I8, TRIANGLE, U8, U16, _Doc, _refused
 
