@@ -5,10 +5,9 @@ entities per component type, esper's layout and query order) rather than an espe
 esper's public API makes an entity one call at a time and answers "which entities hold these
 types" only through its (entity, components) lists, rebuilt after every change, which made
 placing 100,000 entities 1.7 times as slow and finding the drawn ones after a change over
-100 times as slow (see the note of issue 27); and esper keeps its worlds as module-level
-state that every call would first switch. Two Worlds (a game and a test's fake world) never
-share entities. Resources are singletons keyed by type (Input, Clock, Settings,
-ActiveCamera...).
+100 times as slow; and esper keeps its worlds as module-level state that every call would
+first switch. Two Worlds (a game and a test's fake world) never share entities. Resources
+are singletons keyed by type (Input, Clock, Settings, ActiveCamera...).
 """
 
 from __future__ import annotations
@@ -231,10 +230,10 @@ class World:
             return []
         smallest = min(sets, key=len)
         entities = self._entities
-        get = operator.itemgetter(*component_types)
         if len(component_types) == 1:
             kind = component_types[0]
             return [(e, (entities[e][kind],)) for e in smallest]
+        get = operator.itemgetter(*component_types)
         others = [k for k, s in zip(component_types, sets, strict=True) if s is not smallest]
         with _CollectorOff():
             if len(others) == 1:
