@@ -209,7 +209,8 @@ class World:
         if cached is None:
             entities = self._entities
             members = self._members.get(component_type, ())
-            cached = [(e, entities[e][component_type]) for e in members]
+            with _CollectorOff():
+                cached = [(e, entities[e][component_type]) for e in members]
             self._single_cache[component_type] = cached
         return cached
 

@@ -23,7 +23,16 @@ from engine.math.quaternions import (
 from engine.math.transforms import compose_matrices, decompose
 
 finite = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
-quats = arrays(np.float64, 4, elements=finite).filter(lambda q: np.linalg.norm(q) > 0.1)
+
+
+def _away_from_zero(q: np.ndarray) -> np.ndarray:
+    """Rows too short to be a rotation (hypothesis starts from zeros) get w = 1 added,
+    rather than being filtered out, which would fail hypothesis's health check."""
+    short = np.linalg.norm(q, axis=-1, keepdims=True) <= 0.1
+    return np.where(short, q + np.array([0.0, 0.0, 0.0, 1.0]), q)
+
+
+quats = arrays(np.float64, 4, elements=finite).map(_away_from_zero)
 vectors = arrays(np.float64, 3, elements=st.floats(-100.0, 100.0))
 scales = arrays(np.float64, 3, elements=st.floats(0.05, 20.0))
 
@@ -164,11 +173,7 @@ def test_decompose_agrees_with_the_loaders_old_ones(
 
 
 @settings(max_examples=25)
-@given(
-    arrays(np.float64, (6, 4), elements=finite).filter(
-        lambda q: (np.linalg.norm(q, axis=1) > 0.1).all()
-    )
-)
+@given(arrays(np.float64, (6, 4), elements=finite).map(_away_from_zero))
 def test_batches_give_what_one_at_a_time_gives(qs: np.ndarray) -> None:
     batched = quat_from_matrix(quat_to_matrix(qs.reshape(2, 3, 4)))
     assert batched.shape == (2, 3, 4)
