@@ -17,8 +17,8 @@ from pygltflib import GLTF2
 
 from engine.animation.posing import GroupPose, pose_at, pose_matrices
 from engine.assets.gltf import load_gltf
-from engine.assets.gltf_animation import decompose
 from engine.assets.mesh import Model
+from engine.math.transforms import decompose
 from tests.conftest import require_testdata
 from tests.documents import F32, I8, TRIANGLE, U8, U16, GltfDoc, refused_gltf
 
