@@ -18,6 +18,7 @@ from engine.bench.ticks import (
     TransformData,
     engine_transform_world,
     run_ticks,
+    tick_benchmarks,
 )
 from engine.cli import run_cli
 from engine.components import Transform
@@ -40,7 +41,7 @@ def test_ticks_writes_one_row_per_system_and_count(tmp_path):
         ("transform", 200),
         ("transform", 300),
     ]
-    assert len(rows) == 2 * len(TICK_BENCHMARKS)
+    assert len(rows) == 2 * len(tick_benchmarks())
     for row in rows:
         assert {"system", "entities", "ms", "naive_ms"} <= row.keys()
         assert row["ms"] > 0 and row["naive_ms"] > 0

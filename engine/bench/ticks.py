@@ -7,6 +7,7 @@ A system joins the table by registering ``fn(count, repeats) -> (ms, naive_ms)``
 
 from __future__ import annotations
 
+import importlib
 import itertools
 import statistics
 import time
@@ -32,6 +33,13 @@ TICK_BENCHMARKS: dict[str, TickBenchmark] = {}
 # Each benchmark's own entity counts when ``--counts`` is not given (a character costs what
 # thousands of plain transforms do).
 TICK_COUNTS: dict[str, tuple[int, ...]] = {}
+# Modules whose rows register themselves (with register_tick_benchmark) when imported.
+TICK_MODULES = (
+    "engine.bench.animation_ticks",
+    "engine.bench.gui_ticks",
+    "engine.bench.instance_ticks",
+    "engine.bench.particle_ticks",
+)
 
 
 def register_tick_benchmark(
@@ -46,6 +54,14 @@ def register_tick_benchmark(
         return fn
 
     return register
+
+
+def tick_benchmarks() -> dict[str, TickBenchmark]:
+    """Every row of ``ticks``: the modules of :data:`TICK_MODULES` are imported first, here
+    rather than at the top, because they import this module's helpers (a cycle otherwise)."""
+    for module in TICK_MODULES:
+        importlib.import_module(module)
+    return TICK_BENCHMARKS
 
 
 def naive_repeats(count: int, repeats: int) -> int:
@@ -219,7 +235,7 @@ def run_ticks(counts: Sequence[int] | None, repeats: int) -> list[dict]:
     """One row per registered benchmark and entity count (``counts``, or each benchmark's
     own when None)."""
     rows = []
-    for name, bench in TICK_BENCHMARKS.items():
+    for name, bench in tick_benchmarks().items():
         for count in TICK_COUNTS[name] if counts is None else counts:
             ms, naive_ms = bench(count, repeats)
             rows.append(
@@ -260,6 +276,3 @@ def tick_footer() -> str:
         f" repeats would pass {NAIVE_BUDGET:,} (the repeats/naive column)"
     )
 
-
-# Rows defined elsewhere register themselves on import (they import the helpers above).
-from engine.bench import animation_ticks, gui_ticks, instance_ticks, particle_ticks  # noqa: E402, F401

@@ -23,7 +23,7 @@ from engine.assets.cache import cached_arrays
 from engine.assets.cubemap import CubeMapData
 from engine.assets.noise import fbm2, hash_floats
 from engine.color import gamma_decode, srgb_encode
-from engine.sky import cycle
+import engine.sky.cycle as cycle
 from engine.sky.cycle import MAP_NAMES, PALETTES, Palette, smoothstep
 
 log = logging.getLogger("engine")
