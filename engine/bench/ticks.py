@@ -275,4 +275,3 @@ def tick_footer() -> str:
         "median ms per tick over the repeats; naive runs fewer repeats where entities x"
         f" repeats would pass {NAIVE_BUDGET:,} (the repeats/naive column)"
     )
-

@@ -18,12 +18,12 @@ import sys
 
 import numpy as np
 
+import engine.sky.cycle as cycle
 from engine.assets import noise
 from engine.assets.cache import cached_arrays
 from engine.assets.cubemap import CubeMapData
 from engine.assets.noise import fbm2, hash_floats
 from engine.color import gamma_decode, srgb_encode
-import engine.sky.cycle as cycle
 from engine.sky.cycle import MAP_NAMES, PALETTES, Palette, smoothstep
 
 log = logging.getLogger("engine")
