@@ -345,12 +345,13 @@ def test_forest_preset_measures_the_naive_reference_in_the_same_run(tmp_path, gl
 
 
 def test_full_detail_switches_every_level_of_detail_off_and_back():
-    from engine.bench.presets import FOREST_TREE_VERTICES, forest_tree, full_detail, model_vertices
+    from engine.bench.presets import full_detail, model_vertices
     from engine.frame.detail import DetailSettings
     from engine.frame.queue import Batch
     from engine.quality import QualitySettings
     from engine.render.passes import entities, shadow
     from engine.testing import make_world
+    from game.presets import FOREST_TREE_VERTICES, forest_tree
 
     assert model_vertices(forest_tree(0)) == FOREST_TREE_VERTICES
     part = forest_tree(0).parts[1]

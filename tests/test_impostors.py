@@ -89,7 +89,7 @@ def test_impostor_draws_take_yaw_and_scale_from_the_instance_matrix():
 
 @pytest.mark.gl
 def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx):
-    from engine.bench.presets import forest_tree
+    from game.presets import forest_tree
     from tests.gl_scene import render
 
     tree = forest_tree(0)
@@ -180,7 +180,7 @@ def test_a_mesh_and_its_stand_in_dither_into_each_other_across_the_lod_distance(
 
 @pytest.mark.gl
 def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx):
-    from engine.bench.presets import forest_tree
+    from game.presets import forest_tree
 
     levels = _coverage_across_a_switch(ctx, "impostor_distance", forest_tree(0), lod_distance=1.0)
     # A quad's cut-out edge and the mesh's differ by a pixel here and there.
@@ -189,10 +189,10 @@ def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx):
 
 @pytest.mark.gl
 def test_a_bake_is_read_back_from_the_asset_cache(ctx, monkeypatch):
-    from engine.bench.presets import forest_tree
     from engine.render.framebuffer import RenderTarget
     from engine.render.impostors import ImpostorCache
     from engine.render.renderer import Renderer
+    from game.presets import forest_tree
 
     part = forest_tree(3).parts[1]
     renderer = Renderer(ctx)

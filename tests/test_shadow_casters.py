@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from engine.bench.presets import forest_tree
 from engine.frame.queue import Batch
 from engine.render.passes.shadow import caster_mesh
+from game.presets import forest_tree
 
 
 def _batch(palettes: np.ndarray | None) -> tuple[Batch, object]:

@@ -28,7 +28,9 @@ DEFAULT_BLOCKS = 60
 DEFAULT_PAIRS = 150  # pass: frame pairs, one with the pass and one without
 DEFAULT_COUNTS = (1000, 10000, 100000)  # ticks: entity counts
 DEFAULT_REPEATS = 7  # ticks: timed ticks
-PRESETS = ("thesis", "forest")  # scenes engine.bench.presets builds (--preset)
+# --preset: the scenes' builders, MODULE:FUNC like --scene (the demo's: the framework never
+# imports the demo, it names the function that builds the scene).
+PRESETS = {"thesis": "game.presets:build_thesis", "forest": "game.presets:build_forest"}
 SOAK_CYCLE = 100  # soak: frames after which its churn repeats (checkpoints fall on whole ones)
 SOAK_FRAMES = 10_000  # soak: frames run
 SOAK_WARMUP = 1_000  # soak: frames before the first checkpoint
@@ -95,7 +97,7 @@ def add_scene_flags(command: argparse.ArgumentParser) -> None:
         "--preset",
         choices=PRESETS,
         default=None,
-        help="a benchmark scene of engine.bench.presets, its camera on a fixed path",
+        help="a benchmark scene (game.presets), its camera on a fixed path",
     )
     command.add_argument(
         "--entities",
