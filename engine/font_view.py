@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from engine.assets.font import Font
 from engine.components import GuiNode, GuiPanel, TextLabel
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 from engine.gui.text_layout import font_scale
 from engine.resources import Environment
 

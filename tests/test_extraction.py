@@ -28,6 +28,7 @@ from engine.components import (
 from engine.extraction import ExtractionSchedule, default_extraction
 from engine.frame.builder import FrameBuilder
 from engine.frame.queue import RenderQueue
+from engine.frame.terrain import TerrainDraws
 from engine.math.matrices import quat_from_yaw_pitch, view_from_world
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment
@@ -44,7 +45,6 @@ from engine.systems.terrain import TerrainChunkCache, TerrainSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSystem
-from engine.terrain.chunks import TerrainDraws
 from engine.testing import extract, make_world, tick
 from tests.conftest import require_gl
 

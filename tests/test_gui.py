@@ -21,11 +21,12 @@ from engine.components.gui import (
     TextLabel,
 )
 from engine.extraction import ExtractionSchedule
-from engine.frame.gui import QuadLayer, TextLayer, TextStyle
+from engine.frame.gui import QuadLayer, TextLayer
 from engine.gui import Place, Rect, caret_positions, layout_text
 from engine.gui.draw import PreviewDraw
 from engine.gui.layout import draw_order
 from engine.gui.state import GuiState
+from engine.gui.style import TextStyle
 from engine.resources import Input, Viewport
 from engine.systems.camera import CameraSystem
 from engine.systems.gui import CapturedButtons, GuiRenderSystem, GuiSystem

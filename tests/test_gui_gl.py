@@ -17,8 +17,8 @@ from engine.components import (
 )
 from engine.components.animation import Animator, Skeleton
 from engine.extraction import default_extraction
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 from engine.render.framebuffer import RenderTarget, read_pixels
 from engine.render.renderer import Renderer
 from engine.resources import Environment

@@ -13,12 +13,13 @@ import pytest
 from engine.components import Camera, OnTerrain, PointLight, Transform
 from engine.components.terrain import Terrain
 from engine.extraction import default_extraction
+from engine.frame.terrain import TerrainDraws
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.resources import ActiveCamera
 from engine.systems.terrain import TerrainFollowSystem, TerrainSystem, choose_lods
 from engine.systems.transform import TransformSystem
 from engine.terrain import height_at, stitch
-from engine.terrain.chunks import TerrainDraws, build_chunks
+from engine.terrain.chunks import build_chunks
 from engine.terrain.grid import compute_normals
 from engine.terrain.mesh import chunk_grid, chunk_indices, chunk_ranges, chunk_surface, samples
 from engine.testing import extract, make_world, tick

@@ -24,8 +24,8 @@ from engine.app import App
 from engine.assets.mesh import Model
 from engine.bench.core import PRESETS, scene_builder
 from engine.components import Camera, Emitter, GuiNode, MeshRenderer, TextLabel, Transform
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.quality import QualitySettings
 from engine.resources import Clock

@@ -27,8 +27,8 @@ from dataclasses import dataclass, field
 
 from engine.assets.font import Font
 from engine.assets.mesh import ImageData
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 
 Color = tuple[float, float, float, float]
 UVRect = tuple[float, float, float, float]

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.frame.queue import Batch, CameraView, RenderQueue
-from engine.terrain.chunks import TerrainDraws
+from engine.frame.terrain import TerrainDraws
 
 _SECTIONS = frozenset(f.name for f in dataclasses.fields(RenderQueue)) - {"live_batch_ids"}
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from engine.assets.font import Font
 from engine.assets.mesh import ImageData
+from engine.gui.style import TextStyle
 
 
 @dataclass(eq=False, slots=True)
@@ -28,26 +29,6 @@ class QuadLayer:
     colors: np.ndarray
     texture: ImageData | None = None
     clip: tuple[float, float, float, float] | None = None
-
-
-@dataclass(frozen=True, slots=True)
-class TextStyle:
-    """How a label's glyphs are shaded. SDF fonts use every field: ``width`` is where the
-    edge lies in the distance field (0.5: the glyph's outline as drawn); ``edge`` is softness
-    added to the pixel-wide anti-aliasing the shader does anyway; then an outline, a glow
-    and a drop shadow, each with its colour (sRGB + alpha) and its width in the field's
-    units (``outline_width`` 0.1: a tenth of the distance range) or offset in pixels
-    (``shadow_offset``). Bitmap fonts take ``color`` only."""
-
-    color: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
-    width: float = 0.5
-    edge: float = 0.02
-    outline_width: float = 0.0
-    outline_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)
-    shadow_offset: tuple[float, float] = (0.0, 0.0)
-    shadow_color: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.6)
-    glow_width: float = 0.0
-    glow_color: tuple[float, float, float, float] = (1.0, 0.9, 0.5, 0.6)
 
 
 @dataclass(eq=False, slots=True)

@@ -20,9 +20,9 @@ from engine.frame.detail import DetailSettings
 from engine.frame.gui import GuiFrame, PreviewView
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.particles import ParticleDraw
+from engine.frame.terrain import TerrainDraws
 from engine.frame.water import WaterFrame
 from engine.resources import Environment
-from engine.terrain.chunks import TerrainDraws
 
 MAX_POINT_LIGHTS = 4
 _ENVIRONMENT = Environment()  # a frame whose view system did not run keeps the default fog

@@ -1,6 +1,7 @@
 """The water's part of the render queue: plain data the Water system writes, no GL.
 
-One :class:`WaterLevel` per water height in view: its visible tiles, where on screen they
+One :class:`WaterLevel` per water height in view: its visible tiles (:class:`WaterTile`, what
+the passes read of each WaterSurface, copied out of the world), where on screen they
 lie, and the queue its reflection is drawn from (the mirrored camera, the clip plane, the
 batches and terrain chunks that camera sees). Every tile of a level shares that reflection;
 the refraction is shared by all levels (taken from the main pass, or one scene drawn per
@@ -14,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from engine.components.water import WaterSurface
+from engine.assets.mesh import ImageData
 
 if TYPE_CHECKING:
     from engine.frame.queue import RenderQueue
@@ -27,6 +28,26 @@ def height_key(height: float) -> int:
     """The key of a water height: tiles, reflections and occlusion queries at heights within
     HEIGHT_QUANTUM of each other share it."""
     return round(height / HEIGHT_QUANTUM)
+
+
+@dataclass(frozen=True, slots=True)
+class WaterTile:
+    """One visible water tile as the passes draw it: a WaterSurface's numbers and maps, copied
+    into the frame so that the queue holds no live component (see WaterSurface for what each
+    means)."""
+
+    size: float
+    height: float
+    centre: tuple[float, float]
+    wave_strength: float
+    texture_tile: float
+    tint: tuple[float, float, float]
+    murk_depth: float
+    edge_softness: float
+    shine_damper: float
+    reflectivity: float
+    dudv_map: ImageData | None = None
+    normal_map: ImageData | None = None
 
 
 @dataclass(slots=True)
@@ -42,7 +63,7 @@ class WaterLevel:
     """
 
     height: float
-    tiles: list[WaterSurface]
+    tiles: list[WaterTile]
     screen_rect: tuple[float, float, float, float]
     reflection: RenderQueue | None = None
     refraction: RenderQueue | None = None

@@ -26,9 +26,10 @@ from engine.components.gui import (
     TextBox,
     TextLabel,
 )
-from engine.frame.gui import GuiFrame, QuadLayer, TextLayer, TextStyle
+from engine.frame.gui import GuiFrame, QuadLayer, TextLayer
 from engine.gui.layout import Rect, clip_or_none
 from engine.gui.state import GuiLayout, GuiState
+from engine.gui.style import TextStyle
 from engine.gui.text_layout import (
     TextBounds,
     caret_positions,

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.cameras import active_camera
 from engine.components.camera import Camera
 from engine.components.terrain import Terrain
 from engine.components.transform import Transform
@@ -100,8 +101,6 @@ def screen_ray(world: World, x: float, y: float, camera: int | None = None):
     """The world ray (origin, unit direction) through pixel (``x``, ``y``) of the Viewport:
     x from the left, y up from the bottom, in framebuffer pixels (as ``Input.mouse_x`` and
     ``mouse_y`` count them), seen from ``camera`` (by default the active camera)."""
-    from engine.systems.view import active_camera
-
     if camera is None:
         camera = active_camera(world)[0]
     if camera is None:
@@ -131,8 +130,6 @@ def pick(
     camera's far plane."""
     origin, direction = screen_ray(world, x, y, camera)
     if max_distance is None:
-        from engine.systems.view import active_camera
-
         entity = camera if camera is not None else active_camera(world)[0]
         max_distance = world.component(entity, Camera).far
     return raycast(world, origin, direction, max_distance)

@@ -16,9 +16,10 @@ from engine.components.terrain import OnTerrain, Terrain
 from engine.components.transform import Transform
 from engine.frame.builder import FrameBuilder, ViewRequest
 from engine.frame.queue import MAX_POINT_LIGHTS, CameraView, Lights, RenderQueue
+from engine.frame.terrain import TerrainDraws
 from engine.math.frustum import boxes_visible, frustum_planes
 from engine.systems.base import ExtractionSystem, System
-from engine.terrain.chunks import TerrainChunk, TerrainDraws, build_chunks
+from engine.terrain.chunks import TerrainChunk, build_chunks
 from engine.terrain.queries import contains, height_at
 from engine.world import World
 

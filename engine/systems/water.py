@@ -18,7 +18,7 @@ import numpy as np
 from engine.components.water import WaterSurface
 from engine.frame.builder import FrameBuilder
 from engine.frame.queue import CameraView, RenderQueue
-from engine.frame.water import WaterFrame, WaterLevel, height_key
+from engine.frame.water import WaterFrame, WaterLevel, WaterTile, height_key
 from engine.math.frustum import boxes_visible, frustum_planes
 from engine.quality import QualitySettings
 from engine.resources import Clock, Viewport
@@ -122,6 +122,24 @@ def wave_offset(speed: float, time: float) -> float:
     return float((speed * time) % 1.0)
 
 
+def water_tile(surface: WaterSurface) -> WaterTile:
+    """What the passes draw of ``surface``, copied: the frame holds no live component."""
+    return WaterTile(
+        size=surface.size,
+        height=surface.height,
+        centre=surface.centre,
+        wave_strength=surface.wave_strength,
+        texture_tile=surface.texture_tile,
+        tint=surface.tint,
+        murk_depth=surface.murk_depth,
+        edge_softness=surface.edge_softness,
+        shine_damper=surface.shine_damper,
+        reflectivity=surface.reflectivity,
+        dudv_map=surface.dudv_map,
+        normal_map=surface.normal_map,
+    )
+
+
 def group_by_height(tiles: list[WaterSurface]) -> list[tuple[float, list[WaterSurface]]]:
     """Tiles grouped by height (to HEIGHT_QUANTUM), lowest first: one reflection per group."""
     groups: dict[int, list[WaterSurface]] = {}
@@ -213,12 +231,13 @@ class WaterSystem(ExtractionSystem):
         quality = world.try_resource(QualitySettings) or QualitySettings()
         levels = []
         for height, members in group_by_height(tiles):
-            seen, rects = [], []
+            seen, rects, offsets = [], [], []
             for tile in members:
                 rect = _tile_rect(planes, view_projection, tile)
                 if rect is not None:
-                    seen.append(tile)
+                    seen.append(water_tile(tile))
                     rects.append(rect)
+                    offsets.append(wave_offset(tile.wave_speed, time))
             if not seen:
                 continue
             pad = SCREEN_MARGIN + 2.0 * max(t.wave_strength for t in seen)
@@ -226,7 +245,7 @@ class WaterSystem(ExtractionSystem):
                 height=height,
                 tiles=seen,
                 screen_rect=_union(rects, pad),
-                wave_offset=np.array([wave_offset(t.wave_speed, time) for t in seen], np.float32),
+                wave_offset=np.array(offsets, np.float32),
             )
             if quality.water_reflections and queue.camera.position[1] > height:
                 level.reflection = reflection_queue(world, frame, level, settings)

@@ -8,8 +8,8 @@ thin dark outline and a soft drop shadow, readable over sky and snow alike.
 from __future__ import annotations
 
 from engine.components.gui import GuiButton, GuiNode, GuiPanel, Look, TextBox, TextLabel
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 from engine.world import World
 
 MARGIN = 12  # from the window's edges

@@ -13,9 +13,8 @@ import numpy as np
 from engine.assets.mesh import ImageData
 from engine.assets.water_maps import water_maps
 from engine.color import gamma_encode
-from engine.components.water import WaterSurface
 from engine.frame.queue import RenderQueue
-from engine.frame.water import WaterFrame, WaterLevel, height_key
+from engine.frame.water import WaterFrame, WaterLevel, WaterTile, height_key
 from engine.render.framebuffer import target_size
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_matrix, set_uniform
@@ -132,7 +131,7 @@ class WaterPass(RenderPass):
             vao.render(moderngl.TRIANGLES)
             renderer.count_draw(triangles)
 
-    def _bind_tile(self, renderer, program, queue, tile: WaterSurface, offset: float) -> None:
+    def _bind_tile(self, renderer, program, queue, tile: WaterTile, offset: float) -> None:
         lights = queue.lights
         sun = np.asarray(lights.sun_color, np.float64)
         to_sun = -np.asarray(lights.sun_direction, np.float64)
@@ -149,7 +148,7 @@ class WaterPass(RenderPass):
         set_uniform(program, "u_shine", tile.shine_damper * 4.0)
         self._waves_texture(renderer.ctx, tile).use(WAVES_UNIT)
 
-    def _waves_texture(self, ctx: moderngl.Context, tile: WaterSurface) -> moderngl.Texture:
+    def _waves_texture(self, ctx: moderngl.Context, tile: WaterTile) -> moderngl.Texture:
         """The tile's DuDv (.rg) and normal x, z (.ba) packed in one texture: one tap for both."""
         dudv, normal = tile.dudv_map, tile.normal_map
         if dudv is None or normal is None:
