@@ -26,6 +26,7 @@ from engine.components import (
     Transform,
     WaterSurface,
 )
+from engine.deprecation import moved
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.instances import place_instances
 from engine.particles.flicker import FlickerSystem
@@ -41,17 +42,18 @@ from engine.systems.base import (
     Stage,
     System,
 )
+from engine.systems.batches import BatchSystem
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.particles import ParticleSystem
 from engine.systems.previews import PreviewSystem
-from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowSettings, ShadowSystem
 from engine.systems.skinned import SkinnedSystem
 from engine.systems.sky import SkySystem
-from engine.systems.terrain import TerrainFollowSystem, TerrainSystem
+from engine.systems.terrain import TerrainSystem
+from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSettings, WaterSystem
@@ -68,6 +70,7 @@ __all__ = [
     "Animator",
     "App",
     "AssetError",
+    "BatchSystem",
     "Camera",
     "CameraSystem",
     "Clock",
@@ -97,7 +100,6 @@ __all__ = [
     "PreviewSystem",
     "QualitySettings",
     "RaycastHit",
-    "RenderSystem",
     "ShaderError",
     "ShadowSettings",
     "ShadowSystem",
@@ -133,10 +135,14 @@ _LAZY = {
 }
 
 
+# Old names, for one release (each warns once).
+_deprecated = moved("engine", {"RenderSystem": "engine.systems.batches:BatchSystem"})
+
+
 def __getattr__(name: str) -> Any:
     if name in _LAZY:
         import importlib
 
         module, attr = _LAZY[name]
         return getattr(importlib.import_module(module), attr)
-    raise AttributeError(f"module 'engine' has no attribute {name!r}")
+    return _deprecated(name)

@@ -14,10 +14,10 @@ from engine.frame.queue import RenderQueue
 from engine.schedule import SystemList
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem
+from engine.systems.batches import BatchSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.previews import PreviewSystem
-from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowSystem
 from engine.systems.skinned import SkinnedSystem
 from engine.systems.sky import SkySystem
@@ -83,7 +83,7 @@ def default_extraction() -> ExtractionSchedule:
         [
             GuiSystem(),
             ViewSystem(),
-            RenderSystem(),
+            BatchSystem(),
             SkinnedSystem(),
             TerrainSystem(),
             SkySystem(),

@@ -45,7 +45,7 @@ from engine.instances import place_instances
 from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
-from engine.systems.terrain import TerrainFollowSystem
+from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.terrain import ScatterRule, height_at, scatter_entities
 from game import character, models
 from game.campfire import add_campfire

@@ -27,7 +27,7 @@ from engine.components import (
 from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
-from engine.systems.terrain import TerrainFollowSystem
+from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.terrain import ScatterRule, height_at, scatter_entities
 from game import character, models
 from game.campfire import add_campfire, add_falling_leaves
@@ -58,7 +58,7 @@ class Population:
     bushes: int = 90
     ferns: int = 160
     # The forest beyond the play area, out to the land's edge: pines and broadleaves far
-    # enough that most draw as stand-ins and impostors (engine.systems.detail).
+    # enough that most draw as stand-ins and impostors (engine.batching.detail).
     far_trees: int = 4500
     variants: int = 3
 

@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 
+from engine.batching.coverage import COVERAGE_LAYERS, hidden_behind_nearer
+from engine.batching.detail import EDGE_STEP, budgeted_edges
 from engine.math.matrices import look_at, perspective
 from engine.quality import QualitySettings
-from engine.systems.coverage import COVERAGE_LAYERS, hidden_behind_nearer
-from engine.systems.detail import EDGE_STEP, budgeted_edges
 
 SIZE = (320, 180)
 FULL, COARSE = QualitySettings().full_detail_budget, QualitySettings().stand_in_budget

@@ -34,10 +34,10 @@ from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem, System
+from engine.systems.batches import BatchSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.previews import PreviewSystem
-from engine.systems.render import RenderSystem
 from engine.systems.shadow import ShadowPlanner, ShadowSettings, ShadowSystem
 from engine.systems.skinned import SkinnedSystem
 from engine.systems.sky import SkySystem
@@ -49,7 +49,7 @@ from engine.testing import extract, make_world, tick
 from tests.conftest import require_gl
 
 DEFAULT = [
-    "GuiSystem", "ViewSystem", "RenderSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
+    "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
     "ParticleRenderSystem", "ShadowSystem", "WaterSystem", "GuiRenderSystem", "PreviewSystem",
 ]  # fmt: skip
 CRATE = Model.single(box(1.0, 1.0, 1.0))
@@ -154,7 +154,7 @@ def test_view_system_writes_the_active_cameras_view_the_lights_and_the_fog():
 def test_render_system_writes_batches_in_view_nearest_first_and_keeps_every_batch():
     crates = [(0.0, 3.0, -30.0), (0.0, 3.0, -10.0), (0.0, 3.0, -20.0), (0.0, 3.0, 50.0)]
     world = _world(crates=crates, pitch=0.0)
-    view, render = ViewSystem(), RenderSystem(cell_size=4.0)  # one batch per crate
+    view, render = ViewSystem(), BatchSystem(cell_size=4.0)  # one batch per crate
     before = extract(world, [view])
     queue = extract(world, [view, render])
     [drawn] = queue.batches  # the three in view, merged into one draw...
@@ -197,7 +197,7 @@ def test_sky_system_writes_the_sky_components_draw_and_none_without_one():
 
 def test_shadow_system_plans_cascades_with_casters_when_the_sun_is_up():
     world = _sunny()
-    view, render = ViewSystem(), RenderSystem()
+    view, render = ViewSystem(), BatchSystem()
     before = extract(world, [view, render])
     queue = extract(world, [view, render, ShadowSystem()])
     assert len(queue.shadows.cascades) == ShadowSettings().cascades
@@ -209,14 +209,14 @@ def test_shadow_system_plans_cascades_with_casters_when_the_sun_is_up():
 def test_shadow_system_writes_none_when_shadows_are_off_or_the_sun_is_down():
     world = _sunny()
     world.set_resource(ShadowSettings(enabled=False))
-    assert extract(world, [ViewSystem(), RenderSystem(), ShadowSystem()]).shadows is None
+    assert extract(world, [ViewSystem(), BatchSystem(), ShadowSystem()]).shadows is None
     night = _sunny(sun=(0.3, 1.0, 0.2))  # light travelling up: the sun is below the horizon
-    assert extract(night, [ViewSystem(), RenderSystem(), ShadowSystem()]).shadows is None
+    assert extract(night, [ViewSystem(), BatchSystem(), ShadowSystem()]).shadows is None
 
 
 def test_shadow_system_uses_the_planner_it_is_given():
     planner = CountingPlanner()
-    queue = extract(_sunny(), [ViewSystem(), RenderSystem(), ShadowSystem(planner=planner)])
+    queue = extract(_sunny(), [ViewSystem(), BatchSystem(), ShadowSystem(planner=planner)])
     [((camera, sun, casters, settings, cull), planned)] = planner.plans
     assert queue.shadows is planned and planned is not None
     assert camera is queue.camera and cull is not None and settings == ShadowSettings()
@@ -242,7 +242,7 @@ def test_water_system_asks_the_builder_for_its_reflection():
     # No section answered the view: water draws none of its own (it imports neither).
     assert level.reflection.batches == [] and level.reflection.terrain.chunks == []
     assert _changed(alone, extract(world, [ViewSystem()])) == {"water"}
-    full = extract(world, [ViewSystem(), RenderSystem(), TerrainSystem(), WaterSystem()])
+    full = extract(world, [ViewSystem(), BatchSystem(), TerrainSystem(), WaterSystem()])
     reflection = full.water.levels[0].reflection
     assert reflection.terrain.chunks
     # The crate, 30 m off: an impostor in a quarter-size reflection (past a quarter of the
@@ -269,7 +269,7 @@ def test_systems_run_in_frame_stage_order_whatever_the_add_order():
     assert log == ["At_input"]
     shuffled = [
         GuiRenderSystem(), PreviewSystem(), WaterSystem(), ShadowSystem(),
-        ParticleRenderSystem(), SkySystem(), TerrainSystem(), SkinnedSystem(), RenderSystem(),
+        ParticleRenderSystem(), SkySystem(), TerrainSystem(), SkinnedSystem(), BatchSystem(),
         GuiSystem(),
     ]  # fmt: skip
     assert _names(ExtractionSchedule([*shuffled, ViewSystem()])) == DEFAULT
@@ -305,7 +305,7 @@ def test_systems_are_removed_and_replaced_by_type_or_name():
     other = schedule.replace(type("OtherTerrain", (TerrainSystem,), {})(), "TerrainSystem")
     assert schedule.get("OtherTerrain") is other and schedule.get("TerrainSystem") is None
     assert _names(schedule) == [
-        "GuiSystem", "ViewSystem", "RenderSystem", "SkinnedSystem", "OtherTerrain", "SkySystem",
+        "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "OtherTerrain", "SkySystem",
         "ParticleRenderSystem", "GuiRenderSystem", "PreviewSystem",
     ]  # fmt: skip
     with pytest.raises(KeyError, match="WaterSystem"):
@@ -450,7 +450,7 @@ def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
     lod = QualitySettings().lod_distance
     # One cell (64 m), so one batch, straddling the distance.
     world = _row_of_trees([5.0, 20.0, lod + 10.0, lod + 20.0, lod + 25.0])
-    schedule = ExtractionSchedule([ViewSystem(), RenderSystem()])
+    schedule = ExtractionSchedule([ViewSystem(), BatchSystem()])
     first = extract(world, schedule).batches
     assert sorted((b.far, b.instance_count) for b in first) == [(False, 2), (True, 3)]
     again = extract(world, schedule).batches
@@ -461,7 +461,7 @@ def test_instances_past_the_lod_distance_are_split_off_to_draw_coarse():
 def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
     lod, impostor = QualitySettings().lod_distance, QualitySettings().impostor_distance
     world = _row_of_trees([5.0, lod + 1.0, lod + 20.0])
-    batches = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()])).batches
+    batches = extract(world, ExtractionSchedule([ViewSystem(), BatchSystem()])).batches
     drawn = sorted((b.near, b.far, b.fade or (), b.instance_count) for b in batches)
     assert drawn == [
         (False, False, (), 1),  # the near tree's cell, drawn whole
@@ -475,7 +475,7 @@ def test_an_instance_at_the_lod_distance_is_drawn_at_both_levels_fading():
 
 def test_with_no_fade_fraction_every_instance_is_drawn_whole_at_one_level():
     """A reflection asks for no cross-fade: no band, however narrow, draws a tree twice."""
-    from engine.systems.detail import detail_levels
+    from engine.batching.detail import detail_levels
 
     gap = np.linspace(-5.0, 300.0, 4000)
     levels = detail_levels(gap, [60.0, 120.0], 0.0)
@@ -485,7 +485,7 @@ def test_with_no_fade_fraction_every_instance_is_drawn_whole_at_one_level():
 
 @pytest.mark.parametrize("fraction", [0.05, 1.0 / 6.0, 0.6])
 def test_detail_levels_draw_each_instance_whole_once_or_fading_at_two_neighbours(fraction):
-    from engine.systems.detail import detail_levels
+    from engine.batching.detail import detail_levels
 
     gap = np.linspace(-5.0, 300.0, 4000)
     levels = detail_levels(gap, [60.0, 120.0], fraction)

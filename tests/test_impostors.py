@@ -13,7 +13,7 @@ from engine.frame.impostors import impostor_draw
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment
-from engine.systems.render import RenderSystem
+from engine.systems.batches import BatchSystem
 from engine.systems.shadow import ShadowSettings
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
@@ -54,7 +54,7 @@ def test_instances_past_the_impostor_distance_become_impostors_and_come_back():
     depths = [limit + 15.0, limit + 25.0, limit + 40.0]  # one cell: one batch, none fading
     world, camera = _row_of_boxes(depths)
     tick(world, TransformSystem())
-    schedule = ExtractionSchedule([ViewSystem(), RenderSystem(cell_size=1000.0)])
+    schedule = ExtractionSchedule([ViewSystem(), BatchSystem(cell_size=1000.0)])
     queue = extract(world, schedule)
     assert queue.batches == []
     (draw,) = queue.impostors
@@ -72,7 +72,7 @@ def test_no_impostor_distance_keeps_every_instance_a_batch():
     world, _ = _row_of_boxes([500.0])
     world.set_resource(QualitySettings(impostor_distance=math.inf))
     tick(world, TransformSystem())
-    queue = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()]))
+    queue = extract(world, ExtractionSchedule([ViewSystem(), BatchSystem()]))
     assert queue.impostors == [] and len(queue.batches) == 1
 
 

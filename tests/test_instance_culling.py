@@ -3,10 +3,10 @@
 import numpy as np
 
 from engine.assets.shapes import box
+from engine.batching.instance_culling import InstanceCuller
 from engine.frame.queue import Batch
 from engine.math.frustum import frustum_planes
 from engine.math.matrices import orthographic
-from engine.systems.instance_culling import InstanceCuller
 
 MESH = box(1, 1, 1)  # bounding sphere radius sqrt(3)/2 about its centre
 

@@ -51,7 +51,7 @@ def _batches_by_key(world, schedule=None):
     """Every batch (in view or not), keyed by what it draws and where."""
     schedule = schedule or default_extraction()
     extract(world, schedule)
-    render = next(s for s in schedule.systems if type(s).__name__ == "RenderSystem")
+    render = next(s for s in schedule.systems if type(s).__name__ == "BatchSystem")
     return render._batches
 
 

@@ -37,10 +37,10 @@ def test_frame_stats_keep_the_last_history_frames_however_many_ran():
     stats = FrameStats()
     for _ in range(HISTORY + 500):
         stats.frame_ms.append(2.0)
-        stats.systems_ms["RenderSystem"].append(2.0)
+        stats.systems_ms["BatchSystem"].append(2.0)
     stats.frame_ms.append(4.0)
     assert stats.frames == HISTORY + 501 and len(stats.frame_ms) == HISTORY
-    assert len(stats.systems_ms["RenderSystem"]) == HISTORY
+    assert len(stats.systems_ms["BatchSystem"]) == HISTORY
     assert stats.frame_ms.since(HISTORY + 500) == [4.0]
     assert stats.summary((64, 64))["frame_ms"]["median"] == 2.0
 
@@ -87,13 +87,13 @@ def test_the_gui_forgets_the_scroll_of_a_deleted_text_box():
 
 def test_views_of_a_rising_tide_are_forgotten_with_their_merged_draws():
     """A water level whose height changes every frame asks for a new reflection view each
-    frame; views (and the RenderSystem's merged draws for them) unused for
+    frame; views (and the BatchSystem's merged draws for them) unused for
     STALE_VIEW_FRAMES go."""
     from engine.components import Camera, DirectionalLight, WaterSurface
     from engine.extraction import default_extraction
     from engine.frame.builder import STALE_VIEW_FRAMES
     from engine.resources import ActiveCamera
-    from engine.systems.render import RenderSystem
+    from engine.systems.batches import BatchSystem
     from engine.systems.transform import TransformSystem
     from tests.gl_scene import add_boxes
 
@@ -109,7 +109,7 @@ def test_views_of_a_rising_tide_are_forgotten_with_their_merged_draws():
     water = world.create_entity(Transform(), WaterSurface(size=30.0))
     tick(world, TransformSystem())
     schedule = default_extraction()
-    render = schedule.get(RenderSystem)
+    render = schedule.get(BatchSystem)
     levels = []
     for frame in range(1, 2 * STALE_VIEW_FRAMES + 1):
         world.component(water, WaterSurface).height = -0.01 * frame

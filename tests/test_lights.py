@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from engine.frame.queue import Batch, Lights
-from engine.systems.lights import VISIBLE_LIGHT, assign_lights, light_range
+from engine.lights import VISIBLE_LIGHT, assign_lights, light_range
 from tests.test_render_queue import _triangle_model
 
 

@@ -6,9 +6,9 @@ import numpy as np
 
 from engine.assets.mesh import Material
 from engine.assets.shapes import box, transform_matrix
+from engine.batching.instance_culling import InstanceCuller
+from engine.batching.merge import DrawMerger, Piece
 from engine.frame.queue import Batch
-from engine.systems.instance_culling import InstanceCuller
-from engine.systems.merge import DrawMerger, Piece
 
 MESH, MATERIAL = box(1.0, 1.0, 1.0), Material(name="crate")
 EYE = np.zeros(3)

@@ -13,6 +13,8 @@ from engine.components.particles import Emitter
 from engine.particles.curves import Curve
 from engine.particles.state import GRAVITY
 from engine.resources import ActiveCamera
+from engine.simulation import Scheduler
+from engine.systems.base import System
 from engine.systems.particle_draws import ParticleRenderSystem, atlas_frames, particle_rows
 from engine.systems.particles import ParticleSystem
 from engine.systems.transform import TransformSystem
@@ -109,6 +111,33 @@ def test_particles_stay_behind_a_moving_emitter():
         transform.position = (float(x), 0.0, 0.0)
         tick(world, ParticleSystem(), dt=DT)
     np.testing.assert_allclose(emitter.state.alive("position")[:, 0], [0, 1, 2, 3, 4], atol=1e-6)
+
+
+class _Carry(System):
+    """A game script moving the emitter's parent one metre along x every step."""
+
+    def __init__(self, parent: Transform) -> None:
+        self.parent = parent
+
+    def update(self, world, dt):
+        x = float(self.parent.position[0]) + 1.0
+        self.parent.position = (x, 0.0, 0.0)
+
+
+def test_a_parented_emitter_spawns_where_its_parent_is_this_step():
+    # The transform stage must run before the particle stage, or a child emitter spawns
+    # where its parent was a step ago (the unparented one never lagged: it is composed).
+    world = make_world()
+    parent = Transform()
+    carrier = world.create_entity(parent)
+    emitter = Emitter(rate=10.0, lifetime=(100.0, 100.0), speed=(0.0, 0.0))
+    world.create_entity(emitter, Transform(parent=carrier))
+    scheduler = Scheduler()
+    for system in (_Carry(parent), ParticleSystem(), TransformSystem()):
+        scheduler.add(system)
+    for _ in range(4):
+        scheduler.step(world, DT)
+    np.testing.assert_allclose(emitter.state.alive("position")[:, 0], [1, 2, 3, 4], atol=1e-6)
 
 
 def test_a_turned_emitter_turns_its_direction():

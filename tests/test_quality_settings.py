@@ -14,7 +14,7 @@ from engine.extraction import ExtractionSchedule
 from engine.frame.detail import DetailSettings
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera
-from engine.systems.render import RenderSystem
+from engine.systems.batches import BatchSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSystem
@@ -31,7 +31,7 @@ def _row(depths, quality: QualitySettings | None = None):
 
 
 def _queue(world):
-    return extract(world, ExtractionSchedule([ViewSystem(), RenderSystem(cell_size=1000.0)]))
+    return extract(world, ExtractionSchedule([ViewSystem(), BatchSystem(cell_size=1000.0)]))
 
 
 def _counts(queue) -> tuple[int, int, int]:
@@ -63,7 +63,7 @@ def test_the_lod_and_impostor_distances_move_instances_between_levels():
 
 def test_a_setting_changed_between_frames_changes_the_next_frame():
     world = _row(DEPTHS)
-    schedule = ExtractionSchedule([ViewSystem(), RenderSystem(cell_size=1000.0)])
+    schedule = ExtractionSchedule([ViewSystem(), BatchSystem(cell_size=1000.0)])
     assert _counts(extract(world, schedule)) == (2, 2, 2)
     world.set_resource(QualitySettings(lod_distance=100.0, impostor_distance=200.0))
     assert _counts(extract(world, schedule)) == (4, 2, 0)

@@ -13,7 +13,7 @@ from engine.components import (
 from engine.extraction import default_extraction
 from engine.frame.queue import MAX_POINT_LIGHTS
 from engine.resources import ActiveCamera
-from engine.systems.render import RenderSystem
+from engine.systems.batches import BatchSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.testing import extract, make_world, tick
@@ -81,7 +81,7 @@ def test_batches_behind_the_camera_are_culled():
     world, model, _, _ = _scene(3)
     world.create_entity(Transform(position=(0, 0, 50)), MeshRenderer(model))  # behind
     tick(world, TransformSystem())
-    queue = extract(world, [ViewSystem(), RenderSystem(cell_size=8)])
+    queue = extract(world, [ViewSystem(), BatchSystem(cell_size=8)])
     assert queue.culled_batches == 1
     assert all(b.centre[2] < 0 for b in queue.batches)
 
@@ -92,7 +92,7 @@ def test_different_models_make_different_batches_and_cells_split_far_groups():
     world.create_entity(Transform(position=(0, 1, -10)), MeshRenderer(other))
     tick(world, TransformSystem())
     assert extract(world).draw_calls == 2
-    cells = RenderSystem(cell_size=2.0)
+    cells = BatchSystem(cell_size=2.0)
     queue = extract(world, [ViewSystem(), cells])
     assert len(cells._batches) == 5  # culled per cell...
     assert queue.draw_calls == 2  # ...and drawn merged, a draw per model in view
@@ -115,7 +115,7 @@ def test_each_batch_gets_the_nearest_point_lights_that_reach_it():
     for i in range(6):
         world.create_entity(Transform(position=(i * 3.0, 0, -10)), PointLight(intensity=1))
     tick(world, TransformSystem())
-    queue = extract(world, [ViewSystem(), RenderSystem(cell_size=50)])
+    queue = extract(world, [ViewSystem(), BatchSystem(cell_size=50)])
     np.testing.assert_allclose(queue.lights.sun_direction, [0, -1, 0])
     assert len(queue.lights.point_positions) == 6
     near, far = sorted(queue.batches, key=lambda b: -b.centre[2])

@@ -149,8 +149,8 @@ def test_boxes_are_held_while_the_slice_stays_inside():
 
 def test_near_cascade_draws_only_the_instances_near_the_camera():
     from engine.assets.shapes import box
+    from engine.batching.instance_culling import InstanceCuller
     from engine.frame.queue import Batch
-    from engine.systems.instance_culling import InstanceCuller
     from engine.systems.shadow import ShadowPlanner
 
     mesh = box(1, 1, 1)

@@ -1,4 +1,4 @@
-"""Automatic LOD stand-ins by vertex clustering, and the RenderSystem giving them out."""
+"""Automatic LOD stand-ins by vertex clustering, and the BatchSystem giving them out."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from engine.assets.shapes import box, uv_sphere
 from engine.assets.simplify import AUTO_LOD_CELLS, simplified, stand_in_for
 from engine.components import MeshRenderer, Transform
 from engine.extraction import ExtractionSchedule
-from engine.systems.render import RenderSystem
+from engine.systems.batches import BatchSystem
 from engine.testing import extract, make_world
 
 
@@ -47,7 +47,7 @@ def test_parts_without_a_stand_in_are_given_one_once():
     ball = Model([ModelPart(uv_sphere(1.0, 48, 24), Material())])
     world.create_entity(Transform(position=(0, 0, -10)), MeshRenderer(ball))
     world.create_entity(Transform(position=(0, 0, -12)), MeshRenderer(ball))
-    system = RenderSystem()
+    system = BatchSystem()
     schedule = ExtractionSchedule([system])
     extract(world, schedule)
     (batch,) = system._batches.values()
@@ -56,6 +56,6 @@ def test_parts_without_a_stand_in_are_given_one_once():
     extract(world, schedule)
     (again,) = system._batches.values()
     assert again.lod_mesh is batch.lod_mesh  # made once per mesh
-    off = RenderSystem(auto_lod=False)
+    off = BatchSystem(auto_lod=False)
     extract(world, ExtractionSchedule([off]))
     assert next(iter(off._batches.values())).lod_mesh is None

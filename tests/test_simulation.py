@@ -47,7 +47,7 @@ def test_systems_run_in_declared_stage_order():
     for stage in ("transform", "camera", "game", "particle"):
         scheduler.add(Recorder(log, stage))
     scheduler.step(make_world(), 0.5)
-    assert [name for name, _ in log] == ["game", "camera", "particle", "transform"]
+    assert [name for name, _ in log] == ["game", "camera", "transform", "particle"]
     assert all(dt == 0.5 for _, dt in log)
     with pytest.raises(ValueError, match="unknown stage"):
         scheduler.add(Recorder(log, "nowhere"))

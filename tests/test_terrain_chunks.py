@@ -16,7 +16,8 @@ from engine.extraction import default_extraction
 from engine.frame.terrain import TerrainDraws
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.resources import ActiveCamera
-from engine.systems.terrain import TerrainFollowSystem, TerrainSystem, choose_lods
+from engine.systems.terrain import TerrainSystem, choose_lods
+from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.systems.transform import TransformSystem
 from engine.terrain import height_at, stitch
 from engine.terrain.chunks import build_chunks

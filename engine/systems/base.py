@@ -16,14 +16,16 @@ if TYPE_CHECKING:
     from engine.world import World
 
 # Simulation stages, run in this order every fixed step. Game-script systems come first so the
-# camera follows, and the Transform system sees, what they did this step.
+# camera follows, and the Transform system sees, what they did this step; particles come after
+# the world matrices, so an emitter on a moving parent spawns where the parent is now.
 SIMULATION_STAGES: tuple[str, ...] = (
     "game",
     "camera",
+    "ground",
     "daynight",
     "animation",
-    "particle",
     "transform",
+    "particle",
 )
 
 # Frame stages, run in this order once per rendered frame. "input" runs before the fixed
@@ -55,10 +57,12 @@ class Stage:
 
     - ``"game"`` (the default): game scripts, first, so everything after sees what they did;
     - ``"camera"``: the camera controllers (free-fly, orbit);
+    - ``"ground"``: entities with OnTerrain put on the ground, after whatever moved them;
     - ``"daynight"``: the sun, light, ambient and fog of the hour;
     - ``"animation"``: skeletons' joint poses;
-    - ``"particle"``: emitters spawn, particles move and age;
-    - ``"transform"``: world matrices from positions, rotations, scales and parents.
+    - ``"transform"``: world matrices from positions, rotations, scales and parents;
+    - ``"particle"``: emitters spawn (where this step's world matrices put them), particles
+      move and age.
 
     An :class:`ExtractionSystem` takes one of FRAME_STAGES, run in this order once per
     rendered frame: ``"input"`` (before the frame's fixed steps: GUI hit tests and typing),
@@ -120,9 +124,9 @@ class System(_Named):
     seen times ``0, dt, ..., (n - 1) * dt`` and the clock reads ``n * dt``.
 
     ``stage`` (a class attribute, a string) is one of ``SIMULATION_STAGES``, run in this
-    order every step: "game" (the default, for game scripts), "camera", "daynight",
-    "animation", "particle", "transform". A script that moves things stays in "game": the
-    "transform" stage, last, turns what it wrote into world matrices the same step.
+    order every step: "game" (the default, for game scripts), "camera", "ground",
+    "daynight", "animation", "transform", "particle". A script that moves things stays in
+    "game": the "transform" stage turns what it wrote into world matrices the same step.
 
     A system that raises is reported once with its traceback and the game goes on without
     that step of it; ``App(strict=True)`` (and ``engine.testing.tick``) re-raise instead.

@@ -2,9 +2,9 @@
 
 Each emitter's particles are arrays (engine.particles.state): ageing, removal of the dead,
 gravity, drag, motion and spawning are a few numpy operations an emitter, never a Python
-object per particle. An emitter spawns where its entity is this step: an unparented
-Transform is composed here (the transform stage runs after this one); a parented one is
-where the last transform step put it.
+object per particle. An emitter spawns where its entity is this step: the particle stage
+runs after the transform stage, so a parented one is where this step's world matrices put
+it; an unparented Transform is composed here, in double precision.
 """
 
 from __future__ import annotations

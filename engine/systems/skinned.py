@@ -1,7 +1,7 @@
 """Skinned extraction: posed characters -> the frame's ``skinned`` batches.
 
 Every entity with a Transform, a MeshRenderer and a Skeleton is drawn here instead of by the
-RenderSystem: its model's parts become batches whose instances carry their skin palettes as
+BatchSystem: its model's parts become batches whose instances carry their skin palettes as
 plain arrays, one batch per (model, part) for up to MAX_INSTANCES characters sharing the
 model, so a crowd draws in a few calls. Batches are kept between frames (stable ids: the GPU buffers
 are rewritten, not made anew) and change version when a member moved or was posed again.
@@ -14,15 +14,15 @@ from collections import defaultdict
 
 import numpy as np
 
+from engine.batching.instance_culling import SKINNED_BOUNDS_SCALE, InstanceCuller
 from engine.components.animation import Skeleton
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
 from engine.frame.builder import FrameBuilder, Instances, ViewRequest
 from engine.frame.queue import Batch, RenderQueue
+from engine.lights import assign_lights
 from engine.math.frustum import frustum_planes
 from engine.systems.base import ExtractionSystem
-from engine.systems.instance_culling import SKINNED_BOUNDS_SCALE, InstanceCuller
-from engine.systems.lights import assign_lights
 from engine.world import World
 
 _IDENTITY = np.eye(4, dtype=np.float32)

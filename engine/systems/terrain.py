@@ -1,4 +1,5 @@
-"""Terrain systems: which chunks the camera sees (extraction), and keeping entities on the ground.
+"""The terrain system: which chunks the camera sees (extraction; keeping entities on the ground
+is :mod:`engine.systems.terrain_follow`).
 
 Extraction is plain numpy. Chunks are built once per terrain and cached by the TerrainSystem
 (:class:`TerrainChunkCache`), rebuilt only when a Terrain is added or removed, or its heights,
@@ -12,15 +13,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from engine.components.terrain import OnTerrain, Terrain
-from engine.components.transform import Transform
+from engine.components.terrain import Terrain
+from engine.deprecation import moved
 from engine.frame.builder import FrameBuilder, ViewRequest
-from engine.frame.queue import MAX_POINT_LIGHTS, CameraView, Lights, RenderQueue
+from engine.frame.queue import CameraView, Lights, RenderQueue
 from engine.frame.terrain import TerrainDraws
+from engine.lights import box_lights
 from engine.math.frustum import boxes_visible, frustum_planes
-from engine.systems.base import ExtractionSystem, System
+from engine.systems.base import ExtractionSystem
 from engine.terrain.chunks import TerrainChunk, build_chunks
-from engine.terrain.queries import contains, height_at
 from engine.world import World
 
 AUTO_LOD_SPACINGS = 64.0  # LOD 1 starts this many vertex spacings from the camera
@@ -125,7 +126,7 @@ class TerrainSystem(ExtractionSystem):
             chunks=[cache.chunks[k] for k in order],
             lods=lods.tolist(),
             distances=distance[sort].tolist(),
-            lights=_chunk_lights(cache.lo[order], cache.hi[order], lights),
+            lights=box_lights(cache.lo[order], cache.hi[order], lights),
             live={c.id for c in cache.chunks},
             culled=len(cache.chunks) - len(order),
         )
@@ -146,46 +147,7 @@ def above(draws: TerrainDraws, plane: np.ndarray) -> TerrainDraws:
     )
 
 
-def _chunk_lights(lo: np.ndarray, hi: np.ndarray, lights: Lights | None) -> list[np.ndarray]:
-    """Per box, the nearest point lights whose range reaches it."""
-    count = 0 if lights is None else len(lights.point_positions)
-    if count == 0 or len(lights.point_range) != count:
-        return [np.zeros(0, np.int64) for _ in range(len(lo))]
-    pos = lights.point_positions.astype(np.float64)
-    nearest = np.clip(pos[None, :, :], lo[:, None, :], hi[:, None, :])
-    gap = np.linalg.norm(nearest - pos[None], axis=2)
-    reaches = gap < lights.point_range[None, :]
-    order = np.argsort(np.where(reaches, gap, np.inf), axis=1)[:, :MAX_POINT_LIGHTS]
-    return [picked[row[picked]] for row, picked in zip(reaches, order, strict=True)]
-
-
-class TerrainFollowSystem(System):
-    """Puts entities with OnTerrain on the ground under them (or keeps them above it).
-
-    Runs in the camera stage, after the controllers (the App adds its CameraSystem first) and
-    after game-stage systems that move characters, so what is rendered stands on the ground.
-    Entities off every terrain keep their height.
-    """
-
-    stage = "camera"
-
-    def update(self, world: World, dt: float) -> None:
-        followers = world.get_components(Transform, OnTerrain)
-        terrains = [t for _, t in world.get_component(Terrain)]
-        if not followers or not terrains:
-            return
-        store = world.transforms
-        rows = store.rows_of([entity for entity, _ in followers])
-        offsets = np.array([f.offset for _, (_, f) in followers])
-        floor_only = np.array([f.floor_only for _, (_, f) in followers])
-        pos = store.position[rows].astype(np.float64)
-        ground = np.full(len(rows), np.nan)
-        for terrain in terrains:
-            todo = np.isnan(ground) & contains(terrain, pos[:, 0], pos[:, 2])
-            if todo.any():
-                ground[todo] = height_at(terrain, pos[todo, 0], pos[todo, 2])
-        target = ground + offsets
-        lift = ~np.isnan(target) & (~floor_only | (pos[:, 1] < target))
-        if lift.any():
-            y = store.position[:, 1]
-            y[rows[lift]] = target[lift]
+# Old names, for one release (each warns once).
+__getattr__ = moved(
+    __name__, {"TerrainFollowSystem": "engine.systems.terrain_follow:TerrainFollowSystem"}
+)

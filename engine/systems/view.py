@@ -13,11 +13,11 @@ from engine.components.transform import Transform
 from engine.frame.builder import FrameBuilder
 from engine.frame.detail import DetailSettings
 from engine.frame.queue import CameraView
+from engine.lights import gather_lights
 from engine.math.matrices import perspective, view_from_world
 from engine.quality import QualitySettings
 from engine.resources import Environment, Viewport
 from engine.systems.base import ExtractionSystem
-from engine.systems.lights import gather_lights
 from engine.world import World
 
 log = logging.getLogger("engine")

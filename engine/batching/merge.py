@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.batching.instance_culling import InstanceCuller
 from engine.frame.queue import MAX_POINT_LIGHTS, Batch
-from engine.systems.instance_culling import InstanceCuller
 
 
 @dataclass(slots=True)

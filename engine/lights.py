@@ -1,4 +1,5 @@
-"""Lights for the frame: the sun, every point light, and which of them reach each batch."""
+"""Lights for the frame: the sun, every point light, and which of them reach each batch or
+terrain chunk (one selection, :func:`nearest_reaching`, for both)."""
 
 from __future__ import annotations
 
@@ -44,6 +45,14 @@ def gather_lights(world: World, ambient: float) -> Lights:
     return lights
 
 
+def nearest_reaching(gap: np.ndarray, lights: Lights) -> list[np.ndarray]:
+    """Per row of ``gap`` (N, lights: how far each of N things is from each point light), the
+    nearest MAX_POINT_LIGHTS lights whose range reaches it, nearest first."""
+    reaches = gap < lights.point_range[None, :]
+    order = np.argsort(np.where(reaches, gap, np.inf), axis=1)[:, :MAX_POINT_LIGHTS]
+    return [picked[row[picked]] for row, picked in zip(reaches, order, strict=True)]
+
+
 def assign_lights(batches: list[Batch], lights: Lights) -> None:
     """Give each batch the nearest point lights whose range reaches its bounding sphere."""
     count = len(lights.point_positions)
@@ -56,7 +65,16 @@ def assign_lights(batches: list[Batch], lights: Lights) -> None:
     gap = (
         np.linalg.norm(centres[:, None, :] - lights.point_positions[None], axis=2) - radii[:, None]
     )
-    reaches = gap < lights.point_range[None, :]
-    order = np.argsort(np.where(reaches, gap, np.inf), axis=1)[:, :MAX_POINT_LIGHTS]
-    for batch, row, picked in zip(batches, reaches, order, strict=True):
-        batch.lights = picked[row[picked]]
+    for batch, picked in zip(batches, nearest_reaching(gap, lights), strict=True):
+        batch.lights = picked
+
+
+def box_lights(lo: np.ndarray, hi: np.ndarray, lights: Lights | None) -> list[np.ndarray]:
+    """Per box (``lo``, ``hi``: (N, 3) corners), the nearest point lights whose range
+    reaches it."""
+    count = 0 if lights is None else len(lights.point_positions)
+    if count == 0 or len(lights.point_range) != count:
+        return [np.zeros(0, np.int64) for _ in range(len(lo))]
+    pos = lights.point_positions.astype(np.float64)
+    nearest = np.clip(pos[None, :, :], lo[:, None, :], hi[:, None, :])
+    return nearest_reaching(np.linalg.norm(nearest - pos[None], axis=2), lights)

@@ -13,13 +13,13 @@ from collections import defaultdict
 
 import numpy as np
 
+from engine.batching.coverage import hidden_behind_nearer
+from engine.batching.instance_culling import InstanceCuller
+from engine.batching.merge import Piece
 from engine.frame.impostors import ImpostorDraw, impostor_draws
 from engine.frame.queue import Batch
 from engine.math.frustum import spheres_visible
 from engine.quality import QualitySettings
-from engine.systems.coverage import hidden_behind_nearer
-from engine.systems.instance_culling import InstanceCuller
-from engine.systems.merge import Piece
 
 # Metres a fade band's instances reach past it: the shader measures the gap in float32.
 FADE_MARGIN = 0.25
@@ -58,7 +58,7 @@ def split_by_detail(
     screen: Screen | None = None,
     one_by_one: tuple[float, float] | None = None,
 ) -> tuple[list[Piece], list[ImpostorDraw]]:
-    """``visible`` (nearest first) as pieces (engine.systems.merge), each batch split,
+    """``visible`` (nearest first) as pieces (engine.batching.merge), each batch split,
     instance by instance, into levels of detail: nearer than ``quality.lod_distance`` (drawn
     in full), past it (drawn with the part's stand-in, if it has one; not when ``lods`` is
     off) and past ``quality.impostor_distance`` (impostors, static batches only), so a cell
@@ -69,7 +69,7 @@ def split_by_detail(
     Impostors are one draw per model and band, across all batches, of the instances inside
     the frustum ``planes`` (when given: batches are culled whole, impostors one by one, as
     their rows are written every frame anyway), less those nearer instances almost surely
-    hide on the ``screen`` (engine.systems.coverage) when it is given. With ``one_by_one``
+    hide on the ``screen`` (engine.batching.coverage) when it is given. With ``one_by_one``
     (pixels per radian, min pixels: a secondary view's narrow frustum) every level's
     instances are culled one by one against ``planes``, and those spanning under min pixels
     left out. Vectorised over every instance of every batch: the Python per batch is only

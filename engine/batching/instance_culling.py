@@ -1,5 +1,5 @@
 """Which instances a secondary view draws (a shadow cascade; the water reflection culls
-the same way inside engine.systems.detail): culled one by one, not batch by batch.
+the same way inside engine.batching.detail): culled one by one, not batch by batch.
 
 Batches group a model's instances per map cell, so a batch's bounding sphere is tens of
 metres wide and a narrow view (a lake's reflection, the near shadow cascade) would draw
@@ -35,7 +35,7 @@ class _Spheres:
 class InstanceCuller:
     """Per-instance spheres of batches, and each view's sub-batches (a view is named by
     ``level``: an id from the frame builder's ViewIds, distinct per view). Owned by the
-    RenderSystem; secondary views cull through the frame builder. A view's sub-batches go
+    BatchSystem; secondary views cull through the frame builder. A view's sub-batches go
     with their batch, or once the view has not culled for STALE_VIEW_FRAMES frames."""
 
     spheres: dict[int, _Spheres] = field(default_factory=dict)
