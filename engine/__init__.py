@@ -29,7 +29,6 @@ from engine.components import (
 from engine.deprecation import moved
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
 from engine.instances import place_instances
-from engine.particles.flicker import FlickerSystem
 from engine.picking import RaycastHit
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
@@ -45,6 +44,7 @@ from engine.systems.base import (
 from engine.systems.batches import BatchSystem
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
+from engine.systems.flicker import FlickerSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.particles import ParticleSystem

@@ -22,10 +22,11 @@ from engine.assets.mesh import Material, MeshData, Model, ModelPart
 from engine.assets.noise import fbm3
 from engine.assets.shapes import cylinder, disk, displace, icosphere, merge, transform_matrix
 from engine.components import MeshRenderer, PointLight, Transform
+from engine.components.light import FlickerLight
 from engine.math.matrices import quat_from_axis_angle
 from engine.particles import presets
-from engine.particles.flicker import FlickerLight, FlickerSystem
 from engine.particles.state import warm_up
+from engine.systems.flicker import FlickerSystem
 from engine.systems.particles import emitter_matrix
 from game import models
 

@@ -67,9 +67,6 @@ def _modules(package_name):
     package = importlib.import_module(package_name)
     for info in pkgutil.iter_modules(package.__path__):
         yield importlib.import_module(f"{package_name}.{info.name}")
-    import engine.particles.flicker
-
-    yield engine.particles.flicker
 
 
 def test_help_on_a_system_lists_every_stage():

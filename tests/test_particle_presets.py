@@ -5,8 +5,10 @@ import numpy as np
 import pytest
 
 from engine.components import Emitter, PointLight, Transform
+from engine.components.light import FlickerLight
 from engine.particles import atlases, presets
-from engine.particles.flicker import FlickerLight, FlickerSystem, flicker_signal
+from engine.particles.flicker import flicker_signal
+from engine.systems.flicker import FlickerSystem
 from engine.systems.particles import ParticleSystem
 from engine.testing import FakeApp, make_world, tick
 
