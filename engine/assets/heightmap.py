@@ -19,7 +19,6 @@ import numpy as np
 from PIL import Image
 
 from engine.assets.image import open_image, read_asset_bytes
-from engine.assets.mesh import ImageData
 from engine.errors import AssetError
 
 _SIXTEEN_BIT = {"I;16": "<u2", "I;16L": "<u2", "I;16B": ">u2", "I;16N": "=u2"}
@@ -117,12 +116,3 @@ def resample_grid(values: np.ndarray, resolution: int) -> np.ndarray:
     f = t - lo
     rows = values[lo] * (1.0 - f)[:, None] + values[lo + 1] * f[:, None]
     return rows[:, lo] * (1.0 - f)[None, :] + rows[:, lo + 1] * f[None, :]
-
-
-def heights_from_image(
-    image: ImageData, min_height: float = 0.0, max_height: float = 1.0, **options: object
-) -> np.ndarray:
-    """Heights from an already decoded RGBA8 image (its red channel)."""
-    values = image.pixels[..., 0].astype(np.float64) / 255.0
-    check_square(values.shape, image.source)
-    return heights_from_values(values, min_height, max_height, source=image.source, **options)  # type: ignore[arg-type]

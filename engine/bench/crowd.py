@@ -21,7 +21,6 @@ from engine.systems.base import System
 from engine.world import World
 
 CROWD_WARMUP = 5
-DEFAULT_CHARACTERS = 100
 DEFAULT_MODEL = "game.character:build_character"  # a MODULE:FUNC spec, or a model file
 CIRCLE_SECONDS = 20.0  # one lap of a character's circle
 CROWD_SPREAD = 24.0  # metres: the square the circles' centres are spread over

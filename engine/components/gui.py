@@ -33,7 +33,6 @@ from engine.gui.style import TextStyle
 Color = tuple[float, float, float, float]
 UVRect = tuple[float, float, float, float]
 FULL_UVS: UVRect = (0.0, 0.0, 1.0, 1.0)
-BUTTON_STATES = ("released", "hover", "pressed", "disabled")
 
 
 @dataclass(eq=False, slots=True)

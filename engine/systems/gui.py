@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 
+from engine.assets.bmfont import default_font
 from engine.assets.font import Font
 from engine.components.gui import GuiButton, TextBox
 from engine.frame.builder import FrameBuilder
@@ -36,18 +37,6 @@ FontProvider = Callable[[], Font | None]
 # Keys a focused text box leaves to the game (a screenshot, a debug toggle).
 PASS_KEYS = frozenset(f"f{i}" for i in range(1, 13))
 ENTER_KEYS = frozenset({"enter", "num_enter"})
-
-
-def default_font() -> Font | None:
-    """The engine's own font when the font loaders provide one
-    (``engine.assets.bmfont.default_font()``), else None: labels without a font then draw
-    nothing."""
-    try:
-        from engine.assets import bmfont  # type: ignore[attr-defined]
-    except ImportError:
-        return None
-    getter = getattr(bmfont, "default_font", None)
-    return getter() if callable(getter) else None
 
 
 class _Fonts:

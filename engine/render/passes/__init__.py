@@ -27,8 +27,6 @@ from engine.render.passes.water import WaterPass
 from engine.render.passes.water_reflection import WaterReflectionPass
 from engine.render.passes.water_refraction import WaterRefractionPass
 
-STAGES = ("pre", "scene", "surface", "transparent", "post", "overlay")
-
 
 def default_passes() -> dict[str, list[RenderPass]]:
     """A fresh set of passes per stage, in drawing order."""
