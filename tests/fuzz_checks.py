@@ -111,7 +111,7 @@ def check_model_in_use(model: Model) -> None:
 def check_font_in_use(font: Font) -> None:
     """A loaded font must also lay out and show: text at a few sizes, and the viewer's
     scene (the size=0 font loaded fine and then divided by zero there)."""
-    from engine.font_view import build_font_scene
+    from engine.font_viewer import build_font_scene
     from engine.gui.text_layout import layout_text
     from engine.testing import make_world
 

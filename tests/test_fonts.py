@@ -416,7 +416,7 @@ def test_a_font_of_size_zero_or_negative_is_shown_by_the_viewer(tmp_path: Path, 
     """BMFont allows size=0 (an empty font) and negative sizes (point sizes in some tools):
     the viewer's labels take their height from the font's scale, not a division by it."""
     from engine.components import TextLabel
-    from engine.font_view import build_font_scene
+    from engine.font_viewer import build_font_scene
     from engine.gui.text_layout import layout_text
     from engine.testing import make_world
 

@@ -1,4 +1,4 @@
-"""engine.view: a headless screenshot of a model file, its framing, and one-line errors."""
+"""engine.viewer: a headless screenshot of a model file, its framing, and one-line errors."""
 
 import math
 import os
@@ -11,7 +11,7 @@ import pytest
 from PIL import Image
 
 from engine.cli import run_cli
-from engine.view import FIT_MARGIN, framing_distance, main
+from engine.viewer import FIT_MARGIN, framing_distance, main
 
 ROOT = Path(__file__).resolve().parents[1]
 CUBE_OBJ = """\
@@ -34,7 +34,7 @@ f 2 3 7 6
 
 def view(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    cmd = [sys.executable, "-m", "engine.view", *args]
+    cmd = [sys.executable, "-m", "engine.viewer", *args]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=60, cwd=cwd, env=env)
 
 
@@ -209,7 +209,7 @@ def test_the_viewer_frames_the_whole_clip_not_the_rest_pose():
 
     from engine.assets.mesh import Material, Model, ModelPart
     from engine.assets.shapes import box
-    from engine.view import clip_bounds
+    from engine.viewer import clip_bounds
     from tests.test_animation import chain, lift_clip
 
     mesh = box(1.0, 1.0, 1.0)

@@ -27,7 +27,7 @@ MAGENTA = (255, 0, 255, 255)
 # What to do about it, said once a load however many textures were missing.
 MISSING_TEXTURE_HINT = (
     "missing textures are drawn as a magenta checker: load_model(path, texture=IMAGE) "
-    "(python -m engine.view MODEL --texture IMAGE) paints them with an image of yours"
+    "(python -m engine.viewer MODEL --texture IMAGE) paints them with an image of yours"
 )
 BLACK = (0, 0, 0, 255)
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, ClassVar
 
+from engine.deprecation import warn_once
+
 if TYPE_CHECKING:
     from engine.frame.builder import FrameBuilder
     from engine.world import World
@@ -31,7 +33,7 @@ SIMULATION_STAGES: tuple[str, ...] = (
 # Frame stages, run in this order once per rendered frame. "input" runs before the fixed
 # steps (GUI hit tests, focus and typing); the rest extract the frame after them: the view
 # (camera, lights, fog) first, since every section is seen from it; whatever answers
-# secondary views (batches, skinned draws, terrain, particles) before the shadow and water
+# secondary views (batches, skinned draws, terrain, particle draws) before the shadow and water
 # systems that ask for them; the GUI last.
 FRAME_STAGES: tuple[str, ...] = (
     "input",
@@ -40,7 +42,7 @@ FRAME_STAGES: tuple[str, ...] = (
     "skinned",
     "terrain",
     "sky",
-    "particles",
+    "particle_draws",
     "shadow",
     "water",
     "gui",
@@ -67,7 +69,7 @@ class Stage:
     An :class:`ExtractionSystem` takes one of FRAME_STAGES, run in this order once per
     rendered frame: ``"input"`` (before the frame's fixed steps: GUI hit tests and typing),
     then ``"view"``, ``"batches"`` (the default), ``"skinned"``, ``"terrain"``, ``"sky"``,
-    ``"particles"``, ``"shadow"``, ``"water"``, ``"gui"``. An unknown stage is refused when
+    ``"particle_draws"``, ``"shadow"``, ``"water"``, ``"gui"``. An unknown stage is refused when
     the system is added.
     """
 
@@ -145,7 +147,7 @@ class ExtractionSystem(_Named):
 
     ``stage`` (a class attribute, a string) is one of ``FRAME_STAGES``, run in this order:
     "input" (before the frame's fixed steps: GUI hit tests, focus and typing), then "view",
-    "batches" (the default), "skinned", "terrain", "sky", "particles", "shadow", "water",
+    "batches" (the default), "skinned", "terrain", "sky", "particle_draws", "shadow", "water",
     "gui".
     """
 
@@ -156,12 +158,21 @@ class ExtractionSystem(_Named):
         raise NotImplementedError
 
 
+# Old stage names, accepted for one release (each warns once): "particles" differed from the
+# simulation's "particle" by one letter.
+RENAMED_STAGES = {"particles": "particle_draws"}
+
+
 def stage_index(
     system: System | ExtractionSystem, stages: tuple[str, ...] = SIMULATION_STAGES
 ) -> int:
     """Position of the system's stage; unknown stages are refused early, not run late."""
+    stage = system.stage
+    if stage not in stages and RENAMED_STAGES.get(stage) in stages:
+        warn_once(f"stage {stage!r}", repr(RENAMED_STAGES[stage]))
+        stage = RENAMED_STAGES[stage]
     try:
-        return stages.index(system.stage)
+        return stages.index(stage)
     except ValueError:
         raise ValueError(
             f"{system.name}: unknown stage {system.stage!r}; expected one of {stages}"

@@ -59,7 +59,7 @@ def back_to_front(rows: np.ndarray, eye: np.ndarray) -> np.ndarray:
 class ParticleRenderSystem(ExtractionSystem):
     """The particles section: one draw per emitter in view."""
 
-    stage = "particles"
+    stage = "particle_draws"
 
     def __init__(self) -> None:
         self._rows: list[tuple[Emitter, np.ndarray, np.ndarray, float]] = []

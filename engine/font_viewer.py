@@ -1,4 +1,4 @@
-"""``python -m engine.view --font FILE.fnt --text STRING``: a font checked by eye.
+"""``python -m engine.viewer --font FILE.fnt --text STRING``: a font checked by eye.
 
 The string is set at a few sizes, each line plain; a distance-field font also shows it
 outlined and with a drop shadow, and large, where it must stay crisp. Headless it renders
