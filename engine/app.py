@@ -27,7 +27,7 @@ from engine.render.renderer import Renderer
 from engine.resolution import DynamicResolution
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.schedule import Which
-from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Scheduler
+from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, SimulationSchedule
 from engine.stats import FrameStats
 from engine.systems.animation import AnimationSystem
 from engine.systems.base import ExtractionSystem, System
@@ -77,7 +77,7 @@ class App:
             self.world.set_resource(resource)
         self.world.set_resource(Environment())
         self.fixed = FixedStep(step, max_steps)
-        self.scheduler = Scheduler()
+        self.scheduler = SimulationSchedule()
         self.scheduler.add(CameraSystem())
         self.scheduler.add(DayNightSystem())
         self.scheduler.add(AnimationSystem())

@@ -1,18 +1,10 @@
-"""Where shaders and assets live, found the same way from a clone and from an installed wheel."""
+"""The old name of :mod:`engine.data_dirs` (where the shipped shaders and assets are), kept
+for one release, warning once: it was too close to :mod:`engine.assets.paths`, which checks
+the file references inside an asset."""
 
-from __future__ import annotations
+from engine.deprecation import moved
 
-from pathlib import Path
-
-_PACKAGE = Path(__file__).resolve().parent
-_INSTALLED = _PACKAGE / "_data"
-_CLONE = _PACKAGE.parent
-
-
-def _data_dir(name: str) -> Path:
-    installed = _INSTALLED / name
-    return installed if installed.is_dir() else _CLONE / name
-
-
-SHADER_DIR: Path = _data_dir("shaders")
-ASSET_DIR: Path = _data_dir("assets")
+__getattr__ = moved(
+    __name__,
+    {"ASSET_DIR": "engine.data_dirs:ASSET_DIR", "SHADER_DIR": "engine.data_dirs:SHADER_DIR"},
+)

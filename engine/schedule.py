@@ -1,5 +1,5 @@
 """An ordered list of systems: by stage, stable within one; found, removed or replaced by
-type or name; a failing one reported once. Shared by the fixed-step Scheduler and the
+type or name; a failing one reported once. Shared by the fixed-step SimulationSchedule and the
 once-a-frame extraction schedule, so both rates behave alike."""
 
 from __future__ import annotations

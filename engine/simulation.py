@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from engine.deprecation import warn_once
 from engine.resources import Clock, Input
 from engine.schedule import SystemList
 from engine.stats import FrameStats
@@ -44,7 +45,7 @@ class FixedStep:
         return steps
 
 
-class Scheduler(SystemList[System]):
+class SimulationSchedule(SystemList[System]):
     """The simulation's systems, in SIMULATION_STAGES order, run every fixed step."""
 
     kind = System
@@ -72,3 +73,12 @@ class Scheduler(SystemList[System]):
         inp = world.try_resource(Input)
         if inp is not None:
             inp.end_frame()
+
+
+class Scheduler(SimulationSchedule):
+    """The old name of :class:`SimulationSchedule` (beside ``ExtractionSchedule``), kept for
+    one release: it works the same and warns once."""
+
+    def __init__(self) -> None:
+        warn_once("engine.simulation.Scheduler", "engine.simulation.SimulationSchedule")
+        super().__init__()

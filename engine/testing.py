@@ -17,7 +17,7 @@ from collections.abc import Iterable
 from engine.extraction import ExtractionSchedule, default_extraction
 from engine.frame.queue import RenderQueue
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
-from engine.simulation import DEFAULT_STEP, Scheduler
+from engine.simulation import DEFAULT_STEP, SimulationSchedule
 from engine.systems.base import ExtractionSystem, System
 from engine.world import World
 
@@ -53,7 +53,7 @@ def tick(
     steps: int = 1,
 ) -> None:
     """Run ``systems`` (in stage order) for ``steps`` fixed steps of ``dt``; errors propagate."""
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     for system in [systems] if isinstance(systems, System) else systems:
         scheduler.add(system)
     for _ in range(steps):

@@ -13,7 +13,7 @@ from engine.components.particles import Emitter
 from engine.particles.curves import Curve
 from engine.particles.state import GRAVITY
 from engine.resources import ActiveCamera
-from engine.simulation import Scheduler
+from engine.simulation import SimulationSchedule
 from engine.systems.base import System
 from engine.systems.particle_draws import ParticleRenderSystem, atlas_frames, particle_rows
 from engine.systems.particles import ParticleSystem
@@ -132,7 +132,7 @@ def test_a_parented_emitter_spawns_where_its_parent_is_this_step():
     carrier = world.create_entity(parent)
     emitter = Emitter(rate=10.0, lifetime=(100.0, 100.0), speed=(0.0, 0.0))
     world.create_entity(emitter, Transform(parent=carrier))
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     for system in (_Carry(parent), ParticleSystem(), TransformSystem()):
         scheduler.add(system)
     for _ in range(4):

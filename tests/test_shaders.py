@@ -2,8 +2,8 @@
 
 import pytest
 
+from engine.data_dirs import SHADER_DIR
 from engine.errors import ShaderError
-from engine.paths import SHADER_DIR
 from engine.render.shaders import create_program, load_source
 
 pytestmark = pytest.mark.gl

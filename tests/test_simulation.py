@@ -1,7 +1,7 @@
 import pytest
 
 from engine.resources import Clock
-from engine.simulation import FixedStep, Scheduler
+from engine.simulation import FixedStep, SimulationSchedule
 from engine.stats import FrameStats
 from engine.systems.base import System
 from engine.testing import make_world
@@ -43,7 +43,7 @@ def test_fixed_step_accumulates_and_caps():
 
 def test_systems_run_in_declared_stage_order():
     log = []
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     for stage in ("transform", "camera", "game", "particle"):
         scheduler.add(Recorder(log, stage))
     scheduler.step(make_world(), 0.5)
@@ -55,7 +55,7 @@ def test_systems_run_in_declared_stage_order():
 
 def test_clock_advances_by_dt():
     world = make_world()
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     scheduler.step(world, 0.25)
     scheduler.step(world, 0.25)
     assert world.resource(Clock).time == pytest.approx(0.5)
@@ -63,7 +63,7 @@ def test_clock_advances_by_dt():
 
 def test_failing_system_is_reported_once_and_others_keep_running():
     log, stats = [], FrameStats()
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     scheduler.add(Broken())
     scheduler.add(Recorder(log, "transform"))
     world = make_world()

@@ -44,8 +44,8 @@ from engine.assets.image import load_image, read_asset_bytes
 from engine.assets.limits import check_image_size
 from engine.assets.mesh import ImageData
 from engine.assets.paths import resolve_inside
+from engine.data_dirs import ASSET_DIR
 from engine.errors import AssetError
-from engine.paths import ASSET_DIR
 
 DEFAULT_FONT = ASSET_DIR / "fonts" / "dejavu_sans_sdf.fnt"
 _SINGLE_CHANNEL_FIELDS = {"sdf", "psdf", "mtsdf"}

@@ -17,7 +17,7 @@ from engine.animation.skeleton import SkeletonData
 from engine.bench.core import SEED
 from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark
 from engine.components.animation import Animator, Skeleton
-from engine.simulation import DEFAULT_STEP, Scheduler
+from engine.simulation import DEFAULT_STEP, SimulationSchedule
 from engine.systems.animation import AnimationSystem
 from engine.testing import make_world
 from engine.world import World
@@ -82,13 +82,13 @@ def crowd_animators(count: int, clips: list[AnimationClip]) -> list[Animator]:
     return animators
 
 
-def engine_crowd(count: int) -> tuple[World, Scheduler, list[Skeleton]]:
+def engine_crowd(count: int) -> tuple[World, SimulationSchedule, list[Skeleton]]:
     skeleton, clips = bench_skeleton(), bench_clips()
     world = make_world()
     members = [Skeleton(skeleton) for _ in range(count)]
     for member, animator in zip(members, crowd_animators(count, clips), strict=True):
         world.create_entity(member, animator)
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     scheduler.add(AnimationSystem())
     return world, scheduler, members
 

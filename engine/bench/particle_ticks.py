@@ -16,7 +16,7 @@ from engine.bench.core import SEED
 from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark
 from engine.components.particles import Emitter
 from engine.particles.state import GRAVITY
-from engine.simulation import DEFAULT_STEP, Scheduler
+from engine.simulation import DEFAULT_STEP, SimulationSchedule
 from engine.systems.particles import ParticleSystem
 from engine.testing import make_world
 from engine.world import World
@@ -44,11 +44,11 @@ def steady_emitter(count: int) -> Emitter:
     )
 
 
-def engine_particles(count: int) -> tuple[World, Scheduler, Emitter]:
+def engine_particles(count: int) -> tuple[World, SimulationSchedule, Emitter]:
     world = make_world()
     emitter = steady_emitter(count)
     world.create_entity(emitter)
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     scheduler.add(ParticleSystem())
     for _ in range(int(WARMUP_SECONDS / DEFAULT_STEP)):
         scheduler.step(world, DEFAULT_STEP)

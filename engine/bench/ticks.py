@@ -19,7 +19,7 @@ import numpy as np
 
 from engine.bench.core import DEFAULT_COUNTS, SEED
 from engine.components import Transform
-from engine.simulation import DEFAULT_STEP, Scheduler
+from engine.simulation import DEFAULT_STEP, SimulationSchedule
 from engine.systems.base import System
 from engine.systems.transform import TransformSystem
 from engine.testing import make_world
@@ -116,7 +116,7 @@ class Drift(System):
         store.position[alive] += self.velocity[alive] * dt
 
 
-def engine_transform_world(data: TransformData) -> tuple[World, Scheduler]:
+def engine_transform_world(data: TransformData) -> tuple[World, SimulationSchedule]:
     """A fake world with one Transform per row of ``data``, and Drift + TransformSystem."""
     world = make_world()
     entities = [
@@ -125,7 +125,7 @@ def engine_transform_world(data: TransformData) -> tuple[World, Scheduler]:
     ]
     velocity = np.zeros((len(world.transforms.alive), 3), dtype=np.float32)
     velocity[world.transforms.rows_of(entities)] = data.velocity
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     scheduler.add(Drift(velocity))
     scheduler.add(TransformSystem())
     return world, scheduler

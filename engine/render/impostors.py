@@ -20,8 +20,8 @@ import numpy as np
 from engine.assets.cache import cached_arrays
 from engine.assets.mesh import Material, MeshData
 from engine.color import srgb_to_linear
+from engine.data_dirs import SHADER_DIR
 from engine.math.matrices import look_at, orthographic
-from engine.paths import SHADER_DIR
 from engine.render.gpu_mesh import GpuMesh
 from engine.render.mipmaps import mip_chain, upload_mipmaps
 from engine.render.passes.common import set_matrix, set_uniform

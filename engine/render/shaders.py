@@ -13,8 +13,8 @@ from pathlib import Path
 
 import moderngl
 
+from engine.data_dirs import SHADER_DIR
 from engine.errors import ShaderError
-from engine.paths import SHADER_DIR
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
 _LOCATION = re.compile(r"^\s*\d+:(\d+)\(\d+\):\s*(.*)$", re.MULTILINE)
