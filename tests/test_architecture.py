@@ -1,6 +1,10 @@
-"""The lines DESIGN.md draws (components and systems never touch moderngl or pyglet; the
-render side never imports a system; the frame's queue belongs to neither), and the one
-uniform writes keep to (only through passes/common)."""
+"""The lines the design card draws (its "One frame" and "Layout" sections; the README's "The
+frame, and adding a system and its pass" says the same to users), checked so they stay:
+components and systems never touch moderngl or pyglet; the render side never imports a
+system; the frame's queue belongs to neither and imports no component or terrain module; no
+engine modules import each other in a circle at import time; the engine never imports the
+demo; every System lives in engine/systems; no module assigns another module's constant; and
+uniform writes go only through passes/common."""
 
 import ast
 import subprocess
@@ -9,6 +13,14 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 FORBIDDEN = ("moderngl", "pyglet", "glcontext")
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+ENGINE = {_module_name(p): p for p in (ROOT / "engine").rglob("*.py")}
 
 
 def _modules(path: Path) -> set[str]:
@@ -28,6 +40,179 @@ def _imports(path: Path) -> set[str]:
 
 def _imports_under(path: Path, package: str) -> list[str]:
     return sorted(m for m in _modules(path) if m == package or m.startswith(package + "."))
+
+
+def _type_checking(node: ast.AST) -> bool:
+    test = node.test if isinstance(node, ast.If) else None
+    return isinstance(test, ast.Name | ast.Attribute) and ast.unparse(test).endswith(
+        "TYPE_CHECKING"
+    )
+
+
+def _import_time(body: list[ast.stmt]):
+    """The import statements that run when the module is imported: its top level, and
+    inside top-level if/try blocks, but not functions (lazy) or ``if TYPE_CHECKING``."""
+    for node in body:
+        if isinstance(node, ast.Import | ast.ImportFrom):
+            yield node
+        elif isinstance(node, ast.If) and not _type_checking(node):
+            yield from _import_time(node.body)
+            yield from _import_time(node.orelse)
+        elif isinstance(node, ast.Try):
+            for block in (node.body, node.orelse, node.finalbody, *(h.body for h in node.handlers)):
+                yield from _import_time(block)
+
+
+def _ancestors(name: str) -> list[str]:
+    parts = name.split(".")
+    return [".".join(parts[:i]) for i in range(1, len(parts))]
+
+
+def import_graph() -> dict[str, set[str]]:
+    """Engine module -> the engine modules importing it runs first. Importing ``a.b.c`` runs
+    ``a`` and ``a.b`` too, except the importer's own packages (already running); ``from p
+    import x`` runs ``p`` even where ``x`` is a submodule."""
+    graph = {}
+    for name, path in ENGINE.items():
+        own = set(_ancestors(name))
+        targets = set()
+        for node in _import_time(ast.parse(path.read_text()).body):
+            if isinstance(node, ast.Import):
+                targets.update(alias.name for alias in node.names)
+            else:
+                assert node.level == 0, f"{path}: the engine imports absolutely"
+                targets.add(node.module)
+                targets.update(f"{node.module}.{alias.name}" for alias in node.names)
+        reached = set()
+        for target in targets:
+            reached.add(target)
+            reached.update(a for a in _ancestors(target) if a not in own)
+        graph[name] = {t for t in reached if t in ENGINE and t != name}
+    return graph
+
+
+def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One import cycle of ``graph`` as a path that ends where it starts, or None."""
+    done: set[str] = set()
+    path: list[str] = []
+    on_path: set[str] = set()
+
+    def visit(node: str) -> list[str] | None:
+        path.append(node)
+        on_path.add(node)
+        for nxt in sorted(graph.get(node, ())):
+            if nxt in on_path:
+                return [*path[path.index(nxt) :], nxt]
+            if nxt not in done and (found := visit(nxt)):
+                return found
+        on_path.discard(path.pop())
+        done.add(node)
+        return None
+
+    for start in sorted(graph):
+        if start not in done and (found := visit(start)):
+            return found
+    return None
+
+
+# Import edges still in a cycle that another change removes: compose_matrices, a math helper,
+# lives in engine.transform_store, which imports engine.components (h27-math moves it into
+# engine.math; this entry goes with that change).
+KNOWN_CYCLE_EDGES = {("engine.animation.skeleton", "engine.transform_store")}
+
+
+def test_no_engine_modules_import_each_other_in_a_circle():
+    graph = import_graph()
+    for importer, imported in KNOWN_CYCLE_EDGES:
+        graph[importer].discard(imported)
+    assert find_cycle(graph) is None, " -> ".join(find_cycle(graph) or ())
+
+
+def test_the_cycle_check_sees_cycles():
+    graph = import_graph()
+    assert "engine.frame.queue" in graph["engine.frame.builder"]  # a plain import
+    assert "engine.components" in graph["engine.transform_store"]  # its package runs first
+    assert "engine.sky" not in graph["engine.sky.cycle"]  # its own package is already running
+    assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
+    assert find_cycle({"a": {"b"}, "b": set()}) is None
+
+
+def test_the_engine_never_imports_the_demo():
+    for path in ENGINE.values():
+        assert not _imports_under(path, "game"), f"{path} imports the demo"
+
+
+def test_the_frame_imports_no_component_or_terrain_module():
+    # The queue is plain data: a component or a terrain module in it would carry live world
+    # state into a frame that passes read after the world moved on.
+    for path in (ROOT / "engine" / "frame").rglob("*.py"):
+        runtime = set()
+        for node in _import_time(ast.parse(path.read_text()).body):
+            if isinstance(node, ast.Import):
+                runtime.update(alias.name for alias in node.names)
+            elif node.module:
+                runtime.add(node.module)
+        for banned in ("engine.components", "engine.terrain", "engine.systems"):
+            bad = [m for m in runtime if m == banned or m.startswith(banned + ".")]
+            assert not bad, f"{path} imports {bad}"
+
+
+def _system_classes(path: Path) -> list[str]:
+    return [
+        node.name
+        for node in ast.walk(ast.parse(path.read_text()))
+        if isinstance(node, ast.ClassDef)
+        and any(ast.unparse(b).split(".")[-1] in ("System", "ExtractionSystem") for b in node.bases)
+    ]
+
+
+def test_every_engine_system_lives_in_engine_systems():
+    # engine/bench's scenes are scripts, like the demo's: their small systems stay with them.
+    assert _system_classes(ROOT / "engine" / "systems" / "batches.py") == ["BatchSystem"]
+    for path in (ROOT / "engine").rglob("*.py"):
+        if path.is_relative_to(ROOT / "engine" / "systems"):
+            continue
+        if path.is_relative_to(ROOT / "engine" / "bench"):
+            continue
+        assert not _system_classes(path), f"{path} defines {_system_classes(path)}"
+
+
+def _constants_assigned_from_outside(path: Path) -> list[str]:
+    """``module.CONSTANT = ...`` (or ``+=``) where ``module`` is a name an import bound:
+    another module's constant set from this one."""
+    tree = ast.parse(path.read_text())
+    imported = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            imported.update(alias.asname or alias.name.split(".")[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            imported.update(alias.asname or alias.name for alias in node.names)
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign | ast.AugAssign | ast.AnnAssign):
+            for target in node.targets if isinstance(node, ast.Assign) else [node.target]:
+                if not isinstance(target, ast.Attribute) or not target.attr.isupper():
+                    continue
+                root = target.value
+                while isinstance(root, ast.Attribute):
+                    root = root.value
+                if isinstance(root, ast.Name) and root.id in imported:
+                    found.append(f"{path}:{node.lineno}: {ast.unparse(target)}")
+    return found
+
+
+def test_no_module_sets_another_modules_constant(tmp_path):
+    # Settings live in a resource systems read each frame (the design card's "Settings").
+    sample = tmp_path / "sample.py"
+    sample.write_text("import engine.quality as q\nfrom engine import quality\nq.LIMIT = 1\n"
+                      "quality.OTHER += 2\nlocal = object()\nlocal.FINE = 3\n")  # fmt: skip
+    assert [f.split(": ")[1] for f in _constants_assigned_from_outside(sample)] == [
+        "q.LIMIT",
+        "quality.OTHER",
+    ]
+    for folder in ("engine", "game", "examples"):
+        for path in (ROOT / folder).rglob("*.py"):
+            assert not _constants_assigned_from_outside(path)
 
 
 def test_simulation_modules_do_not_import_gl_or_window():
@@ -58,7 +243,7 @@ def test_the_import_checks_see_imports():
 
 def test_importing_systems_loads_no_gl_module():
     code = (
-        "import sys, engine.components, engine.systems.render, engine.systems.camera, "
+        "import sys, engine.components, engine.systems.batches, engine.systems.camera, "
         "engine.systems.transform, engine.extraction, engine.frame.builder, engine.testing\n"
         f"bad = [m for m in {FORBIDDEN!r} if m in sys.modules]\n"
         "print(','.join(bad))"
