@@ -1,5 +1,6 @@
 """The GUI's plain parts (no GL, no world): placing rectangles against their parent
-(:mod:`engine.gui.layout`) and laying out text in a font (:mod:`engine.gui.text_layout`).
+(:mod:`engine.gui.layout`), laying out text in a font (:mod:`engine.gui.text_layout`) and
+how it is shaded (:mod:`engine.gui.style`, which the components and the frame both use).
 
 The widgets are components (``engine.components.gui``); ``engine.systems.gui`` runs them:
 ``GuiSystem`` (hit tests, focus, typing, in the "input" stage) and ``GuiRenderSystem``
