@@ -5,7 +5,7 @@ within one run; ``ticks`` times systems per tick against a naive per-entity espe
 All are deterministic (seeded) so numbers from two commits compare. A system joins the ticks
 table by registering a function ``(count, repeats) -> (ms, naive_ms)`` with
 :func:`engine.bench.ticks.register_tick_benchmark` (in a module listed in
-:data:`engine.bench.ticks.TICK_MODULES`); :func:`engine.bench.ticks.naive_repeats`
+:data:`engine.bench.ticks.ENGINE_TICK_MODULES`); :func:`engine.bench.ticks.naive_repeats`
 says how many naive ticks to afford.
 
 One module per subcommand (:mod:`.scene`, :mod:`.shadows`, :mod:`.passes`, :mod:`.ticks`) and

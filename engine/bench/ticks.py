@@ -34,7 +34,7 @@ TICK_BENCHMARKS: dict[str, TickBenchmark] = {}
 # thousands of plain transforms do).
 TICK_COUNTS: dict[str, tuple[int, ...]] = {}
 # Modules whose rows register themselves (with register_tick_benchmark) when imported.
-TICK_MODULES = (
+ENGINE_TICK_MODULES = (
     "engine.bench.animation_ticks",
     "engine.bench.gui_ticks",
     "engine.bench.instance_ticks",
@@ -57,9 +57,9 @@ def register_tick_benchmark(
 
 
 def tick_benchmarks() -> dict[str, TickBenchmark]:
-    """Every row of ``ticks``: the modules of :data:`TICK_MODULES` are imported first, here
+    """Every row of ``ticks``: the modules of :data:`ENGINE_TICK_MODULES` are imported first, here
     rather than at the top, because they import this module's helpers (a cycle otherwise)."""
-    for module in TICK_MODULES:
+    for module in ENGINE_TICK_MODULES:
         importlib.import_module(module)
     return TICK_BENCHMARKS
 
