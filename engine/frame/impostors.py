@@ -1,7 +1,7 @@
 """Impostors: instances so far away that one camera-facing quad each, textured from views
 of their mesh baked once (``engine.render.impostors``), stands in for the mesh.
 
-The extraction (``engine.systems.render``) moves the instances of a static batch beyond
+The extraction (``engine.systems.batches``) moves the instances of a static batch beyond
 ``QualitySettings.impostor_distance`` here; the impostor pass draws them. No GL here.
 """
 

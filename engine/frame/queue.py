@@ -170,13 +170,13 @@ class RenderQueue:
     fog_gradient: float = _ENVIRONMENT.fog_gradient
     # The quality knobs the passes read (see engine.frame.detail; written by the view).
     detail: DetailSettings = field(default_factory=DetailSettings)
-    # Entity batches in the camera's frustum, nearest first (see engine.systems.render).
+    # Entity batches in the camera's frustum, nearest first (see engine.systems.batches).
     batches: list[Batch] = field(default_factory=list)
     # Every batch whose GPU buffers must stay: all of the world's, and the sub-batches that
     # secondary views (shadow cascades, reflections) draw this frame.
     live_batch_ids: set[int] = field(default_factory=set)
     culled_batches: int = 0
-    # Static instances past the impostor distance, one draw per model (see engine.systems.render).
+    # Static instances past the impostor distance, one draw per model (see engine.systems.batches).
     impostors: list[ImpostorDraw] = field(default_factory=list)
     # Skinned (animated) batches in view, nearest first (see engine.systems.skinned).
     skinned: list[Batch] = field(default_factory=list)
