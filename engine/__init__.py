@@ -9,30 +9,44 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
+from engine.collision import TriggerEvents
 from engine.components import (
     Animator,
     Camera,
+    CharacterController,
+    ChaseCamera,
+    Collider,
     DirectionalLight,
     Emitter,
     FreeFlyController,
+    GuiButton,
+    GuiGroup,
+    GuiImage,
+    GuiNode,
+    GuiPanel,
     MeshRenderer,
     OnTerrain,
     OrbitController,
     PointLight,
+    PreviewWindow,
     Skeleton,
     Sky,
     Terrain,
     TerrainLayer,
+    TextBox,
+    TextLabel,
     Transform,
     WaterSurface,
 )
+from engine.components.light import FlickerLight
 from engine.deprecation import moved
 from engine.errors import AssetError, ContextError, EngineError, ShaderError
+from engine.gui.layout import Place
 from engine.instances import place_instances
 from engine.picking import RaycastHit
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
-from engine.spawning import spawn
+from engine.spawning import rotation, spawn
 from engine.systems.animation import AnimationSystem
 from engine.systems.base import (
     FRAME_STAGES,
@@ -43,6 +57,8 @@ from engine.systems.base import (
 )
 from engine.systems.batches import BatchSystem
 from engine.systems.camera import CameraSystem
+from engine.systems.character import CharacterSystem
+from engine.systems.chase import ChaseCameraSystem
 from engine.systems.daynight import DayNightSystem
 from engine.systems.flicker import FlickerSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
@@ -73,7 +89,12 @@ __all__ = [
     "BatchSystem",
     "Camera",
     "CameraSystem",
+    "CharacterController",
+    "CharacterSystem",
+    "ChaseCamera",
+    "ChaseCameraSystem",
     "Clock",
+    "Collider",
     "ContextError",
     "DayNightSystem",
     "DirectionalLight",
@@ -81,8 +102,14 @@ __all__ = [
     "EngineError",
     "Environment",
     "ExtractionSystem",
+    "FlickerLight",
     "FlickerSystem",
     "FreeFlyController",
+    "GuiButton",
+    "GuiGroup",
+    "GuiImage",
+    "GuiNode",
+    "GuiPanel",
     "GuiRenderSystem",
     "GuiSystem",
     "ImageData",
@@ -96,8 +123,10 @@ __all__ = [
     "OrbitController",
     "ParticleRenderSystem",
     "ParticleSystem",
+    "Place",
     "PointLight",
     "PreviewSystem",
+    "PreviewWindow",
     "QualitySettings",
     "RaycastHit",
     "ShaderError",
@@ -113,9 +142,12 @@ __all__ = [
     "TerrainFollowSystem",
     "TerrainLayer",
     "TerrainSystem",
+    "TextBox",
+    "TextLabel",
     "TimeOfDay",
     "Transform",
     "TransformSystem",
+    "TriggerEvents",
     "ViewSystem",
     "Viewport",
     "WaterSettings",
@@ -125,6 +157,7 @@ __all__ = [
     "load_image",
     "load_model",
     "place_instances",
+    "rotation",
     "spawn",
 ]
 

@@ -18,23 +18,24 @@ import os
 import time
 from pathlib import Path
 
+import numpy as np
+
 from engine.extraction import default_extraction
+from engine.input_events import InputQueue
 from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
+from engine.render.pass_stages import PassWhich
+from engine.render.passes.base import RenderPass
 from engine.render.renderer import Renderer
 from engine.resolution import DynamicResolution
 from engine.resources import ActiveCamera, Clock, Environment, Input, Viewport
 from engine.schedule import Which
-from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, SimulationSchedule
+from engine.screen import Point, screen_to_world, world_to_screen
+from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, default_simulation
 from engine.stats import FrameStats
-from engine.systems.animation import AnimationSystem
 from engine.systems.base import ExtractionSystem, System
-from engine.systems.camera import CameraSystem
-from engine.systems.daynight import DayNightSystem
-from engine.systems.particles import ParticleSystem
-from engine.systems.transform import TransformSystem
 from engine.world import World
 
 AnySystem = System | ExtractionSystem
@@ -72,21 +73,18 @@ class App:
         self.headless = (not display_available()) if headless is None else headless
         self.world = World()
         self.input = Input()
+        self.events = InputQueue()  # the window's events (and engine.testing's), until a frame
         self.clock = Clock(dt=step)
         for resource in (self.input, self.clock, ActiveCamera(), Viewport(width, height)):
             self.world.set_resource(resource)
         self.world.set_resource(Environment())
         self.fixed = FixedStep(step, max_steps)
-        self.scheduler = SimulationSchedule()
-        self.scheduler.add(CameraSystem())
-        self.scheduler.add(DayNightSystem())
-        self.scheduler.add(AnimationSystem())
-        self.scheduler.add(ParticleSystem())
-        self.scheduler.add(TransformSystem())
+        self.scheduler = default_simulation()
         self.extraction = default_extraction()
         self.stats = FrameStats()
         self.frames_done = 0
         self._pending: tuple | None = None  # (queue, target) of the frame begun, not finished
+        self._stopping = False  # stop() was called: run returns after this frame
         self._window = None
         self._target: RenderTarget
         self._open_context(title, vsync)
@@ -135,7 +133,7 @@ class App:
         )
         self.ctx = attach_to_window()
         self._target = RenderTarget(self.ctx, self._window.get_framebuffer_size())
-        connect(self._window, self.input)
+        connect(self._window, self.events)
         self._window.on_draw = lambda: None
         self._window.on_resize = self._on_resize
 
@@ -183,6 +181,28 @@ class App:
         its own type)."""
         return self._schedule_for(system).replace(system, which)
 
+    def add_pass(
+        self, render_pass: RenderPass, stage: str, before: PassWhich | None = None
+    ) -> RenderPass:
+        """Draw ``render_pass`` every frame from the next one, at the end of ``stage``
+        (``"pre"``, ``"scene"``, ``"surface"``, ``"transparent"``, ``"post"``, ``"overlay"``)
+        or just before the pass matching ``before`` in it. A ValueError names an unknown
+        stage or a pass name already taken; a TypeError, what is not a RenderPass."""
+        return self.renderer.add_pass(render_pass, stage, before)
+
+    def get_pass(self, which: PassWhich) -> RenderPass | None:
+        """The render pass of that type or name (e.g. ``"shadow"``), or None."""
+        return self.renderer.passes.get(which)
+
+    def remove_pass(self, which: PassWhich) -> RenderPass:
+        """Stop drawing a pass (its GPU objects are released); a KeyError if there is none."""
+        return self.renderer.remove_pass(which)
+
+    def replace_pass(self, render_pass: RenderPass, which: PassWhich | None = None) -> RenderPass:
+        """Draw ``render_pass`` in the place of the one matching ``which`` (by default, the
+        one of its name); a KeyError if there is none."""
+        return self.renderer.replace_pass(render_pass, which)
+
     def _schedule_for(self, system: AnySystem):
         return self.extraction if isinstance(system, ExtractionSystem) else self.scheduler
 
@@ -191,13 +211,25 @@ class App:
         self.world.resource(ActiveCamera).entity = entity
 
     def pick(self, x: float, y: float, max_distance: float | None = None) -> RaycastHit | None:
-        """The entity or ground under pixel (``x``, ``y``) of the frame (x from the left, y
-        up from the bottom, framebuffer pixels, as ``Input.mouse_x`` and ``mouse_y`` give
-        them), seen from the active camera: a RaycastHit (``entity`` None for the ground),
-        or None over the sky. See :func:`engine.picking.pick`."""
+        """The entity or ground under screen pixel (``x``, ``y``) (x from the left, y down
+        from the top, as ``Input.mouse_x`` and ``mouse_y`` give them and the GUI counts),
+        seen from the active camera: a RaycastHit (``entity`` None for the ground), or None
+        over the sky. See :func:`engine.picking.pick`."""
         from engine.picking import pick
 
         return pick(self.world, x, y, max_distance)
+
+    def world_to_screen(self, point: Point) -> np.ndarray:
+        """Where world ``point`` (3,) or points (N, 3) show on the output, through the active
+        camera: screen pixels (x, y) as :meth:`pick` takes them, NaN behind the camera (a
+        label over a head, a marker at the edge). See :func:`engine.screen.world_to_screen`."""
+        return world_to_screen(self.world, point)
+
+    def screen_to_world(self, x: float, y: float, distance: float) -> np.ndarray:
+        """The world point ``distance`` from the active camera's eye under screen pixel
+        (``x``, ``y``): the inverse of :meth:`world_to_screen`; :meth:`pick` finds what is
+        there instead."""
+        return screen_to_world(self.world, x, y, distance)
 
     # the loop
 
@@ -211,8 +243,11 @@ class App:
         rest the next call (or ``run``, ``screenshot``, ``complete_frame``) draws."""
         start, cpu_start = time.perf_counter(), time.thread_time()
         catch = not self.strict
-        self.extraction.run_input(self.world, self.stats, catch=catch)
-        for _ in range(self.fixed.advance(frame_dt)):
+        steps = self.fixed.advance(frame_dt)
+        if steps:  # a frame with no step leaves the events to the next: each is seen once
+            self.events.apply(self.input)
+            self.extraction.run_input(self.world, self.stats, catch=catch)
+        for _ in range(steps):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
         queue = self.extraction.run(self.world, self.stats, catch=catch)
         self.complete_frame()
@@ -302,12 +337,23 @@ class App:
         """Run until the window closes, or for ``frames`` frames (always, headless)."""
         if frames is not None and frames < 0:
             raise ValueError("frames must be >= 0")
-        if self._window is None:
+        try:
+            if self._window is not None:
+                return self._run_window(frames)
             for _ in range(1 if frames is None else frames):
                 self.frame(self.fixed.step)
+                if self._stopping:
+                    break
             self.complete_frame()
             return self.stats
-        return self._run_window(frames)
+        finally:
+            self._stopping = False
+
+    def stop(self) -> None:
+        """End ``run`` once the frame in progress is drawn (a Quit button's ``on_click``, a
+        script that is done); the App stays open, so ``screenshot`` and ``run`` still work,
+        until ``close``."""
+        self._stopping = True
 
     def _run_window(self, frames: int | None) -> FrameStats:
         import pyglet
@@ -323,7 +369,7 @@ class App:
             window.switch_to()
             self.frame(now - last[0])
             last[0] = now
-            if frames is not None and self.frames_done >= frames:
+            if self._stopping or (frames is not None and self.frames_done >= frames):
                 self.complete_frame()  # the last frame, which no later one will show
                 pyglet.app.exit()
 

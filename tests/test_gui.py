@@ -27,6 +27,7 @@ from engine.gui.draw import PreviewDraw
 from engine.gui.layout import draw_order
 from engine.gui.state import GuiState
 from engine.gui.style import TextStyle
+from engine.input_events import InputQueue
 from engine.resources import Input, Viewport
 from engine.systems.camera import CameraSystem
 from engine.systems.gui import CapturedButtons, GuiRenderSystem, GuiSystem
@@ -80,8 +81,7 @@ class Gui:
         return self.world.create_entity(node, *widgets)
 
     def mouse(self, x, y) -> None:
-        self.input.mouse_x = x
-        self.input.mouse_y = self.world.resource(Viewport).height - y
+        self.input.mouse_x, self.input.mouse_y = x, y  # the GUI's and the Input's pixels
 
     @property
     def state(self) -> GuiState:
@@ -610,6 +610,28 @@ def test_the_frame_merges_pieces_into_few_layers_in_draw_order():
     assert layers[2].clip == pytest.approx((16, 206, 154, 224))
 
 
+def test_later_frames_merge_the_same_and_allocate_no_new_overlap_grid():
+    """The overlap grid (0.9 MiB at 1280x720) is kept across frames and emptied each time:
+    a frame after the first merges as the first did, and its transient memory is far below
+    one grid."""
+    import tracemalloc
+
+    gui = Gui(size=(1280, 720))
+    _small_tree(gui)
+    gui.mouse(1270, 710)
+    first = [(type(layer), len(layer.rects)) for layer in gui.frame().gui.layers]
+    tracemalloc.start()
+    try:
+        tracemalloc.reset_peak()
+        base = tracemalloc.get_traced_memory()[0]
+        later = [(type(layer), len(layer.rects)) for layer in gui.frame().gui.layers]
+        peak = tracemalloc.get_traced_memory()[1] - base
+    finally:
+        tracemalloc.stop()
+    assert later == first
+    assert peak < 640 * 360 * 4 / 4, f"{peak / 1024:.0f} KiB allocated in a frame"
+
+
 def test_unmerged_the_frame_has_a_layer_a_piece():
     gui = Gui(merge=False)
     _small_tree(gui)
@@ -680,3 +702,46 @@ def test_the_gui_row_of_ticks_agrees_with_its_naive_baseline():
         engine.close()
     assert sum(n is not None for _, n in hovered) > 10
     assert all((e is None and n is None) or row.get(e) == n for e, n in hovered)
+
+
+# events queued between frames
+
+
+def _queued(gui: Gui) -> InputQueue:
+    """An InputQueue applied at the start of each of ``gui``'s frames, as the App does."""
+    queue, frame = InputQueue(), gui.frame
+
+    def queued_frame(step=None):
+        queue.apply(gui.input)
+        return frame(step)
+
+    gui.frame = queued_frame
+    return queue
+
+
+def test_a_press_and_release_between_two_frames_still_click():
+    gui = Gui()
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton())
+    queue = _queued(gui)
+    gui.frame()
+    queue.mouse_press("left", 50, 30)
+    queue.mouse_release("left", 50, 30)
+    gui.frame()
+    button = gui.world.component(entity, GuiButton)
+    assert button.clicks == 1 and button.clicked
+    assert gui.input.mouse_events == [] and gui.input.mouse_buttons.held() == set()
+
+
+def test_each_queued_press_and_release_is_hit_where_it_happened():
+    gui = Gui()
+    entity = gui.node(Place(10, 10, 100, 40), GuiButton())
+    queue = _queued(gui)
+    queue.mouse_press("left", 50, 30)
+    queue.mouse_release("left", 300, 200)  # let go off the button: no click
+    queue.mouse_press("left", 300, 200)  # a press and release in the world: the game's
+    queue.mouse_release("left", 302, 200)
+    queue.apply(gui.input)
+    gui.schedule.run_input(gui.world)  # what the steps of this frame will see
+    assert gui.world.component(entity, GuiButton).clicks == 0
+    seen = [(e.kind, e.x) for e in gui.input.mouse_events]
+    assert seen == [("press", 300.0), ("release", 302.0)]  # the GUI took the first pair

@@ -62,12 +62,12 @@ from pyglet.window import key
 from engine.app import App
 from engine.components import Animator, Transform
 from engine.resources import ActiveCamera
-from game.player import PlayerController
+from engine.components import CharacterController
 from game.scene import build_scene
 
 app = App(size=(160, 120), headless=False)
 follow = build_scene(app, seed=0, terrain_size=129)
-(player, _), = app.world.get_components(PlayerController, Animator)
+(player, _), = app.world.get_components(CharacterController, Animator)
 start = app.world.component(player, Transform).position.copy()
 app.window.dispatch_event("on_key_press", key.W, 0)
 app.run(frames=20)
@@ -115,11 +115,10 @@ def at(entity):
     x, y = world.resource(GuiState).rect(entity).centre
     return x, world.resource(Viewport).height - y  # pyglet's y is up
 
-def click(entity):
+def click(entity):  # a quick click, press and release between two frames (xdotool's)
     x, y = at(entity)
     window.dispatch_event("on_mouse_motion", x, y, 0, 0)
     window.dispatch_event("on_mouse_press", x, y, mouse.LEFT, 0)
-    app.run(frames=1)
     window.dispatch_event("on_mouse_release", x, y, mouse.LEFT, 0)
     app.run(frames=1)
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from engine.assets.mesh import Model
+from engine.collision.shapes import model_box
 from engine.components.mesh_renderer import MeshRenderer
 from engine.components.transform import Transform
 from engine.world import World
@@ -33,23 +34,6 @@ class BodyHit:
     distance: float
     point: np.ndarray
     normal: np.ndarray
-
-
-def model_box(model: Model) -> tuple[np.ndarray, np.ndarray]:
-    """Model-space (lo, hi) corners of the box round every part, each placed by its matrix."""
-    los, his = [], []
-    for part in model.parts:
-        positions = part.mesh.positions
-        if not len(positions):
-            continue
-        corners = np.array(np.meshgrid(*zip(positions.min(0), positions.max(0), strict=True)))
-        corners = corners.reshape(3, -1).T
-        placed = corners @ part.matrix[:3, :3].T.astype(np.float64) + part.matrix[:3, 3]
-        los.append(placed.min(0))
-        his.append(placed.max(0))
-    if not los:
-        return np.zeros(3), np.zeros(3)
-    return np.min(los, axis=0), np.max(his, axis=0)
 
 
 def world_boxes(

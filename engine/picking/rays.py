@@ -22,8 +22,10 @@ from engine.components.terrain import Terrain
 from engine.components.transform import Transform
 from engine.math.matrices import perspective
 from engine.picking.bodies import hit_bodies
+from engine.picking.colliders import hit_colliders
 from engine.picking.ground import hit_terrain
 from engine.resources import Viewport
+from engine.screen import to_ndc
 from engine.world import World
 
 DEFAULT_MAX_DISTANCE = 1000.0
@@ -71,9 +73,11 @@ def raycast(
     """The nearest hit within ``max_distance`` of the ray from ``origin`` along
     ``direction`` (any length; it is normalised), or None.
 
-    ``terrain`` and ``entities`` say what to test. Entities are those with a Transform and a
-    visible MeshRenderer, tested against their triangles (``precise``) or only their world
-    boxes; one whose box the ray starts inside is passed through.
+    ``terrain`` and ``entities`` say what to test. Entities are hit on their solid Collider's
+    shape (one with no mesh too: an invisible wall) and, with a Transform and a visible
+    MeshRenderer, on their triangles (``precise``) or only their world boxes: the nearer
+    counts, so a tree is hit on its trunk's collider or its crown's leaves. A shape or box
+    the ray starts inside is passed through.
     """
     o = np.asarray(origin, dtype=np.float64).reshape(3)
     d = _unit(direction)
@@ -91,16 +95,17 @@ def raycast(
     if entities:
         world.transforms.update()  # world matrices as of now, even before the first frame
         limit = best.distance if best is not None else far
-        body = hit_bodies(world, o, d, limit, precise)
-        if body is not None and (best is None or body.distance < best.distance):
-            best = RaycastHit(body.entity, body.point, body.distance, body.normal)
+        for body in (hit_colliders(world, o, d, limit), hit_bodies(world, o, d, limit, precise)):
+            if body is not None and (best is None or body.distance < best.distance):
+                best = RaycastHit(body.entity, body.point, body.distance, body.normal)
     return best
 
 
 def screen_ray(world: World, x: float, y: float, camera: int | None = None):
     """The world ray (origin, unit direction) through pixel (``x``, ``y``) of the Viewport:
-    x from the left, y up from the bottom, in framebuffer pixels (as ``Input.mouse_x`` and
-    ``mouse_y`` count them), seen from ``camera`` (by default the active camera)."""
+    screen pixels (x from the left, y down from the top, as ``Input.mouse_x`` and
+    ``mouse_y`` count them: see :mod:`engine.screen`), seen from ``camera`` (by default the
+    active camera)."""
     if camera is None:
         camera = active_camera(world)[0]
     if camera is None:
@@ -109,8 +114,7 @@ def screen_ray(world: World, x: float, y: float, camera: int | None = None):
     viewport = world.try_resource(Viewport) or Viewport()
     cam = world.component(camera, Camera)
     matrix = world.component(camera, Transform).world_matrix.astype(np.float64)
-    ndc_x = 2.0 * x / viewport.width - 1.0
-    ndc_y = 2.0 * y / viewport.height - 1.0
+    ndc_x, ndc_y = to_ndc(x, y, viewport.width, viewport.height)
     inverse = np.linalg.inv(perspective(cam.fov_y, viewport.aspect, cam.near, cam.far))
     near = inverse @ np.array([ndc_x, ndc_y, -1.0, 1.0])
     eye_dir = near[:3] / near[3]

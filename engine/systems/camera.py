@@ -39,6 +39,11 @@ def _follow_outside_turns(t: Transform, c: FreeFlyController) -> None:
 
 
 class CameraSystem(System):
+    """Moves every camera controller each fixed step, from the Input: FreeFlyController
+    flies its Transform (WASD, mouse look while its button is held; it takes up a turn a
+    script gave the Transform, e.g. ``look_at``), OrbitController circles its target entity
+    (drag to look round, wheel to zoom)."""
+
     stage = "camera"
 
     def update(self, world: World, dt: float) -> None:
@@ -54,7 +59,7 @@ class CameraSystem(System):
         if _looking(inp, c.mouse_button):
             c.yaw -= inp.mouse_dx * c.sensitivity
             c.pitch = float(
-                np.clip(c.pitch + inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
+                np.clip(c.pitch - inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
             )
         keys = inp.keys_down
         forward = forward_from_yaw_pitch(c.yaw, c.pitch)
@@ -75,7 +80,7 @@ class CameraSystem(System):
         if _looking(inp, c.mouse_button):
             c.yaw -= inp.mouse_dx * c.sensitivity
             c.pitch = float(
-                np.clip(c.pitch - inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
+                np.clip(c.pitch + inp.mouse_dy * c.sensitivity, -_PITCH_LIMIT, _PITCH_LIMIT)
             )
         if inp.scroll:
             c.distance *= math.exp(-inp.scroll * c.zoom_speed * 0.2)

@@ -14,8 +14,10 @@ from engine.world import World
 class TerrainFollowSystem(System):
     """Puts entities with OnTerrain on the ground under them (or keeps them above it).
 
-    Runs in the "ground" stage, after the game-stage systems that move characters and the
-    camera stage's controllers, so what is rendered stands on the ground whatever order the
+    One of the App's default systems (``engine.simulation.default_simulation``): an OnTerrain
+    component works with no set-up, as a Transform does. Runs in the "ground" stage, after
+    the game-stage systems that move characters and the camera stage's controllers, and
+    before the transforms, so what is rendered stands on the ground whatever order the
     systems were added in. Entities off every terrain keep their height.
     """
 
