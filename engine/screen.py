@@ -50,7 +50,8 @@ def world_to_screen(world: World, point: Point, camera: int | None = None) -> np
     ``camera`` (by default the active one) at the Viewport's size: screen pixels (2,) or
     (N, 2), NaN for a point behind the camera. A point outside the frame gives pixels
     outside 0..width, 0..height."""
-    from engine.systems.view import active_camera, camera_view
+    from engine.cameras import active_camera
+    from engine.systems.view import camera_view
 
     if camera is None:
         camera = active_camera(world)[0]

@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from engine.deprecation import warn_once
 from engine.resources import Clock, Input
 from engine.schedule import SystemList
 from engine.stats import FrameStats
@@ -17,7 +18,7 @@ from engine.systems.base import SIMULATION_STAGES, System
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
 from engine.systems.particles import ParticleSystem
-from engine.systems.terrain import TerrainFollowSystem
+from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.systems.transform import TransformSystem
 from engine.world import World
 
@@ -50,7 +51,7 @@ class FixedStep:
         return steps
 
 
-class Scheduler(SystemList[System]):
+class SimulationSchedule(SystemList[System]):
     """The simulation's systems, in SIMULATION_STAGES order, run every fixed step."""
 
     kind = System
@@ -80,20 +81,29 @@ class Scheduler(SystemList[System]):
             inp.end_frame()
 
 
-def default_simulation() -> Scheduler:
+def default_simulation() -> SimulationSchedule:
     """The App's own simulation systems, in stage order: the camera controllers, then
     TerrainFollowSystem (so an ``OnTerrain`` entity stands on the ground with no set-up,
-    after whatever the game and camera stages moved), day/night, animation, particles and
-    transforms. A scene that adds its own TerrainFollowSystem should replace this one
+    after whatever the game and camera stages moved), day/night, animation, transforms and
+    particles. A scene that adds its own TerrainFollowSystem should replace this one
     (``app.replace_system``), not add a second."""
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     for system in (
         CameraSystem(),
         TerrainFollowSystem(),
         DayNightSystem(),
         AnimationSystem(),
-        ParticleSystem(),
         TransformSystem(),
+        ParticleSystem(),
     ):
         scheduler.add(system)
     return scheduler
+
+
+class Scheduler(SimulationSchedule):
+    """The old name of :class:`SimulationSchedule` (beside ``ExtractionSchedule``), kept for
+    one release: it works the same and warns once."""
+
+    def __init__(self) -> None:
+        warn_once("engine.simulation.Scheduler", "engine.simulation.SimulationSchedule")
+        super().__init__()

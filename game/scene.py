@@ -69,7 +69,7 @@ class Population:
     bushes: int = 90
     ferns: int = 160
     # The forest beyond the play area, out to the land's edge: pines and broadleaves far
-    # enough that most draw as stand-ins and impostors (engine.systems.detail).
+    # enough that most draw as stand-ins and impostors (engine.batching.detail).
     far_trees: int = 4500
     variants: int = 3
 

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from engine.collision import TriggerEvents
 from engine.components import Collider, Transform
 from engine.components.gui import GuiNode, TextLabel
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 from engine.systems.base import System
 from engine.world import World
 

@@ -18,6 +18,7 @@ from engine.bench.ticks import (
     TransformData,
     engine_transform_world,
     run_ticks,
+    tick_benchmarks,
 )
 from engine.cli import run_cli
 from engine.components import Transform
@@ -40,7 +41,7 @@ def test_ticks_writes_one_row_per_system_and_count(tmp_path):
         ("transform", 200),
         ("transform", 300),
     ]
-    assert len(rows) == 2 * len(TICK_BENCHMARKS)
+    assert len(rows) == 2 * len(tick_benchmarks())
     for row in rows:
         assert {"system", "entities", "ms", "naive_ms"} <= row.keys()
         assert row["ms"] > 0 and row["naive_ms"] > 0
@@ -344,12 +345,13 @@ def test_forest_preset_measures_the_naive_reference_in_the_same_run(tmp_path, gl
 
 
 def test_full_detail_switches_every_level_of_detail_off_and_back():
-    from engine.bench.presets import FOREST_TREE_VERTICES, forest_tree, full_detail, model_vertices
+    from engine.bench.presets import full_detail, model_vertices
     from engine.frame.detail import DetailSettings
     from engine.frame.queue import Batch
     from engine.quality import QualitySettings
     from engine.render.passes import entities, shadow
     from engine.testing import make_world
+    from game.presets import FOREST_TREE_VERTICES, forest_tree
 
     assert model_vertices(forest_tree(0)) == FOREST_TREE_VERTICES
     part = forest_tree(0).parts[1]

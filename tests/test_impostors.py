@@ -13,7 +13,7 @@ from engine.frame.impostors import impostor_draw
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment
-from engine.systems.render import RenderSystem
+from engine.systems.batches import BatchSystem
 from engine.systems.shadow import ShadowSettings
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
@@ -54,7 +54,7 @@ def test_instances_past_the_impostor_distance_become_impostors_and_come_back():
     depths = [limit + 15.0, limit + 25.0, limit + 40.0]  # one cell: one batch, none fading
     world, camera = _row_of_boxes(depths)
     tick(world, TransformSystem())
-    schedule = ExtractionSchedule([ViewSystem(), RenderSystem(cell_size=1000.0)])
+    schedule = ExtractionSchedule([ViewSystem(), BatchSystem(cell_size=1000.0)])
     queue = extract(world, schedule)
     assert queue.batches == []
     (draw,) = queue.impostors
@@ -72,7 +72,7 @@ def test_no_impostor_distance_keeps_every_instance_a_batch():
     world, _ = _row_of_boxes([500.0])
     world.set_resource(QualitySettings(impostor_distance=math.inf))
     tick(world, TransformSystem())
-    queue = extract(world, ExtractionSchedule([ViewSystem(), RenderSystem()]))
+    queue = extract(world, ExtractionSchedule([ViewSystem(), BatchSystem()]))
     assert queue.impostors == [] and len(queue.batches) == 1
 
 
@@ -89,7 +89,7 @@ def test_impostor_draws_take_yaw_and_scale_from_the_instance_matrix():
 
 @pytest.mark.gl
 def test_a_far_tree_as_an_impostor_looks_like_its_mesh(ctx):
-    from engine.bench.presets import forest_tree
+    from game.presets import forest_tree
     from tests.gl_scene import render
 
     tree = forest_tree(0)
@@ -180,7 +180,7 @@ def test_a_mesh_and_its_stand_in_dither_into_each_other_across_the_lod_distance(
 
 @pytest.mark.gl
 def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx):
-    from engine.bench.presets import forest_tree
+    from game.presets import forest_tree
 
     levels = _coverage_across_a_switch(ctx, "impostor_distance", forest_tree(0), lod_distance=1.0)
     # A quad's cut-out edge and the mesh's differ by a pixel here and there.
@@ -189,10 +189,10 @@ def test_a_stand_in_and_its_impostor_dither_into_each_other(ctx):
 
 @pytest.mark.gl
 def test_a_bake_is_read_back_from_the_asset_cache(ctx, monkeypatch):
-    from engine.bench.presets import forest_tree
     from engine.render.framebuffer import RenderTarget
     from engine.render.impostors import ImpostorCache
     from engine.render.renderer import Renderer
+    from game.presets import forest_tree
 
     part = forest_tree(3).parts[1]
     renderer = Renderer(ctx)

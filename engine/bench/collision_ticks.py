@@ -19,7 +19,7 @@ from engine.components.character import CharacterController
 from engine.components.collider import Collider
 from engine.components.transform import Transform
 from engine.resources import Input
-from engine.simulation import DEFAULT_STEP, Scheduler
+from engine.simulation import DEFAULT_STEP, SimulationSchedule
 from engine.systems.character import CharacterSystem
 from engine.testing import make_world
 from engine.world import World
@@ -40,7 +40,7 @@ def _layout(count: int, field: float) -> tuple[np.ndarray, np.ndarray, np.ndarra
     return spots, boxes, movers[gaps > 2.0][:MOVERS]  # each starts clear of every collider
 
 
-def engine_collision(count: int, field: float = FIELD) -> tuple[World, Scheduler]:
+def engine_collision(count: int, field: float = FIELD) -> tuple[World, SimulationSchedule]:
     """A fake world with ``count`` colliders and 100 characters, and a CharacterSystem."""
     spots, boxes, movers = _layout(count, field)
     world = make_world()
@@ -51,7 +51,7 @@ def engine_collision(count: int, field: float = FIELD) -> tuple[World, Scheduler
     for x, z in movers:
         world.create_entity(Transform(position=(x, 0.0, z)), CharacterController(run_speed=3.5))
     world.resource(Input).keys_down.update({"w", "a", "left_shift"})
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     scheduler.add(CharacterSystem())
     return world, scheduler
 

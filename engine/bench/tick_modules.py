@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from types import ModuleType
 
-from engine.bench.ticks import TICK_MODULES
+from engine.bench.ticks import TICK_MODULES, tick_benchmarks
 
 
 class TickModuleError(ValueError):
@@ -50,6 +50,7 @@ def load_tick_module(spec: str) -> list[str]:
     """Import ``spec`` (a path or a module name) and return the names of the tick
     benchmarks it registered. Raises TickModuleError, naming the module and what went
     wrong, where it cannot be imported or registers none."""
+    tick_benchmarks()  # the engine's rows first, so a user's row cannot take one's name
     try:
         module = _import(spec)
     except TickModuleError:

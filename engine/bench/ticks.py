@@ -13,6 +13,7 @@ in :mod:`engine.bench`'s notes.
 
 from __future__ import annotations
 
+import importlib
 import itertools
 import statistics
 import time
@@ -24,7 +25,7 @@ import numpy as np
 
 from engine.bench.core import DEFAULT_COUNTS, SEED
 from engine.components import Transform
-from engine.simulation import DEFAULT_STEP, Scheduler
+from engine.simulation import DEFAULT_STEP, SimulationSchedule
 from engine.systems.base import System
 from engine.systems.transform import TransformSystem
 from engine.testing import make_world
@@ -41,6 +42,14 @@ TICK_BENCHMARKS: dict[str, TickBenchmark] = {}
 TICK_COUNTS: dict[str, tuple[int, ...]] = {}
 # The module each benchmark was registered from, so ``--only-module`` can pick a user's.
 TICK_MODULES: dict[str, str] = {}
+# Modules whose rows register themselves (with register_tick_benchmark) when imported.
+ENGINE_TICK_MODULES = (
+    "engine.bench.animation_ticks",
+    "engine.bench.collision_ticks",
+    "engine.bench.gui_ticks",
+    "engine.bench.instance_ticks",
+    "engine.bench.particle_ticks",
+)
 
 
 def register_tick_benchmark(
@@ -66,6 +75,14 @@ def register_tick_benchmark(
     return register
 
 
+def tick_benchmarks() -> dict[str, TickBenchmark]:
+    """Every row of ``ticks``: the modules of :data:`ENGINE_TICK_MODULES` are imported first, here
+    rather than at the top, because they import this module's helpers (a cycle otherwise)."""
+    for module in ENGINE_TICK_MODULES:
+        importlib.import_module(module)
+    return TICK_BENCHMARKS
+
+
 def naive_repeats(count: int, repeats: int) -> int:
     """How many naive ticks to time for ``count`` entities: ``repeats``, cut to NAIVE_BUDGET."""
     return max(1, min(repeats, NAIVE_BUDGET // max(count, 1)))
@@ -85,7 +102,7 @@ def median_tick_ms(tick: Callable[[], object], repeats: int) -> float:
 def time_systems(world: World, systems: System | Sequence[System], repeats: int) -> float:
     """Median ms of one fixed step of ``systems`` (in stage order) on ``world``, over
     ``repeats`` steps after a warm-up one: the engine's half of most tick benchmarks."""
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     for system in [systems] if isinstance(systems, System) else systems:
         scheduler.add(system)
     return median_tick_ms(lambda: scheduler.step(world, DEFAULT_STEP), repeats)
@@ -127,7 +144,7 @@ class Drift(System):
         store.position[alive] += self.velocity[alive] * dt
 
 
-def engine_transform_world(data: TransformData) -> tuple[World, Scheduler]:
+def engine_transform_world(data: TransformData) -> tuple[World, SimulationSchedule]:
     """A fake world with one Transform per row of ``data``, and Drift + TransformSystem."""
     world = make_world()
     entities = [
@@ -136,7 +153,7 @@ def engine_transform_world(data: TransformData) -> tuple[World, Scheduler]:
     ]
     velocity = np.zeros((len(world.transforms.alive), 3), dtype=np.float32)
     velocity[world.transforms.rows_of(entities)] = data.velocity
-    scheduler = Scheduler()
+    scheduler = SimulationSchedule()
     scheduler.add(Drift(velocity))
     scheduler.add(TransformSystem())
     return world, scheduler
@@ -249,7 +266,7 @@ def run_ticks(
     (``counts``, or each benchmark's own when None); ``naive_ms`` and ``naive_repeats`` are
     None for a benchmark with no naive version."""
     rows = []
-    for name, bench in TICK_BENCHMARKS.items():
+    for name, bench in tick_benchmarks().items():
         if names is not None and name not in names:
             continue
         for count in TICK_COUNTS[name] if counts is None else counts:
@@ -292,13 +309,3 @@ def tick_footer() -> str:
         "median ms per tick over the repeats; naive runs fewer repeats where entities x"
         f" repeats would pass {NAIVE_BUDGET:,} (the repeats/naive column)"
     )
-
-
-# Rows defined elsewhere register themselves on import (they import the helpers above).
-from engine.bench import (  # noqa: E402, F401
-    animation_ticks,
-    collision_ticks,
-    gui_ticks,
-    instance_ticks,
-    particle_ticks,
-)

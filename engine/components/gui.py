@@ -27,13 +27,12 @@ from dataclasses import dataclass, field
 
 from engine.assets.font import Font
 from engine.assets.mesh import ImageData
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 
 Color = tuple[float, float, float, float]
 UVRect = tuple[float, float, float, float]
 FULL_UVS: UVRect = (0.0, 0.0, 1.0, 1.0)
-BUTTON_STATES = ("released", "hover", "pressed", "disabled")
 
 
 @dataclass(eq=False, slots=True)

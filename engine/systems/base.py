@@ -11,25 +11,29 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, ClassVar
 
+from engine.deprecation import warn_once
+
 if TYPE_CHECKING:
     from engine.frame.builder import FrameBuilder
     from engine.world import World
 
 # Simulation stages, run in this order every fixed step. Game-script systems come first so the
-# camera follows, and the Transform system sees, what they did this step.
+# camera follows, and the Transform system sees, what they did this step; particles come after
+# the world matrices, so an emitter on a moving parent spawns where the parent is now.
 SIMULATION_STAGES: tuple[str, ...] = (
     "game",
     "camera",
+    "ground",
     "daynight",
     "animation",
-    "particle",
     "transform",
+    "particle",
 )
 
 # Frame stages, run in this order once per rendered frame. "input" runs before the fixed
 # steps (GUI hit tests, focus and typing); the rest extract the frame after them: the view
 # (camera, lights, fog) first, since every section is seen from it; whatever answers
-# secondary views (batches, skinned draws, terrain, particles) before the shadow and water
+# secondary views (batches, skinned draws, terrain, particle draws) before the shadow and water
 # systems that ask for them; the GUI last.
 FRAME_STAGES: tuple[str, ...] = (
     "input",
@@ -38,7 +42,7 @@ FRAME_STAGES: tuple[str, ...] = (
     "skinned",
     "terrain",
     "sky",
-    "particles",
+    "particle_draws",
     "shadow",
     "water",
     "gui",
@@ -55,15 +59,17 @@ class Stage:
 
     - ``"game"`` (the default): game scripts, first, so everything after sees what they did;
     - ``"camera"``: the camera controllers (free-fly, orbit);
+    - ``"ground"``: entities with OnTerrain put on the ground, after whatever moved them;
     - ``"daynight"``: the sun, light, ambient and fog of the hour;
     - ``"animation"``: skeletons' joint poses;
-    - ``"particle"``: emitters spawn, particles move and age;
-    - ``"transform"``: world matrices from positions, rotations, scales and parents.
+    - ``"transform"``: world matrices from positions, rotations, scales and parents;
+    - ``"particle"``: emitters spawn (where this step's world matrices put them), particles
+      move and age.
 
     An :class:`ExtractionSystem` takes one of FRAME_STAGES, run in this order once per
     rendered frame: ``"input"`` (before the frame's fixed steps: GUI hit tests and typing),
     then ``"view"``, ``"batches"`` (the default), ``"skinned"``, ``"terrain"``, ``"sky"``,
-    ``"particles"``, ``"shadow"``, ``"water"``, ``"gui"``. An unknown stage is refused when
+    ``"particle_draws"``, ``"shadow"``, ``"water"``, ``"gui"``. An unknown stage is refused when
     the system is added.
     """
 
@@ -120,9 +126,9 @@ class System(_Named):
     seen times ``0, dt, ..., (n - 1) * dt`` and the clock reads ``n * dt``.
 
     ``stage`` (a class attribute, a string) is one of ``SIMULATION_STAGES``, run in this
-    order every step: "game" (the default, for game scripts), "camera", "daynight",
-    "animation", "particle", "transform". A script that moves things stays in "game": the
-    "transform" stage, last, turns what it wrote into world matrices the same step.
+    order every step: "game" (the default, for game scripts), "camera", "ground",
+    "daynight", "animation", "transform", "particle". A script that moves things stays in
+    "game": the "transform" stage turns what it wrote into world matrices the same step.
 
     A system that raises is reported once with its traceback and the game goes on without
     that step of it; ``App(strict=True)`` (and ``engine.testing.tick``) re-raise instead.
@@ -141,7 +147,7 @@ class ExtractionSystem(_Named):
 
     ``stage`` (a class attribute, a string) is one of ``FRAME_STAGES``, run in this order:
     "input" (before the frame's fixed steps: GUI hit tests, focus and typing), then "view",
-    "batches" (the default), "skinned", "terrain", "sky", "particles", "shadow", "water",
+    "batches" (the default), "skinned", "terrain", "sky", "particle_draws", "shadow", "water",
     "gui".
     """
 
@@ -152,12 +158,21 @@ class ExtractionSystem(_Named):
         raise NotImplementedError
 
 
+# Old stage names, accepted for one release (each warns once): "particles" differed from the
+# simulation's "particle" by one letter.
+RENAMED_STAGES = {"particles": "particle_draws"}
+
+
 def stage_index(
     system: System | ExtractionSystem, stages: tuple[str, ...] = SIMULATION_STAGES
 ) -> int:
     """Position of the system's stage; unknown stages are refused early, not run late."""
+    stage = system.stage
+    if stage not in stages and RENAMED_STAGES.get(stage) in stages:
+        warn_once(f"stage {stage!r}", repr(RENAMED_STAGES[stage]))
+        stage = RENAMED_STAGES[stage]
     try:
-        return stages.index(system.stage)
+        return stages.index(stage)
     except ValueError:
         raise ValueError(
             f"{system.name}: unknown stage {system.stage!r}; expected one of {stages}"

@@ -1,4 +1,4 @@
-"""``python -m engine.view --font FILE.fnt --text STRING``: a font checked by eye.
+"""``python -m engine.viewer --font FILE.fnt --text STRING``: a font checked by eye.
 
 The string is set at a few sizes, each line plain; a distance-field font also shows it
 outlined and with a drop shadow, and large, where it must stay crisp. Headless it renders
@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from engine.assets.font import Font
 from engine.components import GuiNode, GuiPanel, TextLabel
-from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.gui.style import TextStyle
 from engine.gui.text_layout import font_scale
 from engine.resources import Environment
 
