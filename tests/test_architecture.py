@@ -115,16 +115,8 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
     return None
 
 
-# Import edges still in a cycle that another change removes: compose_matrices, a math helper,
-# lives in engine.transform_store, which imports engine.components (h27-math moves it into
-# engine.math; this entry goes with that change).
-KNOWN_CYCLE_EDGES = {("engine.animation.skeleton", "engine.transform_store")}
-
-
 def test_no_engine_modules_import_each_other_in_a_circle():
     graph = import_graph()
-    for importer, imported in KNOWN_CYCLE_EDGES:
-        graph[importer].discard(imported)
     assert find_cycle(graph) is None, " -> ".join(find_cycle(graph) or ())
 
 

@@ -5,9 +5,9 @@ import pytest
 
 from engine.components import Transform
 from engine.math.matrices import quat_from_axis_angle
+from engine.math.transforms import compose_matrices
 from engine.systems.transform import TransformSystem
 from engine.testing import make_world, tick
-from engine.transform_store import compose_matrices
 
 
 def test_compose_matches_hand_built_matrix():

@@ -16,6 +16,7 @@ from engine.errors import AssetError
 from engine.extraction import default_extraction
 from engine.frame.queue import CameraView
 from engine.math.matrices import perspective, quat_from_yaw_pitch, view_from_world
+from engine.math.transforms import compose_matrices
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock
 from engine.systems.transform import TransformSystem
@@ -35,7 +36,6 @@ from engine.systems.water import (
     wave_offset,
 )
 from engine.testing import extract, make_world, tick
-from engine.transform_store import compose_matrices
 
 
 def _camera(position, yaw, pitch) -> CameraView:

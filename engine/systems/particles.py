@@ -13,9 +13,9 @@ import numpy as np
 
 from engine.components.particles import Emitter
 from engine.components.transform import Transform
+from engine.math.transforms import compose_matrices
 from engine.particles.state import step_emitter
 from engine.systems.base import System
-from engine.transform_store import compose_matrices
 from engine.world import World
 
 _IDENTITY = np.eye(4)
