@@ -21,6 +21,7 @@ from pathlib import Path
 from engine.extraction import default_extraction
 from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
+from engine.reload import DevSettings, HotReload, ReloadReport
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.renderer import Renderer
@@ -94,6 +95,7 @@ class App:
         self.renderer.strict = strict
         self.software = is_software_renderer(self.ctx)
         self.resolution = DynamicResolution()
+        self.hot_reload = HotReload(self.world, self.renderer.shaders)
 
     def _open_context(self, title: str, vsync: bool) -> None:
         if not self.headless:
@@ -211,6 +213,7 @@ class App:
         rest the next call (or ``run``, ``screenshot``, ``complete_frame``) draws."""
         start, cpu_start = time.perf_counter(), time.thread_time()
         catch = not self.strict
+        self._poll_files()
         self.extraction.run_input(self.world, self.stats, catch=catch)
         for _ in range(self.fixed.advance(frame_dt)):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
@@ -223,6 +226,23 @@ class App:
         self.stats.cpu_ms.append((time.thread_time() - cpu_start) * 1000)
         self.stats.frame_ms.append(frame_ms)
         self.resolution.observe(frame_ms, self._frame_quality(), self.software)
+
+    def reload(self) -> ReloadReport:
+        """Load again now every shader, texture, model and font file changed since the game
+        read it (:mod:`engine.reload`): what failed keeps its last good version and is
+        logged and shown on screen until mended. F5 does this with ``DevSettings``."""
+        return self.hot_reload.reload()
+
+    def _poll_files(self) -> None:
+        """With ``DevSettings(hot_reload=True)``: its key reloads now, and changed files
+        are picked up within ``poll_interval`` seconds."""
+        dev = self.world.try_resource(DevSettings)
+        if dev is None or not dev.hot_reload:
+            return
+        if dev.reload_key in self.input.keys_pressed:
+            self.reload()
+        else:
+            self.hot_reload.poll(time.monotonic(), dev.poll_interval)
 
     @property
     def quality(self) -> QualitySettings:

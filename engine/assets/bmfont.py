@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from engine.assets import registry
 from engine.assets.bmfont_formats import Record, binary_records, text_records, xml_records
 from engine.assets.font import Font, Glyph
 from engine.assets.image import load_image, read_asset_bytes
@@ -104,7 +105,7 @@ def load_font(
                 f"char {glyph.id}: its cut (x={glyph.x}, y={glyph.y}, {glyph.width}x"
                 f"{glyph.height}) lies outside page {glyph.page} ({page.width}x{page.height})",
             )
-    return Font(
+    font = Font(
         face=parsed.face,
         size=parsed.size,
         line_height=parsed.line_height,
@@ -117,6 +118,8 @@ def load_font(
         distance_range=sdf_range,
         source=str(path),
     )
+    registry.track(path, font, lambda: load_font(path, distance_range, blank_pages))
+    return font
 
 
 def _distance_in_alpha(image: ImageData) -> ImageData:

@@ -29,7 +29,7 @@ class Glyph:
     page: int = 0
 
 
-@dataclass(eq=False, slots=True)
+@dataclass(eq=False, slots=True, weakref_slot=True)
 class Font:
     """A loaded font: its glyphs by code point, kerning by pair, and its page images."""
 

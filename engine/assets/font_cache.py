@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.assets import bmfont, bmfont_formats, image
+from engine.assets import bmfont, bmfont_formats, image, registry
 from engine.assets import font as font_module
 from engine.assets.cache import Arrays, cached_arrays
 from engine.assets.font import Font, Glyph
@@ -36,7 +36,9 @@ def cached_font(path: Path) -> Font:
     arrays = cached_arrays(
         f"bmfont-{path.stem}", key, build, _SOURCES, lambda entry: _pages_unchanged(entry, path)
     )
-    return made[0] if made else _from_arrays(arrays, path)
+    font = made[0] if made else _from_arrays(arrays, path)
+    registry.track(path, font, lambda: cached_font(path))
+    return font
 
 
 def _digest(path: Path) -> str:

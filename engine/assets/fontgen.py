@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont, features
 
+from engine.assets import registry
 from engine.assets.bmfont import format_bmfont
 from engine.assets.cache import cached_arrays
 from engine.assets.font import Font, Glyph
@@ -262,6 +263,18 @@ def generate_font(
     antialiased bitmap; read from the asset cache when the same file and settings were
     generated before."""
     ttf_path = Path(ttf_path)
+    font = _generated(ttf_path, size, sdf, spread, chars, oversample, cache)
+    registry.track(
+        ttf_path,
+        font,
+        lambda: generate_font(ttf_path, size, sdf, spread, chars, oversample, cache),
+    )
+    return font
+
+
+def _generated(
+    ttf_path: Path, size: int, sdf: bool, spread: int | None, chars: str, oversample: int, cache
+) -> Font:
     if not cache:
         return build_font(ttf_path, size, sdf, spread, chars, oversample)[0]
     if not ttf_path.is_file():

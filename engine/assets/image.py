@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
+from engine.assets import registry
 from engine.assets.limits import check_image_size
 from engine.assets.mesh import ImageData
 from engine.errors import AssetError
@@ -26,8 +27,11 @@ _DECODE_ERRORS = (OSError, ValueError, SyntaxError, EOFError, IndexError)
 
 
 def load_image(path: str | Path) -> ImageData:
-    """Decode an image file (PNG, JPEG, ...) into RGBA8, as textures and fonts use it."""
-    return image_from_bytes(read_asset_bytes(path, "image file"), str(path))
+    """Decode an image file (PNG, JPEG, ...) into RGBA8, as textures and fonts use it; the
+    image is tracked (engine.assets.registry), so a hot reload of the file updates it."""
+    image = image_from_bytes(read_asset_bytes(path, "image file"), str(path))
+    registry.track(path, image, lambda: load_image(path))
+    return image
 
 
 def read_asset_bytes(path: str | Path, what: str) -> bytes:

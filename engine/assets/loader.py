@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
+from engine.assets import registry
 from engine.assets.image import load_image
 from engine.assets.lenient import LoadContext
 from engine.assets.mesh import ImageData, Material, Model
@@ -58,7 +59,13 @@ def load_model(
         _give_texture(model, image)
     else:
         _note_plain_white(model, context)
-    return context.finish(model)
+    model = context.finish(model)
+    registry.track(
+        path,
+        model,
+        lambda: load_model(path, texture, strict=strict, missing_texture=missing_texture),
+    )
+    return model
 
 
 def _give_texture(model: Model, image: ImageData) -> None:

@@ -19,7 +19,7 @@ if TYPE_CHECKING:
     from engine.animation.skeleton import SkeletonData
 
 
-@dataclass(eq=False, slots=True)
+@dataclass(eq=False, slots=True, weakref_slot=True)
 class ImageData:
     """An RGBA8 image, rows top to bottom as files store them; ``source`` names its origin."""
 
@@ -204,7 +204,7 @@ class ModelPart:
             mesh.tangents = compute_tangents(mesh)
 
 
-@dataclass(eq=False, slots=True)
+@dataclass(eq=False, slots=True, weakref_slot=True)
 class Model:
     """What a MeshRenderer draws: one or more parts. Entities sharing a Model share batches.
 

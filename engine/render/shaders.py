@@ -6,6 +6,7 @@ the driver ("0:12(5): error: ...") is reported against the real file and line.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -13,6 +14,7 @@ from pathlib import Path
 
 import moderngl
 
+from engine.assets.registry import file_stamp
 from engine.errors import ShaderError
 from engine.paths import SHADER_DIR
 
@@ -114,18 +116,32 @@ def create_program(
 
 class ShaderLibrary:
     """Programs compiled once per context and shared by every pass that uses them; each file
-    is read and expanded once, however many variants are compiled from it."""
+    is read and expanded once, however many variants are compiled from it.
+
+    Passes ask for their programs by name every frame, so :meth:`reload` can put a new
+    program in an old one's place. One that fails to compile leaves the last good one in
+    use and its error in :attr:`errors` until a later reload compiles. Replaced programs
+    are released with the library, not at once: vertex arrays are cached by program name,
+    which GL may give a new program again.
+    """
 
     def __init__(self, ctx: moderngl.Context, shader_dir: Path | None = None) -> None:
         self.ctx = ctx
         self.shader_dir = shader_dir
         self._programs: dict[tuple, moderngl.Program] = {}
         self._sources: dict[Path, ShaderSource] = {}
+        self._files: dict[tuple, set[Path]] = {}  # program key -> every file it was built from
+        self._stamps: dict[Path, tuple[int, int] | None] = {}  # a file's stamp when read
+        self._retired: list[moderngl.Program] = []
+        self.errors: dict[tuple, ShaderError] = {}  # (name, defines) -> why its reload failed
 
-    def _load(self, path: Path) -> ShaderSource:
+    def _load(self, path: Path, used: set[Path]) -> ShaderSource:
         source = self._sources.get(path)
         if source is None:
             source = self._sources[path] = load_source(path)
+            for file in {p for p, _ in source.origins}:
+                self._stamps.setdefault(file, file_stamp(file))
+        used.update(p for p, _ in source.origins)
         return source
 
     def get(self, name: str, **defines: int | float) -> moderngl.Program:
@@ -133,11 +149,48 @@ class ShaderLibrary:
         key = (name, tuple(sorted(defines.items())))
         program = self._programs.get(key)
         if program is None:
-            program = create_program(self.ctx, name, self.shader_dir, defines, self._load)
+            program = self._compile(key)
             self._programs[key] = program
         return program
 
+    def _compile(self, key: tuple) -> moderngl.Program:
+        used: set[Path] = set()
+        name, defines = key
+        load = functools.partial(self._load, used=used)
+        program = create_program(self.ctx, name, self.shader_dir, dict(defines), load)
+        self._files[key] = used
+        return program
+
+    def files(self) -> dict[Path, tuple[int, int] | None]:
+        """Every file a program was built from (includes too), with its stamp when read."""
+        return {path: self._stamps.get(path) for used in self._files.values() for path in used}
+
+    def reload(self, changed: set[Path]) -> list[ShaderError]:
+        """Compile again every program built from a file in ``changed``; returns the errors
+        of those that failed (each keeps its last good program)."""
+        changed = {Path(p) for p in changed}
+        for path in changed:
+            self._sources.pop(path, None)
+            self._stamps.pop(path, None)
+        stale = [key for key, used in self._files.items() if used & changed]
+        for path in {p for key in stale for p in self._files[key]}:
+            self._sources.pop(path, None)  # an including file is expanded again too
+        failed = []
+        for key in stale:
+            try:
+                program = self._compile(key)
+            except ShaderError as exc:
+                self.errors[key] = exc
+                failed.append(exc)
+                continue
+            self.errors.pop(key, None)
+            self._retired.append(self._programs[key])
+            self._programs[key] = program
+        return failed
+
     def release(self) -> None:
-        for program in self._programs.values():
+        for program in (*self._programs.values(), *self._retired):
             program.release()
         self._programs.clear()
+        self._retired.clear()
+        self._files.clear()

@@ -64,14 +64,15 @@ class TextureCache:
     """One GPU texture per (ImageData, colour space), and a white one for untextured materials.
 
     Every pass fetches its textures through ``get``, which marks them used; ``end_frame``
-    releases those idle for IDLE_FRAMES, so whatever left the scene frees its memory.
+    releases those idle for IDLE_FRAMES, so whatever left the scene frees its memory. An
+    image given a new ``pixels`` array (a hot reload does that) is uploaded again.
     """
 
     def __init__(self, ctx: moderngl.Context, anisotropy: float | None = None) -> None:
         self.ctx = ctx
         self.anisotropy = default_anisotropy(ctx) if anisotropy is None else anisotropy
         self.filter = default_filter(ctx)  # what ``get`` filters with unless told otherwise
-        self._textures: dict[tuple, tuple[ImageData, moderngl.Texture]] = {}
+        self._textures: dict[tuple, tuple[ImageData, np.ndarray, moderngl.Texture]] = {}
         self._last_used: dict[tuple, int] = {}
         self._frame = 0
         white = ImageData(np.full((1, 1, 4), 255, dtype=np.uint8), "<white>")
@@ -90,23 +91,23 @@ class TextureCache:
         filter = self.filter if filter is None else filter
         key = (id(image), srgb, filter)
         entry = self._textures.get(key)
-        if entry is None or entry[0] is not image:
+        if entry is None or entry[0] is not image or entry[1] is not image.pixels:
             if entry is not None:
-                entry[1].release()
+                entry[2].release()
             texture = upload_image(self.ctx, image, anisotropy=self.anisotropy, srgb=srgb)
             if filter is not None:
                 texture.filter = filter
-            entry = (image, texture)
+            entry = (image, image.pixels, texture)
             self._textures[key] = entry
         self._last_used[key] = self._frame
-        return entry[1]
+        return entry[2]
 
     def end_frame(self, idle_frames: int = IDLE_FRAMES) -> None:
         """Release textures not used in the last ``idle_frames`` frames."""
         self._frame += 1
         stale = [k for k, used in self._last_used.items() if self._frame - used > idle_frames]
         for key in stale:
-            self._textures.pop(key)[1].release()
+            self._textures.pop(key)[2].release()
             del self._last_used[key]
 
     @property
@@ -114,7 +115,7 @@ class TextureCache:
         return len(self._textures)
 
     def release(self) -> None:
-        for _, texture in self._textures.values():
+        for _, _, texture in self._textures.values():
             texture.release()
         self._textures.clear()
         self._last_used.clear()
