@@ -201,9 +201,9 @@ class HotReload:
             model, before = by_id[id(renderer.model)]
             world.add_component(entity, renderer)
             skeleton = world.try_component(entity, Skeleton)
-            if skeleton is not None and model.skeleton is not None:
-                if skeleton.data is before.skeleton:
-                    world.add_component(entity, Skeleton(model.skeleton))
+            fresh = model.skeleton
+            if skeleton is not None and fresh is not None and skeleton.data is before.skeleton:
+                world.add_component(entity, Skeleton(fresh))
             animator = world.try_component(entity, Animator)
             if animator is not None and model.animations and _same(animator.clips, before):
                 world.add_component(entity, _animator_for(animator, model))
