@@ -31,6 +31,7 @@ from engine.instances import place_instances
 from engine.particles.flicker import FlickerSystem
 from engine.picking import RaycastHit
 from engine.quality import QualitySettings
+from engine.reload import DevSettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.spawning import spawn
 from engine.systems.animation import AnimationSystem
@@ -73,6 +74,7 @@ __all__ = [
     "Clock",
     "ContextError",
     "DayNightSystem",
+    "DevSettings",
     "DirectionalLight",
     "Emitter",
     "EngineError",

@@ -51,6 +51,7 @@ from engine.components import (
     Transform,
 )
 from engine.font_view import build_font_scene
+from engine.reload import DevSettings
 from engine.resources import Environment, Viewport
 
 BACKGROUND = (0.42, 0.43, 0.45)
@@ -191,6 +192,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--headless", action="store_true", help="render off-screen, no window")
     parser.add_argument(
+        "--dev", action="store_true", help="hot reload the files shown as they change (F5: now)"
+    )
+    parser.add_argument(
         "--render-scale",
         type=render_scale,
         metavar="S|auto",
@@ -282,6 +286,8 @@ def _show(args: argparse.Namespace, title: str, build) -> int:
         build(app)
         if args.render_scale is not None:
             app.quality.render_scale = args.render_scale
+        if args.dev:
+            app.world.set_resource(DevSettings(hot_reload=True))
         headless = app.window is None
         app.run(args.frames if args.frames is not None else (1 if headless else None))
         screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)

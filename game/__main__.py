@@ -20,6 +20,7 @@ from engine.cli import (
     render_scale,
     run_cli,
 )
+from engine.reload import DevSettings
 from engine.systems.daynight import set_time
 from game.controls import TimeControls
 from game.interface import add_interface
@@ -64,6 +65,12 @@ def _parser() -> CliParser:
         help="the 3D scene's scale of the window (auto: holds 30 fps on a CPU rasteriser)",
     )
     parser.add_argument(
+        "--dev",
+        action="store_true",
+        help="hot reload: changed shader, texture, model and font files are picked up as "
+        "the game runs, F5 reloads at once",
+    )
+    parser.add_argument(
         "--time-of-day",
         type=float_between(0.0, 24.0),
         metavar="H",
@@ -97,6 +104,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             set_time(app.world, args.time_of_day)
         if args.render_scale is not None:
             app.quality.render_scale = args.render_scale
+        if args.dev:
+            app.world.set_resource(DevSettings(hot_reload=True))
         app.add_system(TimeControls())
         add_interface(app, seed=args.seed, terrain_size=args.terrain_size)
         if args.record is not None:
