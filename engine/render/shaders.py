@@ -162,8 +162,8 @@ class ShaderLibrary:
         return program
 
     def files(self) -> dict[Path, tuple[int, int] | None]:
-        """Every file a program was built from (includes too), with its stamp when read."""
-        return {path: self._stamps.get(path) for used in self._files.values() for path in used}
+        """Every shader file read (includes too), with its stamp when read."""
+        return dict(self._stamps)
 
     def reload(self, changed: set[Path]) -> list[ShaderError]:
         """Compile again every program built from a file in ``changed``; returns the errors
