@@ -119,6 +119,9 @@ class HotReload:
         self.shaders = shaders
         self.watcher = FileWatcher()
         self.errors: dict[Path, str] = {}  # a file -> why it is not (fully) loaded now
+        # Called with each reload's report that loaded something again: for what a game
+        # derived from an asset after loading it (the viewer makes every part two-sided).
+        self.listeners: list[Callable[[ReloadReport], None]] = []
         self._label: int | None = None
 
     def _watch_loaded(self) -> None:
@@ -156,6 +159,9 @@ class HotReload:
         if shaders:
             self._reload_shaders(shaders, report)
         self._show()
+        if report.reloaded:
+            for listener in self.listeners:
+                listener(report)
         return report
 
     def _reload_asset(self, path: Path, report: ReloadReport) -> None:

@@ -270,7 +270,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             animator = Animator(model.animations, clip, time=args.time, playing=playing)
         build_view_scene(app, model, animator, clip)
 
-    return _show(args, f"view {args.model.name}", build)
+    return _show(args, f"view {args.model.name}", build, model)
 
 
 def _preview_font(args: argparse.Namespace) -> int:
@@ -278,9 +278,10 @@ def _preview_font(args: argparse.Namespace) -> int:
     return _show(args, f"font {args.font.name}", lambda app: build_font_scene(app, font, args.text))
 
 
-def _show(args: argparse.Namespace, title: str, build) -> int:
+def _show(args: argparse.Namespace, title: str, build, model: Model | None = None) -> int:
     """Open the App, ``build(app)`` what it shows, run it (headless: one frame and a
-    screenshot; a window: until it closes) and close it."""
+    screenshot; a window: until it closes) and close it. With ``--dev``, a reloaded
+    ``model`` is made two-sided again."""
     app = App(size=args.size, title=title, headless=args.headless or None)
     try:
         build(app)
@@ -288,6 +289,8 @@ def _show(args: argparse.Namespace, title: str, build) -> int:
             app.quality.render_scale = args.render_scale
         if args.dev:
             app.world.set_resource(DevSettings(hot_reload=True))
+            if model is not None:
+                app.hot_reload.listeners.append(lambda _: show_both_sides(model))
         headless = app.window is None
         app.run(args.frames if args.frames is not None else (1 if headless else None))
         screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)
