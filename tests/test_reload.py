@@ -173,3 +173,32 @@ def test_a_changed_font_file_reloads_into_the_font_labels_hold(tmp_path):
     _later(path)
     assert HotReload(world).reload().errors == {}
     assert font.line_height == 30 and font.glyph("A").x_advance == 7
+
+
+def test_a_reloaded_skinned_model_gives_its_entities_the_new_skeleton_and_clips(tmp_path):
+    from engine.assets.gltf_write import save_glb
+    from engine.components import Animator, Skeleton
+    from tests.test_gltf_write import _arm_model
+
+    path = save_glb(_arm_model(), tmp_path / "arm.glb")
+    arm = load_model(path)
+    world = make_world()
+    entity = world.create_entity(
+        Transform(),
+        MeshRenderer(arm),
+        Skeleton(arm.skeleton),
+        Animator(arm.animations, "mixed", time=0.25, speed=2.0),
+    )
+    old_skeleton, heard = arm.skeleton, []
+    reload = HotReload(world)
+    reload.listeners.append(heard.append)
+    reload.reload()
+    assert heard == []  # nothing changed: nobody told
+    _later(path)
+    assert reload.reload().errors == {}
+    assert arm.skeleton is not old_skeleton
+    assert world.component(entity, Skeleton).data is arm.skeleton
+    animator = world.component(entity, Animator)
+    assert animator.clips == tuple(arm.animations) and animator.current.name == "mixed"
+    assert (animator.time, animator.speed) == (0.25, 2.0)
+    assert len(heard) == 1 and heard[0].reloaded == [Path(os.path.abspath(path))]
