@@ -8,6 +8,7 @@ import os
 from pathlib import Path
 
 import numpy as np
+import pytest
 from PIL import Image
 
 from engine.assets import registry
@@ -18,6 +19,14 @@ from engine.components import MeshRenderer, Transform
 from engine.components.gui import TextLabel
 from engine.reload import FileWatcher, HotReload
 from engine.testing import extract, make_world
+
+
+@pytest.fixture(autouse=True)
+def _own_registry(monkeypatch):
+    """Only this test's assets: others' (the font fuzzer's, say) may still be alive, and
+    their files change under their own tests."""
+    monkeypatch.setattr(registry, "_entries", {})
+
 
 TRIANGLE = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
 SQUARE = "v 0 0 0\nv 2 0 0\nv 2 2 0\nv 0 2 0\nf 1 2 3\nf 1 3 4\n"

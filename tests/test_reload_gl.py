@@ -14,6 +14,7 @@ import pytest
 from PIL import Image
 
 import engine as ng
+from engine.assets import registry
 from engine.assets.image import load_image
 from engine.assets.shapes import plane
 from engine.components.gui import TextLabel
@@ -25,6 +26,14 @@ from engine.render.shaders import ShaderLibrary
 from engine.testing import make_world
 
 pytestmark = pytest.mark.gl
+
+
+@pytest.fixture(autouse=True)
+def _own_registry(monkeypatch):
+    """Only this test's assets: others' (the font fuzzer's, say) may still be alive, and
+    their files change under their own tests."""
+    monkeypatch.setattr(registry, "_entries", {})
+
 
 VERT = (
     "#version 330 core\n"
