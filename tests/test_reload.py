@@ -211,3 +211,18 @@ def test_a_reloaded_skinned_model_gives_its_entities_the_new_skeleton_and_clips(
     assert animator.clips == tuple(arm.animations) and animator.current.name == "mixed"
     assert (animator.time, animator.speed) == (0.25, 2.0)
     assert len(heard) == 1 and heard[0].reloaded == [Path(os.path.abspath(path))]
+
+
+def test_text_is_laid_out_again_with_a_reloaded_fonts_glyphs(tmp_path):
+    from engine.gui.draw import GuiDrawer
+
+    Image.new("RGBA", (8, 8), (255, 255, 255, 255)).save(tmp_path / "page.png")
+    path = tmp_path / "ui.fnt"
+    path.write_text(FONT)
+    font, drawer = load_font(path), GuiDrawer()
+    before = drawer.layout(font, "AA", 16.0)[0]
+    path.write_text(FONT.replace("xadvance=5", "xadvance=8"))
+    _later(path)
+    HotReload(make_world()).reload()
+    after = drawer.layout(font, "AA", 16.0)[0]
+    assert after.width > before.width

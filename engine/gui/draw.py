@@ -255,7 +255,10 @@ class GuiDrawer:
         self._grid: np.ndarray | None = None  # the layer builder's, kept across frames
 
     def layout(self, font, text, size_px, max_width=None, align="left", line_spacing=1.0):
-        key = (font, text, float(size_px), max_width, align, float(line_spacing))
+        # The font's glyphs are in the key (and held by the entry, so their id stays theirs):
+        # a hot reload gives a font new glyphs in place.
+        glyphs = font.glyphs
+        key = (font, id(glyphs), text, float(size_px), max_width, align, float(line_spacing))
         found = self._layouts.get(key)
         if found is None:
             found = self._last_frame.get(key)
@@ -263,9 +266,9 @@ class GuiDrawer:
                 rects, uvs, pages, bounds = layout_text(
                     font, text, size_px, max_width, align, line_spacing
                 )
-                found = (bounds, glyph_runs(rects, uvs, pages))
+                found = (bounds, glyph_runs(rects, uvs, pages), glyphs)
             self._layouts[key] = found
-        return found
+        return found[:2]
 
     def build(
         self,
