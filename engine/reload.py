@@ -33,6 +33,7 @@ from engine.components.mesh_renderer import MeshRenderer
 from engine.errors import EngineError
 from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
+from engine.resources import Viewport
 from engine.world import World
 
 if TYPE_CHECKING:
@@ -228,10 +229,12 @@ class HotReload:
         if self._label is None:
             self._label = world.create_entity(
                 GuiNode(Place(8, 8, "100% - 16", "50%"), order=1e9),
-                TextLabel(text, size_px=16.0, style=ERROR_STYLE, max_width=1000.0),
+                TextLabel(text, size_px=16.0, style=ERROR_STYLE),
             )
         label = world.component(self._label, TextLabel)
         label.text = text
+        viewport = world.try_resource(Viewport)
+        label.max_width = max(float(viewport.width) - 16.0, 64.0) if viewport else None
 
     @property
     def label(self) -> int | None:
