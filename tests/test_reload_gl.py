@@ -136,10 +136,10 @@ def test_a_changed_texture_file_is_uploaded_again(frames, tmp_path):
     assert blue[2] > blue[0] + 100
 
 
-def _app(tmp_path: Path, dev: DevSettings) -> tuple[ng.App, Path]:
+def _app(tmp_path: Path, dev: DevSettings, size=(96, 96)) -> tuple[ng.App, Path]:
     shaders = tmp_path / "shaders"
     shutil.copytree(SHADER_DIR, shaders)
-    app = ng.App(size=(96, 96), headless=True)
+    app = ng.App(size=size, headless=True)
     app.renderer.shaders.shader_dir = shaders
     app.world.set_resource(dev)
     return app, shaders
@@ -151,7 +151,8 @@ def _frame(app: ng.App, tmp_path: Path) -> np.ndarray:
 
 
 def test_the_app_polls_a_changed_shader_and_shows_a_broken_ones_error(tmp_path):
-    app, shaders = _app(tmp_path, DevSettings(hot_reload=True, poll_interval=0.0))
+    # Wide enough that the error's lines leave the bottom rows to the scene.
+    app, shaders = _app(tmp_path, DevSettings(hot_reload=True, poll_interval=0.0), (384, 216))
     try:
         texture = tmp_path / "ground.png"
         _png(texture, (0, 200, 0))
@@ -167,7 +168,7 @@ def test_the_app_polls_a_changed_shader_and_shows_a_broken_ones_error(tmp_path):
         assert (magenta[..., 0] > 200).all() and (magenta[..., 1] < 60).all()
         _write(entity, source.replace(end, "out_color = vec4(1.0, 0.0"))
         broken = _frame(app, tmp_path).astype(int)
-        assert (broken[48:] == magenta[48:]).all()  # the last good program draws on
+        assert (broken[-40:] == magenta[-40:]).all()  # the last good program draws on
         assert "entity.frag" in app.world.component(app.hot_reload.label, TextLabel).text
         assert np.abs(broken[:24] - magenta[:24]).max() > 100  # the label, at the top
         _write(entity, source)
