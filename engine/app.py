@@ -21,7 +21,7 @@ from pathlib import Path
 from engine.extraction import default_extraction
 from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
-from engine.reload import DevSettings, HotReload, ReloadReport
+from engine.reload import DevSettings, HotReload, ReloadKey, ReloadReport
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.renderer import Renderer
@@ -96,6 +96,7 @@ class App:
         self.software = is_software_renderer(self.ctx)
         self.resolution = DynamicResolution()
         self.hot_reload = HotReload(self.world, self.renderer.shaders)
+        self.extraction.add(ReloadKey(self.hot_reload))
 
     def _open_context(self, title: str, vsync: bool) -> None:
         if not self.headless:
@@ -213,10 +214,10 @@ class App:
         rest the next call (or ``run``, ``screenshot``, ``complete_frame``) draws."""
         start, cpu_start = time.perf_counter(), time.thread_time()
         catch = not self.strict
-        self._poll_files()
         self.extraction.run_input(self.world, self.stats, catch=catch)
         for _ in range(self.fixed.advance(frame_dt)):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
+        self._poll_files()
         queue = self.extraction.run(self.world, self.stats, catch=catch)
         self.complete_frame()
         self._begin_draw(queue, self._target.fbo)
@@ -234,12 +235,14 @@ class App:
         return self.hot_reload.reload()
 
     def _poll_files(self) -> None:
-        """With ``DevSettings(hot_reload=True)``: its key reloads now, and changed files
-        are picked up within ``poll_interval`` seconds."""
+        """With ``DevSettings(hot_reload=True)``: its key (seen by ReloadKey) reloads now,
+        and changed files are picked up within ``poll_interval`` seconds; before the frame
+        is extracted, so it draws what was reloaded."""
         dev = self.world.try_resource(DevSettings)
+        requested, self.hot_reload.requested = self.hot_reload.requested, False
         if dev is None or not dev.hot_reload:
             return
-        if dev.reload_key in self.input.keys_pressed:
+        if requested:
             self.reload()
         else:
             self.hot_reload.poll(time.monotonic(), dev.poll_interval)

@@ -33,10 +33,12 @@ from engine.components.mesh_renderer import MeshRenderer
 from engine.errors import EngineError
 from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
-from engine.resources import Viewport
+from engine.resources import Input, Viewport
+from engine.systems.base import ExtractionSystem
 from engine.world import World
 
 if TYPE_CHECKING:
+    from engine.frame.builder import FrameBuilder
     from engine.render.shaders import ShaderLibrary
 
 log = logging.getLogger("engine")
@@ -123,6 +125,7 @@ class HotReload:
         # Called with each reload's report that loaded something again: for what a game
         # derived from an asset after loading it (the viewer makes every part two-sided).
         self.listeners: list[Callable[[ReloadReport], None]] = []
+        self.requested = False  # the reload key was pressed: reload at once, poll or not
         self._label: int | None = None
 
     def _watch_loaded(self) -> None:
@@ -240,6 +243,23 @@ class HotReload:
     def label(self) -> int | None:
         """The entity showing the errors (None while there are none)."""
         return self._label
+
+
+class ReloadKey(ExtractionSystem):
+    """Reads ``DevSettings.reload_key`` (F5) with the rest of the frame's input and asks
+    for a reload (``HotReload.requested``): the App does it once the fixed steps are done,
+    as it holds the shaders, which systems never touch."""
+
+    stage = "input"
+
+    def __init__(self, hot_reload: HotReload) -> None:
+        self.hot_reload = hot_reload
+
+    def extract(self, world: World, frame: FrameBuilder) -> None:
+        dev = world.try_resource(DevSettings)
+        inp = world.try_resource(Input)
+        if dev is not None and dev.hot_reload and inp is not None:
+            self.hot_reload.requested |= dev.reload_key in inp.keys_pressed
 
 
 def _same(clips, before: Model) -> bool:
