@@ -266,9 +266,9 @@ class GuiDrawer:
                 rects, uvs, pages, bounds = layout_text(
                     font, text, size_px, max_width, align, line_spacing
                 )
-                found = (bounds, glyph_runs(rects, uvs, pages), glyphs)
+                found = ((bounds, glyph_runs(rects, uvs, pages)), glyphs)
             self._layouts[key] = found
-        return found[:2]
+        return found[0]
 
     def build(
         self,
