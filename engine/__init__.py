@@ -45,6 +45,7 @@ from engine.gui.layout import Place
 from engine.instances import place_instances
 from engine.picking import RaycastHit
 from engine.quality import QualitySettings
+from engine.reload import DevSettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.spawning import rotation, spawn
 from engine.systems.animation import AnimationSystem
@@ -97,6 +98,7 @@ __all__ = [
     "Collider",
     "ContextError",
     "DayNightSystem",
+    "DevSettings",
     "DirectionalLight",
     "Emitter",
     "EngineError",

@@ -24,6 +24,7 @@ from engine.extraction import default_extraction
 from engine.input_events import InputQueue
 from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
+from engine.reload import DevSettings, HotReload, ReloadKey, ReloadReport
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.pass_stages import PassWhich
@@ -92,6 +93,8 @@ class App:
         self.renderer.strict = strict
         self.software = is_software_renderer(self.ctx)
         self.resolution = DynamicResolution()
+        self.hot_reload = HotReload(self.world, self.renderer.shaders)
+        self.extraction.add(ReloadKey(self.hot_reload))
 
     def _open_context(self, title: str, vsync: bool) -> None:
         if not self.headless:
@@ -249,6 +252,7 @@ class App:
             self.extraction.run_input(self.world, self.stats, catch=catch)
         for _ in range(steps):
             self.scheduler.step(self.world, self.fixed.step, self.stats, catch=catch)
+        self._poll_files()
         queue = self.extraction.run(self.world, self.stats, catch=catch)
         self.complete_frame()
         self._begin_draw(queue, self._target.fbo)
@@ -258,6 +262,25 @@ class App:
         self.stats.cpu_ms.append((time.thread_time() - cpu_start) * 1000)
         self.stats.frame_ms.append(frame_ms)
         self.resolution.observe(frame_ms, self._frame_quality(), self.software)
+
+    def reload(self) -> ReloadReport:
+        """Load again now every shader, texture, model and font file changed since the game
+        read it (:mod:`engine.reload`): what failed keeps its last good version and is
+        logged and shown on screen until mended. F5 does this with ``DevSettings``."""
+        return self.hot_reload.reload()
+
+    def _poll_files(self) -> None:
+        """With ``DevSettings(hot_reload=True)``: its key (seen by ReloadKey) reloads now,
+        and changed files are picked up within ``poll_interval`` seconds; before the frame
+        is extracted, so it draws what was reloaded."""
+        dev = self.world.try_resource(DevSettings)
+        requested, self.hot_reload.requested = self.hot_reload.requested, False
+        if dev is None or not dev.hot_reload:
+            return
+        if requested:
+            self.reload()
+        else:
+            self.hot_reload.poll(time.monotonic(), dev.poll_interval)
 
     @property
     def quality(self) -> QualitySettings:

@@ -51,6 +51,7 @@ from engine.components import (
     Transform,
 )
 from engine.font_viewer import build_font_scene
+from engine.reload import DevSettings
 from engine.resources import Environment, Viewport
 
 BACKGROUND = (0.42, 0.43, 0.45)
@@ -191,6 +192,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--headless", action="store_true", help="render off-screen, no window")
     parser.add_argument(
+        "--dev", action="store_true", help="hot reload the files shown as they change (F5: now)"
+    )
+    parser.add_argument(
         "--render-scale",
         type=render_scale,
         metavar="S|auto",
@@ -266,7 +270,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             animator = Animator(model.animations, clip, time=args.time, playing=playing)
         build_view_scene(app, model, animator, clip)
 
-    return _show(args, f"view {args.model.name}", build)
+    return _show(args, f"view {args.model.name}", build, model)
 
 
 def _preview_font(args: argparse.Namespace) -> int:
@@ -274,14 +278,19 @@ def _preview_font(args: argparse.Namespace) -> int:
     return _show(args, f"font {args.font.name}", lambda app: build_font_scene(app, font, args.text))
 
 
-def _show(args: argparse.Namespace, title: str, build) -> int:
+def _show(args: argparse.Namespace, title: str, build, model: Model | None = None) -> int:
     """Open the App, ``build(app)`` what it shows, run it (headless: one frame and a
-    screenshot; a window: until it closes) and close it."""
+    screenshot; a window: until it closes) and close it. With ``--dev``, a reloaded
+    ``model`` is made two-sided again."""
     app = App(size=args.size, title=title, headless=args.headless or None)
     try:
         build(app)
         if args.render_scale is not None:
             app.quality.render_scale = args.render_scale
+        if args.dev:
+            app.world.set_resource(DevSettings(hot_reload=True))
+            if model is not None:
+                app.hot_reload.listeners.append(lambda _: show_both_sides(model))
         headless = app.window is None
         app.run(args.frames if args.frames is not None else (1 if headless else None))
         screenshot = args.screenshot or (DEFAULT_SCREENSHOT if headless else None)
