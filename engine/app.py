@@ -24,7 +24,7 @@ from engine.extraction import default_extraction
 from engine.input_events import InputQueue
 from engine.picking import RaycastHit
 from engine.quality import FrameQuality, QualitySettings, default_quality
-from engine.reload import DevSettings, HotReload, ReloadKey, ReloadReport
+from engine.reload import DevSettings, HotReload, ReloadReport
 from engine.render.context import is_software_renderer
 from engine.render.framebuffer import RenderTarget, read_pixels, save_png
 from engine.render.pass_stages import PassWhich
@@ -37,6 +37,7 @@ from engine.screen import Point, screen_to_world, world_to_screen
 from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, default_simulation
 from engine.stats import FrameStats
 from engine.systems.base import ExtractionSystem, System
+from engine.systems.reload_key import ReloadKey
 from engine.world import World
 
 AnySystem = System | ExtractionSystem

@@ -33,12 +33,10 @@ from engine.components.mesh_renderer import MeshRenderer
 from engine.errors import EngineError
 from engine.frame.gui import TextStyle
 from engine.gui.layout import Place
-from engine.resources import Input, Viewport
-from engine.systems.base import ExtractionSystem
+from engine.resources import Viewport
 from engine.world import World
 
 if TYPE_CHECKING:
-    from engine.frame.builder import FrameBuilder
     from engine.render.shaders import ShaderLibrary
 
 log = logging.getLogger("engine")
@@ -243,23 +241,6 @@ class HotReload:
     def label(self) -> int | None:
         """The entity showing the errors (None while there are none)."""
         return self._label
-
-
-class ReloadKey(ExtractionSystem):
-    """Reads ``DevSettings.reload_key`` (F5) with the rest of the frame's input and asks
-    for a reload (``HotReload.requested``): the App does it once the fixed steps are done,
-    as it holds the shaders, which systems never touch."""
-
-    stage = "input"
-
-    def __init__(self, hot_reload: HotReload) -> None:
-        self.hot_reload = hot_reload
-
-    def extract(self, world: World, frame: FrameBuilder) -> None:
-        dev = world.try_resource(DevSettings)
-        inp = world.try_resource(Input)
-        if dev is not None and dev.hot_reload and inp is not None:
-            self.hot_reload.requested |= dev.reload_key in inp.keys_pressed
 
 
 def _same(clips, before: Model) -> bool:
