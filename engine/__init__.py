@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
+from engine.audio import SilentBackend, SoundSource, load_sound
 from engine.components import (
     Animator,
     Camera,
@@ -21,6 +22,7 @@ from engine.components import (
     PointLight,
     Skeleton,
     Sky,
+    Sound,
     Terrain,
     TerrainLayer,
     Transform,
@@ -34,6 +36,7 @@ from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.spawning import spawn
 from engine.systems.animation import AnimationSystem
+from engine.systems.audio import AudioSettings, AudioSystem, play_sound
 from engine.systems.base import (
     FRAME_STAGES,
     SIMULATION_STAGES,
@@ -68,6 +71,8 @@ __all__ = [
     "Animator",
     "App",
     "AssetError",
+    "AudioSettings",
+    "AudioSystem",
     "Camera",
     "CameraSystem",
     "Clock",
@@ -101,10 +106,13 @@ __all__ = [
     "ShaderError",
     "ShadowSettings",
     "ShadowSystem",
+    "SilentBackend",
     "Skeleton",
     "SkinnedSystem",
     "Sky",
     "SkySystem",
+    "Sound",
+    "SoundSource",
     "Stage",
     "System",
     "Terrain",
@@ -122,7 +130,9 @@ __all__ = [
     "World",
     "load_image",
     "load_model",
+    "load_sound",
     "place_instances",
+    "play_sound",
     "spawn",
 ]
 

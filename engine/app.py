@@ -30,6 +30,7 @@ from engine.schedule import Which
 from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, Scheduler
 from engine.stats import FrameStats
 from engine.systems.animation import AnimationSystem
+from engine.systems.audio import AudioSystem
 from engine.systems.base import ExtractionSystem, System
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
@@ -83,6 +84,7 @@ class App:
         self.scheduler.add(AnimationSystem())
         self.scheduler.add(ParticleSystem())
         self.scheduler.add(TransformSystem())
+        self.scheduler.add(AudioSystem())  # silent; a window plays through the device
         self.extraction = default_extraction()
         self.stats = FrameStats()
         self.frames_done = 0
@@ -90,6 +92,8 @@ class App:
         self._window = None
         self._target: RenderTarget
         self._open_context(title, vsync)
+        if not self.headless:
+            self.scheduler.get(AudioSystem).use_device()
         self.renderer = Renderer(self.ctx)
         self.renderer.strict = strict
         self.software = is_software_renderer(self.ctx)

@@ -1,6 +1,7 @@
 """Components: plain data, no GL, no logic."""
 
 from engine.components.animation import Animator, Skeleton
+from engine.components.audio import Sound
 from engine.components.camera import Camera, FreeFlyController, OrbitController
 from engine.components.gui import (
     GuiButton,
@@ -38,6 +39,7 @@ __all__ = [
     "PreviewWindow",
     "Skeleton",
     "Sky",
+    "Sound",
     "Terrain",
     "TerrainLayer",
     "TextBox",
