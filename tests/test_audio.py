@@ -257,3 +257,23 @@ def test_ogg_without_a_decoder_says_what_is_missing(tmp_path):
     ogg.write_bytes(b"OggS" + bytes(60))
     with pytest.raises(AssetError, match=r"birds\.ogg: Ogg Vorbis cannot be decoded.*FFmpeg"):
         load_sound(ogg, strict=True)
+
+
+def test_the_benchmarks_naive_baseline_hears_the_same_gains():
+    from engine.bench.audio_ticks import EngineAudio, NaiveAudio
+
+    engine, naive = EngineAudio(60), NaiveAudio(60)
+    try:
+        for _ in range(3):
+            engine.tick()
+            naive.tick()
+        fast = np.array([s.gain for s in engine.sounds])
+        slow = np.array([s["gain"] for s in naive.sounds])
+    finally:
+        engine.world.close()
+    np.testing.assert_allclose(fast, slow, atol=1e-6)
+    assert np.count_nonzero(fast) == 32  # the cap held
+    pans = np.array([s.pan for s in engine.sounds])
+    np.testing.assert_allclose(
+        pans[fast > 0], [s["pan"] for s in naive.sounds if s["gain"]], atol=1e-5
+    )

@@ -7,7 +7,7 @@ it into its own buffer once, when it is first played.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -15,11 +15,13 @@ import numpy as np
 @dataclass(eq=False, slots=True)
 class SoundSource:
     """``samples`` (frames, channels) float32 in [-1, 1] at ``rate`` frames a second;
-    ``name`` says where it came from (a path, or what made it) for logs and errors."""
+    ``name`` says where it came from (a path, or what made it) for logs and errors;
+    ``duration`` its length in seconds. Treat it as read-only: Sounds share it."""
 
     samples: np.ndarray
     rate: int
     name: str = "<sound>"
+    duration: float = field(init=False)  # seconds at pitch 1
 
     def __post_init__(self) -> None:
         samples = np.asarray(self.samples, dtype=np.float32)
@@ -32,6 +34,7 @@ class SoundSource:
             raise ValueError(f"{self.name}: sample rate must be positive, got {self.rate}")
         self.samples = np.clip(np.nan_to_num(samples), -1.0, 1.0)
         self.rate = int(self.rate)
+        self.duration = len(self.samples) / self.rate
 
     @property
     def channels(self) -> int:
@@ -40,11 +43,6 @@ class SoundSource:
     @property
     def frames(self) -> int:
         return int(self.samples.shape[0])
-
-    @property
-    def duration(self) -> float:
-        """Length in seconds at pitch 1."""
-        return self.frames / self.rate
 
     @classmethod
     def silence(cls, name: str, rate: int = 22050) -> SoundSource:

@@ -262,4 +262,4 @@ def tick_footer() -> str:
 
 
 # Rows defined elsewhere register themselves on import (they import the helpers above).
-from engine.bench import animation_ticks, gui_ticks, instance_ticks, particle_ticks  # noqa: E402, F401
+from engine.bench import animation_ticks, audio_ticks, gui_ticks, instance_ticks, particle_ticks  # noqa: E402, F401

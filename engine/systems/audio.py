@@ -136,10 +136,11 @@ def _spatial(
     heard everywhere: not positional, or without a Transform)."""
     count = len(sounds)
     gains, pans, distances = np.ones(count), np.zeros(count), np.zeros(count)
+    with_transform = set(world.entities_with(Sound, Transform))
     placed = [
         i
         for i, (entity, sound) in enumerate(sounds)
-        if sound.positional and world.has_component(entity, Transform)
+        if sound.positional and entity in with_transform
     ]
     if not placed:
         return gains, pans, distances
