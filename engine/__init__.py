@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from engine.animation.events import AnimationEvent, AnimationEvents
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
 from engine.audio import SilentBackend, SoundSource, load_sound
 from engine.components import (
@@ -67,6 +68,8 @@ __all__ = [
     "FRAME_STAGES",
     "SIMULATION_STAGES",
     "ActiveCamera",
+    "AnimationEvent",
+    "AnimationEvents",
     "AnimationSystem",
     "Animator",
     "App",

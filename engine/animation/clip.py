@@ -99,10 +99,13 @@ class _SlerpTable:
 
 @dataclass(eq=False, slots=True)
 class AnimationClip:
-    """A named clip. ``duration`` is its last key time (clips start at 0, as glTF's do)."""
+    """A named clip. ``duration`` is its last key time (clips start at 0, as glTF's do).
+    ``events`` are ``(time, name)`` markers the AnimationSystem fires as the clip plays past
+    them (see engine.animation.events): a side table, set here or on the clip later."""
 
     name: str
     channels: list[Channel]
+    events: list[tuple[float, str]] = field(default_factory=list)
     duration: float = field(init=False)
     groups: list[_Group] = field(init=False, repr=False)
 
@@ -115,6 +118,7 @@ class AnimationClip:
                 raise ValueError(f"clip {self.name!r} animates node {key[0]}'s {key[1]} twice")
             seen.add(key)
         self.groups = _group(self.channels)
+        self.events = sorted((float(time), str(name)) for time, name in self.events)
 
     @property
     def nodes(self) -> set[int]:

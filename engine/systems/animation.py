@@ -5,7 +5,9 @@ group in numpy (``engine.animation.posing``): each clip is sampled once for all 
 cross-fades blend two samples, and the local, global and palette matrices are batched
 products. A Skeleton without an Animator is posed from the local arrays a script wrote. A
 paused Animator whose clip and time have not changed since it last posed its Skeleton is
-skipped: the pose (and its version, so nothing is uploaded again) stays as it was.
+skipped: the pose (and its version, so nothing is uploaded again) stays as it was. The
+markers a playing clip passes (its ``events``) go into the AnimationEvents resource, this
+step's only (engine.animation.events).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from engine.animation.events import AnimationEvent, AnimationEvents, passed
 from engine.animation.posing import GroupPose, blend, pose_matrices, sample_clips
 from engine.animation.skeleton import SkeletonData
 from engine.components.animation import Animator, Skeleton
@@ -32,7 +35,13 @@ class AnimationSystem(System):
     stage = "animation"
 
     def update(self, world: World, dt: float) -> None:
+        events = world.try_resource(AnimationEvents)
+        if events is None:
+            events = AnimationEvents()
+            world.set_resource(events)
+        events.fired = []
         groups: dict[int, _Group] = {}
+        marked: list[tuple[int, Animator, int, float]] = []  # clips with events, before
         animators = dict(world.get_component(Animator))
         for entity, skeleton in world.get_component(Skeleton):
             animator = animators.get(entity)
@@ -43,8 +52,16 @@ class AnimationSystem(System):
                 group = groups[id(skeleton.data)] = _Group(skeleton.data)
             group.members.append(skeleton)
             group.animators.append(animator)
+            if animator is not None and animator.playing and animator.current.events:
+                marked.append((entity, animator, animator.index, animator.time))
         for group in groups.values():
             pose_group(group.skeleton, group.members, group.animators, dt)
+        for entity, animator, index, before in marked:
+            clip = animator.clips[index]
+            for time, name in passed(
+                clip.events, before, animator.time, clip.duration, animator.loop
+            ):
+                events.fired.append(AnimationEvent(entity, clip.name, name, time))
 
 
 def pose_group(
