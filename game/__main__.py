@@ -20,6 +20,7 @@ from engine.cli import (
     render_scale,
     run_cli,
 )
+from engine.systems.audio import AudioSettings
 from engine.systems.daynight import set_time
 from game.controls import TimeControls
 from game.interface import add_interface
@@ -69,6 +70,13 @@ def _parser() -> CliParser:
         metavar="H",
         help=f"starting hour, 0-24 ({START_HOURS:g})",
     )
+    parser.add_argument(
+        "--volume",
+        type=float_between(0.0, 1.0),
+        default=1.0,
+        metavar="V",
+        help="master sound volume, 0-1 (1); M mutes and unmutes while playing",
+    )
     return parser
 
 
@@ -97,6 +105,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             set_time(app.world, args.time_of_day)
         if args.render_scale is not None:
             app.quality.render_scale = args.render_scale
+        app.world.resource(AudioSettings).volume = args.volume
         app.add_system(TimeControls())
         add_interface(app, seed=args.seed, terrain_size=args.terrain_size)
         if args.record is not None:
@@ -131,6 +140,8 @@ def _record(app: App, folder: Path, frames: int) -> None:
 def _write_stats(app: App, path: Path) -> None:
     summary = app.stats.summary(app.size)
     summary["display"] = "window" if app.window is not None else "headless"
+    audio = app.world.try_resource(AudioSettings)
+    summary["voices"] = audio.voices if audio is not None else []
     write_text_atomically(path, json.dumps(summary, indent=2))
     frame = summary["frame_ms"]
     print(

@@ -34,6 +34,7 @@ from game.campfire import add_campfire, add_falling_leaves
 from game.hikers import add_hikers
 from game.lake import add_lake
 from game.player import add_cameras, add_player
+from game.soundscape import add_soundscape
 from game.terrain import DEFAULT_RESOLUTION, PATH_POINTS, Land, build_land
 
 PLAY_RADIUS = 95.0  # things are scattered within this distance of the start
@@ -168,7 +169,8 @@ def populate(
     _add_ferns(scene, land, rules["fern"], pop.ferns, seed)
     _add_lamp(scene, land)
     x, z = CAMPFIRE
-    add_campfire(scene, (x, height_at(land.terrain, x, z), z), seed)
+    fire_at = (x, height_at(land.terrain, x, z), z)
+    add_campfire(scene, fire_at, seed)
     _add_leaves(scene, seed, placed[1])  # the play area's broadleaves
     add_lake(scene, land.lake_centre, land.lake_radius, land.lake_level)
     world.create_entity(DirectionalLight(direction=(-0.45, -0.75, -0.5), color=(1.0, 0.95, 0.85)))
@@ -187,6 +189,8 @@ def populate(
     free = FreeFlyController(speed=6.0, pitch=-8.0)
     camera = add_cameras(scene, player, free_camera, free, Camera(fov_y=65.0, near=0.1, far=400.0))
     scene.add_system(TerrainFollowSystem())
+    lake = (land.lake_centre, land.lake_radius, land.lake_level)
+    add_soundscape(scene, fire_at, *lake, hiker.animations)
     _add_sky(scene, seed)
     return camera
 
