@@ -60,7 +60,9 @@ def read_sound(path: Path) -> SoundSource:
     if head[:4] == b"RIFF" and head[8:12] == b"WAVE":
         return _read_wav(path)
     if head[:4] == b"OggS":
-        return _read_with_pyglet(path)
+        if not ogg_decoder_available():
+            raise AssetError(path, OGG_MISSING)
+        return decode_with_pyglet(path)
     raise AssetError(path, "not a sound file the engine reads (WAV or Ogg Vorbis)")
 
 
@@ -113,21 +115,28 @@ def ogg_decoder_available() -> bool:
     )
 
 
-def _read_with_pyglet(path: Path) -> SoundSource:
-    if not ogg_decoder_available():
-        raise AssetError(path, OGG_MISSING)
+def decode_with_pyglet(path: Path) -> SoundSource:
+    """``path`` decoded by whichever of pyglet's decoders takes it (Ogg through FFmpeg or
+    PyOgg); pyglet.media needs a display to import. Every failure is an AssetError."""
     try:
         import pyglet.media
 
-        source = pyglet.media.load(str(path), streaming=False)
+        source = pyglet.media.load(str(path), streaming=True)
         fmt = source.audio_format
-        data = source.get_audio_data(int(source.duration * fmt.bytes_per_second) + 4096)
-        pcm = bytes(data.data) if data is not None else b""
+        if fmt is None:
+            raise AssetError(path, "the file holds no audio stream")
+        chunks, total, limit = [], 0, current_limits().max_elements * fmt.sample_size // 8
+        while (data := source.get_audio_data(1 << 20)) is not None:
+            chunks.append(bytes(data.data))
+            total += len(chunks[-1])
+            if total > limit:
+                raise AssetError(path, f"decodes to over {limit} bytes, past the asset limit")
+        pcm = b"".join(chunks)
         usable = len(pcm) - len(pcm) % (fmt.channels * fmt.sample_size // 8)
         samples = _pcm_to_float(pcm[:usable], fmt.sample_size // 8, fmt.channels)
         return SoundSource(samples, fmt.sample_rate, str(path))
     except AssetError:
         raise
     except Exception as exc:  # pyglet's decoders raise their own types, or ctypes errors
-        problem = f"cannot decode the Ogg file ({type(exc).__name__}: {exc})"
+        problem = f"pyglet cannot decode it ({type(exc).__name__}: {exc})"
         raise AssetError(path, problem) from None

@@ -5,13 +5,16 @@ offers its own silent driver, and :func:`open_device_backend` returns the engine
 SilentBackend instead, so the bookkeeping is the same as headless. The AudioSystem already
 worked out each voice's gain and pan, so a player is given ``volume`` = gain and a
 ``position`` on the unit circle in front of the listener that pans it, with a min distance
-past that circle so the driver adds no attenuation of its own.
+past that circle so the driver adds no attenuation of its own. Sources reach pyglet as
+in-memory WAV files, decoded once each into a StaticSource.
 """
 
 from __future__ import annotations
 
+import io
 import logging
 import math
+import wave
 
 from engine.audio.backend import AudioBackend, SilentBackend, Voice, VoiceKey
 from engine.audio.source import SoundSource
@@ -51,17 +54,22 @@ class PygletBackend:
         return player
 
     def _buffer(self, source: SoundSource, mono: bool) -> object:
-        """The source as 16-bit PCM in pyglet's memory source, mono where it is panned
-        (drivers pan only mono sources)."""
+        """The source as a pyglet StaticSource, decoded from an in-memory 16-bit WAV (the
+        public way to hand pyglet samples), mono where it is panned: drivers pan only mono
+        sources."""
         key = (id(source), mono)
         cached = self._buffers.get(key)
         if cached is None or cached[0] is not source:
             samples = source.samples.mean(axis=1, keepdims=True) if mono else source.samples
-            pcm = (samples * 32767.0).astype("<i2").tobytes()
-            channels = 1 if mono else source.channels
-            audio_format = self._media.codecs.AudioFormat(channels, 16, source.rate)
-            cached = (source, self._media.codecs.StaticMemorySource(pcm, audio_format))
-            self._buffers[key] = cached
+            data = io.BytesIO()
+            with wave.open(data, "wb") as writer:
+                writer.setnchannels(samples.shape[1])
+                writer.setsampwidth(2)
+                writer.setframerate(source.rate)
+                writer.writeframes((samples * 32767.0).astype("<i2").tobytes())
+            data.seek(0)
+            static = self._media.load(f"{source.name}.wav", file=data, streaming=False)
+            cached = self._buffers[key] = (source, static)
         return cached[1]
 
     def _release(self, key: VoiceKey) -> None:
