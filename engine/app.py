@@ -352,6 +352,9 @@ class App:
 
     def close(self) -> None:
         self._pending = None  # a begun frame no one will see
+        audio = self.scheduler.get(AudioSystem)
+        if audio is not None:
+            audio.close()
         self.renderer.release()
         self._target.release()
         if self._window is not None:

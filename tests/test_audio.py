@@ -168,23 +168,26 @@ def test_mute_and_master_volume():
 
 class BrokenDevice:
     name = "broken"
+    closed = False
 
     def sync(self, voices):
         raise OSError("the device went away")
 
     def close(self):
-        pass
+        self.closed = True
+        raise OSError("and cannot be closed either")
 
 
 def test_a_failing_device_falls_back_to_silence_with_one_warning(caplog):
     world, systems, audio = listening_world()
-    audio.backend = BrokenDevice()
+    broken = audio.backend = BrokenDevice()
     sound = place(world, (0, 0, -1))
     with caplog.at_level(logging.WARNING, "engine.audio"):
         tick(world, systems, steps=3)
     assert isinstance(audio.backend, SilentBackend) and len(audio.backend.voices) == 1
     assert sound.gain == pytest.approx(1.0)
     assert len([r for r in caplog.records if "went away" in r.getMessage()]) == 1
+    assert broken.closed  # asked to stop what it had started
 
 
 def test_sound_checks_its_fields():

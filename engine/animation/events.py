@@ -16,7 +16,7 @@ the new rhythm and double it).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 ClipEvents = Sequence[tuple[float, str]]
@@ -42,7 +42,7 @@ class AnimationEvents:
         """This step's events called ``name``."""
         return [event for event in self.fired if event.name == name]
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[AnimationEvent]:
         return iter(self.fired)
 
     def __len__(self) -> int:

@@ -45,7 +45,9 @@ class AudioSystem(System):
 
     stage = "transform"
 
-    def __init__(self, backend: AudioBackend | None = None, max_voices: int = DEFAULT_VOICES):
+    def __init__(
+        self, backend: AudioBackend | None = None, max_voices: int = DEFAULT_VOICES
+    ) -> None:
         if max_voices < 1:
             raise ValueError(f"max_voices must be at least 1, got {max_voices}")
         self.backend: AudioBackend = backend or SilentBackend()
@@ -55,8 +57,16 @@ class AudioSystem(System):
         """Play through the sound device where there is one (else stay silent)."""
         from engine.audio.pyglet_backend import open_device_backend
 
-        self.backend.close()
+        self.close()
         self.backend = open_device_backend()
+
+    def close(self) -> None:
+        """Stop every voice and let the device go (the App does this when it closes); a
+        backend that fails even at that is only logged."""
+        try:
+            self.backend.close()
+        except Exception:
+            log.debug("closing audio backend %s", self.backend.name, exc_info=True)
 
     def update(self, world: World, dt: float) -> None:
         settings = world.try_resource(AudioSettings)
@@ -107,6 +117,7 @@ class AudioSystem(System):
                 type(exc).__name__,
                 exc,
             )
+            self.close()  # players it made may still sound: stop what can be stopped
             self.backend = SilentBackend()
             self.backend.sync(voices)
 
