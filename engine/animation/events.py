@@ -1,7 +1,8 @@
 """Animation events: named markers at key times of a clip, fired as the clip plays past them.
 
 A clip's ``events`` is a side table of ``(time, name)`` pairs (a footstep at 0.1 s and 0.6 s
-of a walk; glTF files may carry them in an animation's ``extras``). Each fixed step the
+of a walk; glTF files carry them as an animation's ``extras.events``, ``[[time, name],
+...]``, which load_model reads and save_glb writes). Each fixed step the
 AnimationSystem puts every marker a playing clip passed into the world's
 :class:`AnimationEvents` resource, which holds that step's events only, so a game-stage
 system reads each one once, the step after it fired.

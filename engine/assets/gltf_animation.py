@@ -17,6 +17,7 @@ Animation channels keep glTF's key times as they are (a clip may start after 0);
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
@@ -113,6 +114,7 @@ class Rig:
         if not skins and not animations:
             return None, []
         tracks = [self._animation(a, anim) for a, anim in enumerate(animations)]
+        events = [self._events(a, anim) for a, anim in enumerate(animations)]
         rigid = [index for index, parts in placed if parts and self._node(index).skin is None]
         wanted = {j for skin in skins for j in skin.joints}
         wanted |= {node for _, channels in tracks for node, _, _ in channels}
@@ -144,7 +146,10 @@ class Rig:
             source=str(self.path),
         )
         self._reskin(placed, offsets, rigid_slot)
-        return skeleton, [self._clip(name, channels, node_at) for name, channels in tracks]
+        clips = [self._clip(name, channels, node_at) for name, channels in tracks]
+        for clip, marks in zip(clips, events, strict=True):
+            clip.events = marks
+        return skeleton, clips
 
     def _node(self, index: int) -> Any:
         return self.gltf.nodes[index]
@@ -281,6 +286,33 @@ class Rig:
             track = self._track(sampler, path, f"{where} ({path}, sampler {channel.sampler})")
             channels.append((target.node, path, track))
         return name, channels
+
+    def _events(self, a: int, animation: Any) -> list[tuple[float, str]]:
+        """The animation's markers, ``extras.events``: ``[[time, name], ...]``, times in
+        seconds from the clip's start (engine.animation.events). Absent: none."""
+        extras = animation.extras if isinstance(animation.extras, dict) else {}
+        marks = extras.get("events")
+        if marks is None:
+            return []
+        where = f"animation {a} extras.events"
+        if not isinstance(marks, list):
+            raise AssetError(self.path, f"{where} is not a list of [time, name] pairs")
+        events = []
+        for m, mark in enumerate(marks):
+            if not (
+                isinstance(mark, list)
+                and len(mark) == 2
+                and isinstance(mark[0], int | float)
+                and not isinstance(mark[0], bool)
+                and isinstance(mark[1], str)
+                and math.isfinite(mark[0])
+                and mark[0] >= 0.0
+            ):
+                raise AssetError(
+                    self.path, f"{where}[{m}] is {mark!r}, not [time >= 0 in seconds, name]"
+                )
+            events.append((float(mark[0]), mark[1]))
+        return sorted(events)
 
     def _track(self, sampler: Any, path: str, where: str) -> Track:
         interpolation = sampler.interpolation or "LINEAR"

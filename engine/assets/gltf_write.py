@@ -294,6 +294,8 @@ class _Writer:
         if not clip.channels:
             return  # glTF needs at least one channel; an empty clip has nothing to say
         animation = gl.Animation(name=clip.name)
+        if clip.events:  # the markers, as engine.assets.gltf_animation reads them back
+            animation.extras = {"events": [[time, name] for time, name in clip.events]}
         for channel in clip.channels:
             track = channel.track
             times = np.asarray(track.times, dtype=np.float32)
