@@ -128,3 +128,20 @@ def test_the_synthesised_sounds_are_mono_finite_and_cached():
         np.testing.assert_array_equal(source.samples, again[name].samples)
     assert all(first[name].duration >= 4.0 for name in LOOPS)
     assert first["footstep0"].duration < 0.3
+
+
+@pytest.mark.gl
+def test_headless_stats_list_the_voices(tmp_path, gl_context):
+    import json
+
+    from game.__main__ import main
+
+    stats = tmp_path / "stats.json"
+    args = ["--headless", "--frames", "3", "--size", "64x48", "--terrain-size", "17"]
+    assert main([*args, "--stats", str(stats), "--screenshot", str(tmp_path / "s.png"),
+                 "--volume", "0.5"]) == 0  # fmt: skip
+    voices = {v["sound"]: v for v in json.loads(stats.read_text())["voices"]}
+    assert {"<demo birds>", "<demo wind>", "<demo fire>"} <= voices.keys()  # 10:00, by the fire
+    assert "<demo crickets>" not in voices  # silent by day, so no voice
+    assert voices["<demo birds>"]["gain"] == pytest.approx(0.5 * BIRDS)
+    assert -1.0 <= voices["<demo fire>"]["pan"] <= 1.0 and voices["<demo fire>"]["loop"]
