@@ -4,7 +4,8 @@ The listener is the active camera: its world position, and its right vector for 
 pan. Gains are worked out in numpy for all sounds together (``engine.audio.spatial``); the
 loudest, then nearest, ``max_voices`` sounds get a voice and the backend is handed exactly
 those (``AudioBackend.sync``). The rest keep their time running, silent (gain 0), so one that
-comes back into the cap is where it should be. The system runs last, after the Transform
+comes back into the cap is where it should be; a paused or stopped Sound has no voice (a
+resumed one starts a new one at its time). The system runs last, after the Transform
 system, so it hears where things are this step. A backend that fails is dropped for the
 silent one with one warning: a sound device never stops the frame.
 """
