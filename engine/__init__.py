@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from engine.animation.events import AnimationEvent, AnimationEvents
 from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
+from engine.audio import SilentBackend, SoundSource, load_sound
 from engine.collision import TriggerEvents
 from engine.components import (
     Animator,
@@ -31,6 +33,7 @@ from engine.components import (
     PreviewWindow,
     Skeleton,
     Sky,
+    Sound,
     Terrain,
     TerrainLayer,
     TextBox,
@@ -49,6 +52,7 @@ from engine.reload import DevSettings
 from engine.resources import ActiveCamera, Clock, Environment, Input, TimeOfDay, Viewport
 from engine.spawning import rotation, spawn
 from engine.systems.animation import AnimationSystem
+from engine.systems.audio import AudioSettings, AudioSystem, play_sound
 from engine.systems.base import (
     FRAME_STAGES,
     SIMULATION_STAGES,
@@ -83,10 +87,14 @@ __all__ = [
     "FRAME_STAGES",
     "SIMULATION_STAGES",
     "ActiveCamera",
+    "AnimationEvent",
+    "AnimationEvents",
     "AnimationSystem",
     "Animator",
     "App",
     "AssetError",
+    "AudioSettings",
+    "AudioSystem",
     "BatchSystem",
     "Camera",
     "CameraSystem",
@@ -134,10 +142,13 @@ __all__ = [
     "ShaderError",
     "ShadowSettings",
     "ShadowSystem",
+    "SilentBackend",
     "Skeleton",
     "SkinnedSystem",
     "Sky",
     "SkySystem",
+    "Sound",
+    "SoundSource",
     "Stage",
     "System",
     "Terrain",
@@ -158,7 +169,9 @@ __all__ = [
     "World",
     "load_image",
     "load_model",
+    "load_sound",
     "place_instances",
+    "play_sound",
     "rotation",
     "spawn",
 ]

@@ -36,6 +36,7 @@ from engine.schedule import Which
 from engine.screen import Point, screen_to_world, world_to_screen
 from engine.simulation import DEFAULT_MAX_STEPS, DEFAULT_STEP, FixedStep, default_simulation
 from engine.stats import FrameStats
+from engine.systems.audio import AudioSystem
 from engine.systems.base import ExtractionSystem, System
 from engine.systems.reload_key import ReloadKey
 from engine.world import World
@@ -90,6 +91,9 @@ class App:
         self._window = None
         self._target: RenderTarget
         self._open_context(title, vsync)
+        audio = self.scheduler.get(AudioSystem)
+        if not self.headless and audio is not None:
+            audio.use_device()
         self.renderer = Renderer(self.ctx)
         self.renderer.strict = strict
         self.software = is_software_renderer(self.ctx)
@@ -418,6 +422,9 @@ class App:
 
     def close(self) -> None:
         self._pending = None  # a begun frame no one will see
+        audio = self.scheduler.get(AudioSystem)
+        if audio is not None:
+            audio.close()
         self.renderer.release()
         self._target.release()
         if self._window is not None:

@@ -14,6 +14,7 @@ from engine.resources import Clock, Input
 from engine.schedule import SystemList
 from engine.stats import FrameStats
 from engine.systems.animation import AnimationSystem
+from engine.systems.audio import AudioSystem
 from engine.systems.base import SIMULATION_STAGES, System
 from engine.systems.camera import CameraSystem
 from engine.systems.daynight import DayNightSystem
@@ -84,7 +85,7 @@ class SimulationSchedule(SystemList[System]):
 def default_simulation() -> SimulationSchedule:
     """The App's own simulation systems, in stage order: the camera controllers, then
     TerrainFollowSystem (so an ``OnTerrain`` entity stands on the ground with no set-up,
-    after whatever the game and camera stages moved), day/night, animation, transforms and
+    after whatever the game and camera stages moved), day/night, animation, transforms, sound and
     particles. A scene that adds its own TerrainFollowSystem should replace this one
     (``app.replace_system``), not add a second."""
     scheduler = SimulationSchedule()
@@ -94,6 +95,7 @@ def default_simulation() -> SimulationSchedule:
         DayNightSystem(),
         AnimationSystem(),
         TransformSystem(),
+        AudioSystem(),  # silent; a window's App plays through the device
         ParticleSystem(),
     ):
         scheduler.add(system)

@@ -34,6 +34,7 @@ from game.campfire import add_campfire, add_falling_leaves
 from game.hikers import add_hikers
 from game.lake import add_lake
 from game.player import add_cameras, add_player
+from game.soundscape import add_soundscape
 from game.terrain import DEFAULT_RESOLUTION, PATH_POINTS, Land, build_land
 from game.warmth import WarmthSystem, add_hearth
 
@@ -202,6 +203,8 @@ def populate(
     free = FreeFlyController(speed=6.0, pitch=-8.0)
     scene.add_system(WarmthSystem())  # after the player's CharacterSystem: this step's triggers
     camera = add_cameras(scene, player, free_camera, free, Camera(fov_y=65.0, near=0.1, far=400.0))
+    lake = (land.lake_centre, land.lake_radius, land.lake_level)
+    add_soundscape(scene, fire_at, *lake, hiker.animations)
     _add_sky(scene, seed)
     return camera
 

@@ -45,6 +45,7 @@ TICK_MODULES: dict[str, str] = {}
 # Modules whose rows register themselves (with register_tick_benchmark) when imported.
 ENGINE_TICK_MODULES = (
     "engine.bench.animation_ticks",
+    "engine.bench.audio_ticks",
     "engine.bench.collision_ticks",
     "engine.bench.gui_ticks",
     "engine.bench.instance_ticks",

@@ -11,6 +11,7 @@ system's (``engine.systems``).
 """
 
 from engine.components.animation import Animator, Skeleton
+from engine.components.audio import Sound
 from engine.components.camera import Camera, FreeFlyController, OrbitController
 from engine.components.character import CharacterController, ChaseCamera
 from engine.components.collider import Collider
@@ -53,6 +54,7 @@ __all__ = [
     "PreviewWindow",
     "Skeleton",
     "Sky",
+    "Sound",
     "Terrain",
     "TerrainLayer",
     "TextBox",

@@ -82,6 +82,7 @@ HELP: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
             ("H or F1", "this help"),
             ("F12", "screenshot into out/"),
             ("F5", "reload changed files (--dev)"),
+            ("M", "sound off / on"),
             ("Click", "name what is there"),
         ),
     ),
