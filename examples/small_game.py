@@ -54,7 +54,9 @@ class MushroomSpinSystem(ng.System):
             self.cache = (world.generation(Mushroom), ids, world.transforms.rows_of(ids))
         _, ids, rows = self.cache
         half = np.radians(SPIN * (world.resource(ng.Clock).time + dt) + 37.0 * ids) / 2
-        world.transforms.rotation[rows] = np.stack([0 * half, np.sin(half), 0 * half, np.cos(half)], 1)
+        world.transforms.rotation[rows] = np.stack(
+            [0 * half, np.sin(half), 0 * half, np.cos(half)], 1
+        )
 
 
 def spin_naive(world: ng.World, dt: float = 1 / 60) -> None:
