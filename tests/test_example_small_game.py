@@ -5,11 +5,13 @@ the fire, click a mushroom), and its tick benchmark from the command line."""
 from __future__ import annotations
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
 
 import engine as ng
 from engine.bench.tick_modules import load_tick_module
@@ -74,7 +76,6 @@ def test_the_spin_system_turns_every_mushroom_and_follows_mushrooms_coming_and_g
 
 def test_a_click_on_a_mushroom_picks_it_and_the_counter_goes_up(small_game):
     world = make_world((256, 256))
-    world.set_resource(small_game.Basket())
     camera = world.create_entity(ng.Transform(position=(0.0, 1.0, 3.0)), ng.Camera())
     world.component(camera, ng.Transform).look_at((0.0, 0.1, 0.0))
     world.resource(ng.ActiveCamera).entity = camera
@@ -91,7 +92,7 @@ def test_a_click_on_a_mushroom_picks_it_and_the_counter_goes_up(small_game):
     inp.mouse_events.append(MouseEvent("press", "left", float(x), float(y)))
     tick(world, picker)
     assert not world.entity_exists(mushroom)
-    assert world.resource(small_game.Basket).picked == 1
+    assert picker.picked == 1
     assert world.component(counter, ng.TextLabel).text == "Mushrooms: 1"
 
 
@@ -157,7 +158,7 @@ def test_the_game_played_headless_through_the_input_helpers(small_game):
         _run_until(app, facing_fire, 150)
         release_key(app, "d")
         assert facing_fire()
-        line = world.component(game.warm_line, ng.GuiNode)
+        line = world.component(game.line, ng.GuiNode)
         assert not line.visible
         hold_key(app, "w")
         _run_until(app, lambda: line.visible, 300)
@@ -185,3 +186,20 @@ def test_its_system_is_a_row_of_the_tick_benchmark(small_game, tmp_path, capsys)
     assert [(r["system"], r["entities"]) for r in rows] == [("mushroom_spin", 50)]
     assert rows[0]["ms"] > 0 and rows[0]["naive_ms"] > 0
     assert "mushroom_spin" in capsys.readouterr().out
+
+
+@pytest.mark.gl
+def test_the_script_runs_headless_and_writes_its_screenshot(tmp_path):
+    require_gl()
+    out = tmp_path / "small_game.png"
+    result = subprocess.run(
+        [sys.executable, str(SCRIPT), "--headless", "--frames", "3", "--screenshot", str(out)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "warning" not in result.stderr.lower(), result.stderr[-2000:]
+    pixels = np.asarray(Image.open(out).convert("RGB"), dtype=float)
+    assert pixels.reshape(-1, 3).std(axis=0).mean() > 10
