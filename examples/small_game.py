@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -57,7 +58,8 @@ def spin_naive(world: ng.World, dt: float = 1 / 60) -> None:
     """The same turn one mushroom at a time: what the benchmark holds the system against."""
     now = world.resource(ng.Clock).time + dt
     for entity, (transform, _) in world.get_components(ng.Transform, Mushroom):
-        transform.rotation = ng.rotation(yaw=SPIN * now + 37.0 * entity)
+        half = math.radians(SPIN * now + 37.0 * entity) / 2
+        transform.rotation = (0.0, math.sin(half), 0.0, math.cos(half))
 
 
 class MushroomPicker(ng.System):
