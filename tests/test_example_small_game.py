@@ -119,7 +119,9 @@ def test_the_game_played_headless_through_the_input_helpers(small_game):
             m: app.world_to_screen(world.component(m, ng.Transform).position) for m in mushrooms
         }
         target, (x, y) = next(
-            (m, p) for m, p in places.items() if (hit := app.pick(*p)) and hit.entity == m
+            (m, p)
+            for m, p in places.items()
+            if np.isfinite(p).all() and (hit := app.pick(*p)) and hit.entity == m
         )
         click(app, x, y)
         run_frames(app)
@@ -165,6 +167,8 @@ def test_the_game_played_headless_through_the_input_helpers(small_game):
         release_key(app, "w")
         assert (game.fire, game.hiker) in world.resource(ng.TriggerEvents).inside
         assert line.visible
+        warmth = next(s for s in app.scheduler.systems if isinstance(s, small_game.Warmth))
+        assert warmth.flames.rate == pytest.approx(2.5 * warmth.rate)  # the fire flares up
 
         # The button scatters ten more mushrooms round him.
         before = len(world.entities_with(small_game.Mushroom))
