@@ -70,6 +70,7 @@ from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.particles import ParticleSystem
 from engine.systems.previews import PreviewSystem
+from engine.systems.reload_key import ReloadKey
 from engine.systems.shadow import ShadowSettings, ShadowSystem
 from engine.systems.skinned import SkinnedSystem
 from engine.systems.sky import SkySystem
@@ -139,6 +140,7 @@ __all__ = [
     "PreviewWindow",
     "QualitySettings",
     "RaycastHit",
+    "ReloadKey",
     "ShaderError",
     "ShadowSettings",
     "ShadowSystem",
