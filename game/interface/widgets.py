@@ -81,7 +81,7 @@ HELP: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
             ("F3", "frame stats"),
             ("H or F1", "this help"),
             ("F12", "screenshot into out/"),
-            ("F5", "reload changed files (--dev)"),
+            ("F5", "reload changed files"),
             ("M", "sound off / on"),
             ("Click", "name what is there"),
         ),
