@@ -224,8 +224,10 @@ class TransformStore:
         self._hierarchy_dirty = True
 
     def _rebuild_hierarchy(self) -> None:
-        """Resolve parent entities to rows and group rows by depth, parents before children."""
+        """Resolve parent entities to rows and group rows by depth, parents before children;
+        a row whose parent row changed is recomputed at the next update."""
         rows = np.flatnonzero(self.alive)
+        before = self.parent_row.copy()
         self.parent_row[:] = -1
         for row in rows[self.parent[rows] >= 0]:
             parent_row = self._entity_row.get(int(self.parent[row]), -1)
@@ -243,7 +245,9 @@ class TransformStore:
         order = rows[np.argsort(depth[rows], kind="stable")]
         bounds = np.searchsorted(depth[order], np.arange(depth[rows].max(initial=0) + 2))
         self._levels = [order[a:b] for a, b in itertools.pairwise(bounds) if b > a]
-        self._prev[rows] = np.nan
+        # Only rows whose parent changed need their world matrix again (their children follow
+        # in update); marking every row made one entity made or deleted rebuild every batch.
+        self._prev[rows[self.parent_row[rows] != before[rows]]] = np.nan
         self._hierarchy_dirty = False
 
     def update(self) -> int:

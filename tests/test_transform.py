@@ -82,3 +82,32 @@ def test_changed_tick_marks_moved_rows():
     assert store.changed_tick[rows[0]] == before[rows[0]]
     angle = math.degrees(math.acos(world.component(es[1], Transform).world_matrix[1, 1]))
     assert angle == pytest.approx(30, abs=1e-3)
+
+
+def test_making_deleting_or_reparenting_one_entity_recomputes_only_what_it_moves():
+    """A one-shot (a footstep's sound) made and deleted must not mark a forest as moved:
+    every batch would rebuild its instances and every shadow cascade redraw."""
+    world = make_world()
+    system = TransformSystem()
+    trees = [world.create_entity(Transform(position=(i, 0, 0))) for i in range(50)]
+    a = world.create_entity(Transform(position=(5, 0, 0)))
+    b = world.create_entity(Transform(position=(0, 0, 7)))
+    child = world.create_entity(Transform(position=(1, 0, 0), parent=a))
+    grandchild = world.create_entity(Transform(position=(0, 1, 0), parent=child))
+    tick(world, system)
+    store = world.transforms
+    still = store.changed_tick[store.rows_of(trees)].copy()
+    one_shot = world.create_entity(Transform(position=(3, 0, 3)))
+    tick(world, system)
+    assert system.last_updated == 1
+    world.delete_entity(one_shot)
+    tick(world, system)
+    assert system.last_updated == 0
+    world.component(child, Transform).parent = b
+    tick(world, system)
+    assert system.last_updated == 2  # the child and its own child
+    np.testing.assert_allclose(world.component(grandchild, Transform).world_position, [1, 1, 7])
+    np.testing.assert_array_equal(store.changed_tick[store.rows_of(trees)], still)
+    world.delete_entity(b)  # the child's parent gone: it stands at its local place again
+    tick(world, system)
+    np.testing.assert_allclose(world.component(grandchild, Transform).world_position, [1, 1, 0])
