@@ -138,3 +138,34 @@ def test_a_collider_stands_for_its_mesh_and_a_capsule_is_hit_on_its_side_and_cap
     top = world.raycast((10.0, 10.0, 0.0), (0.0, -1.0, 0.0))
     assert top.entity == tree and top.distance == pytest.approx(6.0)
     np.testing.assert_allclose(top.normal, [0.0, 1.0, 0.0], atol=1e-9)
+
+
+def test_the_static_cache_is_kept_through_unrelated_entities_and_rebuilt_for_its_own():
+    """A one-shot (a footstep's sound) made and deleted keeps the built cache; a collider's
+    model swapped, a collider added or one moved rebuilds it."""
+    from engine.collision.statics import StaticColliders
+
+    world = make_world()
+    small, big = Model.single(box(1.0, 1.0, 1.0)), Model.single(box(4.0, 1.0, 4.0))
+    rock = world.create_entity(Transform(position=(3.0, 0.0, 0.0)), MeshRenderer(small), Collider())
+    tick(world, TransformSystem())
+    statics = StaticColliders(CharacterController)
+    statics.refresh(world)
+    built = statics.solid
+    one_shot = world.create_entity(Transform(position=(9.0, 0.0, 9.0)))
+    world.create_entity(Transform(), MeshRenderer(small))  # drawn, no collider
+    tick(world, TransformSystem())
+    statics.refresh(world)
+    world.delete_entity(one_shot)
+    statics.refresh(world)
+    assert statics.solid is built
+    world.add_component(rock, MeshRenderer(big))
+    statics.refresh(world)
+    assert statics.solid is not built
+    np.testing.assert_allclose(statics.solid.shapes.half[0], [2.0, 0.5, 2.0])
+    built = statics.solid
+    world.component(rock, Transform).position[0] = 6.0
+    tick(world, TransformSystem())
+    statics.refresh(world)
+    assert statics.solid is not built
+    np.testing.assert_allclose(statics.solid.shapes.lo[0], [4.0, -0.5, -2.0], atol=1e-6)

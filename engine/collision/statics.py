@@ -59,23 +59,50 @@ class StaticColliders:
         self._key: tuple = ()
         self._rows = np.zeros(0, np.int64)
         self._tick = -1
+        self._models: tuple = ()  # each collider entity's model (id), as last built
+
+    def _same_colliders(self, world: World, key: tuple, entities: list[int]) -> bool:
+        """Whether ``entities`` are the colliders last built, on the same rows and models,
+        under a ``key`` that differs from the last only in the Transform and MeshRenderer
+        generations; remembers their models for the next call."""
+        rows = world.transforms.rows_of(entities)
+        last = self._key
+        models = self._models
+        if not last or key[2] != last[2]:  # renderers came or went: the models may differ
+            drawn = dict(world.get_component(MeshRenderer))
+            models = tuple(id(drawn[e].model) if e in drawn else 0 for e in entities)
+        same = (
+            bool(last)
+            and (key[0], *key[3:]) == (last[0], *last[3:])
+            and np.array_equal(rows, self._rows)
+            and models == self._models
+        )
+        self._models = models
+        return same
 
     def refresh(self, world: World) -> None:
-        """Rebuild the cache if colliders came, went or moved since the last build."""
+        """Rebuild the cache if colliders came, went or moved since the last build. An
+        entity made or deleted elsewhere (a one-shot sound) moves the Transform and
+        MeshRenderer generations too; then the colliders' entities and rows (and, where
+        renderers came or went, their models) are compared first, before the whole rebuild
+        (14 ms for the demo's forest)."""
         store = world.transforms
         key = tuple(world.generation(t) for t in (Collider, Transform, MeshRenderer))
         if self.mover_type is not None:
             key += (world.generation(self.mover_type),)
-        if key == self._key and (
-            not len(self._rows) or int(store.changed_tick[self._rows].max()) <= self._tick
-        ):
+        moved = len(self._rows) and int(store.changed_tick[self._rows].max()) > self._tick
+        if key == self._key and not moved:
             return
         if key != self._key:
             store.update()  # world matrices for colliders added since the last step
         entities = collider_entities(world, self.mover_type)
+        same = self._same_colliders(world, key, entities)
+        self._key = key
+        if same and not moved:
+            return
         shapes = world_shapes(world, entities)
         self._rows = store.rows_of(entities)
-        self._key, self._tick = key, store.tick
+        self._tick = store.tick
         solid = np.flatnonzero(~shapes.trigger)
         trigger = np.flatnonzero(shapes.trigger)
         self.solid = ShapeSet.of(shapes.take(solid)) if len(solid) else None
