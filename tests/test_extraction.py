@@ -166,6 +166,31 @@ def test_render_system_writes_batches_in_view_nearest_first_and_keeps_every_batc
     assert _changed(queue, before) == {"batches", "culled_batches", "live_batch_ids"}
 
 
+def test_batches_stay_built_through_entities_that_draw_nothing_and_follow_a_new_transform():
+    """A one-shot sound (a Transform and no MeshRenderer) made and deleted keeps every batch
+    and its instances; a drawn entity given a new Transform is drawn where that one is."""
+    crates = [(0.0, 3.0, -30.0), (0.0, 3.0, -10.0)]
+    world = _world(crates=crates, pitch=0.0)
+    view, render = ViewSystem(), BatchSystem(cell_size=4.0)
+    extract(world, [view, render])
+    built = {key: (batch, batch.version) for key, batch in render._batches.items()}
+    sound = world.create_entity(Transform(position=(0.0, 1.0, -5.0)))
+    tick(world, TransformSystem())
+    extract(world, [view, render])
+    world.delete_entity(sound)
+    extract(world, [view, render])
+    assert {k: (b, b.version) for k, b in render._batches.items()} == built
+    (crate, _) = next(iter(world.get_components(MeshRenderer, Transform)))
+    world.add_component(crate, Transform(position=(0.0, 3.0, -12.0)))
+    tick(world, TransformSystem())
+    queue = extract(world, [view, render])
+    drawn = sorted(round(float(z)) for b in queue.batches for z in b.matrices[:, 2, 3])
+    assert -12 in drawn and drawn != [-30, -10]
+    world.remove_component(crate, Transform)  # no Transform, not drawn: the batch goes
+    queue = extract(world, [view, render])
+    assert -12 not in [round(float(z)) for b in queue.batches for z in b.matrices[:, 2, 3]]
+
+
 def test_terrain_system_writes_chunks_in_view_from_a_cache_of_its_own():
     world = _world()
     world.create_entity(Terrain(np.zeros((65, 65)), size=64.0, origin=(-32, -32), chunk_cells=16))

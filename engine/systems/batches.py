@@ -52,7 +52,8 @@ class BatchSystem(ExtractionSystem):
         self._auto_lods: dict[int, tuple[MeshData, MeshData | None]] = {}
         self.culler = InstanceCuller()
         self._batches: dict[tuple, Batch] = {}
-        self._generations: tuple[int, int] = (-1, -1)
+        self._generations: tuple[int, int, int] = (-1, -1, -1)
+        self._members: tuple[bytes, bytes] | None = None  # drawn entities and their rows
         self._mergers: dict[Hashable, tuple[DrawMerger, int]] = {}  # view -> (merger, frame)
         self._flat: _Flat | None = None  # every batch's rows and bounds, per membership
         self._joined = True  # membership changed since the culler last retained
@@ -170,7 +171,11 @@ class BatchSystem(ExtractionSystem):
         )
         if generations == self._generations:
             return
-        self._generations = generations
+        last, self._generations = self._generations, generations
+        members = self._members_and_rows(world)
+        if (generations[0], generations[2]) == (last[0], last[2]) and members == self._members:
+            return  # Transforms came or went on entities that draw nothing (a one-shot sound)
+        self._members = members
         self._flat = None
         self._joined = True
         fresh: dict[tuple, Batch] = {}
@@ -192,6 +197,13 @@ class BatchSystem(ExtractionSystem):
         self._batches = fresh
         used = {id(b.mesh) for b in fresh.values()}
         self._auto_lods = {k: v for k, v in self._auto_lods.items() if k in used}
+
+    @staticmethod
+    def _members_and_rows(world: World) -> tuple[bytes, bytes]:
+        """The drawn entities and their transform rows, as compared across a Transform
+        generation move: ~1 ms for the demo's forest, where regrouping it costs ~10."""
+        members = sorted(world.entities_with(MeshRenderer, Transform))
+        return np.array(members, np.int64).tobytes(), world.transforms.rows_of(members).tobytes()
 
     def _stand_in(self, part) -> MeshData | None:
         """The part's own LOD stand-in, or one made for it (engine.assets.simplify), once
