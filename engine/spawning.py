@@ -82,23 +82,28 @@ def rotation(
     Arrays of angles (broadcast together) give an (N, 4) array, for ``place_instances``;
     numbers give one quaternion (4,). float32, as a Transform stores it.
     """
-    angles = np.broadcast_arrays(
-        *(np.radians(np.asarray(a, dtype=np.float64)) for a in (yaw, pitch, roll))
-    )
-    if not all(np.isfinite(a).all() for a in angles):
+    one = all(isinstance(a, (int, float)) for a in (yaw, pitch, roll))
+    if one:  # plain numbers: math's functions, a few microseconds where numpy's take 45
+        angles = [math.radians(a) for a in (yaw, pitch, roll)]
+        finite = all(map(math.isfinite, angles))
+        sines, cosines = ([f(a / 2.0) for a in angles] for f in (math.sin, math.cos))
+    else:
+        angles = np.broadcast_arrays(
+            *(np.radians(np.asarray(a, dtype=np.float64)) for a in (yaw, pitch, roll))
+        )
+        finite = all(np.isfinite(a).all() for a in angles)
+        sines, cosines = ([f(a / 2.0) for a in angles] for f in (np.sin, np.cos))
+    if not finite:
         raise ValueError(f"rotation angles must be finite, got {yaw!r}, {pitch!r}, {roll!r}")
-    (sy, sx, sz), (cy, cx, cz) = ([f(a / 2.0) for a in angles] for f in (np.sin, np.cos))
+    (sy, sx, sz), (cy, cx, cz) = sines, cosines
     # (about Y) * (about X) * (about Z), multiplied out.
-    quat = np.stack(
-        [
-            cy * sx * cz + sy * cx * sz,
-            sy * cx * cz - cy * sx * sz,
-            cy * cx * sz - sy * sx * cz,
-            cy * cx * cz + sy * sx * sz,
-        ],
-        axis=-1,
-    )
-    return quat.astype(np.float32)
+    parts = [
+        cy * sx * cz + sy * cx * sz,
+        sy * cx * cz - cy * sx * sz,
+        cy * cx * sz - sy * sx * cz,
+        cy * cx * cz + sy * sx * sz,
+    ]
+    return np.array(parts, np.float32) if one else np.stack(parts, axis=-1).astype(np.float32)
 
 
 def _quaternion(turn: float | tuple[float, ...] | np.ndarray) -> np.ndarray:

@@ -148,7 +148,7 @@ def build(app: ng.App, seed: int = 0) -> SmallGame:
         ng.Animator(hiker_model.animations, "idle"),
         ng.CharacterController(),  # yaw 0: facing +Z, towards the tree
     )
-    chase = ng.ChaseCamera(target=hiker, distance=6.0, yaw=180.0, pitch=16.0, height=1.4)
+    chase = ng.ChaseCamera(target=hiker, distance=6.0, pitch=16.0, height=1.4)  # starts behind
     app.set_camera(world.create_entity(ng.Transform(), ng.Camera(far=300.0), chase))
 
     fire = add_campfire(app, ground(*FIRE), seed)

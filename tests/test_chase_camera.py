@@ -43,6 +43,21 @@ def test_it_swings_in_behind_a_walking_character_and_waits_while_it_stands():
     assert abs((chase.yaw - behind + 180.0) % 360.0 - 180.0) < 2.0
 
 
+def test_a_default_chase_camera_starts_behind_its_character_whichever_way_it_faces():
+    for facing in (0.0, 90.0, 180.0):
+        world = make_world()
+        walker = world.create_entity(Transform(), CharacterController(yaw=facing))
+        chase = ChaseCamera(target=walker, distance=6.0, pitch=10.0, height=1.5)
+        camera = world.create_entity(Transform(), chase)
+        tick(world, ChaseCameraSystem(), dt=0.1)
+        x, _, z = world.component(camera, Transform).position
+        heading = np.radians(facing)  # a character faces (sin yaw, 0, cos yaw)
+        assert x * np.sin(heading) + z * np.cos(heading) < -5.0, facing  # at its back
+        chase.yaw += 40.0  # the player looks round: the first step's placing is not redone
+        tick(world, ChaseCameraSystem(), dt=0.1)
+        assert chase.yaw == pytest.approx((facing + 180.0) % 360.0 + 40.0)
+
+
 def test_it_never_goes_under_the_ground_between_it_and_the_character():
     heights = np.zeros((33, 33), np.float32)
     heights[18:21, :] = 4.0  # a ridge along x behind the character (z about 4 to 8)

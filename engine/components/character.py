@@ -15,7 +15,8 @@ class CharacterController:
     """Walks its entity over the ground; the CharacterSystem moves it every step.
 
     Angles are degrees. ``yaw`` 0 faces +Z (a model's front); a positive yaw turns it left,
-    towards +X (a right-handed turn about +Y), so it faces ``(sin yaw, 0, cos yaw)``.
+    towards +X (a right-handed turn about +Y), so it faces ``(sin yaw, 0, cos yaw)``; the
+    system keeps it in [0, 360), so a turn right from 0 reads 357.7, not -2.3.
 
     Driven by the keys (``keys``: W/S walk forwards and back, A/D turn left and right at
     ``turn_speed``, shift runs) or by a script calling :meth:`move` each step, which wins
@@ -74,8 +75,12 @@ class ChaseCamera(OrbitController):
     it at ``swing_rate`` (1/s: the share of the gap closed each second), and the camera
     never goes under a terrain: where the ground rises between the target and the camera
     it is pulled in, and it stays ``clearance`` metres above the ground under it. The
-    ChaseCameraSystem moves it, in the camera stage.
+    ChaseCameraSystem moves it, in the camera stage. With ``start_behind`` (the default)
+    its first step puts it straight behind the target, whatever ``yaw`` it was given
+    (``placed`` records that it has been).
     """
 
     swing_rate: float = 2.5
     clearance: float = 0.4
+    start_behind: bool = True
+    placed: bool = False

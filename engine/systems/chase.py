@@ -32,10 +32,13 @@ class ChaseCameraSystem(System):
             walker = (
                 world.try_component(chase.target, CharacterController) if chase.target else None
             )
-            if walker is not None and walker.speed > WALKING:
+            if walker is not None and chase.start_behind and not chase.placed:
+                chase.yaw = (walker.yaw + 180.0) % 360.0
+            elif walker is not None and walker.speed > WALKING:
                 behind = walker.yaw + 180.0
                 gap = (behind - chase.yaw + 180.0) % 360.0 - 180.0
                 chase.yaw += gap * min(1.0, chase.swing_rate * dt)
+            chase.placed = chase.placed or walker is not None
             CameraSystem._orbit(world, t, chase, inp)
             self._clear_ground(world, t, chase)
 
