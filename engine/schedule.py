@@ -7,6 +7,7 @@ from __future__ import annotations
 import logging
 from typing import Generic, TypeVar
 
+from engine.lookup import label, matches
 from engine.stats import FrameStats
 from engine.systems.base import ExtractionSystem, System, stage_index
 
@@ -37,13 +38,13 @@ class SystemList(Generic[S]):
 
     def get(self, which: Which) -> S | None:
         """The first system matching ``which`` (a type, a name or the system), or None."""
-        return next((s for s in self.systems if _matches(s, which)), None)
+        return next((s for s in self.systems if matches(s, which)), None)
 
     def remove(self, which: Which) -> S:
         """Take the system out; a KeyError when there is none."""
         found = self.get(which)
         if found is None:
-            raise KeyError(f"no system {_label(which)} to remove")
+            raise KeyError(f"no system {label(which)} to remove")
         self.systems.remove(found)
         return found
 
@@ -52,7 +53,7 @@ class SystemList(Generic[S]):
         was; a KeyError when there is none."""
         old = self.get(type(system) if which is None else which)
         if old is None:
-            raise KeyError(f"no system {_label(which or type(system))} to replace")
+            raise KeyError(f"no system {label(which or type(system))} to replace")
         self._index(system)
         self.systems[self.systems.index(old)] = system
         self.systems.sort(key=self._index)
@@ -80,15 +81,3 @@ class SystemList(Generic[S]):
         self._failed.add(system.name)
         if stats is not None:
             stats.errors.append(f"{system.name}: {type(exc).__name__}: {exc}")
-
-
-def _matches(system: System | ExtractionSystem, which: Which) -> bool:
-    if isinstance(which, type):
-        return isinstance(system, which)
-    if isinstance(which, str):
-        return system.name == which
-    return system is which
-
-
-def _label(which: Which) -> str:
-    return which.__name__ if isinstance(which, type) else str(getattr(which, "name", which))

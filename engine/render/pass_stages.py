@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
+from engine.lookup import label, matches
 from engine.render.passes.base import RenderPass
 
 # A pass named by its type, its name, or itself (as engine.schedule.Which names a system).
@@ -41,12 +42,12 @@ class PassStages:
     def stage_of(self, which: PassWhich) -> str | None:
         """The stage the pass matching ``which`` is in, or None."""
         return next(
-            (s for s, ps in self._stages.items() if any(_matches(p, which) for p in ps)), None
+            (s for s, ps in self._stages.items() if any(matches(p, which) for p in ps)), None
         )
 
     def get(self, which: PassWhich) -> RenderPass | None:
         """The first pass matching ``which`` (a RenderPass type, a name or the pass), or None."""
-        return next((p for p in self if _matches(p, which)), None)
+        return next((p for p in self if matches(p, which)), None)
 
     def add(
         self, render_pass: RenderPass, stage: str, before: PassWhich | None = None
@@ -67,9 +68,9 @@ class PassStages:
         if before is None:
             passes.append(render_pass)
             return render_pass
-        index = next((i for i, p in enumerate(passes) if _matches(p, before)), None)
+        index = next((i for i, p in enumerate(passes) if matches(p, before)), None)
         if index is None:
-            raise ValueError(f"no pass {_label(before)} in stage {stage!r} to add before")
+            raise ValueError(f"no pass {label(before)} in stage {stage!r} to add before")
         passes.insert(index, render_pass)
         return render_pass
 
@@ -77,7 +78,7 @@ class PassStages:
         """Take the pass out of its stage; KeyError when there is none."""
         found = self.get(which)
         if found is None:
-            raise KeyError(f"no render pass {_label(which)} to remove")
+            raise KeyError(f"no render pass {label(which)} to remove")
         self[self.stage_of(found)].remove(found)
         return found
 
@@ -89,7 +90,7 @@ class PassStages:
             raise TypeError(f"{render_pass!r} is not a RenderPass")
         old = self.get(render_pass.name if which is None else which)
         if old is None:
-            raise KeyError(f"no render pass {_label(which or render_pass.name)} to replace")
+            raise KeyError(f"no render pass {label(which or render_pass.name)} to replace")
         clash = self.get(render_pass.name)
         if clash is not None and clash is not old:
             raise ValueError(
@@ -103,17 +104,3 @@ class PassStages:
         if stage not in self._stages:
             raise ValueError(f"no render stage {stage!r}; the stages are {', '.join(self._stages)}")
         return stage
-
-
-def _matches(render_pass: RenderPass, which: PassWhich) -> bool:
-    if isinstance(which, type):
-        return isinstance(render_pass, which)
-    if isinstance(which, str):
-        return render_pass.name == which
-    return render_pass is which
-
-
-def _label(which: PassWhich) -> str:
-    if isinstance(which, type):
-        return which.__name__
-    return repr(which if isinstance(which, str) else getattr(which, "name", which))

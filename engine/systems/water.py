@@ -10,6 +10,7 @@ not drawn at all. Every tile at one height shares the reflection.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, replace
 
@@ -124,20 +125,7 @@ def wave_offset(speed: float, time: float) -> float:
 
 def water_tile(surface: WaterSurface) -> WaterTile:
     """What the passes draw of ``surface``, copied: the frame holds no live component."""
-    return WaterTile(
-        size=surface.size,
-        height=surface.height,
-        centre=surface.centre,
-        wave_strength=surface.wave_strength,
-        texture_tile=surface.texture_tile,
-        tint=surface.tint,
-        murk_depth=surface.murk_depth,
-        edge_softness=surface.edge_softness,
-        shine_damper=surface.shine_damper,
-        reflectivity=surface.reflectivity,
-        dudv_map=surface.dudv_map,
-        normal_map=surface.normal_map,
-    )
+    return WaterTile(**{f.name: getattr(surface, f.name) for f in dataclasses.fields(WaterTile)})
 
 
 def group_by_height(tiles: list[WaterSurface]) -> list[tuple[float, list[WaterSurface]]]:
