@@ -133,3 +133,62 @@ def dejavu_font() -> Path:
     if not DEJAVU.is_file():
         pytest.skip(f"no TrueType font to generate from at {DEJAVU}")
     return DEJAVU
+
+
+def translate(x, y, z):
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def skinned(mesh, slots, weights=None):
+    """``mesh`` with every vertex on palette ``slots`` (by ``weights``, default all on the
+    first)."""
+    n = len(mesh.positions)
+    joints = np.zeros((n, 4), np.uint16)
+    joints[:, : len(slots)] = slots
+    w = np.zeros((n, 4), np.float32)
+    w[:, : len(slots)] = [1.0] if weights is None else weights
+    return MeshData(
+        mesh.positions, mesh.normals, mesh.uvs, mesh.indices, mesh.name, joints=joints, weights=w
+    )
+
+
+def arm_model() -> Model:
+    """An animated two-node arm (the glTF writer's and the events' tests): a root and an arm
+    node; palette: the root's skin slot, the arm's skin slot, and the arm again as a rigid
+    slot (identity inverse bind), so slots 1 and 2 share a node."""
+    skeleton = SkeletonData(
+        ("root", "arm"),
+        [-1, 0],
+        [[0.0, 1.0, 0.0], [0.5, 0.0, 0.0]],
+        [[0.0, 0.0, 0.0, 1.0]] * 2,
+        [[1.0, 1.0, 1.0]] * 2,
+        [0, 1, 1],
+        [np.linalg.inv(translate(0, 1, 0)), np.linalg.inv(translate(0.5, 1, 0)), np.eye(4)],
+    )
+    cube = box(0.2, 0.2, 0.2)
+    moved = lambda m, at: MeshData(m.positions + at, m.normals, m.uvs, m.indices, m.name)  # noqa: E731
+    parts = [
+        ModelPart(skinned(moved(cube, [0.0, 1.0, 0.0]), [0]), Material("body")),
+        ModelPart(skinned(cube, [2]), Material("rigid")),
+        ModelPart(skinned(moved(cube, [0.5, 1.0, 0.0]), [0, 1], [0.25, 0.75]), Material("blend")),
+    ]
+    times = np.array([0.0, 0.5, 1.0])
+    turn = np.array(
+        [[0, 0, 0, 1], [0, 0, np.sin(0.3), np.cos(0.3)], [0, 0, np.sin(0.6), np.cos(0.6)]]
+    )
+    cubic = np.zeros((3, 3, 3))
+    cubic[:, 1] = [[0.5, 0.0, 0.0], [0.6, 0.1, 0.0], [0.5, 0.0, 0.0]]
+    cubic[1, 0] = cubic[1, 2] = [0.2, 0.0, 0.0]
+    clips = [
+        AnimationClip("swing", [Channel(1, "rotation", Track(times, turn))]),
+        AnimationClip(
+            "mixed",
+            [
+                Channel(1, "translation", Track(times, cubic, "CUBICSPLINE")),
+                Channel(0, "scale", Track(times[:2], [[1, 1, 1], [1, 2, 1]], "STEP")),
+            ],
+        ),
+    ]
+    return Model(parts, skeleton=skeleton, animations=clips)

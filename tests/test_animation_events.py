@@ -12,7 +12,7 @@ from engine.components import Transform
 from engine.components.animation import Animator, Skeleton
 from engine.systems.animation import AnimationSystem
 from engine.testing import make_world
-from tests.test_animation import bend_clip, chain
+from tests.helpers import bend_clip, chain
 
 STEP = 1 / 32  # exact in binary, so the step a marker lands in is not float noise
 

@@ -13,12 +13,12 @@ from engine.assets.gltf import load_gltf
 from engine.assets.gltf_accessors import split_glb
 from engine.assets.gltf_write import save_glb
 from engine.errors import AssetError
-from tests.test_gltf_write import _arm_model
+from tests.helpers import arm_model
 
 
 def _with_events(tmp_path, events):
     """The arm model as a .gltf whose first animation's extras.events is ``events``."""
-    glb = save_glb(_arm_model(), tmp_path / "arm.glb")
+    glb = save_glb(arm_model(), tmp_path / "arm.glb")
     chunk, binary = split_glb(glb.read_bytes(), glb)
     text = json.loads(chunk)
     text["animations"][0]["extras"] = {"events": events}
@@ -31,7 +31,7 @@ def _with_events(tmp_path, events):
 
 
 def test_clip_events_round_trip_through_extras(tmp_path):
-    model = _arm_model()
+    model = arm_model()
     model.animations[0].events = [(0.75, "clap"), (0.25, "stomp")]
     loaded = load_gltf(save_glb(model, tmp_path / "arm.glb"))
     swing = next(c for c in loaded.animations if c.name == "swing")

@@ -9,74 +9,15 @@ import struct
 import numpy as np
 import pytest
 
-from engine.animation.clip import AnimationClip, Channel
 from engine.animation.posing import pose_at
-from engine.animation.sampling import Track
 from engine.animation.skeleton import SkeletonData
 from engine.assets.gltf import load_gltf
 from engine.assets.gltf_accessors import split_glb
 from engine.assets.gltf_write import describe, save_glb
-from engine.assets.mesh import ImageData, Material, MeshData, Model, ModelPart
+from engine.assets.mesh import ImageData, Material, Model, ModelPart
 from engine.assets.shapes import box, transform_matrix, uv_sphere
 from engine.errors import AssetError
-
-
-def _translate(x, y, z):
-    m = np.eye(4)
-    m[:3, 3] = (x, y, z)
-    return m
-
-
-def _skinned(mesh, slots, weights=None):
-    """``mesh`` with every vertex on palette ``slots`` (by ``weights``, default all on the
-    first)."""
-    n = len(mesh.positions)
-    joints = np.zeros((n, 4), np.uint16)
-    joints[:, : len(slots)] = slots
-    w = np.zeros((n, 4), np.float32)
-    w[:, : len(slots)] = [1.0] if weights is None else weights
-    return MeshData(
-        mesh.positions, mesh.normals, mesh.uvs, mesh.indices, mesh.name, joints=joints, weights=w
-    )
-
-
-def _arm_model():
-    """A root and an arm node; palette: the root's skin slot, the arm's skin slot, and the arm
-    again as a rigid slot (identity inverse bind), so slots 1 and 2 share a node."""
-    skeleton = SkeletonData(
-        ("root", "arm"),
-        [-1, 0],
-        [[0.0, 1.0, 0.0], [0.5, 0.0, 0.0]],
-        [[0.0, 0.0, 0.0, 1.0]] * 2,
-        [[1.0, 1.0, 1.0]] * 2,
-        [0, 1, 1],
-        [np.linalg.inv(_translate(0, 1, 0)), np.linalg.inv(_translate(0.5, 1, 0)), np.eye(4)],
-    )
-    cube = box(0.2, 0.2, 0.2)
-    moved = lambda m, at: MeshData(m.positions + at, m.normals, m.uvs, m.indices, m.name)  # noqa: E731
-    parts = [
-        ModelPart(_skinned(moved(cube, [0.0, 1.0, 0.0]), [0]), Material("body")),
-        ModelPart(_skinned(cube, [2]), Material("rigid")),
-        ModelPart(_skinned(moved(cube, [0.5, 1.0, 0.0]), [0, 1], [0.25, 0.75]), Material("blend")),
-    ]
-    times = np.array([0.0, 0.5, 1.0])
-    turn = np.array(
-        [[0, 0, 0, 1], [0, 0, np.sin(0.3), np.cos(0.3)], [0, 0, np.sin(0.6), np.cos(0.6)]]
-    )
-    cubic = np.zeros((3, 3, 3))
-    cubic[:, 1] = [[0.5, 0.0, 0.0], [0.6, 0.1, 0.0], [0.5, 0.0, 0.0]]
-    cubic[1, 0] = cubic[1, 2] = [0.2, 0.0, 0.0]
-    clips = [
-        AnimationClip("swing", [Channel(1, "rotation", Track(times, turn))]),
-        AnimationClip(
-            "mixed",
-            [
-                Channel(1, "translation", Track(times, cubic, "CUBICSPLINE")),
-                Channel(0, "scale", Track(times[:2], [[1, 1, 1], [1, 2, 1]], "STEP")),
-            ],
-        ),
-    ]
-    return Model(parts, skeleton=skeleton, animations=clips)
+from tests.helpers import arm_model, skinned, translate
 
 
 def _skin(mesh, palette):
@@ -97,7 +38,7 @@ def _all_skinned(model, clip, t):
 
 
 def test_glb_container_and_the_rules_glTF_sets(tmp_path):
-    path = save_glb(_arm_model(), tmp_path / "arm.glb")
+    path = save_glb(arm_model(), tmp_path / "arm.glb")
     data = path.read_bytes()
     magic, version, length = struct.unpack_from("<4sII", data)
     assert (magic, version, length) == (b"glTF", 2, len(data))
@@ -135,7 +76,7 @@ def test_glb_container_and_the_rules_glTF_sets(tmp_path):
 
 
 def test_inverse_binds_are_column_major(tmp_path):
-    path = save_glb(_arm_model(), tmp_path / "arm.glb")
+    path = save_glb(arm_model(), tmp_path / "arm.glb")
     doc = describe(path)
     data = path.read_bytes()
     start = 28 + struct.unpack_from("<I", data, 12)[0]
@@ -186,7 +127,7 @@ def test_normal_mapped_tangents_round_trip(tmp_path):
 
 
 def test_animated_model_round_trip(tmp_path):
-    model = _arm_model()
+    model = arm_model()
     loaded = load_gltf(save_glb(model, tmp_path / "arm.glb"))
     assert loaded.skeleton.names[:2] == ("root", "arm")
     assert [c.name for c in loaded.animations] == ["swing", "mixed"]
@@ -202,9 +143,9 @@ def test_animated_model_round_trip(tmp_path):
 def test_a_part_naming_one_node_twice_is_refused(tmp_path):
     skeleton = SkeletonData(
         ("root",), [-1], [[0, 0, 0]], [[0, 0, 0, 1]], [[1, 1, 1]], [0, 0],
-        [np.eye(4), _translate(0, -1, 0)],
+        [np.eye(4), translate(0, -1, 0)],
     )  # fmt: skip
-    part = ModelPart(_skinned(box(1, 1, 1), [0, 1], [0.5, 0.5]), Material())
+    part = ModelPart(skinned(box(1, 1, 1), [0, 1], [0.5, 0.5]), Material())
     with pytest.raises(ValueError, match="share a node"):
         save_glb(Model([part], skeleton=skeleton), tmp_path / "bad.glb")
 

@@ -13,8 +13,8 @@ from engine.components.gui import TextBox, TextLabel
 from engine.gui import Place
 from engine.stats import HISTORY, FrameStats, Series
 from engine.testing import extract, make_world, tick
+from tests.gui_harness import FONT, Gui
 from tests.helpers import bar_model
-from tests.test_gui import FONT, Gui
 
 
 def test_a_series_keeps_its_last_values_in_order_and_counts_them_all():

@@ -19,7 +19,7 @@ from game import soundscape
 from game.character import WALK, WALK_PERIOD
 from game.sounds import FOOTSTEP_VARIANTS, LOOPS, RATE, demo_sounds
 from game.soundscape import BIRDS, CRICKETS, Soundscape, add_soundscape
-from tests.test_animation import bend_clip, chain
+from tests.helpers import bend_clip, chain
 
 LAKE = ((40.0, 0.0), 10.0, -1.0)  # centre, radius, level
 
