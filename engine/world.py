@@ -186,6 +186,8 @@ class World:
         self._bump(type(component))
 
     def component(self, entity: int, component_type: type[C]) -> C:
+        """``entity``'s ``component_type`` component (KeyError if it has none). One entity's
+        component; ``get_component(T)`` (esper's name) is every entity's of a type."""
         return self._entities[entity][component_type]
 
     def try_component(self, entity: int, component_type: type[C]) -> C | None:
