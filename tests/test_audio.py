@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import engine as ng
-from engine.audio import SilentBackend, SoundSource, load_sound, ogg_decoder_available
+from engine.audio import SilentBackend, SoundSource, load_sound
 from engine.audio.spatial import attenuation
 from engine.components import Camera, Sound, Transform
 from engine.errors import AssetError
@@ -254,11 +254,29 @@ def test_a_file_that_is_no_sound_names_itself(tmp_path):
         load_sound(junk, strict=True)
 
 
-@pytest.mark.skipif(ogg_decoder_available(), reason="an Ogg decoder is installed here")
-def test_ogg_without_a_decoder_says_what_is_missing(tmp_path):
+def test_ogg_vorbis_reads_back_close_to_what_was_written(tmp_path):
+    import soundfile
+
+    t = np.arange(22050) / 22050.0
+    stereo = np.stack([np.sin(2 * np.pi * 440 * t), 0.5 * np.sin(2 * np.pi * 660 * t)], 1)
+    ogg = tmp_path / "tone.ogg"
+    soundfile.write(ogg, (0.5 * stereo).astype(np.float32), 22050, format="OGG", subtype="VORBIS")
+    sound = load_sound(ogg, strict=True)
+    assert sound.rate == 22050 and sound.samples.shape[1] == 2
+    assert abs(len(sound.samples) - 22050) < 2048  # Vorbis pads to its blocks
+    rms = np.sqrt((sound.samples**2).mean(axis=0))
+    np.testing.assert_allclose(rms, [0.5 / np.sqrt(2), 0.25 / np.sqrt(2)], rtol=0.05)
+
+
+def test_a_broken_ogg_names_itself_and_a_missing_decoder_says_what_to_install(
+    tmp_path, monkeypatch
+):
     ogg = tmp_path / "birds.ogg"
     ogg.write_bytes(b"OggS" + bytes(60))
-    with pytest.raises(AssetError, match=r"birds\.ogg: Ogg Vorbis cannot be decoded.*FFmpeg"):
+    with pytest.raises(AssetError, match=r"birds\.ogg: broken or unsupported Ogg"):
+        load_sound(ogg, strict=True)
+    monkeypatch.setattr("engine.audio.loader.ogg_decoder_available", lambda: False)
+    with pytest.raises(AssetError, match=r"birds\.ogg: Ogg Vorbis cannot be decoded.*soundfile"):
         load_sound(ogg, strict=True)
 
 

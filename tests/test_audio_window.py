@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import pyglet.media
 from engine.audio import SilentBackend, SoundSource, Voice, load_sound
-from engine.audio.loader import decode_with_pyglet
+import soundfile
 from engine.audio.pyglet_backend import PygletBackend
 from engine.systems.audio import AudioSystem
 
@@ -52,8 +52,9 @@ t = np.arange(800) / 8000
 pcm = (np.sin(2 * np.pi * 440 * t) * 20000).astype("<i2")
 with wave.open(str(path), "wb") as w:
     w.setnchannels(1); w.setsampwidth(2); w.setframerate(8000); w.writeframes(pcm.tobytes())
-ours, theirs = load_sound(path, strict=True), decode_with_pyglet(path)
-out["decoded"] = [theirs.rate, theirs.frames, float(np.abs(ours.samples - theirs.samples).max())]
+ours = load_sound(path, strict=True)
+theirs, rate = soundfile.read(str(path), dtype="float32", always_2d=True)
+out["decoded"] = [rate, len(theirs), float(np.abs(ours.samples - theirs).max())]
 
 audio = AudioSystem()
 audio.use_device()

@@ -1,16 +1,15 @@
-"""load_sound: WAV through the standard library, Ogg Vorbis through pyglet's decoders.
+"""load_sound: WAV through the standard library, Ogg Vorbis through soundfile (libsndfile).
 
 The file's first bytes say what it is (RIFF/WAVE or OggS), not its suffix. WAV (PCM, 8 to 32
 bits, any channel count) needs nothing beyond Python. pyglet decodes Ogg Vorbis only through
-FFmpeg's libraries or PyOgg; where neither is installed an Ogg file is an AssetError that says
-so, rather than a silent failure deep inside pyglet. Like textures, a missing or unreadable
-file is lenient by default (one warning, and the sound plays as silence) and an AssetError
-with ``strict=True``.
+FFmpeg's libraries or PyOgg, neither of which a pip install brings, so Ogg goes through
+soundfile, whose wheels carry libsndfile with Vorbis; where it cannot be imported an Ogg file
+is an AssetError that says so. Like textures, a missing or unreadable file is lenient by
+default (one warning, and the sound plays as silence) and an AssetError with ``strict=True``.
 """
 
 from __future__ import annotations
 
-import ctypes.util
 import importlib.util
 import logging
 import struct
@@ -27,8 +26,8 @@ log = logging.getLogger("engine.assets")
 MAX_CHANNELS = 8
 MAX_RATE = 384_000
 OGG_MISSING = (
-    "Ogg Vorbis cannot be decoded here: pyglet reads it through FFmpeg (libavformat) or "
-    "PyOgg, and neither is installed; install one, or convert the file to WAV"
+    "Ogg Vorbis cannot be decoded here: the soundfile package (libsndfile) is not "
+    "importable; install it (pip install soundfile), or convert the file to WAV"
 )
 
 
@@ -62,7 +61,7 @@ def read_sound(path: Path) -> SoundSource:
     if head[:4] == b"OggS":
         if not ogg_decoder_available():
             raise AssetError(path, OGG_MISSING)
-        return decode_with_pyglet(path)
+        return _read_ogg(path)
     raise AssetError(path, "not a sound file the engine reads (WAV or Ogg Vorbis)")
 
 
@@ -108,35 +107,19 @@ def _pcm_to_float(data: bytes, width: int, channels: int) -> np.ndarray:
 
 
 def ogg_decoder_available() -> bool:
-    """Whether pyglet has a decoder for Ogg Vorbis here (FFmpeg's libraries or PyOgg)."""
-    return (
-        importlib.util.find_spec("pyogg") is not None
-        or ctypes.util.find_library("avformat") is not None
-    )
+    """Whether Ogg Vorbis can be decoded here (the soundfile package imports)."""
+    return importlib.util.find_spec("soundfile") is not None
 
 
-def decode_with_pyglet(path: Path) -> SoundSource:
-    """``path`` decoded by whichever of pyglet's decoders takes it (Ogg through FFmpeg or
-    PyOgg); pyglet.media needs a display to import. Every failure is an AssetError."""
+def _read_ogg(path: Path) -> SoundSource:
+    import soundfile
+
     try:
-        import pyglet.media
-
-        source = pyglet.media.load(str(path), streaming=True)
-        fmt = source.audio_format
-        if fmt is None:
-            raise AssetError(path, "the file holds no audio stream")
-        chunks, total, limit = [], 0, current_limits().max_elements * fmt.sample_size // 8
-        while (data := source.get_audio_data(1 << 20)) is not None:
-            chunks.append(bytes(data.data))
-            total += len(chunks[-1])
-            if total > limit:
-                raise AssetError(path, f"decodes to over {limit} bytes, past the asset limit")
-        pcm = b"".join(chunks)
-        usable = len(pcm) - len(pcm) % (fmt.channels * fmt.sample_size // 8)
-        samples = _pcm_to_float(pcm[:usable], fmt.sample_size // 8, fmt.channels)
-        return SoundSource(samples, fmt.sample_rate, str(path))
+        info = soundfile.info(str(path))
+        _check_format(path, info.channels, 2, info.samplerate, info.frames)
+        samples, rate = soundfile.read(str(path), dtype="float32", always_2d=True)
     except AssetError:
         raise
-    except Exception as exc:  # pyglet's decoders raise their own types, or ctypes errors
-        problem = f"pyglet cannot decode it ({type(exc).__name__}: {exc})"
-        raise AssetError(path, problem) from None
+    except Exception as exc:  # soundfile.LibsndfileError, RuntimeError, ValueError
+        raise AssetError(path, f"broken or unsupported Ogg ({exc or type(exc).__name__})") from None
+    return SoundSource(samples, rate, str(path))
