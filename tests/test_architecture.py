@@ -270,3 +270,17 @@ def test_uniforms_are_written_only_through_passes_common():
     for path in (ROOT / "engine").rglob("*.py"):
         if path != common:
             assert not _uniform_writes(path), f"{path} writes uniforms past passes/common"
+
+
+def test_no_file_holds_a_merge_conflict_marker():
+    # A merge resolved in the code but not in the README once landed with its markers.
+    suffixes = {".py", ".md", ".toml", ".glsl", ".vert", ".frag", ".txt"}
+    folders = [ROOT / name for name in ("engine", "game", "tests", "examples", "shaders", "docs")]
+    paths = [p for p in ROOT.iterdir() if p.is_file()]
+    paths += [p for folder in folders if folder.is_dir() for p in folder.rglob("*")]
+    found = []
+    for path in (p for p in paths if p.suffix in suffixes):
+        for number, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+            if line.startswith(("<<<<<<< ", ">>>>>>> ")) or line == "=======":
+                found.append(f"{path.relative_to(ROOT)}:{number}")
+    assert not found, found
