@@ -284,3 +284,19 @@ def test_no_file_holds_a_merge_conflict_marker():
             if line.startswith(("<<<<<<< ", ">>>>>>> ")) or line == "=======":
                 found.append(f"{path.relative_to(ROOT)}:{number}")
     assert not found, found
+
+
+def test_no_test_module_imports_another():
+    # Shared helpers live in fixture modules (tests/helpers.py, gui_harness.py, gl_scene.py,
+    # documents.py, fuzzing.py, conftest.py), so a test module can change without breaking
+    # the others.
+    found = []
+    for path in (ROOT / "tests").glob("test_*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = []
+            if isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module]
+            elif isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            found += [f"{path.name}: {n}" for n in names if n.startswith("tests.test_")]
+    assert not found, found

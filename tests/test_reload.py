@@ -187,9 +187,9 @@ def test_a_changed_font_file_reloads_into_the_font_labels_hold(tmp_path):
 def test_a_reloaded_skinned_model_gives_its_entities_the_new_skeleton_and_clips(tmp_path):
     from engine.assets.gltf_write import save_glb
     from engine.components import Animator, Skeleton
-    from tests.test_gltf_write import _arm_model
+    from tests.helpers import arm_model
 
-    path = save_glb(_arm_model(), tmp_path / "arm.glb")
+    path = save_glb(arm_model(), tmp_path / "arm.glb")
     arm = load_model(path)
     world = make_world()
     entity = world.create_entity(
