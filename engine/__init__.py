@@ -79,6 +79,8 @@ from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSettings, WaterSystem
+from engine.systems.weather import WeatherSystem
+from engine.weather import Weather
 from engine.world import World
 
 if TYPE_CHECKING:
@@ -168,6 +170,8 @@ __all__ = [
     "WaterSettings",
     "WaterSurface",
     "WaterSystem",
+    "Weather",
+    "WeatherSystem",
     "World",
     "load_image",
     "load_model",

@@ -43,6 +43,7 @@ class QualitySettings:
     ``texture_filter``: ``"auto"`` is one mip level a tap on a CPU rasteriser and
     trilinear on a GPU. ``ground_sharpness``: the mip bias of the terrain's layers
     (negative is sharper). ``water_reflections``: the mirrored view of the water.
+    ``weather_particles``: the most rain drops (or snow flakes) alive round the camera.
     """
 
     render_scale: RenderScale = AUTO
@@ -58,6 +59,7 @@ class QualitySettings:
     texture_filter: TextureFilter = AUTO
     ground_sharpness: float = -0.75
     water_reflections: bool = True
+    weather_particles: int = 6000
 
     def __post_init__(self) -> None:
         self.validate()
@@ -86,6 +88,8 @@ class QualitySettings:
                 raise ValueError(f"{name} must be >= 0 (inf: never), got {getattr(self, name)}")
         if not 0.0 <= self.lod_fade_fraction < 1.0:
             raise ValueError(f"lod_fade_fraction must be in [0, 1), got {self.lod_fade_fraction}")
+        if not self.weather_particles >= 0:
+            raise ValueError(f"weather_particles must be >= 0, got {self.weather_particles}")
 
 
 @dataclass(frozen=True, slots=True)

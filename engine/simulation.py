@@ -21,6 +21,7 @@ from engine.systems.daynight import DayNightSystem
 from engine.systems.particles import ParticleSystem
 from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.systems.transform import TransformSystem
+from engine.systems.weather import WeatherSystem
 from engine.world import World
 
 DEFAULT_STEP = 1.0 / 60.0
@@ -93,6 +94,7 @@ def default_simulation() -> SimulationSchedule:
         CameraSystem(),
         TerrainFollowSystem(),
         DayNightSystem(),
+        WeatherSystem(),  # after the day's light and fog, which it dims
         AnimationSystem(),
         TransformSystem(),
         AudioSystem(),  # silent; a window's App plays through the device

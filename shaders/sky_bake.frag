@@ -19,6 +19,7 @@ uniform float u_blend;
 uniform vec3 u_fog_linear;
 uniform vec3 u_to_sun;  // in the sky's frame
 uniform vec3 u_glow;
+uniform float u_overcast;  // 0-1: cloud cover greying the sky towards the fog (weather)
 
 out vec4 out_color;
 
@@ -35,5 +36,10 @@ void main() {
     float inner = halo * halo;
     inner *= inner;  // ^16
     vec3 glow = u_glow * (0.35 * halo + 0.65 * inner);
-    out_color = encode_output(mix(sky + glow, u_fog_linear, sky_fog(dir.y)), 1.0);
+    // Overcast: the sky's own brightness pattern (its clouds) kept, its colour and glow
+    // washed into the fog's, and the whole dome darker towards the zenith under thick cloud.
+    float brightness = dot(sky, vec3(0.2126, 0.7152, 0.0722));
+    vec3 cover = u_fog_linear * (0.55 + 0.6 * brightness) * (1.0 - 0.25 * dir.y * u_overcast);
+    sky = mix(sky + glow, cover, u_overcast);
+    out_color = encode_output(mix(sky, u_fog_linear, sky_fog(dir.y)), 1.0);
 }

@@ -49,6 +49,11 @@ out vec4 out_color;
 // grazing angle takes the mip its long axis needs and blurs across; three quarters of a
 // level back keeps it crisp, the noisy textures hiding what aliasing that lets in.
 uniform float u_layer_bias;
+// Weather (engine.weather): wet ground is darker and glossier (water fills the pores and
+// films the surface), settled snow whitens it. Both 0 in dry, clear weather.
+uniform float u_wetness;
+uniform float u_snow_cover;
+const vec3 SNOW_ALBEDO = vec3(0.8, 0.82, 0.86);
 
 vec3 albedo_at(vec2 xz) {
 #if BLEND_MAP
@@ -70,6 +75,8 @@ vec3 albedo_at(vec2 xz) {
 
 void main() {
     vec3 albedo = albedo_at(v_world_pos.xz);
+    albedo = mix(albedo * (1.0 - 0.45 * u_wetness), SNOW_ALBEDO, u_snow_cover * 0.85);
+    float gloss = 1.0 + 2.5 * u_wetness * (1.0 - u_snow_cover);
     float sun = sun_visibility();
 #if SHADOW_CASCADES > 0
     // The sun lit per vertex; v_diffuse is its light over ambient (terrain.vert), which is
@@ -83,7 +90,7 @@ void main() {
 #if PIXEL_LIGHTING
     light += point_diffuse(normalize(v_normal), v_world_pos);
 #endif
-    vec3 lit = albedo * light + specular;
+    vec3 lit = albedo * light + specular * gloss;
     vec3 color = mix(u_fog_linear, lit, v_visibility);
     out_color = encode_output(color, 1.0);
 }

@@ -20,6 +20,7 @@
 #endif
 
 in vec2 v_uv;
+in vec2 v_world_xz;
 in vec3 v_half;
 in float v_fresnel;
 in vec2 v_fresnel_slope;
@@ -42,6 +43,8 @@ uniform vec3 u_fog;              // fog colour
 uniform float u_murk_depth;
 uniform float u_edge_softness;
 uniform float u_shine;
+uniform float u_rain;  // 0-1: how hard it rains (engine.weather); 0 skips the ripples
+uniform float u_time;  // seconds, for the ripples
 
 const float CALM_DEPTH = 1.2;        // metres of water under which waves bend light fully
 const float NORMAL_FLATNESS = 2.0;   // > 1 tames the map's slopes for the highlights
@@ -50,6 +53,31 @@ out vec4 out_color;
 
 vec3 decode(vec3 c) {
     return c * c;
+}
+
+// Rain on the surface: a grid of RIPPLE_CELL metre cells, each with a drop landing at a
+// random point and time once a RIPPLE_PERIOD; its ring spreads to under half a cell and
+// fades, so one cell lookup is enough. Two grids, offset, make the drops look random.
+// Returns a slope (like the wave map's) added to the waves'; u_rain thins the drops out.
+const float RIPPLE_CELL = 0.6;
+const float RIPPLE_PERIOD = 0.9;
+
+vec2 hash2(vec2 p) {
+    p = vec2(dot(p, vec2(127.1, 311.7)), dot(p, vec2(269.5, 183.3)));
+    return fract(sin(p) * 43758.5453);
+}
+
+vec2 ripple(vec2 xz, vec2 offset) {
+    vec2 p = xz / RIPPLE_CELL + offset;
+    vec2 cell = floor(p);
+    vec2 r = hash2(cell);
+    float t = fract(u_time / RIPPLE_PERIOD + r.x);
+    float live = step(r.y, u_rain);  // a lighter rain lands in fewer cells
+    vec2 to = p - cell - (0.25 + 0.5 * r);
+    float d = length(to);
+    float front = d - 0.4 * t;
+    float ring = exp(-front * front * 900.0) * (1.0 - t) * live;
+    return to / max(d, 1e-3) * (ring * 1.2);
 }
 
 #ifdef PROBE
@@ -67,18 +95,22 @@ void main() {
 
     vec2 drift = texture(u_waves, vec2(v_uv.x + u_wave_offset, v_uv.y)).rg * 0.1;
     vec4 waves = texture(u_waves, v_uv + vec2(drift.x, drift.y + u_wave_offset));
-    vec2 distortion = (waves.rg * 2.0 - 1.0) * (u_wave_strength * calm);
+    vec2 rain = vec2(0.0);
+    if (u_rain > 0.0) {
+        rain = ripple(v_world_xz, vec2(0.0)) + ripple(v_world_xz, vec2(0.5, 0.37));
+    }
+    vec2 distortion = (waves.rg * 2.0 - 1.0 + rain * 0.5) * (u_wave_strength * calm);
 
     vec3 refraction = decode(texture(u_refraction, screen + distortion).rgb);
     vec3 color = mix(refraction, u_deep_color, depth / (depth + u_murk_depth));
 #if REFLECTION
     vec2 reflect_uv = clamp(vec2(screen.x, 1.0 - screen.y) + distortion,
                             u_reflection_rect.xy, u_reflection_rect.zw);
-    vec2 slope = waves.ba * 2.0 - 1.0;
+    vec2 slope = waves.ba * 2.0 - 1.0 + rain;
     float fresnel = clamp(v_fresnel + dot(v_fresnel_slope, slope), 0.0, 1.0);
     color = mix(color, decode(texture(u_reflection, reflect_uv).rgb), fresnel);
 #else
-    vec2 slope = waves.ba * 2.0 - 1.0;
+    vec2 slope = waves.ba * 2.0 - 1.0 + rain;
 #endif
     vec3 normal = normalize(vec3(slope.x, NORMAL_FLATNESS, slope.y));
     float highlight = pow(max(dot(normal, normalize(v_half)), 0.0), u_shine);

@@ -20,6 +20,7 @@ const float F0 = 0.02;      // Fresnel reflectance of water straight down
 const float FRESNEL_WAVES = 0.125;
 
 out vec2 v_uv;
+out vec2 v_world_xz;         // for the rain's ripples (water.frag)
 out vec3 v_half;            // between the directions to the sun and to the eye
 out float v_fresnel;
 out vec2 v_fresnel_slope;   // d(fresnel) / d(wave slope): the waves' ripple in it
@@ -29,6 +30,7 @@ out float v_view_depth;
 void main() {
     vec4 world = vec4(u_tile.x + in_grid.x * u_tile.z, u_height, u_tile.y + in_grid.y * u_tile.z, 1.0);
     v_uv = world.xz * u_tiling;
+    v_world_xz = world.xz;
     vec3 to_eye = normalize(u_camera_position - world.xyz);
     v_half = normalize(to_eye + normalize(-u_sun_direction));
     // Schlick's approximation, as engine.systems.water.fresnel computes it.

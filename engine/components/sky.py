@@ -16,7 +16,8 @@ class Sky:
     of each shows (at most two non-zero); the DayNight system writes it, and the sun and
     moon fields, from the TimeOfDay resource. Directions point from the ground towards the
     body; colours are linear (zero hides a disc). ``rotation`` (degrees about +Y) advances by
-    ``rotation_speed`` degrees per second, so clouds drift and stars wheel.
+    ``rotation_speed`` degrees per second, so clouds drift and stars wheel. ``overcast``
+    (0-1, the WeatherSystem writes it from the weather's cloudiness) greys the dome over.
     """
 
     maps: tuple[CubeMapData, ...]
@@ -28,3 +29,4 @@ class Sky:
     sun_disc: tuple[float, float, float] = (4.0, 3.8, 3.4)
     moon_disc: tuple[float, float, float] = (0.0, 0.0, 0.0)
     glow: tuple[float, float, float] = (0.5, 0.45, 0.35)
+    overcast: float = 0.0

@@ -156,6 +156,19 @@ class SkyDraw:
     sun_disc: np.ndarray
     moon_disc: np.ndarray
     glow: np.ndarray
+    overcast: float = 0.0  # 0-1: how far the dome is greyed over by cloud (weather)
+
+
+@dataclass(frozen=True, slots=True)
+class WeatherFrame:
+    """What the weather does to the surfaces this frame (engine.weather, written by the
+    view): ``wetness`` darkens and glosses the ground, ``snow_cover`` whitens it, ``rain``
+    (0-1) rings the water with drops' ripples, ``time`` (seconds) moves them."""
+
+    wetness: float = 0.0
+    snow_cover: float = 0.0
+    rain: float = 0.0
+    time: float = 0.0
 
 
 @dataclass(slots=True)
@@ -168,6 +181,7 @@ class RenderQueue:
     fog_color: tuple[float, float, float] = _ENVIRONMENT.fog_color
     fog_density: float = _ENVIRONMENT.fog_density
     fog_gradient: float = _ENVIRONMENT.fog_gradient
+    weather: WeatherFrame = field(default_factory=WeatherFrame)
     # The quality knobs the passes read (see engine.frame.detail; written by the view).
     detail: DetailSettings = field(default_factory=DetailSettings)
     # Entity batches in the camera's frustum, nearest first (see engine.systems.batches).

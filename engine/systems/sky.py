@@ -60,6 +60,7 @@ def extract_sky(world: World) -> SkyDraw | None:
         sun_disc=np.asarray(sky.sun_disc, dtype=np.float32),
         moon_disc=np.asarray(sky.moon_disc, dtype=np.float32),
         glow=np.asarray(sky.glow, dtype=np.float32),
+        overcast=min(max(float(sky.overcast), 0.0), 1.0),
     )
 
 

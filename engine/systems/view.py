@@ -18,6 +18,7 @@ from engine.math.matrices import perspective, view_from_world
 from engine.quality import QualitySettings
 from engine.resources import Environment, Viewport
 from engine.systems.base import ExtractionSystem
+from engine.systems.weather import weather_frame
 from engine.world import World
 
 log = logging.getLogger("engine")
@@ -51,6 +52,7 @@ class ViewSystem(ExtractionSystem):
             fog_density=env.fog_density,
             fog_gradient=env.fog_gradient,
             detail=DetailSettings.of(world.try_resource(QualitySettings) or QualitySettings()),
+            weather=weather_frame(world),
         )
 
 

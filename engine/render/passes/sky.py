@@ -202,7 +202,7 @@ class SkyPass(RenderPass):
             id(sky.cubemaps[sky.second]) if blended else None,
             round(float(sky.blend) * COLOR_STEPS),
             *(round(c * SUN_STEPS) for c in to_sun),
-            *(round(c * COLOR_STEPS) for c in (*glow, *fog)),
+            *(round(c * COLOR_STEPS) for c in (*glow, *fog, sky.overcast)),
         )
         if key == self._baked_key and self._baked is not None:
             return
@@ -219,6 +219,7 @@ class SkyPass(RenderPass):
         set_uniform(program, "u_fog_linear", fog)
         set_uniform(program, "u_to_sun", to_sun)
         set_uniform(program, "u_glow", tuple(glow))
+        set_uniform(program, "u_overcast", float(sky.overcast))
         self._cubemaps.get(sky.cubemaps[sky.first]).use(0)
         if blended:
             self._cubemaps.get(sky.cubemaps[sky.second]).use(1)

@@ -213,6 +213,8 @@ class TerrainPass(RenderPass):
                     if holds.get(id(program)) is not terrain:
                         self._terrain_uniforms(program, terrain)
                         set_uniform(program, "u_layer_bias", queue.detail.ground_sharpness)
+                        set_uniform(program, "u_wetness", queue.weather.wetness)
+                        set_uniform(program, "u_snow_cover", queue.weather.snow_cover)
                         holds[id(program)] = terrain
                     if textured is not terrain:
                         self._bind_textures(renderer, terrain)

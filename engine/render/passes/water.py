@@ -103,6 +103,8 @@ class WaterPass(RenderPass):
         set_uniform(program, "u_fog", tuple(srgb_to_working(queue.fog_color)))
         set_uniform(program, "u_fog_density", queue.fog_density)
         set_uniform(program, "u_fog_gradient", queue.fog_gradient)
+        set_uniform(program, "u_rain", queue.weather.rain)
+        set_uniform(program, "u_time", queue.weather.time % 3600.0)
         set_uniform(program, "u_screen_inverse", (1.0 / size[0], 1.0 / size[1]))
         set_uniform(program, "u_depth_params", (near * far / (far - near), far / (far - near)))
         set_uniform(program, "u_height_above", float(cam.position[1] - level.height))
