@@ -42,9 +42,9 @@ class WeatherLook:
 
 LOOKS: dict[str, WeatherLook] = {
     "clear": WeatherLook(0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
-    "cloudy": WeatherLook(0.65, 0.0, 0.0, 0.6, 0.45, 1.5),
-    "rain": WeatherLook(0.95, 1.0, 0.0, 2.0, 0.7, 2.2),
-    "snow": WeatherLook(0.85, 0.0, 1.0, 2.5, 0.5, 0.8),
+    "cloudy": WeatherLook(0.65, 0.0, 0.0, 0.5, 0.45, 1.5),
+    "rain": WeatherLook(0.95, 1.0, 0.0, 1.4, 0.7, 2.2),
+    "snow": WeatherLook(0.85, 0.0, 1.0, 1.8, 0.5, 0.8),
 }
 STATES: tuple[str, ...] = tuple(LOOKS)
 _BLENDED = tuple(f.name for f in fields(WeatherLook))
@@ -110,6 +110,14 @@ class Weather:
         self.elapsed = 0.0
         if seconds == 0.0:
             self._show(LOOKS[state], 1.0)
+
+    def settle(self) -> None:
+        """Finish the transition and bring the ground to the weather's (soaked in rain,
+        snowed over in snow, dry otherwise), as if it had gone on for a long time: a
+        scene, a screenshot or a test that starts in rain."""
+        self.elapsed = self.duration
+        self._show(LOOKS[self.state], 1.0)
+        self.wetness, self.snow_cover = self.rain, self.snowfall
 
     def cycle(self, seconds: float = 10.0) -> str:
         """Head for the next state in STATES order (clear after snow); returns its name."""

@@ -23,9 +23,10 @@ from engine.cli import (
 from engine.reload import DevSettings
 from engine.systems.audio import AudioSettings
 from engine.systems.daynight import set_time
+from engine.weather import STATES
 from game.controls import TimeControls
 from game.interface import add_interface
-from game.scene import START_HOURS, build_scene
+from game.scene import START_HOURS, build_scene, start_weather
 from game.terrain import DEFAULT_RESOLUTION
 
 TERRAIN_SIZES = (17, 4097)  # vertices along a side
@@ -78,6 +79,11 @@ def _parser() -> CliParser:
         help=f"starting hour, 0-24 ({START_HOURS:g})",
     )
     parser.add_argument(
+        "--weather",
+        choices=STATES,
+        help="starting weather, already settled (clear); R and the Weather button change it",
+    )
+    parser.add_argument(
         "--volume",
         type=float_between(0.0, 1.0),
         default=1.0,
@@ -110,6 +116,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         build_scene(app, seed=args.seed, terrain_size=args.terrain_size)
         if args.time_of_day is not None:
             set_time(app.world, args.time_of_day)
+        if args.weather is not None:
+            start_weather(app.world, args.weather)
         if args.render_scale is not None:
             app.quality.render_scale = args.render_scale
         if args.dev:

@@ -1,13 +1,16 @@
-"""Keys for the day/night cycle: t speeds time up (x4, cycling), p pauses, [ and ] scrub."""
+"""Keys for the day/night cycle and the weather: t speeds time up (x4, cycling), p pauses,
+[ and ] scrub, r changes the weather (clear, cloudy, rain, snow, over WEATHER_SECONDS)."""
 
 from __future__ import annotations
 
 from engine.resources import Input, TimeOfDay
 from engine.systems.base import System
+from engine.weather import Weather
 from engine.world import World
 
 SPEEDS: tuple[float, ...] = (1.0, 4.0, 16.0, 64.0, 256.0)
 SCRUB_HOURS = 1.0
+WEATHER_SECONDS = 8.0  # a weather change eases in over this long
 
 
 def next_speed(speed: float) -> float:
@@ -17,7 +20,7 @@ def next_speed(speed: float) -> float:
 
 
 class TimeControls(System):
-    """Reads this step's key presses and changes the TimeOfDay resource."""
+    """Reads this step's key presses and changes the TimeOfDay and Weather resources."""
 
     stage = "game"
 
@@ -33,3 +36,14 @@ class TimeControls(System):
         scrub = ("bracketright" in pressed) - ("bracketleft" in pressed)
         if scrub:
             time.hours = (time.hours + scrub * SCRUB_HOURS) % 24.0
+        if "r" in pressed:
+            next_weather(world)
+
+
+def next_weather(world: World) -> str:
+    """Head for the next weather (a Weather resource is made if the world has none); its name."""
+    weather = world.try_resource(Weather)
+    if weather is None:
+        weather = Weather()
+        world.set_resource(weather)
+    return weather.cycle(WEATHER_SECONDS)

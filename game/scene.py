@@ -29,6 +29,7 @@ from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
 from engine.terrain import ScatterRule, height_at, scatter_entities
+from engine.weather import Weather
 from game import character, models
 from game.campfire import add_campfire, add_falling_leaves
 from game.hikers import add_hikers
@@ -116,7 +117,21 @@ def build_scene(
     """
     camera = populate(app, seed, terrain_size, population)
     set_time(app.world, START_HOURS)
+    if app.world.try_resource(Weather) is None:
+        app.world.set_resource(Weather())
     return camera
+
+
+def start_weather(world, state: str) -> Weather:
+    """Put the world in ``state`` at once, the ground already wet or snowed over (a
+    screenshot in rain shows the rain's whole look, not its first seconds)."""
+    weather = world.try_resource(Weather)
+    if weather is None:
+        weather = Weather()
+        world.set_resource(weather)
+    weather.set(state, seconds=0.0)
+    weather.settle()
+    return weather
 
 
 class _SystemsOnce:

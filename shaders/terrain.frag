@@ -75,7 +75,9 @@ vec3 albedo_at(vec2 xz) {
 
 void main() {
     vec3 albedo = albedo_at(v_world_pos.xz);
-    albedo = mix(albedo * (1.0 - 0.45 * u_wetness), SNOW_ALBEDO, u_snow_cover * 0.85);
+    // Snow keeps a trace of the ground's pattern (thin over dark patches), so it is not flat.
+    vec3 snow = SNOW_ALBEDO * (0.7 + 1.2 * dot(albedo, vec3(0.333)));
+    albedo = mix(albedo * (1.0 - 0.45 * u_wetness), snow, u_snow_cover * 0.8);
     float gloss = 1.0 + 2.5 * u_wetness * (1.0 - u_snow_cover);
     float sun = sun_visibility();
 #if SHADOW_CASCADES > 0

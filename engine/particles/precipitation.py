@@ -14,8 +14,11 @@ from engine.assets.mesh import ImageData
 from engine.components.particles import Emitter
 from engine.particles.curves import Curve
 
-# Where the drops start: this high above the camera, in a box this wide (half extents).
-SPAWN_HEIGHT = 9.0
+# Where the drops start: anywhere in a column SPAWN_HEIGHT tall from a little under the
+# camera (so the air is full of them from the first second, and those born low fall out of
+# sight under the ground), SPAWN_HALF_WIDTH each way round it.
+SPAWN_HEIGHT = 10.0
+SPAWN_BELOW = 2.0
 SPAWN_HALF_WIDTH = 11.0
 RAIN_SPEED = 11.0  # m/s: drops near their terminal speed
 SNOW_SPEED = 1.1
@@ -50,8 +53,13 @@ def snow_texture(size: int = 16) -> ImageData:
 
 
 def _lifetime(speed: float) -> tuple[float, float]:
-    """Long enough to fall from the spawn box to a little below the camera."""
-    return ((SPAWN_HEIGHT + 1.0) / speed, (SPAWN_HEIGHT + 3.0) / speed)
+    """Long enough to fall from the top of the column to its bottom."""
+    return (SPAWN_HEIGHT * 0.8 / speed, SPAWN_HEIGHT / speed)
+
+
+def centre(eye) -> tuple[float, float, float]:
+    """Where the emitter's column is centred for a camera at ``eye``."""
+    return (float(eye[0]), float(eye[1]) + SPAWN_HEIGHT / 2.0 - SPAWN_BELOW, float(eye[2]))
 
 
 def rain(max_particles: int, seed: int = 0) -> Emitter:
@@ -63,7 +71,7 @@ def rain(max_particles: int, seed: int = 0) -> Emitter:
         direction=(0.0, -1.0, 0.0),
         cone=3.0,
         volume="box",
-        extent=(SPAWN_HALF_WIDTH, 1.0, SPAWN_HALF_WIDTH),
+        extent=(SPAWN_HALF_WIDTH, SPAWN_HEIGHT / 2.0, SPAWN_HALF_WIDTH),
         size=(0.35, 0.55),
         rotation=(0.0, 0.0),
         color_over_life=_FADE,
@@ -84,8 +92,8 @@ def snow(max_particles: int, seed: int = 0) -> Emitter:
         direction=(0.0, -1.0, 0.0),
         cone=25.0,
         volume="box",
-        extent=(SPAWN_HALF_WIDTH, 1.0, SPAWN_HALF_WIDTH),
-        size=(0.05, 0.1),
+        extent=(SPAWN_HALF_WIDTH, SPAWN_HEIGHT / 2.0, SPAWN_HALF_WIDTH),
+        size=(0.08, 0.15),
         spin=(-90.0, 90.0),
         color_over_life=_FADE,
         texture=snow_texture(),

@@ -21,9 +21,9 @@ from engine.components.light import DirectionalLight
 from engine.components.particles import Emitter
 from engine.components.sky import Sky
 from engine.components.transform import Transform
+from engine.frame.queue import WeatherFrame
 from engine.particles import precipitation
 from engine.quality import QualitySettings
-from engine.frame.queue import WeatherFrame
 from engine.resources import Clock, Environment
 from engine.systems.base import System
 from engine.weather import Weather
@@ -144,8 +144,7 @@ class WeatherSystem(System):
             emitter = world.component(entity, Emitter)
             emitter.rate = precipitation.rate_for(emitter, amount)
             emitter.direction = (float(lean[0]), -1.0, float(lean[1]))
-            position = (float(eye[0]), float(eye[1]) + precipitation.SPAWN_HEIGHT, float(eye[2]))
-            world.component(entity, Transform).position = position
+            world.component(entity, Transform).position = precipitation.centre(eye)
 
 
 def weather_frame(world: World) -> WeatherFrame:

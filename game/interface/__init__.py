@@ -75,6 +75,7 @@ def add_interface(
         shadows=switches.toggle_shadows,
         reflections=switches.toggle_reflections,
         particles=switches.toggle_particles,
+        weather=switches.next_weather,
         earlier=lambda: switches.step_hours(-1.0),
         later=lambda: switches.step_hours(1.0),
         seed=ask_seed,

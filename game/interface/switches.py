@@ -11,6 +11,7 @@
   come with a regenerated world are taken off too while particles are off
   (:meth:`Switches.reapply`).
 - The hour: ``set_time`` one hour on or back, applied at once.
+- The weather: the next of clear, cloudy, rain and snow, eased in (as the R key).
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ from engine.quality import QualitySettings
 from engine.resources import TimeOfDay
 from engine.systems.daynight import set_time
 from engine.systems.shadow import ShadowSettings
+from engine.weather import Weather
+from game.controls import next_weather
 
 
 class Switches:
@@ -110,3 +113,14 @@ class Switches:
         """Move the time of day ``hours`` on (back when negative), at once."""
         set_time(self.world, (self.hours or 0.0) + hours)
         return self.hours or 0.0
+
+    # the weather
+
+    @property
+    def weather(self) -> str:
+        """The weather the world is in or heading to ("clear" without a Weather)."""
+        weather = self.world.try_resource(Weather)
+        return "clear" if weather is None else weather.state
+
+    def next_weather(self) -> str:
+        return next_weather(self.world)

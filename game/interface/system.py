@@ -185,6 +185,7 @@ class InterfaceSystem(ExtractionSystem):
             if switches.can_reflect
             else "Reflections: n/a",
             "particles": f"Particles: {_on(switches.particles)}",
+            "weather": f"Weather: {switches.weather.title()}",
         }
         for name, text in texts.items():
             button = world.component(w.buttons[name], GuiButton)

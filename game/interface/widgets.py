@@ -73,6 +73,7 @@ HELP: tuple[tuple[str, tuple[tuple[str, str], ...]], ...] = (
             ("T", "faster: x1, x4 ... x256"),
             ("P", "pause / go on"),
             ("[ / ]", "an hour back / on"),
+            ("R", "next weather"),
         ),
     ),
     (
@@ -120,6 +121,7 @@ class Actions:
     shadows: Callable[[], object]
     reflections: Callable[[], object]
     particles: Callable[[], object]
+    weather: Callable[[], object]
     earlier: Callable[[], object]
     later: Callable[[], object]
     seed: Callable[[str], object]
@@ -204,6 +206,7 @@ def _column(world: World, actions: Actions, seed_text: str):
         ("shadows", actions.shadows),
         ("reflections", actions.reflections),
         ("particles", actions.particles),
+        ("weather", actions.weather),
     )
     places = []
     for name, _ in entries:
