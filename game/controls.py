@@ -26,9 +26,13 @@ class TimeControls(System):
 
     def update(self, world: World, dt: float) -> None:
         inp, time = world.try_resource(Input), world.try_resource(TimeOfDay)
-        if inp is None or time is None:
+        if inp is None:
             return
         pressed = inp.keys_pressed
+        if "r" in pressed:
+            next_weather(world)
+        if time is None:
+            return
         if "t" in pressed:
             time.speed = next_speed(time.speed)
         if "p" in pressed:
@@ -36,8 +40,6 @@ class TimeControls(System):
         scrub = ("bracketright" in pressed) - ("bracketleft" in pressed)
         if scrub:
             time.hours = (time.hours + scrub * SCRUB_HOURS) % 24.0
-        if "r" in pressed:
-            next_weather(world)
 
 
 def next_weather(world: World) -> str:
