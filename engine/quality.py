@@ -59,7 +59,7 @@ class QualitySettings:
     texture_filter: TextureFilter = AUTO
     ground_sharpness: float = -0.75
     water_reflections: bool = True
-    weather_particles: int = 6000
+    weather_particles: int = 2500
 
     def __post_init__(self) -> None:
         self.validate()

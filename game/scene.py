@@ -134,6 +134,20 @@ def start_weather(world, state: str) -> Weather:
     return weather
 
 
+def build_scene_in_rain(app: App) -> int:
+    """The demo scene in settled rain: a ``--scene`` for ``engine.bench`` to cost the weather."""
+    camera = build_scene(app)
+    start_weather(app.world, "rain")
+    return camera
+
+
+def build_scene_in_snow(app: App) -> int:
+    """The demo scene in settled snow, as :func:`build_scene_in_rain`."""
+    camera = build_scene(app)
+    start_weather(app.world, "snow")
+    return camera
+
+
 class _SystemsOnce:
     """What the scene's builders use of an App (or a FakeApp), adding a system only when
     the app has none of its type: populating again leaves the systems as they are."""
