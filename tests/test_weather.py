@@ -151,8 +151,8 @@ def test_clouds_thicken_and_drift_with_the_wind():
     world.set_resource(Wind())
     system.wind_type = Wind
     tick(world, system)
-    assert sky.rotation_speed == pytest.approx(0.5 * 2.0 * LOOKS["cloudy"].wind_strength)
-    direction, speed = wind_of(world, Wind)
+    assert sky.rotation_speed == pytest.approx(0.5 * 2.0)  # the wind carries the weather's
+    direction, speed = wind_of(world, Wind, world.resource(Weather))
     assert direction == pytest.approx([0.0, 1.0]) and speed == 2.0 * DEFAULT_WIND_SPEED
 
 

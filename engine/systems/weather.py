@@ -35,12 +35,14 @@ DEFAULT_WIND_SPEED = 3.0
 OVERCAST_GREY = 0.6  # the overcast fog's brightness, times its own grey
 
 
-def wind_of(world: World, wind_type: type | None) -> tuple[np.ndarray, float]:
+def wind_of(world: World, wind_type: type | None, weather: Weather) -> tuple[np.ndarray, float]:
     """(xz unit direction, speed) of the world's wind resource of ``wind_type``, read by
-    its ``direction`` and ``strength``; a fixed westerly drift where there is none."""
+    its ``direction`` and ``strength`` (which already carries the weather's
+    ``wind_strength``, fed into it where the two meet); where there is none, a fixed
+    westerly drift of DEFAULT_WIND_SPEED times ``wind_strength``."""
     wind = world.try_resource(wind_type) if wind_type is not None else None
     if wind is None:
-        return np.array([1.0, 0.0]), DEFAULT_WIND_SPEED
+        return np.array([1.0, 0.0]), DEFAULT_WIND_SPEED * weather.wind_strength
     direction = np.asarray(wind.direction, dtype=np.float64).reshape(-1)[:2]
     norm = float(np.linalg.norm(direction))
     return (direction / norm if norm > 0 else np.array([1.0, 0.0])), float(wind.strength)
@@ -114,8 +116,8 @@ class WeatherSystem(System):
         )
 
     def _sky(self, world: World, weather: Weather) -> None:
-        _, speed = wind_of(world, self.wind_type)
-        gust = speed * weather.wind_strength / DEFAULT_WIND_SPEED
+        _, speed = wind_of(world, self.wind_type, weather)
+        gust = speed / DEFAULT_WIND_SPEED
         for entity, sky in world.get_component(Sky):
             base = self._overlay.base(("sky", entity), sky.rotation_speed)
             sky.rotation_speed = self._overlay.wrote(("sky", entity), base * gust)
@@ -129,8 +131,8 @@ class WeatherSystem(System):
             return
         eye = world.component(camera, Transform).world_matrix[:3, 3]
         quality = world.try_resource(QualitySettings) or QualitySettings()
-        direction, speed = wind_of(world, self.wind_type)
-        lean = direction * min(speed * weather.wind_strength / 20.0, 0.6)
+        direction, speed = wind_of(world, self.wind_type, weather)
+        lean = direction * min(speed / 20.0, 0.6)
         for kind, amount, make in (
             ("rain", weather.rain, precipitation.rain),
             ("snow", weather.snowfall, precipitation.snow),
