@@ -17,6 +17,7 @@ from engine.components import (
     TextLabel,
     Transform,
 )
+from engine.components.water import WaterSurface
 from engine.extraction import default_extraction
 from engine.gui.layout import Place
 from engine.math.matrices import quat_from_yaw_pitch
@@ -146,3 +147,29 @@ def terrain_world(terrain: Terrain, position, yaw=0.0, pitch=-20.0, fog=0.004, s
     if sun:
         world.create_entity(DirectionalLight(direction=(-0.5, -0.8, -0.3)))
     return world
+
+
+FLOOR = (0.75, 0.45, 0.25)  # sandy orange: far from the sky's colour
+SKY = (0.55, 0.7, 0.9)
+PILLAR = (0.95, 0.85, 0.1)
+
+
+def pool(camera_position, yaw, pitch, water=True, pillar=True, **tile):
+    """A flat floor 0.6 m under a 12 m water tile, a yellow pillar beyond it, a sun (the
+    water and weather GL tests)."""
+    world = make_world(SIZE)
+    env = world.resource(Environment)
+    env.fog_color, env.fog_density, env.ambient = SKY, 0.0, 0.35
+    world.create_entity(Transform(position=(0, -0.6, 0)), MeshRenderer(model(plane(40, 40), FLOOR)))
+    if pillar:
+        world.create_entity(
+            Transform(position=(0, 1.2, -8.5)), MeshRenderer(model(box(1.5, 3.6, 1.5), PILLAR))
+        )
+    if water:
+        world.create_entity(WaterSurface(size=12.0, height=0.0, **tile))
+    cam = world.create_entity(
+        Transform(position=camera_position, rotation=quat_from_yaw_pitch(yaw, pitch)), Camera()
+    )
+    world.resource(ActiveCamera).entity = cam
+    world.create_entity(DirectionalLight(direction=(0.3, -1.0, 0.5)))
+    return world, cam

@@ -13,39 +13,15 @@ from engine.resources import ActiveCamera, Environment
 from engine.systems.transform import TransformSystem
 from engine.systems.water import WaterSettings
 from engine.testing import extract, make_world, tick
-from tests.gl_scene import SIZE, model
+from tests.gl_scene import FLOOR, SIZE, SKY, model, pool
 
 pytestmark = pytest.mark.gl
-
-FLOOR = (0.75, 0.45, 0.25)  # sandy orange: far from the sky's colour
-SKY = (0.55, 0.7, 0.9)
-PILLAR = (0.95, 0.85, 0.1)
-
-
-def _pool(camera_position, yaw, pitch, water=True, pillar=True, **tile):
-    """A flat floor 0.6 m under a 12 m water tile, a yellow pillar beyond it, a sun."""
-    world = make_world(SIZE)
-    env = world.resource(Environment)
-    env.fog_color, env.fog_density, env.ambient = SKY, 0.0, 0.35
-    world.create_entity(Transform(position=(0, -0.6, 0)), MeshRenderer(model(plane(40, 40), FLOOR)))
-    if pillar:
-        world.create_entity(
-            Transform(position=(0, 1.2, -8.5)), MeshRenderer(model(box(1.5, 3.6, 1.5), PILLAR))
-        )
-    if water:
-        world.create_entity(WaterSurface(size=12.0, height=0.0, **tile))
-    cam = world.create_entity(
-        Transform(position=camera_position, rotation=quat_from_yaw_pitch(yaw, pitch)), Camera()
-    )
-    world.resource(ActiveCamera).entity = cam
-    world.create_entity(DirectionalLight(direction=(0.3, -1.0, 0.5)))
-    return world, cam
 
 
 def _pair(frames, *args, **kw):
     """The view with water, and the same view without it."""
-    wet = frames(_pool(*args, **kw)[0]).render(np.int16)
-    dry = frames(_pool(*args, water=False, **kw)[0]).render(np.int16)
+    wet = frames(pool(*args, **kw)[0]).render(np.int16)
+    dry = frames(pool(*args, water=False, **kw)[0]).render(np.int16)
     return wet, dry
 
 
@@ -67,7 +43,7 @@ SKY_RGB = np.array(SKY) * 255
 def test_from_a_low_angle_the_water_mirrors_the_pillar_and_sky(frames, golden):
     wet, dry = _pair(frames, (0, 0.6, 7.5), 0, -4)
     golden("water_low_angle", wet.astype(np.uint8))
-    no_pillar = frames(_pool((0, 0.6, 7.5), 0, -4, pillar=False)[0]).render(np.int16)
+    no_pillar = frames(pool((0, 0.6, 7.5), 0, -4, pillar=False)[0]).render(np.int16)
     # Below the pillar's base the water shows it upside down: yellow where the dry floor is
     # orange and the pillar-free water is sky-coloured.
     rows, column = slice(64, 80), slice(58, 70)
@@ -126,7 +102,7 @@ def test_shoreline_fades_softly_into_the_ground(frames, golden):
 
 
 def test_hidden_water_skips_its_reflection(frames):
-    world, _ = _pool((0, 0.6, 7.5), 0, -4)
+    world, _ = pool((0, 0.6, 7.5), 0, -4)
     wall = world.create_entity(
         Transform(position=(0, 1, 6.5)), MeshRenderer(model(box(20, 6, 0.2), (0.3, 0.3, 0.3)))
     )
@@ -145,18 +121,18 @@ def test_hidden_water_skips_its_reflection(frames):
 
 
 def test_refraction_drawn_as_a_pass_looks_like_the_copy(frames):
-    world, _ = _pool((0, 2.5, 7.0), 0, -20)
+    world, _ = pool((0, 2.5, 7.0), 0, -20)
     copy = frames(world).render(np.int16)
     world.set_resource(WaterSettings(refraction="pass", refraction_scale=1.0))
     drawn = frames(world).render(np.int16)
     assert np.abs(copy - drawn).mean() < 3.0
-    dry = frames(_pool((0, 2.5, 7.0), 0, -20, water=False)[0]).render(np.int16)
+    dry = frames(pool((0, 2.5, 7.0), 0, -20, water=False)[0]).render(np.int16)
     assert np.abs(copy - dry).mean() > 3.0  # the water is there in both
 
 
 def test_a_target_without_a_readable_depth_draws_the_refraction_instead(ctx):
     # A window's default framebuffer: its depth format is the driver's, so no blit copy.
-    world, _ = _pool((0, 2.5, 7.0), 0, -20)
+    world, _ = pool((0, 2.5, 7.0), 0, -20)
     tick(world, TransformSystem())
     renderer = Renderer(ctx)
     color = ctx.texture(SIZE, 4)
@@ -185,7 +161,7 @@ def test_a_switched_off_reflection_leaves_the_surface_nothing_stale(frames):
     # Passes once handed results on through their own attributes, kept from the last frame
     # they ran: with the reflection off, the surface read old ones, and a second water
     # height coming into view raised IndexError.
-    world, _ = _pool((0, 2.5, 7.0), 0, -20)
+    world, _ = pool((0, 2.5, 7.0), 0, -20)
     frame = frames(world)
     frame.render()
     assert 0 in frame.renderer.outputs.reflections

@@ -12,8 +12,7 @@ from engine.systems.weather import WeatherSystem
 from engine.terrain import terrain_from_function
 from engine.testing import tick
 from engine.weather import Weather
-from tests.gl_scene import render, terrain_world
-from tests.test_water_gl import _pool
+from tests.gl_scene import pool, render, terrain_world
 
 pytestmark = pytest.mark.gl
 
@@ -62,7 +61,7 @@ def test_rain_thickens_the_fog(ctx):
 
 def test_rain_rings_the_water_with_ripples(frames):
     def surface(rain: bool) -> np.ndarray:
-        world, _ = _pool((0, 6, 0), 0, -90)
+        world, _ = pool((0, 6, 0), 0, -90)
         if rain:
             weather = Weather()
             weather.set("rain", seconds=0.0)
