@@ -79,6 +79,7 @@ from engine.systems.terrain_follow import TerrainFollowSystem
 from engine.systems.transform import TransformSystem
 from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSettings, WaterSystem
+from engine.wind import Wind
 from engine.world import World
 
 if TYPE_CHECKING:
@@ -168,6 +169,7 @@ __all__ = [
     "WaterSettings",
     "WaterSurface",
     "WaterSystem",
+    "Wind",
     "World",
     "load_image",
     "load_model",

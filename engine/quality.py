@@ -43,6 +43,10 @@ class QualitySettings:
     ``texture_filter``: ``"auto"`` is one mip level a tap on a CPU rasteriser and
     trilinear on a GPU. ``ground_sharpness``: the mip bias of the terrain's layers
     (negative is sharper). ``water_reflections``: the mirrored view of the water.
+
+    ``sway``: vegetation whose material sways bends in the world's ``Wind`` (off: still,
+    the plain shaders); ``sway_shadows``: its shadows sway too, which redraws the shadow
+    cascades holding swaying casters every frame instead of when something moved.
     """
 
     render_scale: RenderScale = AUTO
@@ -58,6 +62,8 @@ class QualitySettings:
     texture_filter: TextureFilter = AUTO
     ground_sharpness: float = -0.75
     water_reflections: bool = True
+    sway: bool = True
+    sway_shadows: bool = True
 
     def __post_init__(self) -> None:
         self.validate()

@@ -72,15 +72,29 @@ class _Surface:
     glossy_highlights: bool = False  # the texture's brightness is also its specular map
     vertex_shadows: bool = False  # small triangles: shadows per vertex (see Material)
     emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)  # light it gives off (sRGB)
+    sway: tuple[float, float, float] = (0.0, 0.0, 0.0)  # Material sway, flutter, sway_height
+
+
+# How trees, bushes and ferns bend in the wind (Material.sway, flutter, sway_height): a tree's
+# trunk and crown share the lean and its height, so they bend as one.
+TREE_SWAY = (0.03, 0.0, 5.0)
+CROWN_SWAY = (0.03, 0.01, 5.0)
+BUSH_SWAY = (0.025, 0.012, 1.0)
+FERN_SWAY = (0.05, 0.025, 1.0)
 
 
 # Foliage, bark and soil are matte (reflectivity 0): their shader variant skips highlights.
 _SURFACES: dict[str, _Surface] = {
     "grass": _Surface("grass", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
     "bark": _Surface("bark", (1.0, 1.0, 1.0, 1.0), 6.0, 0.0),
-    "leaves": _Surface("leaves", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0, vertex_shadows=True),
-    "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.0),
-    "bush": _Surface("leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.0, vertex_shadows=True),
+    "tree_bark": _Surface("bark", (1.0, 1.0, 1.0, 1.0), 6.0, 0.0, sway=TREE_SWAY),
+    "leaves": _Surface(
+        "leaves", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0, vertex_shadows=True, sway=CROWN_SWAY
+    ),
+    "needles": _Surface("leaves", (0.62, 0.82, 0.72, 1.0), 4.0, 0.0, sway=CROWN_SWAY),
+    "bush": _Surface(
+        "leaves", (0.95, 1.0, 0.75, 1.0), 4.0, 0.0, vertex_shadows=True, sway=BUSH_SWAY
+    ),
     "dirt": _Surface("dirt", (1.0, 1.0, 1.0, 1.0), 4.0, 0.0),
     "rock": _Surface("rock", (1.0, 1.0, 1.0, 1.0), 24.0, 0.6, relief=6.0, glossy_highlights=True),
     "wood": _Surface("wood", (1.0, 1.0, 1.0, 1.0), 10.0, 0.08),
@@ -121,6 +135,9 @@ def material(name: str, seed: int = 0) -> Material:
             specular_map=specular_map,
             vertex_shadows=s.vertex_shadows,
             emissive=s.emissive,
+            sway=s.sway[0],
+            flutter=s.sway[1],
+            sway_height=s.sway[2],
         )
     return _MATERIALS[key]
 
@@ -142,6 +159,9 @@ def fern_material(seed: int = 0) -> Material:
             alpha_cutoff=0.5,
             fake_lighting=True,
             vertex_shadows=True,
+            sway=FERN_SWAY[0],
+            flutter=FERN_SWAY[1],
+            sway_height=FERN_SWAY[2],
         )
     return _MATERIALS[key]
 
@@ -254,7 +274,7 @@ def pine_tree(seed: int = 0) -> Model:
             out.append((_wobble(cylinder(radius, 0.0, cone_h, sides), 0.12, seed * 31 + i), m))
     return Model(
         [
-            ModelPart(trunk, material("bark")),
+            ModelPart(trunk, material("tree_bark")),
             ModelPart(merge(cones, "needles"), material("needles"), lod_mesh=merge(coarse)),
         ],
         source=f"<procedural pine_tree {seed}>",
@@ -304,7 +324,7 @@ def broadleaf_tree(seed: int = 0) -> Model:
     crown, coarse = lumpy_crown(radius, trunk_h + 0.7 * radius, rng, seed, angles)
     return Model(
         [
-            ModelPart(trunk, material("bark")),
+            ModelPart(trunk, material("tree_bark")),
             ModelPart(crown, material("leaves"), lod_mesh=coarse),
         ],
         source=f"<procedural broadleaf_tree {seed}>",

@@ -170,7 +170,7 @@ def forest_tree(seed: int = 0) -> Model:
     """A broadleaf of FOREST_TREE_VERTICES vertices (576 triangles): a trunk under a lumpy
     crown of one big lump and three smaller ones round it; the crown's LOD stand-in is the
     same lumps a subdivision coarser (101 vertices and 140 triangles for the crown's 350 and
-    560). Materials are the demo's shared bark
+    560). Materials are the demo's shared (swaying) tree bark
     and leaves, so every variant batches with the others' materials."""
     rng = np.random.default_rng([seed, 400])
     trunk_h, radius = rng.uniform(1.8, 2.4), rng.uniform(1.6, 2.1)
@@ -182,7 +182,7 @@ def forest_tree(seed: int = 0) -> Model:
     )
     return Model(
         [
-            ModelPart(trunk, models.material("bark")),
+            ModelPart(trunk, models.material("tree_bark")),
             ModelPart(crown, models.material("leaves"), lod_mesh=coarse),
         ],
         source=f"<bench forest tree {seed}>",

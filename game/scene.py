@@ -29,6 +29,7 @@ from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
 from engine.terrain import ScatterRule, height_at, scatter_entities
+from engine.wind import Wind
 from game import character, models
 from game.campfire import add_campfire, add_falling_leaves
 from game.hikers import add_hikers
@@ -104,6 +105,9 @@ def _rules(land: Land) -> dict[str, ScatterRule]:
     }
 
 
+WIND_SPEED = 3.0  # m/s: a light breeze
+
+
 def build_scene(
     app: App,
     seed: int = 0,
@@ -155,6 +159,8 @@ def populate(
     world = scene.world
     env = world.resource(Environment)
     env.fog_color, env.fog_density, env.ambient = SKY_COLOR, FOG_DENSITY, 0.12
+    if world.try_resource(Wind) is None:  # a breeze from the west: trees, smoke, leaves
+        world.set_resource(Wind(direction=(1.0, 0.3), strength=WIND_SPEED, gustiness=0.6))
     land = build_land(seed, terrain_size)
     world.create_entity(land.terrain)
     rules = _rules(land)

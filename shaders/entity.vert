@@ -4,9 +4,13 @@
 // Instanced static meshes: one model matrix and atlas cell offset per instance.
 // Variants: NORMAL_MAP (tangent frame passed on), SKINNED (the model matrix times the
 // vertex's blended joint matrices), LOD_FADE (dithered against the neighbour level of
-// detail in a band, see lod_fade.glsl), FAKE_LIGHTING is a uniform.
+// detail in a band, see lod_fade.glsl), SWAY (bent by the wind, see sway.glsl),
+// FAKE_LIGHTING is a uniform.
 #ifdef SKINNED
 #include "skinning.glsl"
+#endif
+#ifdef SWAY
+#include "sway.glsl"
 #endif
 #ifdef LOD_FADE
 #include "lod_fade.glsl"
@@ -45,6 +49,9 @@ void main() {
     mat4 model = in_model;
 #endif
     vec4 world = model * vec4(in_position, 1.0);
+#ifdef SWAY
+    world.xyz = sway_vertex(world.xyz, in_model, in_position.y);
+#endif
 #ifdef LOD_FADE
     mat3 basis = mat3(in_model);
     float scale = max(length(basis[0]), max(length(basis[1]), length(basis[2])));

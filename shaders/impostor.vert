@@ -2,7 +2,12 @@
 #include "fog.glsl"
 // Impostors: one quad per far instance, turned about +Y to face the eye, textured from the
 // baked side view nearest the direction the eye sees the instance from. LOD_FADE: dithered
-// in against the mesh's stand-in across a band (see lod_fade.glsl).
+// in against the mesh's stand-in across a band (see lod_fade.glsl). SWAY: the top corners
+// lean with the wind, as the mesh's top does (wind.glsl).
+#ifdef SWAY
+#include "wind.glsl"
+uniform vec2 u_sway;  // the material's sway and flutter (see sway.glsl)
+#endif
 #ifdef LOD_FADE
 #include "lod_fade.glsl"
 flat out vec2 v_lod_fade;
@@ -50,6 +55,10 @@ void main() {
     // Moved towards the eye, the quad is shrunk to keep its size on screen.
     float size = radius * max(1.0 - push / max(length(u_camera_position - centre), 1e-3), 0.5);
     vec3 world = centre + to_eye * push + (right * in_corner.x + vec3(0.0, 1.0, 0.0) * in_corner.y) * size;
+#ifdef SWAY
+    float bend = clamp((world.y - in_origin.y) / (2.0 * radius), 0.0, 1.0);
+    world = sway(world, in_origin, bend, u_sway.x * in_scale, 0.0, 0.0);
+#endif
     v_world_pos = world;
     gl_ClipDistance[0] = dot(vec4(world, 1.0), u_clip_plane);
     v_uv = vec2((view + in_corner.x * 0.5 + 0.5) / u_views, in_corner.y * 0.5 + 0.5);

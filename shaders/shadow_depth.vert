@@ -3,6 +3,9 @@
 #ifdef SKINNED
 #include "skinning.glsl"
 #endif
+#ifdef SWAY
+#include "sway.glsl"
+#endif
 in vec3 in_position;
 in vec2 in_uv;
 in mat4 in_model;
@@ -20,5 +23,9 @@ void main() {
 #else
     mat4 model = in_model;
 #endif
-    gl_Position = u_light_view_projection * (model * vec4(in_position, 1.0));
+    vec4 world = model * vec4(in_position, 1.0);
+#ifdef SWAY
+    world.xyz = sway_vertex(world.xyz, in_model, in_position.y);
+#endif
+    gl_Position = u_light_view_projection * world;
 }

@@ -72,7 +72,13 @@ def test_geometry_is_deterministic_per_seed_and_varies_across_seeds(name):
 def test_pine_tree_is_a_trunk_under_stacked_cones():
     tree = models.pine_tree(2)
     trunk, needles = tree.parts
-    assert trunk.material.name == "bark" and needles.material.name == "needles"
+    assert trunk.material.name == "tree_bark" and needles.material.name == "needles"
+    # Trunk and crown bend as one in the wind: the same lean over the same height.
+    assert (trunk.material.sway, trunk.material.sway_height) == (
+        needles.material.sway,
+        needles.material.sway_height,
+    )
+    assert trunk.material.sway > 0.0
     # Crown is wider than the trunk and sits above it.
     assert np.ptp(needles.mesh.positions[:, 0]) > 5 * np.ptp(trunk.mesh.positions[:, 0])
     assert needles.mesh.positions[:, 1].min() > 0.5

@@ -57,6 +57,18 @@ class Material:
     added on top of its lit colour and not dimmed by shadow: a lamp's glass glows at night.
     ``unlit`` draws the texture times ``base_color`` as it is, with no lighting at all (a
     screen, a sky card, a marker). Both are fogged like the rest and receive no shadows.
+
+    Vegetation: ``sway`` > 0 bends the mesh in the world's ``Wind`` (shaders/wind.glsl) in
+    every pass that draws it (main view, shadows, reflections, impostors). How far a vertex
+    moves is marked by its height: at ``sway_height`` metres above the model's origin (its
+    foot) a vertex leans ``sway`` metres per m/s of wind, below it by the square of the
+    fraction of that height (the foot stays put and a trunk curves), up to 1.5 times it
+    above. Parts of one model (trunk and crown) that share ``sway`` and ``sway_height``
+    bend as one. ``sway_height`` 0 measures from the mesh's lowest point to its top
+    instead: the default for a loaded one-part model. Both scale with the instance.
+    ``flutter`` adds a shake of that many metres per m/s at the reference height, with a
+    phase per instance (leaves, fronds). A material with ``sway`` 0 (the default) draws
+    the plain shaders and costs nothing.
     """
 
     name: str = "default"
@@ -74,6 +86,9 @@ class Material:
     vertex_shadows: bool = False
     emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)
     unlit: bool = False
+    sway: float = 0.0
+    flutter: float = 0.0
+    sway_height: float = 0.0
 
     def __post_init__(self) -> None:
         emissive = tuple(float(v) for v in self.emissive)
@@ -87,6 +102,10 @@ class Material:
             raise ValueError(f"material {self.name!r}: specular_channel must be r, g, b or a")
         if self.atlas_rows < 1:
             raise ValueError(f"material {self.name!r}: atlas_rows must be at least 1")
+        for knob in ("sway", "flutter", "sway_height"):
+            value = getattr(self, knob)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"material {self.name!r}: {knob} must be >= 0, got {value}")
         if not 0.0 <= self.alpha_cutoff < 1.0:
             raise ValueError(f"material {self.name!r}: alpha_cutoff must be in [0, 1)")
         if self.normal_map is not None and self.texture is not None:

@@ -39,7 +39,10 @@ class Emitter:
     along ``direction`` within ``cone`` degrees of it, from a point or from inside the
     ``volume`` ("box": half extents ``extent``; "sphere": radius ``extent[0]``). ``gravity``
     scales 9.81 m/s^2 downwards (negative rises, like smoke); ``drag`` (1/s) slows them by
-    exp(-drag * dt) a step. ``size`` (metres across) is scaled by ``size_over_life``,
+    exp(-drag * dt) a step. ``wind`` (1/s) is how fast a particle takes up the world's
+    ``Wind`` across the ground: its horizontal velocity closes on the wind's there by a
+    fraction 1 - exp(-wind * dt) a step (0: the wind does not touch it). ``size``
+    (metres across) is scaled by ``size_over_life``,
     ``color_over_life`` gives RGBA multipliers (sRGB colour, alpha), ``rotation`` and
     ``spin`` are degrees and degrees a second. ``texture`` is an atlas of ``atlas`` (rows,
     columns) frames played over each life, blending neighbouring frames. ``blend`` is
@@ -58,6 +61,7 @@ class Emitter:
     extent: tuple[float, float, float] = (0.0, 0.0, 0.0)
     gravity: float = 0.0
     drag: float = 0.0
+    wind: float = 0.0
     size: tuple[float, float] = (0.3, 0.5)
     size_over_life: Curve = field(default_factory=lambda: Curve.constant(1.0))
     rotation: tuple[float, float] = (0.0, 360.0)
@@ -92,6 +96,8 @@ class Emitter:
             raise ValueError(f"emitter volume must be one of {VOLUMES}, got {self.volume!r}")
         if self.blend not in BLENDS:
             raise ValueError(f"emitter blend must be one of {BLENDS}, got {self.blend!r}")
+        if not (math.isfinite(self.wind) and self.wind >= 0.0):
+            raise ValueError(f"emitter wind must be >= 0 (1/s), got {self.wind!r}")
         if min(self.extent) < 0.0:
             raise ValueError(f"emitter extent must not be negative, got {self.extent!r}")
         direction = np.asarray(self.direction, dtype=np.float64)

@@ -22,6 +22,7 @@ from engine.frame.impostors import ImpostorDraw
 from engine.frame.particles import ParticleDraw
 from engine.frame.terrain import TerrainDraws
 from engine.frame.water import WaterFrame
+from engine.frame.wind import WindFrame
 from engine.resources import Environment
 
 MAX_POINT_LIGHTS = 4
@@ -191,6 +192,8 @@ class RenderQueue:
     sky: SkyDraw | None = None
     # Water tiles in view and their reflections (see engine.systems.water); None: no water.
     water: WaterFrame | None = None
+    # The wind that sways vegetation (see engine.frame.wind); None: still air, nothing sways.
+    wind: WindFrame | None = None
     # The interface, drawn over everything (see engine.systems.gui); never in reflections.
     gui: GuiFrame = field(default_factory=GuiFrame)
     # The GUI's preview windows' scenes (see engine.systems.previews).

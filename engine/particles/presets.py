@@ -121,7 +121,8 @@ def smoke(seed: int = 0, scale: float = 1.0, drift: tuple[float, float] = (0.25,
     """Smoke above a fire: grey puffs rising slowly, spreading and drifting, lit by the hour.
 
     Buoyancy (negative gravity) against drag holds them near 0.5 m/s up; ``drift`` (x, z)
-    tilts their start, so the column leans downwind before drag rights it. Each lives
+    tilts their start; in a world with a ``Wind`` the puffs take it up (``wind``), so the
+    column bends downwind with the trees. Each lives
     3-6 s, growing from about half a metre to nearly three times that, its alpha from 0.5
     to nothing.
     """
@@ -137,6 +138,7 @@ def smoke(seed: int = 0, scale: float = 1.0, drift: tuple[float, float] = (0.25,
         extent=(0.15 * scale, 0.0, 0.0),
         gravity=-0.03 * scale,
         drag=0.5,
+        wind=0.4,
         size=(0.5 * scale, 0.8 * scale),
         size_over_life=SMOKE_SIZE,
         rotation=(0.0, 360.0),
@@ -199,7 +201,8 @@ def falling_leaves(
     crown's centre ``height`` metres above the ground.
 
     Each spawns in a box ``area`` (half x, half z) wide and half a metre deep, drifts out a
-    little and falls slowly (light gravity, strong drag: about 0.6 m/s), spinning; it lives
+    little and falls slowly (light gravity, strong drag: about 0.6 m/s), spinning, carried
+    by the world's ``Wind`` where there is one; it lives
     about as long as the fall to the ground takes, fading in its last tenth. Lit and
     alpha-blended, with clean-cut edges. ``rate`` leaves a second in all.
     """
@@ -219,6 +222,7 @@ def falling_leaves(
             extent=(area[0], depth, area[1]),
             gravity=LEAF_GRAVITY,
             drag=LEAF_DRAG,
+            wind=1.2,
             size=(0.18, 0.28),
             rotation=(0.0, 360.0),
             spin=(-120.0, 120.0),

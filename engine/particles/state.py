@@ -15,6 +15,7 @@ import numpy as np
 
 if TYPE_CHECKING:
     from engine.components.particles import Emitter
+    from engine.wind import Wind
 
 GRAVITY = 9.81  # m/s^2, scaled by each emitter's gravity factor
 _FIELDS = {"position": 3, "velocity": 3, "age": 0, "life": 0, "size": 0, "rotation": 0, "spin": 0}
@@ -59,12 +60,21 @@ class ParticleState:
         self.carry = 0.0
 
 
-def step_emitter(emitter: Emitter, world: np.ndarray, dt: float) -> None:
+def step_emitter(
+    emitter: Emitter,
+    world: np.ndarray,
+    dt: float,
+    wind: Wind | None = None,
+    time: float = 0.0,
+) -> None:
     """Age, kill, move and spawn one emitter's particles by ``dt`` seconds; ``world`` is the
-    emitter's world matrix (4x4), where new particles start."""
+    emitter's world matrix (4x4), where new particles start; ``wind`` (the field at ``time``)
+    pushes those of an emitter that takes it."""
     state = emitter.state
     if state.count:
         _integrate(emitter, state, dt)
+        if wind is not None and emitter.wind > 0.0 and state.count:
+            _blow(emitter, state, dt, wind, time)
     wanted = emitter.burst
     emitter.burst = 0
     if emitter.emitting:
@@ -98,6 +108,16 @@ def _integrate(emitter: Emitter, state: ParticleState, dt: float) -> None:
     state.alive("position")[:] += velocity * dt
     if emitter.spin != (0.0, 0.0):
         state.alive("rotation")[:] += state.alive("spin") * dt
+
+
+def _blow(emitter: Emitter, state: ParticleState, dt: float, wind: Wind, time: float) -> None:
+    """Horizontal velocity closes on the wind's where each particle is: the same field
+    that sways the trees, so smoke and leaves lean their way at the same place."""
+    velocity = state.alive("velocity")
+    air = wind.at(state.alive("position")[:, [0, 2]], time)
+    take = 1.0 - math.exp(-emitter.wind * dt)
+    velocity[:, 0] += (air[:, 0] - velocity[:, 0]) * take
+    velocity[:, 2] += (air[:, 1] - velocity[:, 2]) * take
 
 
 def _spawn(emitter: Emitter, state: ParticleState, n: int, world: np.ndarray) -> None:

@@ -38,6 +38,9 @@ class GpuMesh:
         self.ibo = ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
         self.index_count = len(mesh.indices)
         self.bounds = mesh.bounds()  # (centre, radius) in mesh space, for the LOD cross-fade
+        heights = mesh.positions[:, 1] if len(mesh.positions) else np.zeros(1)
+        low, high = float(heights.min()), float(heights.max())
+        self.heights = (low, max(high - low, 1e-3))  # lowest y and height, for sway
         self.skin = None
         if mesh.joints is not None and mesh.weights is not None:
             skin = np.hstack([mesh.joints, skin_weights(mesh.weights)]).astype(np.float32)

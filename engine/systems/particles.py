@@ -15,7 +15,9 @@ from engine.components.particles import Emitter
 from engine.components.transform import Transform
 from engine.math.transforms import compose_matrices
 from engine.particles.state import step_emitter
+from engine.resources import Clock
 from engine.systems.base import System
+from engine.wind import Wind
 from engine.world import World
 
 _IDENTITY = np.eye(4)
@@ -34,11 +36,16 @@ def emitter_matrix(transform: Transform | None) -> np.ndarray:
 
 class ParticleSystem(System):
     """Steps every Emitter's particles each fixed step (spawn at the emitter, age, move,
-    remove the dead), as arrays; the particle draws are extracted from them per frame."""
+    remove the dead), as arrays, pushed by the world's Wind where an emitter takes it; the
+    particle draws are extracted from them per frame."""
 
     stage = "particle"
 
     def update(self, world: World, dt: float) -> None:
+        wind = world.try_resource(Wind)
+        if wind is not None and wind.strength <= 0.0:
+            wind = None
+        clock = world.try_resource(Clock) or Clock()
         for entity, emitter in world.get_component(Emitter):
             place = emitter_matrix(world.try_component(entity, Transform))
-            step_emitter(emitter, place, dt)
+            step_emitter(emitter, place, dt, wind, clock.time)

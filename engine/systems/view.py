@@ -13,11 +13,13 @@ from engine.components.transform import Transform
 from engine.frame.builder import FrameBuilder
 from engine.frame.detail import DetailSettings
 from engine.frame.queue import CameraView
+from engine.frame.wind import WindFrame
 from engine.lights import gather_lights
 from engine.math.matrices import perspective, view_from_world
 from engine.quality import QualitySettings
-from engine.resources import Environment, Viewport
+from engine.resources import Clock, Environment, Viewport
 from engine.systems.base import ExtractionSystem
+from engine.wind import Wind
 from engine.world import World
 
 log = logging.getLogger("engine")
@@ -44,13 +46,15 @@ class ViewSystem(ExtractionSystem):
         elif not self._warned:
             self._warned = True
             log.warning("%s", problem)
+        quality = world.try_resource(QualitySettings) or QualitySettings()
         frame.write(
             camera=camera_view(world, entity),
             lights=gather_lights(world, env.ambient),
             fog_color=env.fog_color,
             fog_density=env.fog_density,
             fog_gradient=env.fog_gradient,
-            detail=DetailSettings.of(world.try_resource(QualitySettings) or QualitySettings()),
+            detail=DetailSettings.of(quality),
+            wind=wind_frame(world, quality),
         )
 
 
@@ -72,3 +76,13 @@ def camera_view(world: World, entity: int | None = None) -> CameraView:
         near=cam.near,
         far=cam.far,
     )
+
+
+def wind_frame(world: World, quality: QualitySettings) -> WindFrame | None:
+    """The wind section: the world's Wind at the simulated time, or None where nothing
+    sways (no Wind, a calm one, or sway off in the quality settings)."""
+    wind = world.try_resource(Wind)
+    if wind is None or wind.strength <= 0.0 or not quality.sway:
+        return None
+    clock = world.try_resource(Clock) or Clock()
+    return WindFrame(wind.uniforms(clock.time), quality.sway_shadows)

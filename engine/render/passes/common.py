@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from engine.assets.mesh import Material
 from engine.color import srgb_to_linear
 from engine.frame.queue import MAX_POINT_LIGHTS, Batch, Lights, RenderQueue
 
@@ -133,6 +134,7 @@ def frame_uniforms(queue: RenderQueue) -> FrameUniforms:
         ("u_fog_density", _floats(queue.fog_density)),
         ("u_fog_gradient", _floats(queue.fog_gradient)),
         ("u_clip_plane", _floats(*queue.clip_plane)),
+        *wind_uniforms(queue),
     )
     return FrameUniforms(values, lights, nearest_lights(lights, cam.position))
 
@@ -203,3 +205,40 @@ def bind_lod_fade(renderer, program: moderngl.Program, batch: Batch, fraction: f
     set_uniform(program, "u_lod_edges", lod_fade_edges(*batch.fade, fraction))
     centre, radius = renderer.gpu_mesh(batch.mesh).bounds
     set_uniform(program, "u_bounds", (*(float(v) for v in centre), float(radius)))
+
+
+def wind_uniforms(queue: RenderQueue) -> tuple[tuple[str, bytes], ...]:
+    """The wind field's uniforms as bytes (none in still air: no program reads them)."""
+    if queue.wind is None:
+        return ()
+    return tuple((name, _floats(*values)) for name, values in queue.wind.uniforms)
+
+
+def sways(material: Material, queue: RenderQueue) -> bool:
+    """Whether a material's draws bend this frame: it sways and the air moves."""
+    return material.sway > 0.0 and queue.wind is not None
+
+
+def sway_defines(material: Material, queue: RenderQueue) -> dict[str, int]:
+    """The SWAY variant for a swaying material in moving air; still draws keep the plain
+    shader, so a calm frame or a rock pays nothing for the wind."""
+    return {"SWAY": 1} if sways(material, queue) else {}
+
+
+def bind_sway(renderer, program: moderngl.Program, batch: Batch, queue: RenderQueue) -> None:
+    """Give a SWAY program the batch material's sway and its full mesh's height span (both
+    levels of detail bend alike)."""
+    if sways(batch.material, queue):
+        write_sway(renderer, program, batch)
+
+
+def write_sway(renderer, program: moderngl.Program, batch: Batch) -> None:
+    """``u_sway`` (sway, flutter) and ``u_sway_span`` (the height bending is measured
+    from and over: the material's, or its full mesh's lowest point and height)."""
+    material = batch.material
+    set_uniform(program, "u_sway", (material.sway, material.flutter))
+    if material.sway_height > 0.0:
+        span = (0.0, material.sway_height)
+    else:
+        span = renderer.gpu_mesh(batch.mesh).heights
+    set_uniform(program, "u_sway_span", span)

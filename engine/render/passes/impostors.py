@@ -12,10 +12,10 @@ import math
 import moderngl
 import numpy as np
 
-from engine.frame.detail import DetailSettings
+from engine.frame.impostors import ImpostorDraw
 from engine.frame.queue import RenderQueue
 from engine.render.passes.base import RenderPass
-from engine.render.passes.common import PassUniforms, lod_fade_edges, set_uniform
+from engine.render.passes.common import PassUniforms, lod_fade_edges, set_uniform, sway_defines
 from engine.render.quads import InstancedQuads
 
 ALBEDO_UNIT, NORMAL_UNIT = 0, 1
@@ -41,7 +41,7 @@ class ImpostorPass(RenderPass):
         uniforms = PassUniforms(queue)
         try:
             for draw, impostor in zip(queue.impostors, baked, strict=True):
-                program = self._program(renderer, uniforms, draw.fade_from, queue.detail)
+                program = self._program(renderer, uniforms, draw, queue)
                 set_uniform(program, "u_centre", tuple(float(v) for v in impostor.centre))
                 set_uniform(program, "u_radius", float(impostor.radius))
                 set_uniform(program, "u_views", float(impostor.views))
@@ -54,11 +54,16 @@ class ImpostorPass(RenderPass):
 
     @staticmethod
     def _program(
-        renderer, uniforms: PassUniforms, fade_from: float | None, detail: DetailSettings
+        renderer, uniforms: PassUniforms, draw: ImpostorDraw, queue: RenderQueue
     ) -> moderngl.Program:
-        """The impostor shader, dithered in past ``fade_from`` for a band's instances."""
+        """The impostor shader, dithered in past ``fade_from`` for a band's instances and
+        leaning with the wind where the material sways."""
+        fade_from, detail = draw.fade_from, queue.detail
         fading = {"LOD_FADE": 1} if fade_from is not None else {}
+        fading |= sway_defines(draw.material, queue)
         program = renderer.shaders.get("impostor", POINT_LIGHTS=0, SPECULAR=0, **fading)
+        if "SWAY" in fading:
+            set_uniform(program, "u_sway", (draw.material.sway, draw.material.flutter))
         if uniforms.first_use(program):
             set_uniform(program, "u_push", PUSH)
             set_uniform(program, "u_albedo", ALBEDO_UNIT)

@@ -24,7 +24,10 @@ from engine.render.passes.common import (
     set_matrix,
     set_uniform,
     skinning_defines,
+    wind_uniforms,
     write_array,
+    write_bytes,
+    write_sway,
 )
 
 SHADOW_UNIT = 3
@@ -74,6 +77,7 @@ class ShadowPass(RenderPass):
         self.redrawn = 0  # cascades whose still casters were drawn in the last frame
         self.moved = 0  # cascades whose movers alone were drawn again
         self.triangles = 0  # and the triangles they drew
+        self._wind: tuple[tuple[str, bytes], ...] = ()  # the field, when casters sway
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         self.redrawn = self.moved = self.triangles = 0
@@ -87,8 +91,13 @@ class ShadowPass(RenderPass):
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.polygon_offset = POLYGON_OFFSET
         stand_ins = queue.detail.stand_ins
+        wind = queue.wind
+        self._wind = wind_uniforms(queue) if wind is not None and wind.shadows else ()
         signatures = [
-            ((_signature(cascade, cascade.casters), stand_ins), _versions(cascade.movers))
+            (
+                (_signature(cascade, cascade.casters, self._wind), stand_ins),
+                _versions(cascade.movers),
+            )
             for cascade in frame.cascades
         ]
         if signatures != self._signatures:
@@ -188,7 +197,14 @@ class ShadowPass(RenderPass):
         for batch in batches:
             cutout = batch.material.alpha_cutoff > 0.0
             defines = {"ALPHA_TEST": 1} if cutout else {}
+            swaying = bool(self._wind) and batch.material.sway > 0.0
+            if swaying:
+                defines["SWAY"] = 1
             program = renderer.shaders.get("shadow_depth", **defines, **skinning_defines(batch))
+            if swaying:
+                for name, data in self._wind:
+                    write_bytes(program, name, data)
+                write_sway(renderer, program, batch)
             set_matrix(program, "u_light_view_projection", cascade.view_projection)
             bind_palette(renderer, program, batch)
             set_uniform(program, "u_atlas_rows", batch.material.atlas_rows)
@@ -297,8 +313,11 @@ def fade_ramp(distance: float, fade: float) -> tuple[float, float]:
     return 1.0 / span, 1.0 - distance / span
 
 
-def _signature(cascade: ShadowCascade, batches: list[Batch]) -> tuple:
-    return (cascade.view_projection.tobytes(), _versions(batches))
+def _signature(cascade: ShadowCascade, batches: list[Batch], wind: tuple = ()) -> tuple:
+    """What a cascade's still casters look like: its box, their versions and, where one
+    of them sways in moving air, the wind field now (so it is redrawn as they bend)."""
+    swaying = wind and any(b.material.sway > 0.0 for b in batches)
+    return (cascade.view_projection.tobytes(), _versions(batches), wind if swaying else ())
 
 
 def _versions(batches: list[Batch]) -> tuple:

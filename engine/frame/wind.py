@@ -1,0 +1,19 @@
+"""The frame's wind section: the field's uniforms, as plain data the passes write.
+
+Written by the view system from the world's ``Wind`` resource and ``Clock``; ``None`` in the
+queue when there is no wind (no resource, a calm one, or sway turned off in the quality
+settings), so every pass draws its still variant and pays nothing for it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class WindFrame:
+    """What ``shaders/wind.glsl`` reads (see ``engine.wind.Wind.uniforms``) and whether the
+    shadow casters sway too (``shadows``: their cascades are redrawn each frame)."""
+
+    uniforms: tuple[tuple[str, tuple[float, ...]], ...]
+    shadows: bool = True
