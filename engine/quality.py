@@ -46,7 +46,9 @@ class QualitySettings:
 
     ``sway``: vegetation whose material sways bends in the world's ``Wind`` (off: still,
     the plain shaders); ``sway_shadows``: its shadows sway too, which redraws the shadow
-    cascades holding swaying casters every frame instead of when something moved.
+    cascades holding swaying casters every frame instead of when something moved
+    (``"auto"``: on a GPU; off on a CPU rasteriser, where the demo's redraws cost about
+    25 ms a frame at 1280x720 and still shadows under swaying trees are hard to tell).
     """
 
     render_scale: RenderScale = AUTO
@@ -63,7 +65,7 @@ class QualitySettings:
     ground_sharpness: float = -0.75
     water_reflections: bool = True
     sway: bool = True
-    sway_shadows: bool = True
+    sway_shadows: bool | Literal["auto"] = AUTO
 
     def __post_init__(self) -> None:
         self.validate()
@@ -90,6 +92,8 @@ class QualitySettings:
         for name in ("lod_distance", "impostor_distance"):
             if math.isnan(getattr(self, name)) or getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0 (inf: never), got {getattr(self, name)}")
+        if self.sway_shadows not in (True, False, AUTO):
+            raise ValueError(f"sway_shadows must be True, False or 'auto': {self.sway_shadows!r}")
         if not 0.0 <= self.lod_fade_fraction < 1.0:
             raise ValueError(f"lod_fade_fraction must be in [0, 1), got {self.lod_fade_fraction}")
 

@@ -6,10 +6,11 @@ import pytest
 
 from engine.assets.shapes import box
 from engine.components import MeshRenderer, Transform
+from engine.quality import QualitySettings
 from engine.render.shaders import create_program
 from engine.resources import Clock
 from engine.wind import Wind
-from tests.gl_scene import Frames, lit_world, model
+from tests.gl_scene import Frames, lit_world, model, top_down_scene
 
 pytestmark = pytest.mark.gl
 
@@ -33,9 +34,9 @@ def _frames_a_second_apart(ctx, wind: Wind | None, sway: float = 0.15, casts: bo
 
 
 def test_vegetation_pixels_change_in_the_wind(ctx):
-    first, second = _frames_a_second_apart(ctx, Wind(strength=6.0, gustiness=1.0))
+    first, second = _frames_a_second_apart(ctx, Wind(strength=8.0, gustiness=1.0))
     changed = np.abs(first - second).max(axis=2) > 8
-    assert changed.sum() > 20
+    assert changed.sum() > 10
 
 
 @pytest.mark.parametrize("wind", [None, Wind(strength=0.0)], ids=["no wind", "calm"])
@@ -65,3 +66,28 @@ def test_the_swaying_post_leans_downwind(ctx):
 @pytest.mark.parametrize("name", ["entity", "shadow_depth", "impostor"])
 def test_sway_variants_compile(ctx, name):
     create_program(ctx, name, defines={"SWAY": 1}).release()
+
+
+@pytest.mark.parametrize("sway_shadows", [True, False])
+def test_swaying_shadows_redraw_their_cascades_each_frame(ctx, sway_shadows):
+    """A post's shadow seen from above: with sway_shadows its cascades are drawn again as
+    the wind moves and the shadow moves; without, they are kept and the shadow is still."""
+    world, _ = top_down_scene(
+        sun=(1.0, -0.6, 0.0), settings=QualitySettings(sway_shadows=sway_shadows)
+    )
+    world.set_resource(Wind(direction=(0.0, 1.0), strength=8.0, gustiness=1.0))
+    post = model(box(0.3, 3.0, 0.3), (0.8, 0.3, 0.2), sway=0.15)
+    world.create_entity(Transform(position=(-2.0, 0.0, 0.0)), MeshRenderer(post))
+    frames = Frames(ctx, world)
+    try:
+        shadow = frames.renderer.pass_named("shadow")
+        shots = []
+        for time in (2.0, 3.0):
+            world.resource(Clock).time = time
+            shots.append(frames.render(np.int16))
+        redrawn = shadow.redrawn
+    finally:
+        frames.close()
+    shadow_side = np.abs(shots[0] - shots[1])[:, 64:].max(axis=2) > 8  # +x of the post's foot
+    assert (redrawn > 0) == sway_shadows
+    assert (shadow_side.sum() > 10) == sway_shadows

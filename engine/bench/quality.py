@@ -45,6 +45,8 @@ def knobs(reference_scale: float) -> list[Knob]:
         Knob("ground_sharpness 0", QualitySettings, {"ground_sharpness": 0.0}),
         Knob("water_reflections off", QualitySettings, {"water_reflections": False}),
         Knob("lod_fade_fraction 0", QualitySettings, {"lod_fade_fraction": 0.0}),
+        Knob("sway off", QualitySettings, {"sway": False}),
+        Knob("sway_shadows off", QualitySettings, {"sway_shadows": False}),
         Knob(
             "lod and impostor distances x2",
             QualitySettings,

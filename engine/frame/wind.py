@@ -8,12 +8,14 @@ settings), so every pass draws its still variant and pays nothing for it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 
 @dataclass(frozen=True, slots=True)
 class WindFrame:
     """What ``shaders/wind.glsl`` reads (see ``engine.wind.Wind.uniforms``) and whether the
-    shadow casters sway too (``shadows``: their cascades are redrawn each frame)."""
+    shadow casters sway too (``shadows``: their cascades are redrawn each frame; ``"auto"``:
+    on a GPU, not on a CPU rasteriser, which the render side knows)."""
 
     uniforms: tuple[tuple[str, tuple[float, ...]], ...]
-    shadows: bool = True
+    shadows: bool | Literal["auto"] = "auto"

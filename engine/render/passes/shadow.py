@@ -91,8 +91,7 @@ class ShadowPass(RenderPass):
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.polygon_offset = POLYGON_OFFSET
         stand_ins = queue.detail.stand_ins
-        wind = queue.wind
-        self._wind = wind_uniforms(queue) if wind is not None and wind.shadows else ()
+        self._wind = wind_uniforms(queue) if _sway_shadows(renderer, queue) else ()
         signatures = [
             (
                 (_signature(cascade, cascade.casters, self._wind), stand_ins),
@@ -311,6 +310,14 @@ def fade_ramp(distance: float, fade: float) -> tuple[float, float]:
     shadow distance (and past 1 beyond it): one multiply-add a pixel instead of a division."""
     span = max(distance * fade, 1e-3)
     return 1.0 / span, 1.0 - distance / span
+
+
+def _sway_shadows(renderer, queue: RenderQueue) -> bool:
+    """Whether swaying casters bend in the maps this frame (see QualitySettings.sway_shadows)."""
+    wind = queue.wind
+    if wind is None or wind.shadows is False:
+        return False
+    return wind.shadows is True or not is_software_renderer(renderer.ctx)
 
 
 def _signature(cascade: ShadowCascade, batches: list[Batch], wind: tuple = ()) -> tuple:
