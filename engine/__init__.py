@@ -21,6 +21,7 @@ from engine.components import (
     DirectionalLight,
     Emitter,
     FreeFlyController,
+    Grass,
     GuiButton,
     GuiGroup,
     GuiImage,
@@ -66,6 +67,7 @@ from engine.systems.character import CharacterSystem
 from engine.systems.chase import ChaseCameraSystem
 from engine.systems.daynight import DayNightSystem
 from engine.systems.flicker import FlickerSystem
+from engine.systems.grass import GrassSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.particles import ParticleSystem
@@ -117,6 +119,8 @@ __all__ = [
     "FlickerLight",
     "FlickerSystem",
     "FreeFlyController",
+    "Grass",
+    "GrassSystem",
     "GuiButton",
     "GuiGroup",
     "GuiImage",

@@ -331,6 +331,7 @@ class App:
         self.stats.draw_calls, self.stats.triangles = draw.draw_calls, draw.triangles
         self.stats.vertices = draw.vertices
         self.stats.culled_batches = queue.culled_batches
+        self.stats.grass_blades = queue.grass.blades if queue.grass is not None else 0
         self.stats.errors.extend(draw.errors)  # a failing pass's first error, as a system's
         for name, ms in draw.passes_ms.items():
             self.stats.passes_ms[name].append(ms)

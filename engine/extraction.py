@@ -15,6 +15,7 @@ from engine.schedule import SystemList
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem
 from engine.systems.batches import BatchSystem
+from engine.systems.grass import GrassSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.previews import PreviewSystem
@@ -86,6 +87,7 @@ def default_extraction() -> ExtractionSchedule:
             BatchSystem(),
             SkinnedSystem(),
             TerrainSystem(),
+            GrassSystem(),
             SkySystem(),
             ParticleRenderSystem(),
             ShadowSystem(),

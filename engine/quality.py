@@ -49,6 +49,10 @@ class QualitySettings:
     cascades holding swaying casters every frame instead of when something moved
     (``"auto"``: on a GPU; off on a CPU rasteriser, where the demo's redraws cost about
     25 ms a frame at 1280x720 and still shadows under swaying trees are hard to tell).
+
+    ``grass_density``: blades a square metre, near the camera, on terrains with a Grass
+    (0: none); ``grass_distance``: metres they reach, thinning out from a quarter of it.
+    The defaults suit a CPU rasteriser; a GPU takes 150 and 40 (over 200,000 blades).
     """
 
     render_scale: RenderScale = AUTO
@@ -66,6 +70,8 @@ class QualitySettings:
     water_reflections: bool = True
     sway: bool = True
     sway_shadows: bool | Literal["auto"] = AUTO
+    grass_density: float = 12.0
+    grass_distance: float = 30.0
 
     def __post_init__(self) -> None:
         self.validate()
@@ -92,6 +98,10 @@ class QualitySettings:
         for name in ("lod_distance", "impostor_distance"):
             if math.isnan(getattr(self, name)) or getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0 (inf: never), got {getattr(self, name)}")
+        for name in ("grass_density", "grass_distance"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {value}")
         if self.sway_shadows not in (True, False, AUTO):
             raise ValueError(f"sway_shadows must be True, False or 'auto': {self.sway_shadows!r}")
         if not 0.0 <= self.lod_fade_fraction < 1.0:

@@ -85,6 +85,7 @@ class FrameStats:
     triangles: int = 0
     vertices: int = 0
     culled_batches: int = 0
+    grass_blades: int = 0  # blades drawn in the last frame
     errors: list[str] = field(default_factory=list)
 
     @property
@@ -113,6 +114,7 @@ class FrameStats:
             "triangles": self.triangles,
             "vertices": self.vertices,
             "culled_batches": self.culled_batches,
+            "grass_blades": self.grass_blades,
             "systems_ms": {name: _median(v) for name, v in self.systems_ms.items()},
             "errors": list(self.errors),
         }

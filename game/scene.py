@@ -25,6 +25,7 @@ from engine.components import (
     Sky,
     Transform,
 )
+from engine.components.grass import Grass
 from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
@@ -162,7 +163,7 @@ def populate(
     if world.try_resource(Wind) is None:  # a breeze from the west: trees, smoke, leaves
         world.set_resource(Wind(direction=(1.0, 0.3), strength=WIND_SPEED, gustiness=0.6))
     land = build_land(seed, terrain_size)
-    world.create_entity(land.terrain)
+    world.create_entity(land.terrain, Grass(seed=seed))  # blades where the ground is grass
     rules = _rules(land)
     kinds = (
         (models.pine_tree, pop.pines, (0.8, 1.4), "tree"),

@@ -15,6 +15,7 @@ from engine.components.audio import Sound
 from engine.components.camera import Camera, FreeFlyController, OrbitController
 from engine.components.character import CharacterController, ChaseCamera
 from engine.components.collider import Collider
+from engine.components.grass import Grass
 from engine.components.gui import (
     GuiButton,
     GuiGroup,
@@ -42,6 +43,7 @@ __all__ = [
     "DirectionalLight",
     "Emitter",
     "FreeFlyController",
+    "Grass",
     "GuiButton",
     "GuiGroup",
     "GuiImage",

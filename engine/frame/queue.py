@@ -17,6 +17,7 @@ import numpy as np
 from engine.assets.cubemap import CubeMapData
 from engine.assets.mesh import Material, MeshData
 from engine.frame.detail import DetailSettings
+from engine.frame.grass import GrassFrame
 from engine.frame.gui import GuiFrame, PreviewView
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.particles import ParticleDraw
@@ -188,6 +189,8 @@ class RenderQueue:
     clip_plane: np.ndarray = field(default_factory=lambda: np.array([0, 0, 0, 1], np.float32))
     # Terrain chunks inside the camera's frustum, nearest first (see engine.systems.terrain).
     terrain: TerrainDraws = field(default_factory=TerrainDraws)
+    # Grass blades on the terrain near the camera (see engine.systems.grass); None: none.
+    grass: GrassFrame | None = None
     shadows: ShadowFrame | None = None
     sky: SkyDraw | None = None
     # Water tiles in view and their reflections (see engine.systems.water); None: no water.

@@ -41,6 +41,7 @@ FRAME_STAGES: tuple[str, ...] = (
     "batches",
     "skinned",
     "terrain",
+    "grass",
     "sky",
     "particle_draws",
     "shadow",
@@ -68,9 +69,9 @@ class Stage:
 
     An :class:`ExtractionSystem` takes one of FRAME_STAGES, run in this order once per
     rendered frame: ``"input"`` (before the frame's fixed steps: GUI hit tests and typing),
-    then ``"view"``, ``"batches"`` (the default), ``"skinned"``, ``"terrain"``, ``"sky"``,
-    ``"particle_draws"``, ``"shadow"``, ``"water"``, ``"gui"``. An unknown stage is refused when
-    the system is added.
+    then ``"view"``, ``"batches"`` (the default), ``"skinned"``, ``"terrain"``, ``"grass"``,
+    ``"sky"``, ``"particle_draws"``, ``"shadow"``, ``"water"``, ``"gui"``. An unknown stage is
+    refused when the system is added.
     """
 
     def __init__(self, value: str) -> None:
@@ -147,8 +148,8 @@ class ExtractionSystem(_Named):
 
     ``stage`` (a class attribute, a string) is one of ``FRAME_STAGES``, run in this order:
     "input" (before the frame's fixed steps: GUI hit tests, focus and typing), then "view",
-    "batches" (the default), "skinned", "terrain", "sky", "particle_draws", "shadow", "water",
-    "gui".
+    "batches" (the default), "skinned", "terrain", "grass", "sky", "particle_draws", "shadow",
+    "water", "gui".
     """
 
     stage: ClassVar[str] = Stage("batches")  # type: ignore[assignment]

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from engine.render.passes.base import RenderPass
 from engine.render.passes.entities import EntityPass
+from engine.render.passes.grass import GrassPass
 from engine.render.passes.gui import GuiPass
 from engine.render.passes.impostors import ImpostorPass
 from engine.render.passes.particles import ParticlePass
@@ -32,7 +33,7 @@ def default_passes() -> dict[str, list[RenderPass]]:
     """A fresh set of passes per stage, in drawing order."""
     return {
         "pre": [ShadowPass(), WaterReflectionPass(), PreviewPass()],
-        "scene": [EntityPass(), ImpostorPass(), TerrainPass(), SkyPass()],
+        "scene": [EntityPass(), ImpostorPass(), TerrainPass(), GrassPass(), SkyPass()],
         "surface": [WaterRefractionPass(), WaterPass()],
         "transparent": [ParticlePass()],
         "post": [UpscalePass()],
