@@ -1,6 +1,6 @@
 #version 330 core
-// Grass blades, instanced: one tapered strip (in_local: x across -0.5..0.5, y root to tip
-// 0..1) per blade root. Thinned with distance by rank (a blade past its share shrinks to
+// Grass blades, instanced: one triangle (in_local: x across -0.5..0.5, y root to tip 0..1)
+// per blade root. Thinned with distance by rank (a blade past its share shrinks to
 // nothing), pushed aside round up to four characters, and bent by the wind (SWAY, see
 // wind.glsl). SHADOW_CASCADES with SHADOW_VERTEX: the sun's visibility looked up per vertex.
 #include "fog.glsl"
