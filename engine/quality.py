@@ -70,7 +70,7 @@ class QualitySettings:
     water_reflections: bool = True
     sway: bool = True
     sway_shadows: bool | Literal["auto"] = AUTO
-    grass_density: float = 6.0
+    grass_density: float = 4.0
     grass_distance: float = 30.0
 
     def __post_init__(self) -> None:

@@ -6,7 +6,8 @@ script them from the demo's land, models and interface, each with its camera on 
 - ``thesis``: the seed's scene: over 40,000 entity vertices (pines, broadleaves, rocks,
   bushes, ferns, a walking hiker, the campfire), the demo's land at 128 x 128 cells, the
   campfire's flames, smoke and sparks, the lake with its reflection and refraction, shadows,
-  the day sky and a GUI stats label. The camera circles the lake, looking across it.
+  the day sky and a GUI stats label, grass on the land and the demo's breeze swaying the
+  vegetation. The camera circles the lake, looking across it.
 - ``forest``: ``entities`` trees of FOREST_TREE_VERTICES vertices (each with a coarse
   stand-in for its crown) spread over a 600 m square of flat grass, the camera turning on
   the spot at its centre; :func:`engine.bench.presets.run_forest` measures it against the
@@ -41,17 +42,19 @@ from engine.bench.presets import (
     simulate_seconds,
 )
 from engine.components import Camera, DirectionalLight, Emitter, MeshRenderer, Sky, Transform
+from engine.components.grass import Grass
 from engine.instances import place_instances
 from engine.resources import Environment
 from engine.sky import sky_cubemaps
 from engine.systems.daynight import set_time
 from engine.terrain import ScatterRule, height_at, scatter_entities
+from engine.wind import Wind
 from game import character, models
 from game.campfire import add_campfire
 from game.hikers import add_hikers
 from game.interface.look import style
 from game.lake import add_lake
-from game.scene import FOG_DENSITY
+from game.scene import FOG_DENSITY, WIND_SPEED
 from game.terrain import PATH_POINTS, build_land
 
 THESIS_SEED = 0
@@ -109,7 +112,8 @@ def build_thesis(app: App) -> dict:
     env.fog_color, env.fog_density, env.ambient = (0.62, 0.74, 0.86), FOG_DENSITY, 0.12
     land = build_land(seed, THESIS_TERRAIN)
     terrain = land.terrain
-    world.create_entity(terrain)
+    world.create_entity(terrain, Grass(seed=seed))
+    world.set_resource(Wind(direction=(1.0, 0.3), strength=WIND_SPEED, gustiness=0.6))
     lake_x, lake_z = land.lake_centre
     campfire = (-2.6, -4.5)
 

@@ -1,8 +1,9 @@
 """Grass: a scene pass after the terrain, each tile of blades one instanced draw of a
 triangle, the blades' share thinned by distance.
 
-Each tile's blades are uploaded once into a buffer kept while the tile is in the frame
-(``GrassTileDraw.key`` names it) and released when it leaves. Blades receive the sun's
+Each tile's blades are uploaded once into a buffer (``GrassTileDraw.key`` names it), kept
+while the tile is drawn and for KEEP_FRAMES after (a camera turning back finds it), then
+released. Blades receive the sun's
 shadows per vertex (their triangles are a few pixels across) and bend in the wind in the
 SWAY variant, chosen only when the air moves. Not drawn in reflections (a view with a clip
 plane), where the lake's edge would pay for a second field.
@@ -24,6 +25,7 @@ from engine.render.passes.shadow import receivers
 # rasteriser each triangle's setup is paid on the main thread, so a three-triangle blade cost
 # about three times as much (measured on the demo: 28 ms against 9 at the same count).
 BLADE = np.array([[-0.5, 0.0], [0.5, 0.0], [0.0, 1.0]], dtype=np.float32)
+KEEP_FRAMES = 120  # frames a tile's buffer outlives its last draw
 
 
 class GrassPass(RenderPass):
@@ -33,6 +35,8 @@ class GrassPass(RenderPass):
         self._blade: moderngl.Buffer | None = None
         self._tiles: dict[tuple, moderngl.Buffer] = {}
         self._vaos: dict[tuple, moderngl.VertexArray] = {}
+        self._drawn: dict[tuple, int] = {}  # tile key -> the frame it was last drawn in
+        self._frame = 0
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         grass = queue.grass
@@ -60,15 +64,15 @@ class GrassPass(RenderPass):
             renderer.outputs.shadows.bind(program, queue.shadows)
         set_uniform(program, "u_fade", (float(grass.distance), float(grass.full)))
         write_bytes(program, "u_pushers", np.ascontiguousarray(grass.pushers, np.float32).tobytes())
-        live = set()
+        self._frame += 1
         for field in grass.fields:
             self._field_uniforms(program, field)
             for tile in field.tiles:
-                live.add(tile.key)
+                self._drawn[tile.key] = self._frame
                 vao = self._vertex_array(renderer.ctx, program, tile.key, tile.blades)
                 vao.render(moderngl.TRIANGLES, vertices=len(BLADE), instances=tile.count)
                 renderer.count_draw(tile.count, len(BLADE) * tile.count)
-        self._drop(live)
+        self._drop({k for k, frame in self._drawn.items() if self._frame - frame <= KEEP_FRAMES})
 
     @staticmethod
     def _field_uniforms(program: moderngl.Program, field: GrassField) -> None:
@@ -96,6 +100,7 @@ class GrassPass(RenderPass):
             self._vaos.pop(key).release()
         for key in [k for k in self._tiles if k not in live]:
             self._tiles.pop(key).release()
+        self._drawn = {k: frame for k, frame in self._drawn.items() if k in live}
 
     def release(self) -> None:
         self._drop(set())
