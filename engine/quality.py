@@ -48,7 +48,10 @@ class QualitySettings:
     the plain shaders); ``sway_shadows``: its shadows sway too, which redraws the shadow
     cascades holding swaying casters every frame instead of when something moved
     (``"auto"``: on a GPU; off on a CPU rasteriser, where the demo's redraws cost about
-    25 ms a frame at 1280x720 and still shadows under swaying trees are hard to tell).
+    25 ms a frame at 1280x720 and still shadows under swaying trees are hard to tell);
+    ``sway_distance``: batches whose nearest instance is farther (metres) draw still, where a
+    lean of a few centimetres is under a pixel (inf: all; impostors, four vertices each,
+    always sway).
 
     ``grass_density``: blades a square metre, near the camera, on terrains with a Grass
     (0: none); ``grass_distance``: metres they reach, thinning out from a quarter of it.
@@ -70,6 +73,7 @@ class QualitySettings:
     water_reflections: bool = True
     sway: bool = True
     sway_shadows: bool | Literal["auto"] = AUTO
+    sway_distance: float = 60.0
     grass_density: float = 4.0
     grass_distance: float = 30.0
 
@@ -102,6 +106,8 @@ class QualitySettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {value}")
+        if math.isnan(self.sway_distance) or self.sway_distance < 0:
+            raise ValueError(f"sway_distance must be >= 0 (inf: all), got {self.sway_distance}")
         if self.sway_shadows not in (True, False, AUTO):
             raise ValueError(f"sway_shadows must be True, False or 'auto': {self.sway_shadows!r}")
         if not 0.0 <= self.lod_fade_fraction < 1.0:

@@ -15,8 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Wave numbers (radians per metre, over gust_scale) of the gust pattern's two terms; the same
-# numbers are in shaders/wind.glsl.
+# Wave numbers (radians per metre, over gust_scale) of the gust pattern's two crossing terms;
+# the same numbers are in shaders/wind.glsl. Two sines, not more: on a CPU rasteriser the
+# vertex stage runs on the main thread, and every swaying vertex evaluates them.
 _ALONG = (1.0, 2.3)
 _ACROSS = (0.7, 1.9)
 _WEIGHTS = (0.6, 0.4)
@@ -61,8 +62,8 @@ class Wind:
         dx, dz = self.unit
         along = (xz[:, 0] * dx + xz[:, 1] * dz - self.strength * time) / self.gust_scale
         across = (xz[:, 1] * dx - xz[:, 0] * dz) / self.gust_scale
-        wave = _WEIGHTS[0] * np.sin(_ALONG[0] * along + np.sin(_ACROSS[0] * across) * 1.3)
-        wave += _WEIGHTS[1] * np.sin(_ALONG[1] * along + _ACROSS[1] * across)
+        wave = _WEIGHTS[0] * np.sin(_ALONG[0] * along + _ACROSS[0] * across)
+        wave += _WEIGHTS[1] * np.sin(_ALONG[1] * along - _ACROSS[1] * across)
         return 1.0 + self.gustiness * wave
 
     def at(self, xz: np.ndarray, time: float) -> np.ndarray:

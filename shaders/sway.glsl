@@ -6,7 +6,7 @@ uniform vec2 u_sway;  // the material's sway and flutter: metres at the top per 
 
 // A per-instance phase in [0, 2 pi) from where the instance stands.
 float instance_phase(vec3 root) {
-    return fract(sin(dot(root.xz, vec2(12.9898, 78.233))) * 43758.5453) * 6.28318530718;
+    return fract(dot(root.xz, vec2(0.7548, 0.5698))) * 6.28318530718;
 }
 
 vec3 sway_vertex(vec3 world, mat4 model, float mesh_y) {

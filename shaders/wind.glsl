@@ -9,8 +9,8 @@ float wind_gust(vec2 xz) {
     vec2 d = u_wind_direction;
     float along = (dot(xz, d) - u_wind.x * u_wind_time) / u_wind.z;
     float across = (xz.y * d.x - xz.x * d.y) / u_wind.z;
-    float wave = 0.6 * sin(along + sin(0.7 * across) * 1.3);
-    wave += 0.4 * sin(2.3 * along + 1.9 * across);
+    float wave = 0.6 * sin(along + 0.7 * across);
+    wave += 0.4 * sin(2.3 * along - 1.9 * across);
     return 1.0 + u_wind.y * wave;
 }
 

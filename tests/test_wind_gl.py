@@ -15,9 +15,11 @@ from tests.gl_scene import Frames, lit_world, model, top_down_scene
 pytestmark = pytest.mark.gl
 
 
-def _frames_a_second_apart(ctx, wind: Wind | None, sway: float = 0.15, casts: bool = True):
+def _frames_a_second_apart(ctx, wind: Wind | None, sway: float = 0.15, quality=None):
     """Two frames of a tall swaying post, at t = 2 s and 3 s, the camera still."""
     world = lit_world()
+    if quality is not None:
+        world.set_resource(quality)
     if wind is not None:
         world.set_resource(wind)
     post = model(box(0.4, 4.0, 0.4), (0.3, 0.5, 0.2), sway=sway, flutter=0.01)
@@ -47,6 +49,12 @@ def test_vegetation_is_still_in_still_air(ctx, wind):
 
 def test_a_material_that_does_not_sway_is_still_in_the_wind(ctx):
     first, second = _frames_a_second_apart(ctx, Wind(strength=6.0), sway=0.0)
+    np.testing.assert_array_equal(first, second)
+
+
+def test_vegetation_past_the_sway_distance_is_still(ctx):
+    far = QualitySettings(sway_distance=2.0)  # the post stands about 8 m from the eye
+    first, second = _frames_a_second_apart(ctx, Wind(strength=8.0, gustiness=1.0), quality=far)
     np.testing.assert_array_equal(first, second)
 
 

@@ -7,6 +7,7 @@ settings), so every pass draws its still variant and pays nothing for it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -19,3 +20,4 @@ class WindFrame:
 
     uniforms: tuple[tuple[str, tuple[float, ...]], ...]
     shadows: bool | Literal["auto"] = "auto"
+    distance: float = math.inf  # batches wholly farther than this draw still

@@ -85,4 +85,4 @@ def wind_frame(world: World, quality: QualitySettings) -> WindFrame | None:
     if wind is None or wind.strength <= 0.0 or not quality.sway:
         return None
     clock = world.try_resource(Clock) or Clock()
-    return WindFrame(wind.uniforms(clock.time), quality.sway_shadows)
+    return WindFrame(wind.uniforms(clock.time), quality.sway_shadows, quality.sway_distance)

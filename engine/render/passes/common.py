@@ -214,21 +214,24 @@ def wind_uniforms(queue: RenderQueue) -> tuple[tuple[str, bytes], ...]:
     return tuple((name, _floats(*values)) for name, values in queue.wind.uniforms)
 
 
-def sways(material: Material, queue: RenderQueue) -> bool:
-    """Whether a material's draws bend this frame: it sways and the air moves."""
-    return material.sway > 0.0 and queue.wind is not None
+def sways(material: Material, queue: RenderQueue, gap: float = 0.0) -> bool:
+    """Whether a material's draws bend this frame: it sways, the air moves, and the draw's
+    nearest instance (``gap`` metres off) is within the sway distance."""
+    return material.sway > 0.0 and queue.wind is not None and gap < queue.wind.distance
 
 
-def sway_defines(material: Material, queue: RenderQueue) -> dict[str, int]:
+def sway_defines(material: Material, queue: RenderQueue, gap: float = 0.0) -> dict[str, int]:
     """The SWAY variant for a swaying material in moving air; still draws keep the plain
     shader, so a calm frame or a rock pays nothing for the wind."""
-    return {"SWAY": 1} if sways(material, queue) else {}
+    return {"SWAY": 1} if sways(material, queue, gap) else {}
 
 
-def bind_sway(renderer, program: moderngl.Program, batch: Batch, queue: RenderQueue) -> None:
+def bind_sway(
+    renderer, program: moderngl.Program, batch: Batch, queue: RenderQueue, gap: float
+) -> None:
     """Give a SWAY program the batch material's sway and its full mesh's height span (both
     levels of detail bend alike)."""
-    if sways(batch.material, queue):
+    if sways(batch.material, queue, gap):
         write_sway(renderer, program, batch)
 
 

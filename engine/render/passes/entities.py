@@ -98,7 +98,7 @@ class EntityPass(RenderPass):
                 else {}
             )
             defines = variant(batch.material, len(batch.lights)) | receiving
-            defines |= lod_fade_defines(batch) | sway_defines(batch.material, queue)
+            defines |= lod_fade_defines(batch) | sway_defines(batch.material, queue, gap)
             program = renderer.shaders.get(self.program_name, **defines, **skinning_defines(batch))
             if uniforms.first_use(program) and receiving:
                 renderer.outputs.shadows.bind(program, queue.shadows)
@@ -111,7 +111,7 @@ class EntityPass(RenderPass):
                 textured = batch.material
             bind_palette(renderer, program, batch)
             bind_lod_fade(renderer, program, batch, queue.detail.lod_fade_fraction)
-            bind_sway(renderer, program, batch, queue)
+            bind_sway(renderer, program, batch, queue, gap)
             if batch.material.double_sided:
                 ctx.disable(moderngl.CULL_FACE)
             mesh = lod_mesh_for(batch, gap, queue.detail)
