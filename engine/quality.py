@@ -47,8 +47,8 @@ class QualitySettings:
     ``sway``: vegetation whose material sways bends in the world's ``Wind`` (off: still,
     the plain shaders); ``sway_shadows``: its shadows sway too, which redraws the shadow
     cascades holding swaying casters every frame instead of when something moved
-    (``"auto"``: on a GPU; off on a CPU rasteriser, where the demo's redraws cost about
-    25 ms a frame at 1280x720 and still shadows under swaying trees are hard to tell);
+    (``"auto"``: on a GPU; off on a CPU rasteriser, where the redraws measured 10 to 40 ms
+    a frame at 1280x720 and still shadows under swaying trees are hard to tell);
     ``sway_distance``: batches whose nearest instance is farther (metres) draw still, where a
     lean of a few centimetres is under a pixel (inf: all; impostors, four vertices each,
     always sway).
