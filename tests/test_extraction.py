@@ -35,6 +35,7 @@ from engine.resources import ActiveCamera, Environment
 from engine.stats import FrameStats
 from engine.systems.base import FRAME_STAGES, ExtractionSystem, System
 from engine.systems.batches import BatchSystem
+from engine.systems.grass import GrassSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.previews import PreviewSystem
@@ -50,8 +51,9 @@ from tests.conftest import require_gl
 from tests.helpers import row_of_trees
 
 DEFAULT = [
-    "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
-    "ParticleRenderSystem", "ShadowSystem", "WaterSystem", "GuiRenderSystem", "PreviewSystem",
+    "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "TerrainSystem", "GrassSystem",
+    "SkySystem", "ParticleRenderSystem", "ShadowSystem", "WaterSystem", "GuiRenderSystem",
+    "PreviewSystem",
 ]  # fmt: skip
 CRATE = Model.single(box(1.0, 1.0, 1.0))
 
@@ -295,8 +297,8 @@ def test_systems_run_in_frame_stage_order_whatever_the_add_order():
     assert log == ["At_input"]
     shuffled = [
         GuiRenderSystem(), PreviewSystem(), WaterSystem(), ShadowSystem(),
-        ParticleRenderSystem(), SkySystem(), TerrainSystem(), SkinnedSystem(), BatchSystem(),
-        GuiSystem(),
+        ParticleRenderSystem(), SkySystem(), GrassSystem(), TerrainSystem(), SkinnedSystem(),
+        BatchSystem(), GuiSystem(),
     ]  # fmt: skip
     assert _names(ExtractionSchedule([*shuffled, ViewSystem()])) == DEFAULT
     assert _names(default_extraction()) == DEFAULT
@@ -331,8 +333,8 @@ def test_systems_are_removed_and_replaced_by_type_or_name():
     other = schedule.replace(type("OtherTerrain", (TerrainSystem,), {})(), "TerrainSystem")
     assert schedule.get("OtherTerrain") is other and schedule.get("TerrainSystem") is None
     assert _names(schedule) == [
-        "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "OtherTerrain", "SkySystem",
-        "ParticleRenderSystem", "GuiRenderSystem", "PreviewSystem",
+        "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "OtherTerrain", "GrassSystem",
+        "SkySystem", "ParticleRenderSystem", "GuiRenderSystem", "PreviewSystem",
     ]  # fmt: skip
     with pytest.raises(KeyError, match="WaterSystem"):
         schedule.replace(WaterSystem())

@@ -70,7 +70,7 @@ def test_remove_and_replace_keep_the_others_in_order():
     assert old.name == "terrain" and isinstance(passes.get("terrain"), Marker)
     assert _names(passes, "scene") == before[:-1]
     passes.replace(Marker("flat"), "terrain")
-    assert _names(passes, "scene") == [*before[:-2], "flat"]
+    assert _names(passes, "scene") == ["flat" if n == "terrain" else n for n in before[:-1]]
 
 
 @pytest.mark.gl
