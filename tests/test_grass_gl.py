@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import engine as ng
-from engine.components import Camera, DirectionalLight, Transform
+from engine.components import Camera, CharacterController, DirectionalLight, Transform
 from engine.components.grass import Grass
 from engine.components.terrain import Terrain
 from engine.math.matrices import quat_from_yaw_pitch
@@ -75,3 +75,20 @@ def test_the_stats_count_the_grass_in_view():
         assert app.stats.summary((96, 64))["grass_blades"] == app.stats.grass_blades
     finally:
         app.close()
+
+
+def test_a_character_pushes_the_grass_aside(ctx):
+    """Blades round a character's feet bend away: the frame differs from the same meadow
+    with the character's controller gone (its entity still there, not drawn either way)."""
+    shots = []
+    for walking in (False, True):
+        world = _meadow(True)
+        parts = [Transform(position=(0.0, 0.0, 0.5))]
+        if walking:
+            parts.append(CharacterController(radius=0.5))
+        world.create_entity(*parts)
+        shots.append(_shots(ctx, world, times=(2.0,))[0])
+    moved = np.abs(shots[0] - shots[1]).max(axis=2) > 10
+    assert moved.sum() > 30
+    columns = np.nonzero(moved)[1]
+    assert abs(columns.mean() - 64) < 20  # round the character, ahead of the camera

@@ -46,6 +46,7 @@ class GrassSystem(ExtractionSystem):
 
     def __init__(self) -> None:
         self._tiles: dict[tuple, GrassTile] = {}
+        self._new_tiles = 0  # tiles still to be made this frame
 
     def extract(self, world: World, frame: FrameBuilder) -> None:
         quality = world.try_resource(QualitySettings) or QualitySettings()
@@ -56,9 +57,9 @@ class GrassSystem(ExtractionSystem):
             planes = frustum_planes(camera.view_projection)
             eye = camera.position
             wanted: set[tuple] = set()
-            budget = [MAX_NEW_TILES]
+            self._new_tiles = MAX_NEW_TILES
             for _, (terrain, grass) in world.get_components(Terrain, Grass):
-                tiles = self._field(terrain, grass, density, distance, eye, planes, wanted, budget)
+                tiles = self._field(terrain, grass, density, distance, eye, planes, wanted)
                 fields.append(
                     GrassField(tiles, grass.width, grass.sway, grass.base_color, grass.tip_color)
                 )
@@ -78,7 +79,6 @@ class GrassSystem(ExtractionSystem):
         eye: np.ndarray,
         planes: np.ndarray,
         wanted: set[tuple],
-        budget: list[int],
     ) -> list[GrassTileDraw]:
         """The draws of one terrain's tiles in view; makes the nearest missing ones."""
         centre = (float(eye[0]), float(eye[2]))
@@ -96,9 +96,9 @@ class GrassSystem(ExtractionSystem):
             wanted.add(key)
             tile = self._tiles.get(key)
             if tile is None:
-                if budget[0] <= 0:
+                if self._new_tiles <= 0:
                     continue
-                budget[0] -= 1
+                self._new_tiles -= 1
                 tile = self._tiles[key] = make_tile(terrain, grass, (column, row), density)
             if tile.count == 0 or not boxes_visible(planes, tile.lo, tile.hi)[0]:
                 continue
