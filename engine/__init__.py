@@ -21,6 +21,7 @@ from engine.components import (
     DirectionalLight,
     Emitter,
     FreeFlyController,
+    Grass,
     GuiButton,
     GuiGroup,
     GuiImage,
@@ -66,6 +67,7 @@ from engine.systems.character import CharacterSystem
 from engine.systems.chase import ChaseCameraSystem
 from engine.systems.daynight import DayNightSystem
 from engine.systems.flicker import FlickerSystem
+from engine.systems.grass import GrassSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.particles import ParticleSystem
@@ -81,6 +83,7 @@ from engine.systems.view import ViewSystem
 from engine.systems.water import WaterSettings, WaterSystem
 from engine.systems.weather import WeatherSystem
 from engine.weather import Weather
+from engine.wind import Wind
 from engine.world import World
 
 if TYPE_CHECKING:
@@ -118,6 +121,8 @@ __all__ = [
     "FlickerLight",
     "FlickerSystem",
     "FreeFlyController",
+    "Grass",
+    "GrassSystem",
     "GuiButton",
     "GuiGroup",
     "GuiImage",
@@ -172,6 +177,7 @@ __all__ = [
     "WaterSystem",
     "Weather",
     "WeatherSystem",
+    "Wind",
     "World",
     "load_image",
     "load_model",

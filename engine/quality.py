@@ -44,6 +44,19 @@ class QualitySettings:
     trilinear on a GPU. ``ground_sharpness``: the mip bias of the terrain's layers
     (negative is sharper). ``water_reflections``: the mirrored view of the water.
     ``weather_particles``: the most rain drops (or snow flakes) alive round the camera.
+
+    ``sway``: vegetation whose material sways bends in the world's ``Wind`` (off: still,
+    the plain shaders); ``sway_shadows``: its shadows sway too, which redraws the shadow
+    cascades holding swaying casters every frame instead of when something moved
+    (``"auto"``: on a GPU; off on a CPU rasteriser, where the redraws measured 10 to 40 ms
+    a frame at 1280x720 and still shadows under swaying trees are hard to tell);
+    ``sway_distance``: batches whose nearest instance is farther (metres) draw still, where a
+    lean of a few centimetres is under a pixel (inf: all; impostors, four vertices each,
+    always sway).
+
+    ``grass_density``: blades a square metre, near the camera, on terrains with a Grass
+    (0: none); ``grass_distance``: metres they reach, thinning out from a quarter of it.
+    The defaults suit a CPU rasteriser; a GPU takes 150 and 40 (over 200,000 blades).
     """
 
     render_scale: RenderScale = AUTO
@@ -60,6 +73,11 @@ class QualitySettings:
     ground_sharpness: float = -0.75
     water_reflections: bool = True
     weather_particles: int = 2500
+    sway: bool = True
+    sway_shadows: bool | Literal["auto"] = AUTO
+    sway_distance: float = 60.0
+    grass_density: float = 4.0
+    grass_distance: float = 30.0
 
     def __post_init__(self) -> None:
         self.validate()
@@ -86,6 +104,14 @@ class QualitySettings:
         for name in ("lod_distance", "impostor_distance"):
             if math.isnan(getattr(self, name)) or getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0 (inf: never), got {getattr(self, name)}")
+        for name in ("grass_density", "grass_distance"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {value}")
+        if math.isnan(self.sway_distance) or self.sway_distance < 0:
+            raise ValueError(f"sway_distance must be >= 0 (inf: all), got {self.sway_distance}")
+        if self.sway_shadows not in (True, False, AUTO):
+            raise ValueError(f"sway_shadows must be True, False or 'auto': {self.sway_shadows!r}")
         if not 0.0 <= self.lod_fade_fraction < 1.0:
             raise ValueError(f"lod_fade_fraction must be in [0, 1), got {self.lod_fade_fraction}")
         if not self.weather_particles >= 0:

@@ -151,9 +151,11 @@ def test_clouds_thicken_and_drift_with_the_wind():
     world.set_resource(Wind())
     system.wind_type = Wind
     tick(world, system)
-    assert sky.rotation_speed == pytest.approx(0.5 * 2.0)  # the wind carries the weather's
+    stormy = LOOKS["cloudy"].wind_strength  # the weather scales the wind it finds
+    assert sky.rotation_speed == pytest.approx(0.5 * 2.0 * stormy)
     direction, speed = wind_of(world, Wind, world.resource(Weather))
-    assert direction == pytest.approx([0.0, 1.0]) and speed == 2.0 * DEFAULT_WIND_SPEED
+    assert direction == pytest.approx([0.0, 1.0])
+    assert speed == pytest.approx(2.0 * DEFAULT_WIND_SPEED * stormy)
 
 
 def test_the_rain_column_follows_the_camera_and_its_rate_the_rain():
@@ -211,3 +213,23 @@ def test_the_r_key_cycles_the_weather():
     tick(world, TimeControls())
     weather = world.resource(Weather)
     assert weather.state == "cloudy" and weather.duration > 0 and not math.isnan(weather.duration)
+
+
+def test_the_weather_scales_the_worlds_wind_and_a_game_set_strength_becomes_the_base():
+    from engine.simulation import default_simulation
+    from engine.wind import Wind
+
+    world = make_world()
+    wind = Wind(direction=(1.0, 0.0), strength=2.0)
+    world.set_resource(wind)
+    weather = Weather()
+    world.set_resource(weather)
+    system = next(s for s in default_simulation().systems if isinstance(s, WeatherSystem))
+    weather.set("rain", seconds=0.0)
+    tick(world, system, steps=3)
+    stormy = LOOKS["rain"].wind_strength
+    assert stormy != 1.0
+    assert wind.strength == pytest.approx(2.0 * stormy)  # not compounded step after step
+    wind.strength = 5.0  # the game changes its wind: the weather scales that one
+    tick(world, system, steps=2)
+    assert wind.strength == pytest.approx(5.0 * stormy)

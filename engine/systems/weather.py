@@ -77,7 +77,8 @@ class WeatherSystem(System):
     """Steps the world's Weather resource (nothing without one) and applies it.
 
     ``wind_type``: the resource class whose ``direction`` (xz) and ``strength`` move the
-    clouds (engine's Wind once there is one); None drifts them at DEFAULT_WIND_SPEED.
+    clouds, and whose strength the weather scales (the App's default: engine's Wind); None
+    drifts them at DEFAULT_WIND_SPEED.
     """
 
     stage = "daynight"
@@ -92,10 +93,20 @@ class WeatherSystem(System):
         if weather is None:
             return
         weather.step(dt)
+        self._wind(world, weather)
         self._light(world, weather)
         self._fog(world, weather)
         self._sky(world, weather)
         self._precipitation(world, weather)
+
+    def _wind(self, world: World, weather: Weather) -> None:
+        """The wind's strength: what the game set, times the weather's ``wind_strength``
+        (a storm blows harder), so trees, grass, smoke and clouds feel the weather."""
+        wind = world.try_resource(self.wind_type) if self.wind_type is not None else None
+        if wind is None:
+            return
+        base = self._overlay.base("wind", float(wind.strength))
+        wind.strength = self._overlay.wrote("wind", base * weather.wind_strength)
 
     def _light(self, world: World, weather: Weather) -> None:
         keep = 1.0 - weather.light_dim
