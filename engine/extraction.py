@@ -17,6 +17,7 @@ from engine.systems.base import FRAME_STAGES, ExtractionSystem
 from engine.systems.batches import BatchSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
+from engine.systems.post import PostSystem
 from engine.systems.previews import PreviewSystem
 from engine.systems.shadow import ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -83,6 +84,7 @@ def default_extraction() -> ExtractionSchedule:
         [
             GuiSystem(),
             ViewSystem(),
+            PostSystem(),
             BatchSystem(),
             SkinnedSystem(),
             TerrainSystem(),

@@ -43,6 +43,12 @@ class QualitySettings:
     ``texture_filter``: ``"auto"`` is one mip level a tap on a CPU rasteriser and
     trilinear on a GPU. ``ground_sharpness``: the mip bias of the terrain's layers
     (negative is sharper). ``water_reflections``: the mirrored view of the water.
+
+    The post stage (engine.render.passes.post), each off by default so the frame is today's
+    and costs nothing: ``tone_mapping`` (a filmic curve after ``exposure``), ``bloom``
+    (what is brighter than ``bloom_threshold`` glows, by ``bloom_strength``),
+    ``color_grading`` (a tint, saturation and contrast by the hour of the TimeOfDay),
+    ``contrast`` (1: unchanged) and ``blur`` (a radius in render-scale pixels, 0: off).
     """
 
     render_scale: RenderScale = AUTO
@@ -58,6 +64,14 @@ class QualitySettings:
     texture_filter: TextureFilter = AUTO
     ground_sharpness: float = -0.75
     water_reflections: bool = True
+    tone_mapping: bool = False
+    exposure: float = 1.0
+    bloom: bool = False
+    bloom_strength: float = 1.0
+    bloom_threshold: float = 0.6
+    color_grading: bool = False
+    contrast: float = 1.0
+    blur: float = 0.0
 
     def __post_init__(self) -> None:
         self.validate()
@@ -86,6 +100,26 @@ class QualitySettings:
                 raise ValueError(f"{name} must be >= 0 (inf: never), got {getattr(self, name)}")
         if not 0.0 <= self.lod_fade_fraction < 1.0:
             raise ValueError(f"lod_fade_fraction must be in [0, 1), got {self.lod_fade_fraction}")
+        self._validate_post()
+
+    def _validate_post(self) -> None:
+        for name, low, high in _POST_RANGES:
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and low <= value <= high):
+                raise ValueError(f"{name} must be a number in [{low}, {high}], got {value!r}")
+        for name in ("tone_mapping", "bloom", "color_grading"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+
+
+# The post stage's numeric knobs and their ranges (bools are switched apart).
+_POST_RANGES = (
+    ("exposure", 0.05, 16.0),
+    ("bloom_strength", 0.0, 4.0),
+    ("bloom_threshold", 0.0, 1.0),
+    ("contrast", 0.25, 4.0),
+    ("blur", 0.0, 64.0),
+)
 
 
 @dataclass(frozen=True, slots=True)

@@ -5,6 +5,7 @@
 // four: the bilinear value is pushed away from their mean (which is what bilinear blurs
 // towards), by less where the four span more of the range, and kept within their min and
 // max, so edges gain contrast without halos. The source is gamma-encoded, as displayed.
+// COPY: a source of the output's size (post effects drew at scale 1), texel for pixel.
 uniform sampler2D u_scene;
 uniform vec2 u_source_size;  // texels
 uniform float u_sharpness;   // 0..1
@@ -13,6 +14,9 @@ in vec2 v_uv;
 out vec4 out_color;
 
 void main() {
+#ifdef COPY
+    out_color = vec4(texelFetch(u_scene, ivec2(gl_FragCoord.xy), 0).rgb, 1.0);
+#else
     vec2 p = v_uv * u_source_size - 0.5;
     vec2 f = fract(p);
     ivec2 top = ivec2(u_source_size) - 1;
@@ -34,4 +38,5 @@ void main() {
     color = clamp(color + (color - mean) * amount, low, high);
 #endif
     out_color = vec4(color, 1.0);
+#endif
 }

@@ -37,6 +37,7 @@ from engine.systems.base import FRAME_STAGES, ExtractionSystem, System
 from engine.systems.batches import BatchSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
+from engine.systems.post import PostSystem
 from engine.systems.previews import PreviewSystem
 from engine.systems.shadow import ShadowPlanner, ShadowSettings, ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -50,7 +51,8 @@ from tests.conftest import require_gl
 from tests.helpers import row_of_trees
 
 DEFAULT = [
-    "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "TerrainSystem", "SkySystem",
+    "GuiSystem", "ViewSystem", "PostSystem", "BatchSystem", "SkinnedSystem", "TerrainSystem",
+    "SkySystem",
     "ParticleRenderSystem", "ShadowSystem", "WaterSystem", "GuiRenderSystem", "PreviewSystem",
 ]  # fmt: skip
 CRATE = Model.single(box(1.0, 1.0, 1.0))
@@ -298,7 +300,7 @@ def test_systems_run_in_frame_stage_order_whatever_the_add_order():
         ParticleRenderSystem(), SkySystem(), TerrainSystem(), SkinnedSystem(), BatchSystem(),
         GuiSystem(),
     ]  # fmt: skip
-    assert _names(ExtractionSchedule([*shuffled, ViewSystem()])) == DEFAULT
+    assert _names(ExtractionSchedule([*shuffled, ViewSystem(), PostSystem()])) == DEFAULT
     assert _names(default_extraction()) == DEFAULT
 
 
@@ -331,7 +333,8 @@ def test_systems_are_removed_and_replaced_by_type_or_name():
     other = schedule.replace(type("OtherTerrain", (TerrainSystem,), {})(), "TerrainSystem")
     assert schedule.get("OtherTerrain") is other and schedule.get("TerrainSystem") is None
     assert _names(schedule) == [
-        "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "OtherTerrain", "SkySystem",
+        "GuiSystem", "ViewSystem", "PostSystem", "BatchSystem", "SkinnedSystem", "OtherTerrain",
+        "SkySystem",
         "ParticleRenderSystem", "GuiRenderSystem", "PreviewSystem",
     ]  # fmt: skip
     with pytest.raises(KeyError, match="WaterSystem"):

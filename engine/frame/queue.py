@@ -20,6 +20,7 @@ from engine.frame.detail import DetailSettings
 from engine.frame.gui import GuiFrame, PreviewView
 from engine.frame.impostors import ImpostorDraw
 from engine.frame.particles import ParticleDraw
+from engine.frame.post import PostSettings
 from engine.frame.terrain import TerrainDraws
 from engine.frame.water import WaterFrame
 from engine.resources import Environment
@@ -195,6 +196,8 @@ class RenderQueue:
     gui: GuiFrame = field(default_factory=GuiFrame)
     # The GUI's preview windows' scenes (see engine.systems.previews).
     previews: list[PreviewView] = field(default_factory=list)
+    # The post effects to draw on the 3D frame (see engine.systems.post); default: none.
+    post: PostSettings = field(default_factory=PostSettings)
 
     @property
     def draw_calls(self) -> int:

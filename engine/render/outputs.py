@@ -37,7 +37,10 @@ class FrameOutputs:
     refractions: dict[int, tuple[moderngl.Texture, moderngl.Texture]] = field(default_factory=dict)
     # Preview windows' images by id() of the GUI layer that shows each (this frame's).
     previews: dict[int, moderngl.Texture] = field(default_factory=dict)
-    # The 3D stages' colour when they drew below the output size, and how to bring it up
-    # (the post stage's upscale); None when they drew into the output itself.
+    # The 3D stages' colour when they drew below the output size or for post effects (the
+    # latest effect's, once one drew), and how to bring it up (the post stage's upscale);
+    # None when they drew into the output itself.
     scene: moderngl.Texture | None = None
     upscale: FrameQuality | None = None
+    # The bloom pass's glow (linear light, below the render scale) for the colour pass.
+    bloom: moderngl.Texture | None = None

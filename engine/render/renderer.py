@@ -22,6 +22,7 @@ from engine.render.pass_stages import PassStages, PassWhich
 from engine.render.passes import default_passes
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import GL_CLIP_DISTANCE0
+from engine.render.post_targets import PostTargets
 from engine.render.shaders import ShaderLibrary
 from engine.render.textures import MIP_NEAREST, TextureCache
 
@@ -87,6 +88,7 @@ class Renderer:
         self.stats = DrawStats()
         self.outputs = FrameOutputs()
         self._scene_target: RenderTarget | None = None  # the 3D stages below output size
+        self.post = PostTargets(ctx)  # the post effects' ping-pong, while one is on
         self._frame_scene: moderngl.Framebuffer | None = None  # where a begun frame draws
         self._flush = flusher(ctx)
         self._unflushed = 0  # draws queued since the last flush
@@ -221,7 +223,7 @@ class Renderer:
         self, queue: RenderQueue, target: moderngl.Framebuffer, quality: FrameQuality = NATIVE
     ) -> DrawStats:
         """Pre passes, the scene, surface and transparent passes, all at ``quality.scale`` of
-        ``target``'s size; then post passes (the upscale first) and overlay passes at its
+        ``target``'s size; then post passes (effects, then the upscale) and overlay passes at its
         size. With ``profile`` on, each is timed by finishing the GL queue around it (timer
         queries return nothing useful on llvmpipe). ``outputs`` starts empty: what a pass
         hands another is this frame's."""
@@ -238,10 +240,12 @@ class Renderer:
         self.stats = DrawStats()
         self.outputs = FrameOutputs()
         self.textures.filter = self._texture_filter(quality.texture_filter)
-        scene = self._scene_framebuffer(target, quality.scale)
+        post = queue.post.active  # post effects need the 3D frame in a target of ours
+        scene = self._scene_framebuffer(target, quality.scale, post)
         self._frame_scene = scene
         if scene is not target:
             self.outputs.scene, self.outputs.upscale = self._scene_target.color, quality
+        self.post.begin(self._scene_target if post else None)
         for render_pass in (p for p in self.passes if p.enabled):
             render_pass.begin_frame(self)
         for render_pass in self.passes["pre"]:
@@ -277,13 +281,14 @@ class Renderer:
         return self._default_filter
 
     def _scene_framebuffer(
-        self, target: moderngl.Framebuffer, scale: float
+        self, target: moderngl.Framebuffer, scale: float, offscreen: bool = False
     ) -> moderngl.Framebuffer:
-        """Where the 3D stages draw: ``target`` itself at scale 1, else a target of ours at
-        the scaled size (kept while the size holds: the scale moves in a few steps)."""
+        """Where the 3D stages draw: ``target`` itself at scale 1 (unless ``offscreen``:
+        post effects read the frame), else a target of ours at the scaled size (kept while
+        the size holds: the scale moves in a few steps)."""
         size = target_size(target)
         small = scaled(size, scale)
-        if small == size:
+        if small == size and not offscreen:
             self._release_scene_target()
             return target
         if self._scene_target is None or self._scene_target.size != small:
@@ -359,6 +364,7 @@ class Renderer:
             render_pass.release()
         self._evict(set())
         self._release_scene_target()
+        self.post.release()
         for _, mesh in self._meshes.values():
             mesh.release()
         self._meshes.clear()

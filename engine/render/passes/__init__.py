@@ -6,7 +6,8 @@ refraction) and may call ``Renderer.draw_scene`` with their own camera and clip 
 reuse them); ``surface`` passes draw over it (water refraction and surface); ``transparent``
 passes draw blended things that write no depth (particles) after the water, and inside
 reflections after the scene passes. All of these draw at the render scale. ``post`` passes
-work on the finished 3D frame at the output size (first the upscale from the render scale);
+work on the finished 3D frame: the effects (bloom, colour, blur) at the render scale, then
+the upscale to the output size;
 ``overlay`` passes draw the interface on top (GUI, text last), after everything else and
 never inside ``draw_scene``, so no reflection holds them.
 """
@@ -14,10 +15,12 @@ never inside ``draw_scene``, so no reflection holds them.
 from __future__ import annotations
 
 from engine.render.passes.base import RenderPass
+from engine.render.passes.bloom import BloomPass
 from engine.render.passes.entities import EntityPass
 from engine.render.passes.gui import GuiPass
 from engine.render.passes.impostors import ImpostorPass
 from engine.render.passes.particles import ParticlePass
+from engine.render.passes.post import BlurPass, ColorPass
 from engine.render.passes.previews import PreviewPass
 from engine.render.passes.shadow import ShadowPass
 from engine.render.passes.sky import SkyPass
@@ -35,6 +38,6 @@ def default_passes() -> dict[str, list[RenderPass]]:
         "scene": [EntityPass(), ImpostorPass(), TerrainPass(), SkyPass()],
         "surface": [WaterRefractionPass(), WaterPass()],
         "transparent": [ParticlePass()],
-        "post": [UpscalePass()],
+        "post": [BloomPass(), ColorPass(), BlurPass(), UpscalePass()],
         "overlay": [GuiPass()],
     }

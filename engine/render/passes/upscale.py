@@ -1,8 +1,9 @@
 """The upscale: the 3D frame, drawn at the render scale, brought to the output size.
 
-The first pass of the ``post`` stage. It runs only when the Renderer drew the 3D stages
-into a target smaller than the output (``renderer.outputs.scene``); at scale 1 they drew
-into the output itself and there is nothing to do.
+The last pass of the ``post`` stage, after the effects (engine.render.passes.post). It runs
+only when the Renderer drew the 3D stages into a target of its own (``renderer.outputs
+.scene``): smaller than the output, or at scale 1 for post effects (then a plain copy). At
+scale 1 with no effect on they drew into the output itself and there is nothing to do.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 import moderngl
 
 from engine.frame.queue import RenderQueue
+from engine.render.framebuffer import target_size
 from engine.render.fullscreen import FullscreenTriangle
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform
@@ -30,7 +32,10 @@ class UpscalePass(RenderPass):
         if scene is None:
             return
         upscale = renderer.outputs.upscale
-        defines = {"SHARPEN": 1} if upscale.sharpen else {}
+        if (scene.width, scene.height) == target_size(target):
+            defines = {"COPY": 1}  # post effects at scale 1
+        else:
+            defines = {"SHARPEN": 1} if upscale.sharpen else {}
         program = renderer.shaders.get("upscale", **defines)
         ctx = renderer.ctx
         target.use()

@@ -1,0 +1,158 @@
+"""The post stage on a headless context: each effect drawn only when switched on, bloom
+glowing round a bright emitter at night, blur softening, grading following the hour."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from engine.assets.shapes import box
+from engine.components import DirectionalLight, MeshRenderer, Transform
+from engine.errors import ShaderError
+from engine.extraction import default_extraction
+from engine.quality import FrameQuality, QualitySettings
+from engine.render.framebuffer import RenderTarget, read_pixels
+from engine.render.renderer import Renderer
+from engine.resources import Environment, TimeOfDay
+from engine.systems.transform import TransformSystem
+from engine.testing import tick
+from tests.gl_scene import SIZE, add_ball, add_boxes, add_lamp, lit_world, model
+
+pytestmark = pytest.mark.gl
+
+POST_PASSES = ("bloom", "color", "blur")
+
+
+def _day() -> object:
+    world = lit_world()
+    add_boxes(world)
+    add_ball(world)
+    add_lamp(world)
+    tick(world, TransformSystem())
+    return world
+
+
+def _night() -> object:
+    """A dark ground and, in the middle of the view, a small glowing cube."""
+    world = lit_world(sun=False)
+    world.create_entity(DirectionalLight(direction=(-0.5, -1.0, -0.4), color=(0, 0, 0)))
+    env = world.resource(Environment)
+    env.ambient, env.fog_density, env.fog_color = 0.05, 0.0, (0.02, 0.02, 0.04)
+    ember = model(box(0.6, 0.6, 0.6), (1.0, 0.7, 0.3), unlit=True)
+    world.create_entity(Transform(position=(0.0, 1.2, 2.0)), MeshRenderer(ember))
+    tick(world, TransformSystem())
+    return world
+
+
+def _draw(ctx, world, settings: QualitySettings, scale: float = 1.0, renderer=None):
+    """The frame and its draw count, ``world`` seen with ``settings``."""
+    world.set_resource(settings)
+    own = renderer is None
+    renderer = renderer or Renderer(ctx)
+    target, schedule = RenderTarget(ctx, SIZE), default_extraction()
+    try:
+        schedule.run_input(world)
+        stats = renderer.render(schedule.run(world), target.fbo, FrameQuality(scale))
+        assert ctx.error == "GL_NO_ERROR"
+        return read_pixels(target.fbo).astype(int), stats.draw_calls
+    finally:
+        target.release()
+        if own:
+            renderer.release()
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.5])
+def test_with_every_effect_off_the_frame_and_its_draws_are_todays(ctx, scale):
+    renderer = Renderer(ctx)
+    try:
+        plain, plain_draws = _draw(ctx, _day(), QualitySettings(), scale, renderer)
+        for name in POST_PASSES:  # today's frame: without the post passes at all
+            renderer.remove_pass(name)
+        today, today_draws = _draw(ctx, _day(), QualitySettings(), scale, renderer)
+    finally:
+        renderer.release()
+    np.testing.assert_array_equal(plain, today)
+    assert plain_draws == today_draws
+
+
+@pytest.mark.parametrize(
+    ("knob", "draws"),
+    [
+        ({"bloom": True}, 9),
+        ({"tone_mapping": True}, 2),
+        ({"color_grading": True}, 2),
+        ({"contrast": 1.3}, 2),
+        ({"blur": 6.0}, 4),
+    ],
+)
+def test_each_effect_draws_only_when_on(ctx, knob, draws):
+    """Its own draws and the copy into the output at scale 1 (bloom: 7 and the composite;
+    blur: 3, and its half-size frame is upscaled, not copied)."""
+    _, off = _draw(ctx, _day(), QualitySettings())
+    _, on = _draw(ctx, _day(), QualitySettings(**knob))
+    assert on - off == draws
+
+
+def _ring(pixels: np.ndarray) -> float:
+    """Mean luminance in a ring round the frame's centre, outside the ember itself."""
+    h, w = pixels.shape[:2]
+    y, x = np.mgrid[:h, :w]
+    r = np.hypot(y - h * 0.5, x - w * 0.5)
+    lum = pixels @ np.array([0.2126, 0.7152, 0.0722])
+    return float(lum[(r > 10) & (r < 22)].mean())
+
+
+def test_bloom_raises_the_luminance_round_a_bright_emitter_at_night(ctx):
+    off, _ = _draw(ctx, _night(), QualitySettings())
+    on, _ = _draw(ctx, _night(), QualitySettings(bloom=True))
+    assert _ring(on) > _ring(off) + 3.0
+    corner = (slice(0, 10), slice(0, 10))
+    assert np.abs(on[corner] - off[corner]).max() <= 2  # far from the light: the same
+
+
+def test_blur_lowers_local_contrast(ctx):
+    sharp, _ = _draw(ctx, _day(), QualitySettings())
+    soft, _ = _draw(ctx, _day(), QualitySettings(blur=8.0))
+    assert np.abs(np.diff(soft, axis=1)).mean() < 0.75 * np.abs(np.diff(sharp, axis=1)).mean()
+    assert abs(soft.mean() - sharp.mean()) < 6  # blurred, not darkened
+
+
+def test_contrast_spreads_the_frame_about_mid_grey(ctx):
+    plain, _ = _draw(ctx, _day(), QualitySettings())
+    strong, _ = _draw(ctx, _day(), QualitySettings(contrast=1.5))
+    assert strong.std() > plain.std() * 1.2
+
+
+def test_grading_changes_with_the_hour(ctx):
+    frames = {}
+    for hour in (0.0, 12.0, 18.0):
+        world = _day()
+        world.set_resource(TimeOfDay(hours=hour, paused=True))
+        frames[hour], _ = _draw(ctx, world, QualitySettings(color_grading=True))
+    night, noon, sunset = (frames[h].reshape(-1, 3).mean(axis=0) for h in (0.0, 12.0, 18.0))
+    assert night[2] - night[0] > noon[2] - noon[0] + 5  # night: bluer
+    assert sunset[0] - sunset[2] > noon[0] - noon[2] + 5  # sunset: warmer
+
+
+def test_tone_mapping_exposure_brightens(ctx):
+    dim, _ = _draw(ctx, _day(), QualitySettings(tone_mapping=True, exposure=0.5))
+    bright, _ = _draw(ctx, _day(), QualitySettings(tone_mapping=True, exposure=2.0))
+    assert bright.mean() > dim.mean() + 20
+
+
+def test_a_broken_post_shader_is_a_shader_error_naming_its_file(ctx, tmp_path):
+    from engine.data_dirs import SHADER_DIR
+
+    for path in SHADER_DIR.iterdir():
+        (tmp_path / path.name).write_text(path.read_text())
+    broken = (SHADER_DIR / "post_color.frag").read_text().replace("vec3 c =", "vec3 c = nope +")
+    (tmp_path / "post_color.frag").write_text(broken)
+    renderer = Renderer(ctx)
+    renderer.strict = True
+    renderer.shaders.shader_dir = tmp_path
+    try:
+        with pytest.raises(ShaderError, match=r"post_color\.frag") as raised:
+            _draw(ctx, _day(), QualitySettings(contrast=1.2), renderer=renderer)
+    finally:
+        renderer.release()
+    assert raised.value.path.endswith("post_color.frag") and raised.value.line is not None
