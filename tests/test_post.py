@@ -67,7 +67,7 @@ def test_each_knob_switches_its_effect_on(knob, colour):
 
 
 def test_the_grading_table_is_blended_between_its_hours_and_wraps():
-    hour, tint, saturation, contrast = GRADES[0]
+    hour, tint, saturation, _ = GRADES[0]
     assert grade_at(hour).tint == pytest.approx(tint)
     assert grade_at(hour + 24.0).saturation == pytest.approx(saturation)
     between = grade_at((GRADES[3][0] + GRADES[4][0]) / 2)

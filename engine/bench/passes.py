@@ -12,6 +12,14 @@ from engine.bench.scene import scene_app
 from engine.render.passes import default_passes
 
 PASS_WARMUP = 5  # frames before measuring: shader compiles, uploads, the first bakes
+# The post passes draw nothing while their effect is off (the default), so theirs is timed
+# by switching the effect in the QualitySettings: with it, without it (the frame then goes
+# straight to the output, as it does for a user who leaves it off).
+POST_EFFECTS: dict[str, dict[str, object]] = {
+    "bloom": {"bloom": True},
+    "color": {"tone_mapping": True, "color_grading": True},
+    "blur": {"blur": 8.0},
+}
 
 
 def pass_names() -> list[str]:
@@ -34,10 +42,17 @@ def run_pass_cost(
     app = scene_app(size, build, moving)
     try:
         render_pass = app.renderer.pass_named(name)
-        app.run(PASS_WARMUP)
+        effect = POST_EFFECTS.get(name, {})
+        off = {knob: getattr(app.quality, knob) for knob in effect}
 
         def switch(enabled: bool) -> None:
             render_pass.enabled = enabled
+            for knob, value in (effect if enabled else off).items():
+                setattr(app.quality, knob, value)
+
+        for enabled in (True, False):  # compile and allocate both sides before measuring
+            switch(enabled)
+            app.run(PASS_WARMUP)
 
         times = alternating_frames(app, pairs, switch)
     finally:
