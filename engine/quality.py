@@ -68,7 +68,7 @@ class QualitySettings:
     exposure: float = 1.0
     bloom: bool = False
     bloom_strength: float = 1.0
-    bloom_threshold: float = 0.6
+    bloom_threshold: float = 0.75
     color_grading: bool = False
     contrast: float = 1.0
     blur: float = 0.0

@@ -25,6 +25,7 @@ from engine.systems.audio import AudioSettings
 from engine.systems.daynight import set_time
 from game.controls import TimeControls
 from game.interface import add_interface
+from game.look import use_demo_look
 from game.scene import START_HOURS, build_scene
 from game.terrain import DEFAULT_RESOLUTION
 
@@ -84,6 +85,11 @@ def _parser() -> CliParser:
         metavar="V",
         help="master sound volume, 0-1 (1); M mutes and unmutes while playing",
     )
+    parser.add_argument(
+        "--no-post",
+        action="store_true",
+        help="without the demo's bloom and colour grading (the engine's plain frame)",
+    )
     return parser
 
 
@@ -108,6 +114,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     app = App(size=args.size, title="Natura: nature demo", headless=headless)
     try:
         build_scene(app, seed=args.seed, terrain_size=args.terrain_size)
+        if not args.no_post:
+            use_demo_look(app.quality)
         if args.time_of_day is not None:
             set_time(app.world, args.time_of_day)
         if args.render_scale is not None:

@@ -21,7 +21,7 @@ class PostSettings:
 
     exposure: float | None = None
     bloom: float = 0.0
-    bloom_threshold: float = 0.6
+    bloom_threshold: float = 0.75
     grade: Grade | None = None
     contrast: float = 1.0
     blur: float = 0.0

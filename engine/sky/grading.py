@@ -24,14 +24,14 @@ class Grade:
 
 # (hour, tint, saturation, contrast), by hour; the day wraps from the last row to the first.
 GRADES: tuple[tuple[float, tuple[float, float, float], float, float], ...] = (
-    (0.0, (0.82, 0.90, 1.12), 0.78, 1.06),  # night: moonlit blue, muted
-    (4.5, (0.86, 0.90, 1.08), 0.82, 1.04),  # before dawn
+    (0.0, (0.96, 0.98, 1.10), 0.85, 1.0),  # night: moonlit blue, muted
+    (4.5, (0.96, 0.97, 1.06), 0.88, 1.0),  # before dawn
     (6.0, (1.10, 0.97, 0.86), 1.06, 1.02),  # sunrise: warm
     (9.0, (1.02, 1.00, 0.97), 1.05, 1.03),
     (12.0, (1.00, 1.00, 1.00), 1.06, 1.04),  # noon: as lit, a little richer
     (16.0, (1.03, 1.00, 0.95), 1.06, 1.03),
     (18.0, (1.14, 0.95, 0.80), 1.12, 1.04),  # sunset: golden
-    (20.0, (0.92, 0.90, 1.06), 0.88, 1.04),  # dusk: the blue hour
+    (20.0, (0.98, 0.96, 1.06), 0.9, 1.0),  # dusk: the blue hour
 )
 _HOURS = np.array([row[0] for row in GRADES])
 _VALUES = np.array([(*row[1], row[2], row[3]) for row in GRADES])
