@@ -26,11 +26,11 @@ class Grade:
 GRADES: tuple[tuple[float, tuple[float, float, float], float, float], ...] = (
     (0.0, (0.96, 0.98, 1.10), 0.85, 1.0),  # night: moonlit blue, muted
     (4.5, (0.96, 0.97, 1.06), 0.88, 1.0),  # before dawn
-    (6.0, (1.10, 0.97, 0.86), 1.06, 1.02),  # sunrise: warm
+    (6.0, (1.05, 0.99, 0.93), 1.03, 1.02),  # sunrise: warm
     (9.0, (1.02, 1.00, 0.97), 1.05, 1.03),
     (12.0, (1.00, 1.00, 1.00), 1.06, 1.04),  # noon: as lit, a little richer
     (16.0, (1.03, 1.00, 0.95), 1.06, 1.03),
-    (18.0, (1.14, 0.95, 0.80), 1.12, 1.04),  # sunset: golden
+    (18.0, (1.06, 0.98, 0.90), 1.02, 1.03),  # sunset: golden, not more orange
     (20.0, (0.98, 0.96, 1.06), 0.9, 1.0),  # dusk: the blue hour
 )
 _HOURS = np.array([row[0] for row in GRADES])
