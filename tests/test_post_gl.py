@@ -78,34 +78,39 @@ def test_with_every_effect_off_the_frame_and_its_draws_are_todays(ctx, scale):
 @pytest.mark.parametrize(
     ("knob", "draws"),
     [
-        ({"bloom": True}, 9),
-        ({"tone_mapping": True}, 2),
-        ({"color_grading": True}, 2),
-        ({"contrast": 1.3}, 2),
+        ({"bloom": True}, 8),
+        ({"tone_mapping": True}, 1),
+        ({"color_grading": True}, 1),
+        ({"contrast": 1.3}, 1),
         ({"blur": 6.0}, 4),
+        ({"contrast": 1.3, "blur": 6.0}, 5),
     ],
 )
 def test_each_effect_draws_only_when_on(ctx, knob, draws):
-    """Its own draws and the copy into the output at scale 1 (bloom: 7 and the composite;
-    blur: 3, and its half-size frame is upscaled, not copied)."""
+    """Its own draws at scale 1: the colour pass draws into the output (bloom: 7 and the
+    composite); the blur's 3 leave a half-size frame, which the upscale brings up."""
     _, off = _draw(ctx, _day(), QualitySettings())
     _, on = _draw(ctx, _day(), QualitySettings(**knob))
     assert on - off == draws
 
 
-def _ring(pixels: np.ndarray) -> float:
-    """Mean luminance in a ring round the frame's centre, outside the ember itself."""
+def _ring(pixels: np.ndarray, near: bool = False) -> float:
+    """Mean luminance in a ring round the frame's centre, outside the ember itself (``near``:
+    its inner few pixels)."""
     h, w = pixels.shape[:2]
     y, x = np.mgrid[:h, :w]
     r = np.hypot(y - h * 0.5, x - w * 0.5)
     lum = pixels @ np.array([0.2126, 0.7152, 0.0722])
-    return float(lum[(r > 10) & (r < 22)].mean())
+    return float(lum[(r > 10) & (r < (14 if near else 22))].mean())
 
 
-def test_bloom_raises_the_luminance_round_a_bright_emitter_at_night(ctx):
-    off, _ = _draw(ctx, _night(), QualitySettings())
-    on, _ = _draw(ctx, _night(), QualitySettings(bloom=True))
-    assert _ring(on) > _ring(off) + 3.0
+@pytest.mark.parametrize("scale", [1.0, 0.5])
+def test_bloom_raises_the_luminance_round_a_bright_emitter_at_night(ctx, scale):
+    """At scale 1 and below it (the upscale reads the effects' frame)."""
+    off, _ = _draw(ctx, _night(), QualitySettings(), scale)
+    on, _ = _draw(ctx, _night(), QualitySettings(bloom=True), scale)
+    assert _ring(on) > _ring(off) + 1.5  # the whole ring, most of it far from the ember
+    assert _ring(on, near=True) > _ring(off, near=True) + 3.0
     corner = (slice(0, 10), slice(0, 10))
     assert np.abs(on[corner] - off[corner]).max() <= 2  # far from the light: the same
 

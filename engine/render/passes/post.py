@@ -9,6 +9,7 @@ from __future__ import annotations
 import moderngl
 
 from engine.frame.queue import RenderQueue
+from engine.render.framebuffer import target_size
 from engine.render.fullscreen import FullscreenTriangle
 from engine.render.passes.base import RenderPass
 from engine.render.passes.bloom import LEVELS
@@ -19,7 +20,9 @@ SCENE_UNIT, BLOOM_UNIT = 0, 1
 
 
 class ColorPass(RenderPass):
-    """One full-screen pass for every colour effect that is on (a shader variant each)."""
+    """One full-screen pass for every colour effect that is on (a shader variant each).
+    At scale 1 with no blur after it, it draws into the output itself (the upscale then has
+    nothing to copy)."""
 
     name = "color"
 
@@ -42,7 +45,12 @@ class ColorPass(RenderPass):
             return  # bloom on but its pass switched off (a benchmark): nothing to add
         program = renderer.shaders.get("post_color", **defines)
         ctx = renderer.ctx
-        source, fbo = renderer.post.step(renderer.outputs)
+        source = renderer.outputs.scene
+        if post.blur <= 0 and (source.width, source.height) == target_size(target):
+            # The last effect at scale 1: straight into the output, so no copy follows.
+            fbo, renderer.outputs.scene = target, None
+        else:
+            source, fbo = renderer.post.step(renderer.outputs)
         fbo.use()
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND | moderngl.CULL_FACE)
         source.use(SCENE_UNIT)
