@@ -1,6 +1,7 @@
 #version 330 core
 // Bloom's three steps, chosen by STEP: 0 the bright pass (what is brighter than the
-// threshold, in linear light, into a half-size target), 1 a halving (a 4x4 box from four
+// threshold, in linear light, into a half-size target: one bilinear tap, a 2x2 box, since
+// it reads the full frame and the halvings after it blur anyway), 1 a halving (a 4x4 box from four
 // bilinear taps), 2 an upsample (a tent from four bilinear taps, added by blending into the
 // level above). The chain is short and every level is a quarter of the one before, so the
 // whole glow costs about one full-screen tap (engine.render.passes.bloom).
@@ -22,7 +23,7 @@ vec3 four_taps(vec2 spread) {
 
 void main() {
 #if STEP == 0
-    vec3 c = four_taps(u_texel);
+    vec3 c = texture(u_source, v_uv).rgb;
     float bright = max(c.r, max(c.g, c.b));
     // A soft knee: a light just over the threshold glows a little, not a hard cut-out.
     float knee = 0.5 * u_threshold + 1e-4;
