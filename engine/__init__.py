@@ -69,6 +69,7 @@ from engine.systems.flicker import FlickerSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
 from engine.systems.particles import ParticleSystem
+from engine.systems.post import PostSystem
 from engine.systems.previews import PreviewSystem
 from engine.systems.reload_key import ReloadKey
 from engine.systems.shadow import ShadowSettings, ShadowSystem
@@ -136,6 +137,7 @@ __all__ = [
     "ParticleSystem",
     "Place",
     "PointLight",
+    "PostSystem",
     "PreviewSystem",
     "PreviewWindow",
     "QualitySettings",

@@ -161,3 +161,30 @@ def test_a_broken_post_shader_is_a_shader_error_naming_its_file(ctx, tmp_path):
     finally:
         renderer.release()
     assert raised.value.path.endswith("post_color.frag") and raised.value.line is not None
+
+
+def test_the_post_targets_outlive_a_switch_and_go_once_the_effects_stay_off(ctx):
+    """Switching an effect on and off keeps its targets (no full-size target made each
+    time); left off for POST_KEEP_FRAMES, what it made is released."""
+    from engine.render.post_targets import POST_KEEP_FRAMES
+
+    renderer = Renderer(ctx)
+    world = _day()
+    try:
+        _draw(ctx, world, QualitySettings(), renderer=renderer)
+        plain = _targets(renderer)
+        _draw(ctx, world, QualitySettings(bloom=True, blur=4.0), renderer=renderer)
+        with_post = _targets(renderer)
+        assert with_post[0] > plain[0] + 4  # the 3D frame's, the spare, bloom's, blur's
+        _draw(ctx, world, QualitySettings(), renderer=renderer)
+        assert _targets(renderer) == with_post  # kept over the switch
+        for _ in range(POST_KEEP_FRAMES):
+            _draw(ctx, world, QualitySettings(), renderer=renderer)
+        assert _targets(renderer) == plain
+    finally:
+        renderer.release()
+
+
+def _targets(renderer) -> tuple[int, int]:
+    counts = renderer.gl_objects.counts()
+    return counts.get("texture", 0), counts.get("framebuffer", 0)

@@ -14,6 +14,11 @@ import moderngl
 from engine.render.framebuffer import RenderTarget
 from engine.render.outputs import FrameOutputs
 
+# Frames the post targets are kept after their effect was last on, so switching one on and
+# off (a benchmark's alternate frames, a settings menu) does not make a full-size target
+# each time (some 12 ms on llvmpipe at 1280x720); past it an effect left off costs nothing.
+POST_KEEP_FRAMES = 30
+
 
 class ColorTarget:
     """A framebuffer drawing into one RGBA8 colour texture, linearly filtered and clamped
@@ -57,9 +62,12 @@ class PostTargets:
         self._scene: RenderTarget | None = None
         self._spare: list[ColorTarget] = []
 
-    def begin(self, scene: RenderTarget | None) -> None:
-        """This frame's 3D target, or None when no post effect draws (the spare goes)."""
+    def begin(self, scene: RenderTarget | None, keep: bool = False) -> None:
+        """This frame's 3D target, or None when no post effect draws (the spare goes,
+        unless ``keep``: an effect was on a moment ago)."""
         self._scene = scene
+        if scene is None and keep:
+            return
         sizes = [] if scene is None else [scene.size]
         self._spare = resized_targets(self.ctx, self._spare, sizes)
 

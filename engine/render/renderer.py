@@ -22,7 +22,7 @@ from engine.render.pass_stages import PassStages, PassWhich
 from engine.render.passes import default_passes
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import GL_CLIP_DISTANCE0
-from engine.render.post_targets import PostTargets
+from engine.render.post_targets import POST_KEEP_FRAMES, PostTargets
 from engine.render.shaders import ShaderLibrary
 from engine.render.textures import MIP_NEAREST, TextureCache
 
@@ -89,6 +89,7 @@ class Renderer:
         self.outputs = FrameOutputs()
         self._scene_target: RenderTarget | None = None  # the 3D stages below output size
         self.post = PostTargets(ctx)  # the post effects' ping-pong, while one is on
+        self._post_idle = POST_KEEP_FRAMES  # frames since a post effect was last on
         self._frame_scene: moderngl.Framebuffer | None = None  # where a begun frame draws
         self._flush = flusher(ctx)
         self._unflushed = 0  # draws queued since the last flush
@@ -241,11 +242,12 @@ class Renderer:
         self.outputs = FrameOutputs()
         self.textures.filter = self._texture_filter(quality.texture_filter)
         post = queue.post.active  # post effects need the 3D frame in a target of ours
+        self._post_idle = 0 if post else self._post_idle + 1
         scene = self._scene_framebuffer(target, quality.scale, post)
         self._frame_scene = scene
         if scene is not target:
             self.outputs.scene, self.outputs.upscale = self._scene_target.color, quality
-        self.post.begin(self._scene_target if post else None)
+        self.post.begin(self._scene_target if post else None, self._post_recent)
         for render_pass in (p for p in self.passes if p.enabled):
             render_pass.begin_frame(self)
         for render_pass in self.passes["pre"]:
@@ -289,13 +291,19 @@ class Renderer:
         size = target_size(target)
         small = scaled(size, scale)
         if small == size and not offscreen:
-            self._release_scene_target()
+            if not self._post_recent:
+                self._release_scene_target()
             return target
         if self._scene_target is None or self._scene_target.size != small:
             self._release_scene_target()
             self._scene_target = RenderTarget(self.ctx, small)
             self._scene_target.color.filter = (moderngl.NEAREST, moderngl.NEAREST)
         return self._scene_target.fbo
+
+    @property
+    def _post_recent(self) -> bool:
+        """Whether a post effect was on within POST_KEEP_FRAMES (its targets are kept)."""
+        return self._post_idle < POST_KEEP_FRAMES
 
     def _release_scene_target(self) -> None:
         if self._scene_target is not None:

@@ -13,7 +13,7 @@ from engine.frame.queue import RenderQueue
 from engine.render.fullscreen import FullscreenTriangle
 from engine.render.passes.base import RenderPass
 from engine.render.passes.common import set_uniform
-from engine.render.post_targets import ColorTarget, resized_targets
+from engine.render.post_targets import POST_KEEP_FRAMES, ColorTarget, resized_targets
 
 LEVELS = 4  # 1/2, 1/4, 1/8 and 1/16 of the render scale: a glow some 30 pixels wide
 BRIGHT, HALVE, ADD_UP = 0, 1, 2  # the shader's STEPs
@@ -38,12 +38,16 @@ class BloomPass(RenderPass):
     def __init__(self) -> None:
         self._triangle = FullscreenTriangle()
         self._levels: list[ColorTarget] = []
+        self._idle = 0  # frames since it last drew: its levels go after POST_KEEP_FRAMES
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         source = renderer.outputs.scene
         if queue.post.bloom <= 0 or source is None:
-            self._release_levels(renderer)
+            self._idle += 1
+            if self._idle >= POST_KEEP_FRAMES:
+                self._levels = resized_targets(renderer.ctx, self._levels, [])
             return
+        self._idle = 0
         ctx = renderer.ctx
         self._levels = resized_targets(
             ctx, self._levels, level_sizes((source.width, source.height))
@@ -71,9 +75,6 @@ class BloomPass(RenderPass):
         set_uniform(program, "u_threshold", threshold)
         self._triangle.draw(renderer.ctx, program)
         renderer.count_draw(1, 3)
-
-    def _release_levels(self, renderer) -> None:
-        self._levels = resized_targets(renderer.ctx, self._levels, [])
 
     def release(self) -> None:
         for level in self._levels:

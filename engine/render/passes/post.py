@@ -14,7 +14,7 @@ from engine.render.fullscreen import FullscreenTriangle
 from engine.render.passes.base import RenderPass
 from engine.render.passes.bloom import LEVELS
 from engine.render.passes.common import set_uniform
-from engine.render.post_targets import ColorTarget, resized_targets
+from engine.render.post_targets import POST_KEEP_FRAMES, ColorTarget, resized_targets
 
 SCENE_UNIT, BLOOM_UNIT = 0, 1
 
@@ -83,12 +83,16 @@ class BlurPass(RenderPass):
     def __init__(self) -> None:
         self._triangle = FullscreenTriangle()
         self._targets: list[ColorTarget] = []
+        self._idle = 0  # frames since it last drew: its targets go after POST_KEEP_FRAMES
 
     def draw(self, renderer, queue: RenderQueue, target: moderngl.Framebuffer) -> None:
         source = renderer.outputs.scene
         if queue.post.blur <= 0 or source is None:
-            self._targets = resized_targets(renderer.ctx, self._targets, [])
+            self._idle += 1
+            if self._idle >= POST_KEEP_FRAMES:
+                self._targets = resized_targets(renderer.ctx, self._targets, [])
             return
+        self._idle = 0
         ctx = renderer.ctx
         half = (max(source.width // 2, 1), max(source.height // 2, 1))
         self._targets = resized_targets(ctx, self._targets, [half, half])
