@@ -30,7 +30,7 @@ void main() {
     float soft = clamp(bright - u_threshold + knee, 0.0, 2.0 * knee);
     soft = soft * soft / (4.0 * knee);
     float keep = max(soft, bright - u_threshold) / max(bright, 1e-4);
-    out_color = vec4(srgb_to_linear(c) * keep, 1.0);
+    out_color = vec4(decode_output(c) * keep, 1.0);
 #elif STEP == 1
     out_color = vec4(four_taps(u_texel), 1.0);
 #else

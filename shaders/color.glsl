@@ -13,3 +13,10 @@ vec4 encode_output(vec3 linear_color, float alpha) {
     vec3 s = sqrt(clamp(linear_color, 0.0, 1.0));
     return vec4(s * (1.21834625 + s * (-0.37887597 + s * 0.16052972)), alpha);
 }
+
+// The inverse for a frame already written (the post stage reads it back to linear light):
+// pow(c, 2.2) as c^2 (a + (1 - a) c), within 1 of 255 of it and 2 after encode_output
+// again, for the same reason: pow() per channel is what a CPU rasteriser pays most for.
+vec3 decode_output(vec3 c) {
+    return c * c * (0.7568238 + 0.2431762 * c);
+}

@@ -26,7 +26,7 @@ vec3 aces(vec3 x) {
 void main() {
     vec3 c = texelFetch(u_scene, ivec2(gl_FragCoord.xy), 0).rgb;
 #if defined(BLOOM) || defined(TONE_MAP) || defined(GRADE)
-    vec3 linear_color = srgb_to_linear(c);
+    vec3 linear_color = decode_output(c);
 #ifdef BLOOM
     linear_color += texture(u_bloom, v_uv).rgb * u_bloom_strength;
 #endif
