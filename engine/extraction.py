@@ -18,6 +18,7 @@ from engine.systems.batches import BatchSystem
 from engine.systems.grass import GrassSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
+from engine.systems.post import PostSystem
 from engine.systems.previews import PreviewSystem
 from engine.systems.shadow import ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -84,6 +85,7 @@ def default_extraction() -> ExtractionSchedule:
         [
             GuiSystem(),
             ViewSystem(),
+            PostSystem(),
             BatchSystem(),
             SkinnedSystem(),
             TerrainSystem(),

@@ -57,6 +57,12 @@ class QualitySettings:
     ``grass_density``: blades a square metre, near the camera, on terrains with a Grass
     (0: none); ``grass_distance``: metres they reach, thinning out from a quarter of it.
     The defaults suit a CPU rasteriser; a GPU takes 150 and 40 (over 200,000 blades).
+
+    The post stage (engine.render.passes.post), each off by default so the frame is today's
+    and costs nothing: ``tone_mapping`` (a filmic curve after ``exposure``), ``bloom``
+    (what is brighter than ``bloom_threshold`` glows, by ``bloom_strength``),
+    ``color_grading`` (a tint, saturation and contrast by the hour of the TimeOfDay),
+    ``contrast`` (1: unchanged) and ``blur`` (a radius in render-scale pixels, 0: off).
     """
 
     render_scale: RenderScale = AUTO
@@ -78,6 +84,14 @@ class QualitySettings:
     sway_distance: float = 60.0
     grass_density: float = 4.0
     grass_distance: float = 30.0
+    tone_mapping: bool = False
+    exposure: float = 1.0
+    bloom: bool = False
+    bloom_strength: float = 1.0
+    bloom_threshold: float = 0.75
+    color_grading: bool = False
+    contrast: float = 1.0
+    blur: float = 0.0
 
     def __post_init__(self) -> None:
         self.validate()
@@ -116,6 +130,26 @@ class QualitySettings:
             raise ValueError(f"lod_fade_fraction must be in [0, 1), got {self.lod_fade_fraction}")
         if not self.weather_particles >= 0:
             raise ValueError(f"weather_particles must be >= 0, got {self.weather_particles}")
+        self._validate_post()
+
+    def _validate_post(self) -> None:
+        for name, low, high in _POST_RANGES:
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and low <= value <= high):
+                raise ValueError(f"{name} must be a number in [{low}, {high}], got {value!r}")
+        for name in ("tone_mapping", "bloom", "color_grading"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+
+
+# The post stage's numeric knobs and their ranges (bools are switched apart).
+_POST_RANGES = (
+    ("exposure", 0.05, 16.0),
+    ("bloom_strength", 0.0, 4.0),
+    ("bloom_threshold", 0.0, 1.0),
+    ("contrast", 0.25, 4.0),
+    ("blur", 0.0, 64.0),
+)
 
 
 @dataclass(frozen=True, slots=True)

@@ -38,6 +38,7 @@ from engine.systems.batches import BatchSystem
 from engine.systems.grass import GrassSystem
 from engine.systems.gui import GuiRenderSystem, GuiSystem
 from engine.systems.particle_draws import ParticleRenderSystem
+from engine.systems.post import PostSystem
 from engine.systems.previews import PreviewSystem
 from engine.systems.shadow import ShadowPlanner, ShadowSettings, ShadowSystem
 from engine.systems.skinned import SkinnedSystem
@@ -51,9 +52,9 @@ from tests.conftest import require_gl
 from tests.helpers import row_of_trees
 
 DEFAULT = [
-    "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "TerrainSystem", "GrassSystem",
-    "SkySystem", "ParticleRenderSystem", "ShadowSystem", "WaterSystem", "GuiRenderSystem",
-    "PreviewSystem",
+    "GuiSystem", "ViewSystem", "PostSystem", "BatchSystem", "SkinnedSystem", "TerrainSystem",
+    "GrassSystem", "SkySystem", "ParticleRenderSystem", "ShadowSystem", "WaterSystem",
+    "GuiRenderSystem", "PreviewSystem",
 ]  # fmt: skip
 CRATE = Model.single(box(1.0, 1.0, 1.0))
 
@@ -300,7 +301,7 @@ def test_systems_run_in_frame_stage_order_whatever_the_add_order():
         ParticleRenderSystem(), SkySystem(), GrassSystem(), TerrainSystem(), SkinnedSystem(),
         BatchSystem(), GuiSystem(),
     ]  # fmt: skip
-    assert _names(ExtractionSchedule([*shuffled, ViewSystem()])) == DEFAULT
+    assert _names(ExtractionSchedule([*shuffled, ViewSystem(), PostSystem()])) == DEFAULT
     assert _names(default_extraction()) == DEFAULT
 
 
@@ -333,8 +334,8 @@ def test_systems_are_removed_and_replaced_by_type_or_name():
     other = schedule.replace(type("OtherTerrain", (TerrainSystem,), {})(), "TerrainSystem")
     assert schedule.get("OtherTerrain") is other and schedule.get("TerrainSystem") is None
     assert _names(schedule) == [
-        "GuiSystem", "ViewSystem", "BatchSystem", "SkinnedSystem", "OtherTerrain", "GrassSystem",
-        "SkySystem", "ParticleRenderSystem", "GuiRenderSystem", "PreviewSystem",
+        "GuiSystem", "ViewSystem", "PostSystem", "BatchSystem", "SkinnedSystem", "OtherTerrain",
+        "GrassSystem", "SkySystem", "ParticleRenderSystem", "GuiRenderSystem", "PreviewSystem",
     ]  # fmt: skip
     with pytest.raises(KeyError, match="WaterSystem"):
         schedule.replace(WaterSystem())
