@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from engine.animation.clip import AnimationClip, Channel
+from engine.animation.posing import GroupPose, pose_matrices
 from engine.animation.sampling import Track
 from engine.animation.skeleton import SkeletonData
 from engine.assets.mesh import Material, MeshData, Model, ModelPart
@@ -192,3 +193,17 @@ def arm_model() -> Model:
         ),
     ]
     return Model(parts, skeleton=skeleton, animations=clips)
+
+
+def skin_vertices(model: Model, palette: np.ndarray, part: int = 0) -> np.ndarray:
+    """Linear blend skinning on the CPU with our palette, as the vertex shader does it."""
+    mesh = model.parts[part].mesh
+    homogeneous = np.c_[mesh.positions.astype(np.float64), np.ones(len(mesh.positions))]
+    blended = np.einsum("vk,vkij->vij", mesh.weights, palette[mesh.joints.astype(np.int64)])
+    return np.einsum("vij,vj->vi", blended, homogeneous)[:, :3]
+
+
+def rest_pose(model: Model) -> tuple[np.ndarray, np.ndarray]:
+    """A skinned model's rest pose: (world matrices, palette)."""
+    world, palette = pose_matrices(model.skeleton, GroupPose.rest(model.skeleton, 1))
+    return world[0], palette[0]

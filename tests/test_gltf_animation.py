@@ -1,26 +1,23 @@
 """glTF skeletons and clips: the node set, rest pose and palette, re-skinned parts, every
-sampler kind, refusal of broken animation data, and real files posed against an independent
-computation (pygltflib and plain numpy, nothing of the engine's animation code).
+sampler kind and refusal of broken animation data (real files posed against an independent
+computation are test_gltf_interop's).
 
 Synthetic files are built with test_gltf's ``GltfDoc`` so each test states the feature it covers.
 """
 
 from __future__ import annotations
 
-import base64
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
-from pygltflib import GLTF2
 
-from engine.animation.posing import GroupPose, pose_at, pose_matrices
+from engine.animation.posing import pose_at
 from engine.assets.gltf import load_gltf
-from engine.assets.mesh import Model
 from engine.math.transforms import decompose
-from tests.conftest import require_testdata
 from tests.documents import F32, I8, TRIANGLE, U8, U16, GltfDoc, refused_gltf
+from tests.helpers import rest_pose, skin_vertices
 
 I16 = 5122
 SKINNED = "gltf/skinned"
@@ -102,19 +99,6 @@ def _two_bone_doc(joint_ctype: int = U16) -> tuple[GltfDoc, int, int]:
     return doc, base, tip
 
 
-def _skin_vertices(model: Model, palette: np.ndarray, part: int = 0) -> np.ndarray:
-    """Linear blend skinning on the CPU with our palette, as the vertex shader does it."""
-    mesh = model.parts[part].mesh
-    homogeneous = np.c_[mesh.positions.astype(np.float64), np.ones(len(mesh.positions))]
-    blended = np.einsum("vk,vkij->vij", mesh.weights, palette[mesh.joints.astype(np.int64)])
-    return np.einsum("vij,vj->vi", blended, homogeneous)[:, :3]
-
-
-def _rest(model: Model) -> tuple[np.ndarray, np.ndarray]:
-    world, palette = pose_matrices(model.skeleton, GroupPose.rest(model.skeleton, 1))
-    return world[0], palette[0]
-
-
 # --- skeleton, palette and parts ------------------------------------------------------------
 
 
@@ -132,13 +116,13 @@ def test_skin_becomes_a_skeleton_and_palette(tmp_path: Path, ctype: int) -> None
     assert part.mesh.joints.dtype == np.uint16
     assert part.mesh.joints.tolist() == [[0, 1, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0]]
     assert np.allclose(part.matrix, np.eye(4))  # bind pose, as before
-    world, palette = _rest(model)
+    world, palette = rest_pose(model)
     assert np.allclose(world[:, :3, 3], [[0, 1, 0], [0, 2, 0]])
     assert np.allclose(palette, np.eye(4), atol=1e-6)  # rest pose == bind pose
     # Half way through the clip the tip joint has turned 45 degrees about z at (0, 2, 0):
     # the vertex fully on the tip, (1, 0, 0) in model space, swings round it.
     _, palette = pose_at(skeleton, model.animations, "bend", 0.5)
-    skinned = _skin_vertices(model, palette)
+    skinned = skin_vertices(model, palette)
     offset = _rotation_z(45)[:3, :3] @ np.array([1.0, -2.0, 0.0])
     assert np.allclose(skinned[1], np.array([0.0, 2.0, 0.0]) + offset, atol=1e-5)
     assert np.allclose(skinned[2], TRIANGLE[2], atol=1e-6)  # on the unmoved base joint
@@ -168,10 +152,10 @@ def test_joints_that_are_children_of_the_mesh_node(tmp_path: Path) -> None:
     assert skeleton.names == ("skinned", "bone") and skeleton.parents.tolist() == [-1, 0]
     assert skeleton.joint_nodes.tolist() == [1]
     assert np.allclose(skeleton.inverse_binds, np.eye(4))
-    world, palette = _rest(model)
+    world, palette = rest_pose(model)
     assert np.allclose(world[1][:3, 3], [5, 1, 0])
     # Skinning puts the vertices where the joint is, whatever the mesh node's transform.
-    assert np.allclose(_skin_vertices(model, palette), TRIANGLE + np.array([5, 1, 0]), atol=1e-6)
+    assert np.allclose(skin_vertices(model, palette), TRIANGLE + np.array([5, 1, 0]), atol=1e-6)
     assert np.allclose(model.parts[0].matrix, _translation(5, 1, 0), atol=1e-6)
 
 
@@ -190,7 +174,7 @@ def test_root_given_as_a_matrix_is_decomposed(tmp_path: Path, mirror: bool) -> N
     assert skeleton.names == ("root", "bone")
     assert np.allclose(np.abs(skeleton.scales[0]), [2, 3, 1])
     assert (np.prod(skeleton.scales[0]) < 0) == mirror
-    world, _ = _rest(model)
+    world, _ = rest_pose(model)
     assert np.allclose(world[0], matrix, atol=1e-6)
     assert np.allclose(world[1], matrix @ _translation(1, 0, 0), atol=1e-6)
     world, _ = pose_at(skeleton, model.animations, "animation0", 1.0)
@@ -234,7 +218,7 @@ def test_rigid_part_under_an_animated_node_gets_its_own_slot(tmp_path: Path) -> 
         assert part.mesh.weights.tolist() == [[1, 0, 0, 0]] * 3
         assert np.allclose(part.mesh.positions, TRIANGLE)
     assert np.allclose(skeleton.inverse_binds, np.eye(4))
-    _, palette = _rest(model)
+    _, palette = rest_pose(model)
     for part in model.parts:  # drawing through the palette at rest == drawing with matrix
         assert np.allclose(palette[part.mesh.joints[0, 0]], part.matrix, atol=1e-6)
     _, palette = pose_at(skeleton, model.animations, "open", 2.0)
@@ -242,7 +226,7 @@ def test_rigid_part_under_an_animated_node_gets_its_own_slot(tmp_path: Path) -> 
     assert np.allclose(palette[door_part.mesh.joints[0, 0]], door_matrix, atol=1e-6)
     assert np.allclose(palette[crate_part.mesh.joints[0, 0]], crate_part.matrix, atol=1e-6)
     expected = (door_matrix @ np.c_[TRIANGLE, np.ones(3)].T).T[:, :3]
-    assert np.allclose(_skin_vertices(model, palette, part=0), expected, atol=1e-6)
+    assert np.allclose(skin_vertices(model, palette, part=0), expected, atol=1e-6)
 
 
 def test_second_skin_joints_are_moved_to_its_palette_slots(tmp_path: Path) -> None:
@@ -266,8 +250,8 @@ def test_second_skin_joints_are_moved_to_its_palette_slots(tmp_path: Path) -> No
     assert names == ["a0", "a1", "b0", "b1", "b2"]
     assert model.parts[0].mesh.joints.tolist() == joints.tolist()
     assert model.parts[1].mesh.joints[:, 0].tolist() == [4, 3, 4]  # 2 + (2, 1, 2)
-    _, palette = _rest(model)
-    assert np.allclose(_skin_vertices(model, palette, part=1)[0], TRIANGLE[0] + [3, 0, 0])
+    _, palette = rest_pose(model)
+    assert np.allclose(skin_vertices(model, palette, part=1)[0], TRIANGLE[0] + [3, 0, 0])
 
 
 def test_a_file_without_skins_or_animations_has_no_skeleton(tmp_path: Path) -> None:
@@ -499,183 +483,3 @@ def test_too_few_inverse_bind_matrices_are_refused(tmp_path: Path) -> None:
     doc, _, _ = _two_bone_doc()
     doc.json["skins"][0]["inverseBindMatrices"] = doc.add(_f32([np.eye(4)]), F32, "MAT4")
     refused_gltf(doc.write(tmp_path), "skin 0 inverseBindMatrices has fewer matrices than joints")
-
-
-# --- real files, against an independent computation ----------------------------------------
-
-
-class _Reference:
-    """A glTF file read with pygltflib alone, posed with plain numpy: key lookup, lerp and
-    slerp per channel, local matrices from TRS, parents multiplied down the hierarchy."""
-
-    def __init__(self, path: Path) -> None:
-        self.gltf = GLTF2.load(str(path))
-        self.blob = self.gltf.binary_blob()
-
-    def buffer(self, index: int) -> bytes:
-        uri = self.gltf.buffers[index].uri
-        if uri is None:
-            return self.blob
-        return base64.b64decode(uri.split(",", 1)[1])
-
-    def read(self, index: int) -> np.ndarray:
-        accessor = self.gltf.accessors[index]
-        view = self.gltf.bufferViews[accessor.bufferView]
-        dtype = {5126: "<f4", 5123: "<u2", 5121: "<u1"}[accessor.componentType]
-        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4, "MAT4": 16}[accessor.type]
-        size = np.dtype(dtype).itemsize * width
-        stride = view.byteStride or size
-        data = self.buffer(view.buffer)
-        start = (view.byteOffset or 0) + (accessor.byteOffset or 0)
-        rows = [
-            np.frombuffer(data, dtype, width, start + i * stride) for i in range(accessor.count)
-        ]
-        return np.array(rows, np.float64)
-
-    @staticmethod
-    def _slerp(a: np.ndarray, b: np.ndarray, u: float) -> np.ndarray:
-        a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
-        dot = float(a @ b)
-        if dot < 0:
-            b, dot = -b, -dot
-        if dot > 1 - 1e-12:
-            return a
-        theta = np.arccos(min(dot, 1.0))
-        out = (np.sin((1 - u) * theta) * a + np.sin(u * theta) * b) / np.sin(theta)
-        return out / np.linalg.norm(out)
-
-    def _sample(self, sampler: Any, path: str, t: float) -> np.ndarray:
-        assert sampler.interpolation in (None, "LINEAR")  # what these files use
-        times, values = self.read(sampler.input)[:, 0], self.read(sampler.output)
-        if t <= times[0]:
-            return values[0]
-        if t >= times[-1]:
-            return values[-1]
-        k = int(np.nonzero(times <= t)[0][-1])
-        u = (t - times[k]) / (times[k + 1] - times[k])
-        if path == "rotation":
-            return self._slerp(values[k], values[k + 1], u)
-        return values[k] * (1 - u) + values[k + 1] * u
-
-    @staticmethod
-    def _matrix(t: Any, r: Any, s: Any) -> np.ndarray:
-        x, y, z, w = np.asarray(r, np.float64) / np.linalg.norm(r)
-        rotation = np.array(
-            [
-                [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-            ]
-        )
-        m = np.eye(4)
-        m[:3, :3] = rotation @ np.diag(s)
-        m[:3, 3] = t
-        return m
-
-    def world(self, animation: int, t: float) -> dict[int, np.ndarray]:
-        """Every node's world matrix at time ``t`` of an animation."""
-        pose: dict[tuple[int, str], np.ndarray] = {}
-        anim = self.gltf.animations[animation]
-        for channel in anim.channels:
-            target = channel.target
-            sampler = anim.samplers[channel.sampler]
-            pose[target.node, target.path] = self._sample(sampler, target.path, t)
-        local = {}
-        for i, node in enumerate(self.gltf.nodes):
-            if node.matrix is not None:
-                assert not any(n == i for n, _ in pose)  # an animated node has no matrix
-                local[i] = np.array(node.matrix, np.float64).reshape(4, 4).T
-                continue
-            t_ = pose.get((i, "translation"), node.translation or [0, 0, 0])
-            r_ = pose.get((i, "rotation"), node.rotation or [0, 0, 0, 1])
-            s_ = pose.get((i, "scale"), node.scale or [1, 1, 1])
-            local[i] = self._matrix(t_, r_, s_)
-        parent = {c: i for i, node in enumerate(self.gltf.nodes) for c in node.children or []}
-        world: dict[int, np.ndarray] = {}
-
-        def resolve(i: int) -> np.ndarray:
-            if i not in world:
-                world[i] = local[i] if i not in parent else resolve(parent[i]) @ local[i]
-            return world[i]
-
-        for i in range(len(self.gltf.nodes)):
-            resolve(i)
-        return world
-
-    def name(self, index: int) -> str:
-        return self.gltf.nodes[index].name or f"node{index}"
-
-    def skinned(self, world: dict[int, np.ndarray], vertices: list[int]) -> np.ndarray:
-        """Skin some vertices of the first skinned node's first primitive."""
-        node = next(n for n in self.gltf.nodes if n.skin is not None)
-        skin = self.gltf.skins[node.skin]
-        attrs = self.gltf.meshes[node.mesh].primitives[0].attributes
-        positions, joints = self.read(attrs.POSITION), self.read(attrs.JOINTS_0).astype(int)
-        weights = self.read(attrs.WEIGHTS_0)
-        binds = self.read(skin.inverseBindMatrices).reshape(-1, 4, 4).transpose(0, 2, 1)
-        out = []
-        for v in vertices:
-            total = np.zeros(4)
-            for j, w in zip(joints[v], weights[v] / weights[v].sum(), strict=True):
-                total += w * (world[skin.joints[j]] @ binds[j] @ np.append(positions[v], 1.0))
-            out.append(total[:3])
-        return np.array(out)
-
-
-@pytest.mark.parametrize(("name", "time"), [("RiggedSimple.glb", 1.0), ("SimpleSkin.gltf", 2.3)])
-def test_real_skin_poses_like_an_independent_computation(name: str, time: float) -> None:
-    path = require_testdata() / SKINNED / name
-    model = load_gltf(path)
-    reference = _Reference(path)
-    skeleton = model.skeleton
-    assert skeleton is not None and len(model.animations) == 1
-    node_world, palette = pose_at(skeleton, model.animations, 0, time)
-    expected = reference.world(0, time)
-    by_name = {reference.name(i): m for i, m in expected.items()}
-    assert set(skeleton.names) <= set(by_name)
-    for j, node in enumerate(skeleton.names):
-        assert np.allclose(node_world[j][:3, 3], by_name[node][:3, 3], atol=1e-5), node
-        assert np.allclose(node_world[j], by_name[node], atol=1e-5), node
-    # The clip really moves something: the posed joints are not all at rest.
-    rest, _ = _rest(model)
-    assert np.abs(rest - node_world).max() > 1e-2
-    mesh = model.parts[0].mesh
-    vertices = np.linspace(0, len(mesh.positions) - 1, 7).astype(int).tolist()
-    ours = _skin_vertices(model, palette)[vertices]
-    assert np.allclose(ours, reference.skinned(expected, vertices), atol=1e-5)
-
-
-def test_rigged_simple_structure() -> None:
-    model = load_gltf(require_testdata() / SKINNED / "RiggedSimple.glb")
-    skeleton = model.skeleton
-    # Z_UP and Armature, given as matrices, sit above the two bones; Bone is a matrix too.
-    assert skeleton.names == ("Z_UP", "Armature", "Bone", "Bone.001")
-    assert skeleton.parents.tolist() == [-1, 0, 1, 2]
-    assert [skeleton.names[n] for n in skeleton.joint_nodes] == ["Bone", "Bone.001"]
-    (clip,) = model.animations
-    assert clip.name == "animation0"
-    assert clip.channels[0].track.times[0] == pytest.approx(0.0416666, abs=1e-6)  # not 0
-    (part,) = model.parts
-    _, palette = _rest(model)  # the rest pose is the bind pose: palette == part matrix
-    assert np.allclose(palette, part.matrix, atol=1e-5)
-
-
-def test_fox_loads_its_three_clips_and_poses() -> None:
-    model = load_gltf(require_testdata() / SKINNED / "Fox.glb")
-    skeleton = model.skeleton
-    assert [c.name for c in model.animations] == ["Survey", "Walk", "Run"]
-    assert skeleton.names[:2] == ("root", "_rootJoint")  # a plain node above the joints
-    assert skeleton.node_count == 25 and skeleton.palette_size == 24
-    (part,) = model.parts
-    assert part.mesh.joints.max() < 24
-    _, rest_palette = _rest(model)
-    rest = _skin_vertices(model, rest_palette)
-    bind = (part.matrix @ np.c_[part.mesh.positions, np.ones(len(rest))].T).T[:, :3]
-    assert np.allclose(rest, bind, atol=1e-3)  # the rest pose is the bind pose
-    moved = []
-    for clip in model.animations:
-        node_world, palette = pose_at(skeleton, model.animations, clip.name, clip.duration / 2)
-        assert np.isfinite(node_world).all() and palette.shape == (24, 4, 4)
-        skinned = _skin_vertices(model, palette)
-        moved.append(float(np.abs(skinned - rest).max()))
-    assert min(moved) > 1.0  # every clip moves some vertex by more than a unit
