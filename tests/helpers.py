@@ -207,3 +207,25 @@ def rest_pose(model: Model) -> tuple[np.ndarray, np.ndarray]:
     """A skinned model's rest pose: (world matrices, palette)."""
     world, palette = pose_matrices(model.skeleton, GroupPose.rest(model.skeleton, 1))
     return world[0], palette[0]
+
+
+def run_example_headless(script: Path, out_flag: str, cwd: Path) -> None:
+    """Run an example script headless for three frames, its picture written with
+    ``out_flag``: it exits 0, warns of nothing, and draws something (not one flat colour)."""
+    import subprocess
+    import sys
+
+    from PIL import Image
+
+    out = cwd / f"{script.stem}.png"
+    result = subprocess.run(
+        [sys.executable, str(script), "--headless", "--frames", "3", out_flag, str(out)],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "warning" not in result.stderr.lower(), result.stderr[-2000:]
+    pixels = np.asarray(Image.open(out).convert("RGB"), dtype=float)
+    assert pixels.reshape(-1, 3).std(axis=0).mean() > 10

@@ -5,13 +5,11 @@ the fire, click a mushroom), and its tick benchmark from the command line."""
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
 
 import engine as ng
 from engine.bench.tick_modules import load_tick_module
@@ -21,6 +19,7 @@ from engine.resources import MouseEvent
 from engine.screen import world_to_screen
 from engine.testing import click, hold_key, make_world, release_key, run_frames, tick
 from tests.conftest import require_gl
+from tests.helpers import run_example_headless
 
 SCRIPT = Path(__file__).resolve().parents[1] / "examples" / "small_game.py"
 MODULE = "tick_bench_small_game"  # the name engine.bench's --module loads a file under
@@ -195,15 +194,4 @@ def test_its_system_is_a_row_of_the_tick_benchmark(small_game, tmp_path, capsys)
 @pytest.mark.gl
 def test_the_script_runs_headless_and_writes_its_screenshot(tmp_path):
     require_gl()
-    out = tmp_path / "small_game.png"
-    result = subprocess.run(
-        [sys.executable, str(SCRIPT), "--headless", "--frames", "3", "--screenshot", str(out)],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert result.returncode == 0, result.stderr[-2000:]
-    assert "warning" not in result.stderr.lower(), result.stderr[-2000:]
-    pixels = np.asarray(Image.open(out).convert("RGB"), dtype=float)
-    assert pixels.reshape(-1, 3).std(axis=0).mean() > 10
+    run_example_headless(SCRIPT, "--screenshot", tmp_path)

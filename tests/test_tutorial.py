@@ -3,17 +3,15 @@ and its code the script's own, so the page cannot drift from what runs."""
 
 import importlib.util
 import re
-import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
-from PIL import Image
 
 import engine as ng
 from engine.testing import make_world, tick
 from tests.conftest import require_gl
+from tests.helpers import run_example_headless
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "examples" / "tutorial.py"
@@ -54,15 +52,4 @@ def test_every_code_block_of_the_page_is_in_the_script_or_this_test():
 @pytest.mark.gl
 def test_the_tutorial_scene_renders(tmp_path):
     require_gl()
-    out = tmp_path / "tutorial.png"
-    result = subprocess.run(
-        [sys.executable, str(SCRIPT), "--headless", "--frames", "3", "--out", str(out)],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert result.returncode == 0, result.stderr[-2000:]
-    pixels = np.asarray(Image.open(out).convert("RGB"), dtype=float)
-    assert pixels.reshape(-1, 3).std(axis=0).mean() > 10
-    assert "warning" not in result.stderr.lower(), result.stderr[-2000:]
+    run_example_headless(SCRIPT, "--out", tmp_path)

@@ -15,7 +15,7 @@ from engine.animation.clip import AnimationClip, Channel
 from engine.animation.sampling import Track
 from engine.animation.skeleton import SkeletonData
 from engine.bench.core import SEED
-from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark
+from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark, step_ms
 from engine.components.animation import Animator, Skeleton
 from engine.simulation import DEFAULT_STEP, SimulationSchedule
 from engine.systems.animation import AnimationSystem
@@ -176,10 +176,7 @@ def _trs_matrix(t: np.ndarray, q: np.ndarray, s: np.ndarray) -> np.ndarray:
 def bench_animation(count: int, repeats: int) -> tuple[float, float]:
     """Pose ``count`` characters of 20 joints for one step, engine vs naive."""
     world, scheduler, _ = engine_crowd(count)
-    try:
-        ms = median_tick_ms(lambda: scheduler.step(world, DEFAULT_STEP), repeats)
-    finally:
-        world.close()
+    ms = step_ms(world, scheduler, repeats)
     naive = NaiveCrowd(count)
     naive_ms = median_tick_ms(naive.tick, naive_repeats(count * JOINTS, repeats))
     return ms, naive_ms

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from engine.bench.core import SEED
-from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark
+from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark, step_ms
 from engine.components.character import CharacterController
 from engine.components.collider import Collider
 from engine.components.transform import Transform
@@ -90,11 +90,7 @@ class NaiveCollision:
 @register_tick_benchmark("collision", counts=(10_000,))
 def bench_collision(count: int, repeats: int) -> tuple[float, float]:
     """``count`` static colliders and 100 walking characters, engine vs naive."""
-    world, scheduler = engine_collision(count)
-    try:
-        ms = median_tick_ms(lambda: scheduler.step(world, DEFAULT_STEP), repeats)
-    finally:
-        world.close()
+    ms = step_ms(*engine_collision(count), repeats)
     naive = NaiveCollision(count)
     naive_ms = median_tick_ms(naive.tick, naive_repeats(count, repeats))
     return ms, naive_ms

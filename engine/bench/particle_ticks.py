@@ -13,7 +13,7 @@ import random
 from dataclasses import dataclass
 
 from engine.bench.core import SEED
-from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark
+from engine.bench.ticks import median_tick_ms, naive_repeats, register_tick_benchmark, step_ms
 from engine.components.particles import Emitter
 from engine.particles.state import GRAVITY
 from engine.simulation import DEFAULT_STEP, SimulationSchedule
@@ -128,10 +128,7 @@ class NaiveParticles:
 def bench_particles(count: int, repeats: int) -> tuple[float, float]:
     """Step an emitter holding about ``count`` live particles, engine vs naive."""
     world, scheduler, _ = engine_particles(count)
-    try:
-        ms = median_tick_ms(lambda: scheduler.step(world, DEFAULT_STEP), repeats)
-    finally:
-        world.close()
+    ms = step_ms(world, scheduler, repeats)
     naive = NaiveParticles(count)
     naive_ms = median_tick_ms(naive.tick, naive_repeats(count, repeats))
     return ms, naive_ms

@@ -100,6 +100,15 @@ def median_tick_ms(tick: Callable[[], object], repeats: int) -> float:
     return statistics.median(times)
 
 
+def step_ms(world: World, scheduler: SimulationSchedule, repeats: int) -> float:
+    """Median ms of one fixed step of ``scheduler`` on ``world`` over ``repeats`` steps; the
+    world is closed after, as each engine row's is."""
+    try:
+        return median_tick_ms(lambda: scheduler.step(world, DEFAULT_STEP), repeats)
+    finally:
+        world.close()
+
+
 def time_systems(world: World, systems: System | Sequence[System], repeats: int) -> float:
     """Median ms of one fixed step of ``systems`` (in stage order) on ``world``, over
     ``repeats`` steps after a warm-up one: the engine's half of most tick benchmarks."""
@@ -247,11 +256,7 @@ class NaiveTransformWorld:
 def bench_transform(count: int, repeats: int) -> tuple[float, float]:
     """Move ``count`` entities and recompute their world matrices, engine vs naive."""
     data = TransformData.random(count)
-    world, scheduler = engine_transform_world(data)
-    try:
-        ms = median_tick_ms(lambda: scheduler.step(world, DEFAULT_STEP), repeats)
-    finally:
-        world.close()
+    ms = step_ms(*engine_transform_world(data), repeats)
     naive = NaiveTransformWorld(data)
     try:
         naive_ms = median_tick_ms(naive.tick, naive_repeats(count, repeats))
