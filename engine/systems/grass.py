@@ -89,8 +89,8 @@ class GrassSystem(ExtractionSystem):
         gaps = tile_gaps(near, eye_tiles) * TILE
         order = np.argsort(gaps, kind="stable")
         base = (id(terrain), id(terrain.heights), terrain.revision, id(grass), density)
-        draws = []
-        for index in order:
+        held: list[tuple[int, tuple, GrassTile]] = []
+        for index in order.tolist():
             column, row = (int(v) for v in near[index])
             key = (*base, column, row)
             wanted.add(key)
@@ -100,10 +100,19 @@ class GrassSystem(ExtractionSystem):
                     continue
                 self._new_tiles -= 1
                 tile = self._tiles[key] = make_tile(terrain, grass, (column, row), density)
-            if tile.count == 0 or not boxes_visible(planes, tile.lo, tile.hi)[0]:
-                continue
-            count = math.ceil(float(kept_fraction(gaps[index], distance)) * tile.count)
-            if count > 0:
+            if tile.count:
+                held.append((index, key, tile))
+        if not held:
+            return []
+        # One frustum test and one share for every held tile, not a numpy call a tile.
+        seen = boxes_visible(
+            planes, np.array([t.lo for _, _, t in held]), np.array([t.hi for _, _, t in held])
+        )
+        shares = kept_fraction(gaps[[i for i, _, _ in held]], distance).tolist()
+        draws = []
+        for (_, key, tile), visible, share in zip(held, seen.tolist(), shares, strict=True):
+            count = math.ceil(share * tile.count)
+            if visible and count > 0:
                 draws.append(GrassTileDraw(key, tile.blades, min(count, tile.count)))
         return draws
 
