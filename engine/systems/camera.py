@@ -51,7 +51,7 @@ class CameraSystem(System):
         for _, (t, fly) in world.get_components(Transform, FreeFlyController):
             self._fly(t, fly, inp, dt)
         for _, (t, orbit) in world.get_components(Transform, OrbitController):
-            self._orbit(world, t, orbit, inp)
+            self.orbit(world, t, orbit, inp)
 
     @staticmethod
     def _fly(t: Transform, c: FreeFlyController, inp: Input, dt: float) -> None:
@@ -76,7 +76,9 @@ class CameraSystem(System):
         c.written = tuple(float(v) for v in t.rotation)
 
     @staticmethod
-    def _orbit(world: World, t: Transform, c: OrbitController, inp: Input) -> None:
+    def orbit(world: World, t: Transform, c: OrbitController, inp: Input) -> None:
+        """One step of an orbit camera: the mouse drags its yaw and pitch, the wheel zooms,
+        then it is placed (``place_orbit``); the ChaseCameraSystem steps its cameras so."""
         if _looking(inp, c.mouse_button):
             c.yaw -= inp.mouse_dx * c.sensitivity
             c.pitch = float(

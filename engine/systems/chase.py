@@ -39,7 +39,7 @@ class ChaseCameraSystem(System):
                 gap = (behind - chase.yaw + 180.0) % 360.0 - 180.0
                 chase.yaw += gap * min(1.0, chase.swing_rate * dt)
             chase.placed = chase.placed or walker is not None
-            CameraSystem._orbit(world, t, chase, inp)
+            CameraSystem.orbit(world, t, chase, inp)
             self._clear_ground(world, t, chase)
 
     @staticmethod
