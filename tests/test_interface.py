@@ -276,6 +276,23 @@ def test_typing_h_into_the_seed_box_does_not_toggle_the_help(demo):
     assert not demo.shown(w.stats_panel)
 
 
+def test_the_stats_wait_for_a_frame_counted_whole_before_they_show(demo):
+    """A frame's draws reach the stats with the next frame: after one frame the readout
+    says nothing rather than "0 draw calls" (a one-frame screenshot showed that)."""
+    (system,) = [s for s in demo.app.systems if type(s).__name__ == "InterfaceSystem"]
+    system.wall = lambda: 100.0
+    stats = demo.app.stats
+    stats.frame_ms.append(480.0)  # the first frame: its draws not counted yet
+    demo.press("f3")
+    demo.press("f3")  # shown again: it would update at once
+    assert demo.text(demo.ui.widgets.stats_label) == ""
+    stats.frame_ms.append(60.0)
+    stats.draw_calls = 7
+    demo.press("f3")
+    demo.press("f3")
+    assert "7 draw calls" in demo.text(demo.ui.widgets.stats_label)
+
+
 def test_the_stats_show_the_frames_numbers_a_few_times_a_second(demo):
     (system,) = [s for s in demo.app.systems if type(s).__name__ == "InterfaceSystem"]
     wall = [100.0]

@@ -228,6 +228,8 @@ class InterfaceSystem(ExtractionSystem):
             return
         stats = getattr(self.app, "stats", None)
         frame_ms = getattr(stats, "frame_ms", None) or Series()  # kept: the last HISTORY
+        if stats is not None and frame_ms.total < FIRST_DRAWN:
+            return  # the draws a frame counts arrive with the next one: none yet to show
         new = frame_ms.since(self._stats_frames) if self._stats_at is not None else frame_ms[-30:]
         ms = statistics.median(new) if new else 0.0  # one slow frame (a compile) is not it
         elapsed = wall - self._stats_at if self._stats_at is not None else 0.0
@@ -258,6 +260,11 @@ def _time_text(world: World) -> str:
     minutes = int(float(time_of_day.hours) * 60.0 + 1e-6) % (24 * 60)
     pace = "paused" if time_of_day.paused else f"x{time_of_day.speed:g}"
     return f"Time {minutes // 60:02d}:{minutes % 60:02d}   {pace}"
+
+
+# A frame's last part (water, particles, GUI) is drawn once the next is extracted, so its
+# draw counts reach the stats a frame late: the readout waits for a frame counted whole.
+FIRST_DRAWN = 2
 
 
 def _draws(app, stats) -> tuple[int, int]:
