@@ -298,3 +298,12 @@ def test_the_benchmarks_naive_baseline_hears_the_same_gains():
     np.testing.assert_allclose(
         pans[fast > 0], [s["pan"] for s in naive.sounds if s["gain"]], atol=1e-5
     )
+
+
+@pytest.mark.parametrize(
+    "field, value", [("volume", -0.5), ("pitch", 0.0), ("rolloff", float("nan"))]
+)
+def test_a_sound_with_an_impossible_number_is_refused_by_name(field, value):
+    source = SoundSource(np.zeros((8, 1), np.float32), 8000, "tick")
+    with pytest.raises(ValueError, match=field):
+        Sound(source, **{field: value})

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from engine.components import Animator, Terrain, Transform, WaterSurface
-from engine.components.character import CharacterController
+from engine.components.character import CharacterController, ChaseCamera
 from engine.components.collider import Collider
 from engine.resources import Input
 from engine.systems.character import CharacterSystem
@@ -175,3 +175,19 @@ def test_stops_where_the_water_is_deeper_than_its_limit():
     assert 8.0 < x < 14.0 and 0.3 < depth <= 0.5 + 1e-6  # waded in, stopped at 0.5 m
     _walk(world, c, (1.0, 0.0, 1.0), 2.0)  # along the shore: it slides along the limit
     assert _at(world, entity)[2] > 1.0
+
+
+@pytest.mark.parametrize(
+    "make, words",
+    [
+        (lambda: CharacterController(walk_speed=float("nan")), "walk_speed"),
+        (lambda: CharacterController(radius=0.0), "radius"),
+        (lambda: CharacterController(step_height=-0.1), "step_height"),
+        (lambda: CharacterController(yaw=float("inf")), "yaw"),
+        (lambda: ChaseCamera(swing_rate=-1.0), "swing_rate"),
+        (lambda: ChaseCamera(clearance=float("nan")), "clearance"),
+    ],
+)
+def test_a_controller_or_camera_with_an_impossible_number_is_refused_by_name(make, words):
+    with pytest.raises(ValueError, match=words):
+        make()

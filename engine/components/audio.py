@@ -7,6 +7,7 @@ positional, looping sound at the fire. A Sound without a Transform, or with
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from engine.audio.source import SoundSource
@@ -47,6 +48,15 @@ class Sound:
     def __post_init__(self) -> None:
         if self.state not in (PLAYING, PAUSED, STOPPED):
             raise ValueError(f"Sound state {self.state!r} is not playing, paused or stopped")
+        for name, low, above in (
+            ("volume", 0.0, False),
+            ("pitch", 0.0, True),
+            ("rolloff", 0.0, False),
+        ):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and (value > low if above else value >= low)):
+                sign = ">" if above else ">="
+                raise ValueError(f"Sound {name} must be a finite number {sign} 0, got {value}")
         if not 0.0 < self.min_distance <= self.max_distance:
             raise ValueError(
                 f"Sound needs 0 < min_distance <= max_distance, got "

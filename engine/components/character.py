@@ -53,6 +53,18 @@ class CharacterController:
     # What move() asked for this step: (x, z, running), cleared by the system.
     intent: tuple[float, float, bool] | None = field(default=None, repr=False, compare=False)
 
+    def __post_init__(self) -> None:
+        positive = ("walk_speed", "run_speed", "turn_speed", "radius", "height")
+        for name in (*positive, "step_height", "gravity", "max_water_depth"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and (value > 0 if name in positive else value >= 0)):
+                sign = ">" if name in positive else ">="
+                raise ValueError(
+                    f"CharacterController {name} must be a finite number {sign} 0, got {value}"
+                )
+        if not math.isfinite(self.yaw):
+            raise ValueError(f"CharacterController yaw must be finite, got {self.yaw}")
+
     def move(self, direction: tuple[float, ...] | np.ndarray, run: bool = False) -> None:
         """Walk (or ``run``) this step along world ``direction`` (x, z or x, y, z; y is
         ignored), facing it; a length under 1 walks slower, a zero vector stands. Call it
@@ -84,3 +96,9 @@ class ChaseCamera(OrbitController):
     clearance: float = 0.4
     start_behind: bool = True
     placed: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("swing_rate", "clearance"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"ChaseCamera {name} must be a finite number >= 0, got {value}")
