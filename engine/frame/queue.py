@@ -110,6 +110,10 @@ class Batch:
     def triangle_count(self) -> int:
         return self.mesh.triangle_count * len(self.rows)
 
+    def gap_to(self, eye) -> float:
+        """How far the nearest of its bounds is from ``eye`` (0 or less inside them)."""
+        return math.dist(self.centre.tolist(), np.asarray(eye).tolist()) - self.radius
+
 
 @dataclass(slots=True)
 class ShadowCascade:

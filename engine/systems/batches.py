@@ -8,7 +8,6 @@ a forest spread over the map still culls by region while sharing a draw call per
 
 from __future__ import annotations
 
-import math
 from collections import defaultdict
 from collections.abc import Hashable
 from dataclasses import dataclass, replace
@@ -121,7 +120,7 @@ class BatchSystem(ExtractionSystem):
         )
         for piece in pieces:
             if piece.batch.lod_mesh is not None and piece.batch.palettes is None:
-                piece.gap = piece.gap if piece.gap is not None else _gap(piece.batch, eye)
+                piece.gap = piece.gap if piece.gap is not None else piece.batch.gap_to(eye)
                 piece.far = piece.gap > quality.lod_distance
         return {
             "batches": self._merged(view.id, pieces, eye, world, len(main.lights.point_positions)),
@@ -323,11 +322,6 @@ def _in_view(planes: np.ndarray, eye, batches: list[Batch], flat: _Flat) -> list
     distance = np.einsum("ni,ni->n", offsets, offsets)
     picked = np.flatnonzero(mask)
     return [batches[i] for i in picked[np.argsort(distance[picked], kind="stable")].tolist()]
-
-
-def _gap(batch: Batch, eye) -> float:
-    """How far the nearest of the batch's bounds is from ``eye``."""
-    return math.dist(batch.centre.tolist(), np.asarray(eye).tolist()) - batch.radius
 
 
 def _same_batch(old: Batch | None, part, lod, rows: np.ndarray, atlas: np.ndarray) -> bool:

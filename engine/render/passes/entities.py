@@ -6,10 +6,7 @@ alpha test, 0-4 point lights), so a plain rock pays for none of what a lit fern 
 
 from __future__ import annotations
 
-import math
-
 import moderngl
-import numpy as np
 
 from engine.assets.mesh import Material, MeshData
 from engine.color import srgb_to_linear
@@ -63,14 +60,9 @@ def receives_shadows(material: Material) -> bool:
     return not (material.unlit or any(material.emissive))
 
 
-def gap_to(batch: Batch, eye) -> float:
-    """How far the nearest of the batch's bounds is from the eye (0 or less inside them)."""
-    return math.dist(batch.centre.tolist(), np.asarray(eye).tolist()) - batch.radius
-
-
 def lod_mesh_for(batch: Batch, gap: float, detail: DetailSettings) -> MeshData:
     """The batch's stand-in when the extraction marked it ``far`` or all of it is the LOD
-    distance from the eye (``gap``, from :func:`gap_to`; views whose batches were not
+    distance from the eye (``gap``, from ``Batch.gap_to``; views whose batches were not
     split), else its mesh; always its mesh where stand-ins are off."""
     if batch.lod_mesh is None or batch.near or not detail.stand_ins:
         return batch.mesh
@@ -91,7 +83,7 @@ class EntityPass(RenderPass):
         holds: dict[int, Material] = {}  # program -> the material whose uniforms it has
         textured: Material | None = None  # whose textures are on the units
         for batch in (*queue.batches, *queue.skinned):
-            gap = gap_to(batch, eye) if batch.gap is None else batch.gap
+            gap = batch.gap_to(eye) if batch.gap is None else batch.gap
             receiving = (
                 shadows.defines(gap, batch.material.vertex_shadows)
                 if receives_shadows(batch.material)
