@@ -9,7 +9,7 @@ from engine.assets.mesh import Material, Model, ModelPart
 from engine.assets.shapes import box, transform_matrix
 from engine.components import Camera, DirectionalLight, MeshRenderer, Transform
 from engine.extraction import ExtractionSchedule
-from engine.frame.impostors import impostor_draw
+from engine.frame.impostors import ImpostorDraw, impostor_rows
 from engine.math.matrices import quat_from_yaw_pitch
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera, Environment
@@ -81,7 +81,7 @@ def test_impostor_draws_take_yaw_and_scale_from_the_instance_matrix():
         [transform_matrix((1.0, 2.0, 3.0), yaw, 2.5) for yaw in (0.0, 0.5, -2.0)]
     ).astype(np.float32)
     mesh = box(1.0, 1.0, 1.0)
-    draw = impostor_draw(mesh, Material(), matrices)
+    draw = ImpostorDraw(mesh, Material(), impostor_rows(matrices))
     np.testing.assert_allclose(draw.yaws, [0.0, 0.5, -2.0], atol=1e-5)
     np.testing.assert_allclose(draw.scales, 2.5, rtol=1e-5)
     np.testing.assert_allclose(draw.positions, [[1.0, 2.0, 3.0]] * 3)

@@ -62,11 +62,6 @@ def impostor_rows(matrices: np.ndarray) -> np.ndarray:
     return rows
 
 
-def impostor_draw(mesh: MeshData, material: Material, matrices: np.ndarray) -> ImpostorDraw:
-    """The draw of instances with these (N, 4, 4) matrices (world @ part)."""
-    return ImpostorDraw(mesh, material, impostor_rows(matrices))
-
-
 def impostor_draws(
     pieces: dict[tuple[MeshData, Material, float | None], list[np.ndarray]],
     eye: np.ndarray | None = None,
