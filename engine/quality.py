@@ -13,11 +13,12 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 AUTO = "auto"
 RenderScale = float | Literal["auto"]
 TextureFilter = Literal["auto", "trilinear", "mip_nearest"]
+Upscale = Literal["sharpen", "bilinear"]
 MIN_RENDER_SCALE = 0.5
 MAX_RENDER_SCALE = 1.0
 MIN_FIXED_SCALE = 0.125  # the least a fixed render_scale may be
@@ -68,7 +69,7 @@ class QualitySettings:
     render_scale: RenderScale = AUTO
     frame_budget_ms: float = 1000.0 / 30.0
     min_render_scale: float = MIN_RENDER_SCALE
-    upscale: Literal["sharpen", "bilinear"] = "sharpen"
+    upscale: Upscale = "sharpen"
     sharpness: float = 0.5
     lod_distance: float = 45.0
     impostor_distance: float = 90.0
@@ -107,14 +108,10 @@ class QualitySettings:
             raise ValueError(f"min_render_scale must be in [0.125, 1], got {self.min_render_scale}")
         if not self.frame_budget_ms > 0:
             raise ValueError(f"frame_budget_ms must be positive, got {self.frame_budget_ms}")
-        if self.upscale not in ("sharpen", "bilinear"):
-            raise ValueError(f"upscale must be 'sharpen' or 'bilinear', got {self.upscale!r}")
+        _one_of("upscale", self.upscale, Upscale)
         if not 0.0 <= self.sharpness <= 1.0:
             raise ValueError(f"sharpness must be in [0, 1], got {self.sharpness}")
-        if self.texture_filter not in ("auto", "trilinear", "mip_nearest"):
-            raise ValueError(
-                f"texture_filter must be auto, trilinear or mip_nearest: {self.texture_filter!r}"
-            )
+        _one_of("texture_filter", self.texture_filter, TextureFilter)
         for name in ("lod_distance", "impostor_distance"):
             if math.isnan(getattr(self, name)) or getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0 (inf: never), got {getattr(self, name)}")
@@ -197,3 +194,10 @@ def parse_render_scale(text: str) -> RenderScale:
         raise ValueError(f"--render-scale takes 'auto' or a number, got {text!r}") from None
     QualitySettings(render_scale=value)  # the range check, with its message
     return value
+
+
+def _one_of(name: str, value: object, choices: object) -> None:
+    """Refuse ``value`` unless it is one of the Literal type ``choices``' values."""
+    allowed = get_args(choices)
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, allowed))}, got {value!r}")
