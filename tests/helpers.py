@@ -14,7 +14,7 @@ from engine.animation.posing import GroupPose, pose_matrices
 from engine.animation.sampling import Track
 from engine.animation.skeleton import SkeletonData
 from engine.assets.mesh import Material, MeshData, Model, ModelPart
-from engine.assets.shapes import box
+from engine.assets.shapes import box, triangle
 from engine.components import Camera, MeshRenderer, Transform
 from engine.quality import QualitySettings
 from engine.resources import ActiveCamera
@@ -78,13 +78,7 @@ def bar_model() -> Model:
 
 
 def triangle_model() -> Model:
-    mesh = MeshData(
-        positions=[[0, 0, 0], [1, 0, 0], [0, 1, 0]],
-        normals=[[0, 0, 1]] * 3,
-        uvs=[[0, 0], [1, 0], [0, 1]],
-        indices=[0, 1, 2],
-    )
-    return Model([ModelPart(mesh, Material())])
+    return Model.single(triangle())
 
 
 def face_normals(mesh: MeshData) -> np.ndarray:

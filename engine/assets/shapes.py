@@ -82,6 +82,18 @@ _BOX_FACES = np.array(
 _QUAD_UV = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float64)
 
 
+def triangle() -> MeshData:
+    """One right triangle in the XY plane, facing +Z: the least a draw can take (benchmarks
+    counting per-instance costs, tests of the instancing)."""
+    return MeshData(
+        positions=[[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+        normals=[[0, 0, 1]] * 3,
+        uvs=[[0, 0], [1, 0], [0, 1]],
+        indices=[0, 1, 2],
+        name="triangle",
+    )
+
+
 def box(sx: float, sy: float, sz: float) -> MeshData:
     """An axis-aligned box centred on the origin: 24 vertices so each face has flat normals."""
     n, u, v = _BOX_FACES[:, 0], _BOX_FACES[:, 1], _BOX_FACES[:, 2]

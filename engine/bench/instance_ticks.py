@@ -15,7 +15,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from engine.assets.mesh import Material, MeshData, Model, ModelPart
+from engine.assets.mesh import Model
+from engine.assets.shapes import triangle
 from engine.bench.core import SEED
 from engine.bench.ticks import naive_repeats, register_tick_benchmark
 from engine.components.mesh_renderer import MeshRenderer
@@ -28,13 +29,7 @@ SPREAD = 300.0  # half the side of the square the instances stand on, metres
 
 
 def bench_model() -> Model:
-    mesh = MeshData(
-        positions=[[0, 0, 0], [1, 0, 0], [0, 1, 0]],
-        normals=[[0, 0, 1]] * 3,
-        uvs=[[0, 0], [1, 0], [0, 1]],
-        indices=[0, 1, 2],
-    )
-    return Model([ModelPart(mesh, Material())])
+    return Model.single(triangle())
 
 
 def placement_arrays(count: int, seed: int = SEED) -> tuple[np.ndarray, ...]:
